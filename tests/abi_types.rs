@@ -71,8 +71,10 @@ fn instantiate_matches_the_header_given_the_same_callback_layout() {
     ) -> ours::fmi2Component;
     let f: OurInstantiate = fmi2Instantiate;
     // SAFETY: identical argument layouts, checked above.
-    let _: sys::fmi2InstantiateTYPE = Some(unsafe { std::mem::transmute::<OurInstantiate, _>(f) });
-    let _: sys::fmi2CallbackLogger = unsafe { std::mem::transmute::<ours::fmi2CallbackLogger, _>(None) };
+    let _: sys::fmi2InstantiateTYPE = unsafe { std::mem::transmute::<Option<OurInstantiate>, sys::fmi2InstantiateTYPE>(Some(f)) };
+    // The logger callback type is the header's exactly: no conversion needed.
+    let logger: ours::fmi2CallbackLogger = None;
+    let _: sys::fmi2CallbackLogger = logger;
 }
 
 #[test]

@@ -57,9 +57,7 @@ pub fn table(fmus: &[Fmu], seconds: f64) -> Result<Vec<Value>, String> {
             continue;
         };
         for input in INPUTS {
-            if !references.contains_key(&(ref_id, input.name())) {
-                references.insert((ref_id, input.name()), forces(reference, input, H_REF, seconds));
-            }
+            references.entry((ref_id, input.name())).or_insert_with(|| forces(reference, input, H_REF, seconds));
             for h in STEPS {
                 let run = references[&(ref_id, input.name())].as_ref().map_err(String::clone).and_then(|fine| Ok((forces(fmu, input, h, seconds)?, fine)));
                 let (coarse, fine) = match run {

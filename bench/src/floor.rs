@@ -22,11 +22,11 @@ use crate::Stepper;
 /// at its start values, or `None` for a type not listed here.
 pub fn for_model(identifier: &str) -> Option<Result<Box<dyn Stepper>, String>> {
     Some(match identifier {
-        "RackPinionEHSA" => Floor::<RackPinion>::new(),
-        "HydraulicEHSA" => Floor::<Hydraulic>::new(),
-        "PneumaticEHSA" => Floor::<Pneumatic>::new(),
-        "BallScrewEHSA" => Floor::<BallScrew>::new(),
-        "CableEHSA" => Floor::<Cable>::new(),
+        "RackPinionEHSA" => Floor::<RackPinion>::boxed(),
+        "HydraulicEHSA" => Floor::<Hydraulic>::boxed(),
+        "PneumaticEHSA" => Floor::<Pneumatic>::boxed(),
+        "BallScrewEHSA" => Floor::<BallScrew>::boxed(),
+        "CableEHSA" => Floor::<Cable>::boxed(),
         _ => return None,
     })
 }
@@ -43,7 +43,7 @@ struct Floor<A: Absorber> {
 }
 
 impl<A: Absorber> Floor<A> {
-    fn new() -> Result<Box<dyn Stepper>, String> {
+    fn boxed() -> Result<Box<dyn Stepper>, String> {
         let mut fmu = Fmu::<A>::new();
         fmu.initialize()?;
         Ok(Box::new(Floor { model: fmu.model, io: fmu.io }))

@@ -1,8 +1,10 @@
 //! The few facts of a `modelDescription.xml` a host needs to drive the
-//! inner loop: GUID, model identifier and value references by name. A
-//! deliberately small scanner (attributes in any order), not an XML parser.
+//! inner loop: GUID, model identifier and value references by name, read
+//! with `fmi-schema` (the rust-fmi family's FMI 2.0 schema, as the tests use).
 
 use std::collections::HashMap;
+
+use fmi_schema::fmi2::Fmi2ModelDescription;
 
 pub struct ModelDescription {
     pub guid: String,
@@ -11,40 +13,14 @@ pub struct ModelDescription {
     pub value_refs: HashMap<String, u32>,
 }
 
-/// The value of `name="..."` inside one tag's text.
-fn attribute<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
-    let key = format!(" {name}=\"");
-    let start = tag.find(&key)? + key.len();
-    let len = tag[start..].find('"')?;
-    Some(&tag[start..start + len])
-}
-
-/// The text of every `<element ...>` start tag.
-fn tags<'a>(xml: &'a str, element: &str) -> Vec<&'a str> {
-    let open = format!("<{element}");
-    let starts: Vec<usize> = xml.match_indices(open.as_str()).map(|(at, _)| at + open.len()).collect();
-    starts
-        .into_iter()
-        .filter_map(|at| {
-            let rest = &xml[at..];
-            let end = rest.find('>')?;
-            rest.starts_with(char::is_whitespace).then(|| &rest[..end])
-        })
-        .collect()
-}
-
 pub fn parse(xml: &str) -> Result<ModelDescription, String> {
-    let root = tags(xml, "fmiModelDescription").first().copied().ok_or("no <fmiModelDescription>")?;
-    let cs = tags(xml, "CoSimulation").first().copied().ok_or("not a co-simulation FMU")?;
-    let mut value_refs = HashMap::new();
-    for tag in tags(xml, "ScalarVariable") {
-        let (Some(name), Some(vr)) = (attribute(tag, "name"), attribute(tag, "valueReference")) else { continue };
-        value_refs.insert(name.to_string(), vr.parse().map_err(|_| format!("bad valueReference {vr}"))?);
-    }
+    let md: Fmi2ModelDescription = fmi_schema::deserialize(xml).map_err(|e| format!("modelDescription.xml: {e:?}"))?;
+    let cs = md.co_simulation.ok_or("not a co-simulation FMU")?;
+    let value_refs = md.model_variables.variables.into_iter().map(|v| (v.name, v.value_reference)).collect();
     Ok(ModelDescription {
-        guid: attribute(root, "guid").ok_or("no guid")?.to_string(),
-        model_identifier: attribute(cs, "modelIdentifier").ok_or("no modelIdentifier")?.to_string(),
-        generation_tool: attribute(root, "generationTool").unwrap_or("?").to_string(),
+        guid: md.guid,
+        model_identifier: cs.model_identifier,
+        generation_tool: md.generation_tool.unwrap_or_else(|| "?".into()),
         value_refs,
     })
 }
@@ -52,13 +28,25 @@ pub fn parse(xml: &str) -> Result<ModelDescription, String> {
 #[cfg(test)]
 mod tests {
     #[test]
-    fn finds_attributes_in_any_order() {
-        let xml = r#"<fmiModelDescription fmiVersion="2.0" guid="{g}" generationTool="t">
-            <CoSimulation needsExecutionTool="false" modelIdentifier="M"/>
+    fn reads_what_the_host_needs() {
+        let xml = r#"<?xml version="1.0" encoding="UTF-8"?>
+            <fmiModelDescription fmiVersion="2.0" modelName="M" guid="{g}" generationTool="t">
+            <CoSimulation modelIdentifier="M"/>
+            <ModelVariables>
             <ScalarVariable valueReference="7" name="F" causality="output"><Real/></ScalarVariable>
-            <ScalarVariable name="v" valueReference="0"/></fmiModelDescription>"#;
+            <ScalarVariable name="v" valueReference="0" causality="input"><Real start="0"/></ScalarVariable>
+            </ModelVariables>
+            <ModelStructure><Outputs><Unknown index="1"/></Outputs></ModelStructure>
+            </fmiModelDescription>"#;
         let md = super::parse(xml).unwrap();
-        assert_eq!((md.guid.as_str(), md.model_identifier.as_str()), ("{g}", "M"));
+        assert_eq!((md.guid.as_str(), md.model_identifier.as_str(), md.generation_tool.as_str()), ("{g}", "M", "t"));
         assert_eq!((md.value_refs["F"], md.value_refs["v"]), (7, 0));
+    }
+
+    #[test]
+    fn refuses_a_model_exchange_only_description() {
+        let xml = r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{g}">
+            <ModelExchange modelIdentifier="M"/><ModelVariables/><ModelStructure/></fmiModelDescription>"#;
+        assert_eq!(super::parse(xml).err().as_deref(), Some("not a co-simulation FMU"));
     }
 }

@@ -429,7 +429,7 @@ impl<A: Absorber> Fmu<A> {
         const TAIL: f64 = 1e-3;
         let v0 = self.io.v;
         let v_end = v0 + s * h;
-        if !(v_end.abs() <= V_MAX) {
+        if v_end.is_nan() || v_end.abs() > V_MAX {
             return Err(StepFailure { done: 0.0, reason: format!("v extrapolated with dv/dt = {s} m/s2 reaches {v_end} m/s, beyond +/-{V_MAX} m/s") });
         }
         let h1 = h * (1.0 - TAIL);
