@@ -8,6 +8,7 @@ use crate::absorber::pneumatic::Pneumatic;
 use crate::absorber::rack_pinion::RackPinion;
 use crate::absorber::ball_screw::BallScrew;
 use crate::absorber::cable::Cable;
+use crate::fmi::hot::HotCalls;
 use crate::model::{Absorber, DynModel, Fmu};
 
 /// One absorber type, type-erased.
@@ -18,9 +19,12 @@ pub struct ModelEntry {
     pub doc: &'static str,
     pub variables: fn() -> Vec<Variable>,
     pub create: fn() -> Box<dyn DynModel>,
+    /// The per-step FMI calls compiled for the type `create` makes.
+    pub hot: HotCalls,
 }
 
-const fn entry<A: Absorber>() -> ModelEntry {
+/// The entry of absorber type `A` (also for test models).
+pub const fn entry<A: Absorber>() -> ModelEntry {
     fn create<A: Absorber>() -> Box<dyn DynModel> {
         Box::new(Fmu::<A>::new())
     }
@@ -30,6 +34,7 @@ const fn entry<A: Absorber>() -> ModelEntry {
         doc: A::DOC,
         variables: Fmu::<A>::variables,
         create: create::<A>,
+        hot: HotCalls::of::<Fmu<A>>(),
     }
 }
 

@@ -7,7 +7,8 @@ mod common;
 
 use common::{velocity, vr, Host};
 use ehsa::fmi::exports::*;
-use ehsa::fmi::snapshot::{checksum, FORMAT_VERSION};
+use ehsa::fmi::snapshot::{checksum, Clock, Snapshot, FORMAT_VERSION};
+use ehsa::fmi::state::State;
 use ehsa::fmi::types::*;
 use ehsa::registry::{ModelEntry, MODELS};
 
@@ -197,6 +198,19 @@ fn a_state_of_another_model_is_refused_by_set_fmu_state() {
     ha.free_state(s);
     let bytes = valid(a);
     assert_refused(b, &bytes, "belongs to the model with GUID");
+}
+
+#[test]
+fn a_state_whose_model_is_not_of_its_entry_is_refused() {
+    // The per-step calls are compiled per model type and trust the
+    // instance's model to be of its entry's type: SetFMUstate must keep it so.
+    let [a, b, ..] = MODELS else { return eprintln!("only one model: not testable yet") };
+    let host = Host::started(a, "a");
+    let forged = Snapshot::new(a, State::StepComplete, Clock::default(), (b.create)());
+    let mut s = Box::into_raw(Box::new(forged)) as fmi2FMUstate;
+    assert_eq!(unsafe { fmi2SetFMUstate(host.c, s) }, 3);
+    assert!(host.messages().iter().any(|(_, m)| m.contains("holds a model of another type")), "{:?}", host.messages());
+    unsafe { fmi2FreeFMUstate(host.c, &mut s) };
 }
 
 #[test]

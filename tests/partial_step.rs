@@ -6,8 +6,8 @@ use ehsa::fmi::exports::*;
 use ehsa::fmi::instance::Instance;
 use ehsa::fmi::logger::Logger;
 use ehsa::fmi::types::*;
-use ehsa::model::{Absorber, DynModel, Fmu, Io, Notify, StepFailure, Var};
-use ehsa::registry::ModelEntry;
+use ehsa::model::{Absorber, Io, Notify, StepFailure, Var};
+use ehsa::registry::{self, ModelEntry};
 
 #[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
 struct HalfWay {
@@ -36,12 +36,7 @@ impl Absorber for HalfWay {
     }
 }
 
-fn create() -> Box<dyn DynModel> {
-    Box::new(Fmu::<HalfWay>::new())
-}
-
-static ENTRY: ModelEntry =
-    ModelEntry { identifier: "HalfWay", description: "", doc: "", variables: Fmu::<HalfWay>::variables, create };
+static ENTRY: ModelEntry = registry::entry::<HalfWay>();
 
 fn started() -> fmi2Component {
     let inst = Instance::new(&ENTRY, Logger::new(None, std::ptr::null_mut(), "t", true));
@@ -139,4 +134,13 @@ fn derivatives_of_a_model_that_was_never_initialised_are_refused() {
         assert_eq!(fmi2GetDirectionalDerivative(c, &f, 1, &v, 1, &1.0, &mut out), 3);
         fmi2FreeInstance(c);
     }
+}
+
+/// The per-step calls trust the model to be of the type they were compiled
+/// for: an entry that pairs one type's model with another's calls is refused.
+#[test]
+#[should_panic(expected = "create and hot calls of different types")]
+fn an_entry_whose_calls_are_of_another_type_is_refused() {
+    let mixed = ModelEntry { hot: registry::entry::<ehsa::absorber::rack_pinion::RackPinion>().hot, ..registry::entry::<HalfWay>() };
+    Instance::new(Box::leak(Box::new(mixed)), Logger::new(None, std::ptr::null_mut(), "t", true));
 }

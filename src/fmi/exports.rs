@@ -4,7 +4,7 @@
 
 use std::ffi::CStr;
 
-use super::guard::{guarded, guarded_static};
+use super::guard::{guarded, guarded_static, instance};
 use super::instance::{Failure, FmiResult, Instance};
 use super::logger::{Category, Logger};
 use super::snapshot::Snapshot;
@@ -17,7 +17,7 @@ const TYPES_PLATFORM: &CStr = c"default";
 
 /// `n` elements at `p`, or a failure naming the argument if `p` is NULL.
 #[inline(always)]
-unsafe fn slice<'a, T>(p: *const T, n: usize, arg: &'static str) -> Result<&'a [T], Failure> {
+pub(super) unsafe fn slice<'a, T>(p: *const T, n: usize, arg: &'static str) -> Result<&'a [T], Failure> {
     if n == 0 {
         Ok(&[])
     } else if p.is_null() {
@@ -28,7 +28,7 @@ unsafe fn slice<'a, T>(p: *const T, n: usize, arg: &'static str) -> Result<&'a [
 }
 
 #[inline(always)]
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, arg: &'static str) -> Result<&'a mut [T], Failure> {
+pub(super) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, arg: &'static str) -> Result<&'a mut [T], Failure> {
     if n == 0 {
         Ok(&mut [])
     } else if p.is_null() {
@@ -184,7 +184,10 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
-    guarded(c, Func::GetReal, |inst| inst.get_real(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?))
+    match instance(c) {
+        Some(inst) => (inst.entry.hot.get_real)(inst, vr, nvr, value),
+        None => Status::Error as fmi2Status,
+    }
 }
 
 #[no_mangle]
@@ -204,7 +207,10 @@ pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueRef
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
-    guarded(c, Func::SetReal, |inst| inst.set_real(slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?))
+    match instance(c) {
+        Some(inst) => (inst.entry.hot.set_real)(inst, vr, nvr, value),
+        None => Status::Error as fmi2Status,
+    }
 }
 
 #[no_mangle]
@@ -356,7 +362,10 @@ pub unsafe extern "C" fn fmi2DoStep(
     communicationStepSize: fmi2Real,
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
-    guarded(c, Func::DoStep, |inst| inst.do_step(currentCommunicationPoint, communicationStepSize))
+    match instance(c) {
+        Some(inst) => (inst.entry.hot.do_step)(inst, currentCommunicationPoint, communicationStepSize),
+        None => Status::Error as fmi2Status,
+    }
 }
 
 #[no_mangle]

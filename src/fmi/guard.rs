@@ -16,27 +16,30 @@ use super::types::{fmi2Component, fmi2Status, Status};
 /// of times, a call layer costs as much as the checks.
 #[inline(always)]
 pub fn guarded(c: fmi2Component, func: Func, body: impl FnOnce(&mut Instance) -> FmiResult) -> fmi2Status {
-    if c.is_null() {
-        return Status::Error as fmi2Status;
+    match instance(c) {
+        Some(instance) => run(instance, func, body) as fmi2Status,
+        None => Status::Error as fmi2Status,
     }
+}
+
+/// The instance behind `c`, `None` for NULL.
+#[inline(always)]
+pub fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
     // SAFETY: a non-null fmi2Component is one that fmi2Instantiate returned
     // and fmi2FreeInstance has not freed (the standard's contract).
-    let instance = unsafe { &mut *(c as *mut Instance) };
-    run(instance, func, body) as fmi2Status
+    (!c.is_null()).then(|| unsafe { &mut *(c as *mut Instance) })
 }
 
 /// The guard proper, on a Rust reference (unit-testable).
 #[inline(always)]
 pub fn run(instance: &mut Instance, func: Func, body: impl FnOnce(&mut Instance) -> FmiResult) -> Status {
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        instance.check_state(func)?;
-        body(instance)
+    // The refusal is handled inside, so that only a status crosses
+    // `catch_unwind` (and a panic while logging is caught too).
+    let outcome = catch_unwind(AssertUnwindSafe(|| match instance.check_state(func).and_then(|()| body(instance)) {
+        Ok(status) => status,
+        Err(failure) => refused(instance, failure),
     }));
-    match outcome {
-        Ok(Ok(status)) => status,
-        Ok(Err(failure)) => refused(instance, failure),
-        Err(panic) => panicked(instance, func, panic),
-    }
+    outcome.unwrap_or_else(|panic| panicked(instance, func, panic))
 }
 
 /// The refusal path, out of line so that the per-step calls stay small.

@@ -31,6 +31,8 @@ pub struct Instance {
     pub state: State,
     pub logger: Logger,
     pub entry: &'static ModelEntry,
+    /// Always of the type `entry.create` makes (`entry.hot.is_own`): set
+    /// only in [`Instance::new`] and [`Instance::restore`], which check it.
     model: Box<dyn DynModel>,
     clock: Clock,
     /// Strings handed out by the last fmi2GetString (valid until the next call).
@@ -66,11 +68,13 @@ fn get_refused(e: VarError) -> Failure {
 
 impl Instance {
     pub fn new(entry: &'static ModelEntry, logger: Logger) -> Self {
+        let model = (entry.create)();
+        assert!((entry.hot.is_own)(model.as_ref()), "{}: create and hot calls of different types", entry.identifier);
         Instance {
             state: State::Instantiated,
             logger,
             entry,
-            model: (entry.create)(),
+            model,
             clock: Clock::default(),
             strings: Vec::new(),
         }
@@ -135,13 +139,26 @@ impl Instance {
         Ok(Status::Ok)
     }
 
-    #[inline]
-    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> FmiResult {
+    /// The model as its own type, without a test per call.
+    ///
+    /// # Safety
+    /// `M` is the type of this instance's entry (the one of `entry.hot`).
+    #[inline(always)]
+    unsafe fn own<M: DynModel>(model: &mut dyn DynModel) -> &mut M {
+        debug_assert!((model as &dyn std::any::Any).is::<M>());
+        // SAFETY: the model is of its entry's type (see the field), which is `M`.
+        &mut *(model as *mut dyn DynModel as *mut M)
+    }
+
+    /// # Safety
+    /// As [`Self::own`].
+    #[inline(always)]
+    pub(super) unsafe fn get_real<M: DynModel>(&mut self, vrs: &[u32], values: &mut [f64]) -> FmiResult {
         if self.state == State::InitializationMode {
             // Initial unknowns reflect the values set so far.
             self.initialize()?;
         }
-        self.model.get_reals(vrs, values).map_err(get_refused)?;
+        Self::own::<M>(self.model.as_mut()).get_reals(vrs, values).map_err(get_refused)?;
         Ok(Status::Ok)
     }
 
@@ -175,9 +192,12 @@ impl Instance {
         Failure::error(format!("{}: variable '{name}' ({causality:?}, {variability:?}) cannot be set in state '{state}'", func.name()))
     }
 
-    #[inline]
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
-        self.model.set_reals(vrs, values, self.running()).map_err(|e| self.set_refused(e))?;
+    /// # Safety
+    /// As [`Self::own`].
+    #[inline(always)]
+    pub(super) unsafe fn set_real<M: DynModel>(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
+        let running = self.running();
+        Self::own::<M>(self.model.as_mut()).set_reals(vrs, values, running).map_err(|e| self.set_refused(e))?;
         Ok(Status::Ok)
     }
 
@@ -239,7 +259,11 @@ impl Instance {
                 s.entry.identifier, self.entry.identifier
             )));
         }
-        (self.state, self.clock, self.model) = (s.state, s.clock, s.model.clone_box());
+        let model = s.model.clone_box();
+        if !(self.entry.hot.is_own)(model.as_ref()) {
+            return Err(Failure::error("fmi2SetFMUstate: internal error: the FMU state holds a model of another type"));
+        }
+        (self.state, self.clock, self.model) = (s.state, s.clock, model);
         Ok(Status::Ok)
     }
 
@@ -289,11 +313,14 @@ impl Instance {
         Ok(Status::Ok)
     }
 
-    #[inline]
-    pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult {
+    /// # Safety
+    /// As [`Self::own`].
+    #[inline(always)]
+    pub(super) unsafe fn do_step<M: DynModel>(&mut self, t: f64, h: f64) -> FmiResult {
         self.check_step(t, h)?;
+        let model = Self::own::<M>(self.model.as_mut());
         let mut warnings = Warnings { logger: &self.logger, any: false };
-        match self.model.do_step(h, &mut warnings) {
+        match model.do_step(h, &mut warnings) {
             Ok(()) => {
                 let status = if warnings.any { Status::Warning } else { Status::Ok };
                 self.clock.time = t + h;
@@ -320,8 +347,8 @@ impl Instance {
     #[inline]
     fn check_step(&self, t: f64, h: f64) -> Result<(), Failure> {
         let time = self.clock.time;
-        let h_valid = h > 0.0 && h < f64::INFINITY;
-        let on_time = (t - time).abs() <= TIME_RTOL * time.abs().max(h);
+        let h_valid = h > 0.0 && h <= f64::MAX;
+        let on_time = (t - time).abs() <= TIME_RTOL * if time.abs() > h { time.abs() } else { h };
         let before_stop = self.clock.stop_time.is_none_or(|s| t + h <= s + TIME_RTOL * s.abs().max(h));
         if h_valid && on_time && before_stop {
             Ok(())

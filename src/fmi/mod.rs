@@ -3,6 +3,7 @@
 
 pub mod exports;
 pub mod guard;
+pub mod hot;
 pub mod instance;
 pub mod logger;
 pub mod snapshot;

@@ -34,8 +34,9 @@ impl std::fmt::Display for VarError {
     }
 }
 
-/// The object-safe face of a model, as the FMI layer sees it.
-pub trait DynModel: Send {
+/// The object-safe face of a model, as the FMI layer sees it (`Any`: the
+/// FMI layer checks a model's type where it compiles calls for that type).
+pub trait DynModel: Send + std::any::Any {
     fn variable(&self, vr: u32) -> Option<&'static Variable>;
     fn get_real(&self, vr: u32) -> Result<f64, VarError>;
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), VarError>;
@@ -172,14 +173,22 @@ impl<A: Absorber> Fmu<A> {
         (COMMON.len() + A::VARIABLES.len() + EXTRA.len()) as u32
     }
 
-    /// [`Self::first_non_finite`] after a step, with a fast path for the
-    /// usual case: only what a step changes, summed.
-    fn step_non_finite(&self) -> Option<(&'static str, f64)> {
+    /// Whether every Real is finite after a step, by a fast test: only what
+    /// a step changes, summed (false sends to [`Self::non_finite_step`]).
+    #[inline(always)]
+    fn step_is_finite(&self) -> bool {
         let computed: f64 = self.dispatch.computed.iter().map(|get| get(&self.model)).sum();
-        if self.io.sum_is_finite() && computed.is_finite() {
-            None
-        } else {
-            self.first_non_finite()
+        self.io.sum_is_finite() && computed.is_finite()
+    }
+
+    /// The step's failure if a Real is NaN or infinite after it; a sum can
+    /// also overflow with every term finite, and then the step stands.
+    #[cold]
+    #[inline(never)]
+    fn non_finite_step(&self) -> Result<(), StepFailure> {
+        match self.first_non_finite() {
+            Some((name, x)) => Err(StepFailure { done: 0.0, reason: format!("the model produced {name} = {x}") }),
+            None => Ok(()),
         }
     }
 
@@ -210,12 +219,7 @@ impl<A: Absorber> Fmu<A> {
     /// outputs are not written: outputs are computed); false if it has none.
     #[inline(always)]
     fn write_real(&mut self, access: RealAccess<A>, x: f64) -> bool {
-        match access {
-            RealAccess::Io { set: Some(set), .. } => set(&mut self.io, x),
-            RealAccess::Model { set: Some(set), .. } => set(&mut self.model, x),
-            _ => return false,
-        }
-        true
+        access.write(&mut self.io, &mut self.model, x)
     }
 
     fn write_boolean(&mut self, vr: u32, b: bool) {
@@ -242,8 +246,7 @@ impl<A: Absorber> DynModel for Fmu<A> {
     fn get_real(&self, vr: u32) -> Result<f64, VarError> {
         match self.dispatch.slots.get(vr as usize) {
             Some(slot) => match slot.real {
-                Some(RealAccess::Io { get, .. }) => Ok(get(&self.io)),
-                Some(RealAccess::Model { get, .. }) => Ok(get(&self.model)),
+                Some(access) => Ok(access.read(&self.io, &self.model)),
                 None => Err(VarError::WrongType { name: slot.meta.name, expected: "Real" }),
             },
             None => Err(VarError::Unknown(vr)),
@@ -254,22 +257,25 @@ impl<A: Absorber> DynModel for Fmu<A> {
         self.set_reals(&[vr], &[value], false)
     }
 
+    #[inline]
     fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), VarError> {
         for (&vr, out) in vrs.iter().zip(out) {
-            let x = self.get_real(vr)?;
-            if !x.is_finite() {
-                return Err(VarError::NotFinite { name: self.dispatch.slots[vr as usize].meta.name, value: x });
+            let slot = self.dispatch.slots.get(vr as usize);
+            match slot.and_then(|s| s.real).map(|access| access.read(&self.io, &self.model)) {
+                Some(x) if x.is_finite() => *out = x,
+                _ => return Err(self.get_refusal(vr)),
             }
-            *out = x;
         }
         Ok(())
     }
 
+    #[inline]
     fn set_reals(&mut self, vrs: &[u32], values: &[f64], running: bool) -> Result<(), VarError> {
+        let Fmu { io, model, dispatch, .. } = self;
         for (&vr, &x) in vrs.iter().zip(values) {
-            let slot = self.dispatch.slots.get(vr as usize);
+            let slot = dispatch.slots.get(vr as usize);
             let ok = slot.filter(|s| s.settable[running as usize] && s.min <= x && x <= s.max).and_then(|s| s.real);
-            if !ok.is_some_and(|access| self.write_real(access, x)) {
+            if !ok.is_some_and(|access| access.write(io, model, x)) {
                 return Err(self.refusal(vr, x, running));
             }
         }
@@ -329,6 +335,7 @@ impl<A: Absorber> DynModel for Fmu<A> {
         Ok(())
     }
 
+    #[inline(always)]
     fn do_step(&mut self, h: f64, notify: &mut dyn Notify) -> Result<(), StepFailure> {
         let (v0, x0) = (self.io.v, self.io.x);
         let slope = self.dv.take();
@@ -336,21 +343,19 @@ impl<A: Absorber> DynModel for Fmu<A> {
             None => self.step_held(h, notify),
             Some(s) => self.step_ramp(h, s, notify),
         };
-        let done = result.as_ref().map_or_else(|e| e.done, |_| h);
-        let s = slope.unwrap_or(0.0);
-        self.io.x = x0 + v0 * done + 0.5 * s * done * done;
-        self.io.p_mech = self.io.f * self.io.v;
         self.previous = Some((v0, h));
-        let result = result.and_then(|()| match self.step_non_finite() {
-            Some((name, x)) => Err(StepFailure { done: 0.0, reason: format!("the model produced {name} = {x}") }),
-            None => Ok(()),
-        });
-        if result.is_ok() {
-            self.extra.steps = self.extra.steps.saturating_add(1);
-            let jerk = self.last.map_or(0.0, |l| (self.io.a - l.a) / h);
-            self.last = Some(LastStep::of(&self.io, h, jerk));
+        let s = slope.unwrap_or(0.0);
+        if let Err(failure) = result {
+            return Err(self.stopped_early(x0, v0, s, failure));
         }
-        result
+        self.advance(x0, v0, s, h);
+        if !self.step_is_finite() {
+            self.non_finite_step()?;
+        }
+        self.extra.steps = self.extra.steps.saturating_add(1);
+        let jerk = self.last.map_or(0.0, |l| (self.io.a - l.a) / h);
+        self.last = Some(LastStep::of(&self.io, h, jerk));
+        Ok(())
     }
 
     fn clone_box(&self) -> Box<dyn DynModel> {
@@ -389,6 +394,15 @@ impl<A: Absorber> DynModel for Fmu<A> {
 }
 
 impl<A: Absorber> Fmu<A> {
+    /// Why [`DynModel::get_reals`] refused `vr` (the slow path).
+    #[cold]
+    fn get_refusal(&self, vr: u32) -> VarError {
+        match self.get_real(vr) {
+            Ok(x) => VarError::NotFinite { name: self.dispatch.slots[vr as usize].meta.name, value: x },
+            Err(e) => e,
+        }
+    }
+
     /// Why [`DynModel::set_reals`] refused `x` for `vr` (the slow path).
     #[cold]
     fn refusal(&self, vr: u32, x: f64, running: bool) -> VarError {
@@ -407,6 +421,22 @@ impl<A: Absorber> Fmu<A> {
         }
         let (min, max) = meta.bounds();
         VarError::OutOfRange { name: meta.name, value: x, min, max }
+    }
+
+    /// Piston position and mechanical power after `done` seconds of a step
+    /// that started at `x0` with velocity `v0` and slope `s`.
+    #[inline(always)]
+    fn advance(&mut self, x0: f64, v0: f64, s: f64, done: f64) {
+        self.io.x = x0 + v0 * done + 0.5 * s * done * done;
+        self.io.p_mech = self.io.f * self.io.v;
+    }
+
+    /// A step the model could do only partly: the state is that at `failure.done`.
+    #[cold]
+    #[inline(never)]
+    fn stopped_early(&mut self, x0: f64, v0: f64, s: f64, failure: StepFailure) -> StepFailure {
+        self.advance(x0, v0, s, failure.done);
+        failure
     }
 
     /// Velocity held over the step: the inertial force needs the piston

@@ -39,6 +39,27 @@ impl<A> Clone for RealAccess<A> {
 
 impl<A> Copy for RealAccess<A> {}
 
+impl<A> RealAccess<A> {
+    #[inline(always)]
+    pub fn read(self, io: &Io, model: &A) -> f64 {
+        match self {
+            RealAccess::Io { get, .. } => get(io),
+            RealAccess::Model { get, .. } => get(model),
+        }
+    }
+
+    /// Write through the setter; false if the variable has none.
+    #[inline(always)]
+    pub fn write(self, io: &mut Io, model: &mut A, x: f64) -> bool {
+        match self {
+            RealAccess::Io { set: Some(set), .. } => set(io, x),
+            RealAccess::Model { set: Some(set), .. } => set(model, x),
+            _ => return false,
+        }
+        true
+    }
+}
+
 /// One value reference, resolved.
 pub struct Slot<A: 'static> {
     pub meta: &'static Variable,
