@@ -4,7 +4,7 @@
 use model_description::{Kind, Variable};
 
 use super::common::V_MAX;
-use super::dispatch::{self, settable, Dispatch, RealAccess};
+use super::dispatch::{self, settable, Dispatch, RealAccess, Slot};
 use super::{Absorber, Access, Io, Notify, StepFailure, Var, COMMON};
 
 /// Why a get or set was refused.
@@ -260,23 +260,26 @@ impl<A: Absorber> DynModel for Fmu<A> {
     #[inline]
     fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), VarError> {
         for (&vr, out) in vrs.iter().zip(out) {
-            let slot = self.dispatch.slots.get(vr as usize);
-            match slot.and_then(|s| s.real).map(|access| access.read(&self.io, &self.model)) {
-                Some(x) if x.is_finite() => *out = x,
-                _ => return Err(self.get_refusal(vr)),
+            let x = match self.dispatch.slots.get(vr as usize) {
+                Some(Slot { place: Some(place), .. }) => place.read(self),
+                _ => self.get_by_accessor(vr),
+            };
+            if !x.is_finite() {
+                return Err(self.get_refusal(vr));
             }
+            *out = x;
         }
         Ok(())
     }
 
     #[inline]
     fn set_reals(&mut self, vrs: &[u32], values: &[f64], running: bool) -> Result<(), VarError> {
-        let Fmu { io, model, dispatch, .. } = self;
         for (&vr, &x) in vrs.iter().zip(values) {
-            let slot = dispatch.slots.get(vr as usize);
-            let ok = slot.filter(|s| s.settable[running as usize] && s.min <= x && x <= s.max).and_then(|s| s.real);
-            if !ok.is_some_and(|access| access.write(io, model, x)) {
-                return Err(self.refusal(vr, x, running));
+            let slot = self.dispatch.slots.get(vr as usize).copied();
+            match slot.filter(|s| s.settable[running as usize] && s.min <= x && x <= s.max) {
+                Some(Slot { place: Some(place), .. }) => place.write(self, x),
+                Some(Slot { real: Some(access), .. }) if self.set_by_accessor(access, x) => {}
+                _ => return Err(self.refusal(vr, x, running)),
             }
         }
         Ok(())
@@ -394,6 +397,20 @@ impl<A: Absorber> DynModel for Fmu<A> {
 }
 
 impl<A: Absorber> Fmu<A> {
+    /// A Real that is not a plain field (or not a Real: NaN, refused after).
+    #[cold]
+    #[inline(never)]
+    fn get_by_accessor(&self, vr: u32) -> f64 {
+        self.get_real(vr).unwrap_or(f64::NAN)
+    }
+
+    /// A settable Real that is not a plain field: false if it has no setter.
+    #[cold]
+    #[inline(never)]
+    fn set_by_accessor(&mut self, access: RealAccess<A>, x: f64) -> bool {
+        self.write_real(access, x)
+    }
+
     /// Why [`DynModel::get_reals`] refused `vr` (the slow path).
     #[cold]
     fn get_refusal(&self, vr: u32) -> VarError {

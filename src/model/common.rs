@@ -4,7 +4,7 @@
 use model_description::Variable as V;
 
 use super::Var;
-use crate::field;
+use crate::{field, output};
 
 /// Inputs held over a step and the common outputs at its end.
 /// Sign convention: `v > 0` is extension (rebound); `f` is the resisting
@@ -60,17 +60,13 @@ pub static COMMON: [Var<Io>; 12] = [
     field!(Io, v, V::real("v", "m/s", "Piston velocity, > 0 in extension (rebound)").input(0.0).range(-V_MAX, V_MAX)),
     field!(Io, r_load, V::real("R_load", "Ohm", "External load resistance (load command); with the diode circuit, the load for positive generator current").input(30.0).min(0.0)),
     field!(Io, r_load_compression, V::real("R_load_compression", "Ohm", "Load for negative generator current (diode circuit of papers 001/003/004); 0 = same as R_load").parameter(0.0, "user choice").tunable().min(0.0)),
-    output(V::real("F", "N", "Absorber force, positive in tension (resisting extension)").display("kN"), |io| io.f),
-    output(V::real("P_elec", "W", "Electrical power into the external load"), |io| io.p_elec),
-    output(V::real("x", "m", "Piston displacement since start, > 0 extended").display("mm"), |io| io.x),
-    output(V::real("U_gen", "V", "Generator terminal voltage (across the load)"), |io| io.u_gen),
-    output(V::real("I_gen", "A", "Generator current"), |io| io.i_gen),
-    output(V::real("omega_gen", "rad/s", "Generator rotor speed").display("rpm"), |io| io.omega_gen),
-    output(V::real("P_mech", "W", "Mechanical power absorbed, F*v"), |io| io.p_mech),
-    output(V::real("E_elec", "J", "Electrical energy delivered to the load since start"), |io| io.e_elec),
-    output(V::real("E_mech", "J", "Mechanical energy absorbed since start"), |io| io.e_mech),
+    output!(Io, f, V::real("F", "N", "Absorber force, positive in tension (resisting extension)").display("kN").output()),
+    output!(Io, p_elec, V::real("P_elec", "W", "Electrical power into the external load").output()),
+    output!(Io, x, V::real("x", "m", "Piston displacement since start, > 0 extended").display("mm").output()),
+    output!(Io, u_gen, V::real("U_gen", "V", "Generator terminal voltage (across the load)").output()),
+    output!(Io, i_gen, V::real("I_gen", "A", "Generator current").output()),
+    output!(Io, omega_gen, V::real("omega_gen", "rad/s", "Generator rotor speed").display("rpm").output()),
+    output!(Io, p_mech, V::real("P_mech", "W", "Mechanical power absorbed, F*v").output()),
+    output!(Io, e_elec, V::real("E_elec", "J", "Electrical energy delivered to the load since start").output()),
+    output!(Io, e_mech, V::real("E_mech", "J", "Mechanical energy absorbed since start").output()),
 ];
-
-const fn output(meta: V, get: fn(&Io) -> f64) -> Var<Io> {
-    Var::real(meta.output(), get)
-}

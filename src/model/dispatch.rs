@@ -4,8 +4,10 @@
 
 use model_description::{Causality, Initial, Variability, Variable};
 
-use super::table::{Getter, Setter};
-use super::{Absorber, Io, COMMON, EXTRA};
+use std::mem::offset_of;
+
+use super::table::{Access, Field, Getter, Setter};
+use super::{Absorber, Fmu, Io, COMMON, EXTRA};
 
 /// Whether a variable may be set now: before initialisation ends
 /// (`running == false`) or between steps (standard §4.2.4, the notes on
@@ -61,10 +63,13 @@ impl<A> RealAccess<A> {
 }
 
 /// One value reference, resolved.
-pub struct Slot<A: 'static> {
+pub struct Slot<A: Absorber> {
     pub meta: &'static Variable,
     /// `None` for a variable that is not a Real.
     pub real: Option<RealAccess<A>>,
+    /// The value's place in the [`Fmu`] if it is a plain field: then a get
+    /// or set is a load or a store instead of a call.
+    pub place: Option<Field<Fmu<A>>>,
     /// A set that passes these is valid: settable now (index: `running`)
     /// with a setter, and `min <= x <= max` (false for NaN and ±inf).
     pub settable: [bool; 2],
@@ -72,22 +77,33 @@ pub struct Slot<A: 'static> {
     pub max: f64,
 }
 
-impl<A> Clone for Slot<A> {
+impl<A: Absorber> Clone for Slot<A> {
     fn clone(&self) -> Self {
         *self
     }
 }
 
-impl<A> Copy for Slot<A> {}
+impl<A: Absorber> Copy for Slot<A> {}
 
-impl<A> Slot<A> {
-    fn of(meta: &'static Variable, real: Option<RealAccess<A>>) -> Self {
-        let has_setter = matches!(real, Some(RealAccess::Io { set: Some(_), .. } | RealAccess::Model { set: Some(_), .. }));
+impl<A: Absorber> Slot<A> {
+    /// The slot of a variable of a struct `M` that sits at `at` in the [`Fmu`].
+    ///
+    /// # Safety
+    /// `at` is `offset_of!(Fmu<A>, path)` of the field of type `M`.
+    unsafe fn of<M>(meta: &'static Variable, access: &Access<M>, at: usize, real: fn(Getter<M>, Option<Setter<M>>) -> RealAccess<A>) -> Self {
+        let Some((get, set, field)) = access.real() else { return Self::unread(meta) };
         // Finite bounds, so that the one range test also refuses ±inf.
         let (min, max) = meta.bounds();
         let (min, max) = (min.max(-f64::MAX), max.min(f64::MAX));
-        let settable = [false, true].map(|running| has_setter && settable(meta, running));
-        Slot { meta, real, settable, min, max }
+        let settable = [false, true].map(|running| set.is_some() && settable(meta, running));
+        // SAFETY: an `M` sits at `at` in `Fmu<A>` (this function's contract).
+        let place = field.map(|f| unsafe { f.within(at) });
+        Slot { meta, real: Some(real(get, set)), place, settable, min, max }
+    }
+
+    /// A variable that is not a Real.
+    fn unread(meta: &'static Variable) -> Self {
+        Slot { meta, real: None, place: None, settable: [false; 2], min: 0.0, max: 0.0 }
     }
 }
 
@@ -105,13 +121,14 @@ pub struct Dispatch<A: Absorber> {
 impl<A: Absorber> Default for Dispatch<A> {
     /// From the tables in value-reference order: common, model, extra.
     fn default() -> Self {
-        let io = COMMON.iter().map(|v| Slot::of(&v.meta, v.access.real().map(|(get, set)| RealAccess::Io { get, set })));
-        let own = A::VARIABLES.iter().map(|v| Slot::of(&v.meta, v.access.real().map(|(get, set)| RealAccess::Model { get, set })));
-        let extra = EXTRA.iter().map(|v| Slot::of(&v.meta, None));
+        // SAFETY: the offsets of the `Io` and the `A` in `Fmu<A>`.
+        let io = COMMON.iter().map(|v| unsafe { Slot::of(&v.meta, &v.access, offset_of!(Fmu<A>, io), |get, set| RealAccess::Io { get, set }) });
+        let own = A::VARIABLES.iter().map(|v| unsafe { Slot::of(&v.meta, &v.access, offset_of!(Fmu<A>, model), |get, set| RealAccess::Model { get, set }) });
+        let extra = EXTRA.iter().map(|v| Slot::unread(&v.meta));
         let computed = A::VARIABLES
             .iter()
             .filter(|v| matches!(v.meta.causality, Causality::Output | Causality::Local))
-            .filter_map(|v| v.access.real().map(|(get, _)| get))
+            .filter_map(|v| v.access.real().map(|(get, ..)| get))
             .collect();
         Dispatch { slots: io.chain(own).chain(extra).collect(), computed }
     }
@@ -133,6 +150,33 @@ mod tests {
         let names: Vec<_> = slots.iter().map(|s| s.meta.name).collect();
         let table: Vec<_> = Fmu::<RackPinion>::variables().iter().map(|v| v.name).collect();
         assert_eq!(names, table);
+    }
+
+    /// Each place is its variable's field: a distinct value stored through
+    /// every place reads back, each through its own getter.
+    fn places_are_the_fields<A: Absorber>() {
+        let mut fmu = Fmu::<A>::new();
+        let slots = Dispatch::<A>::default().slots;
+        let placed: Vec<_> = slots.iter().enumerate().filter_map(|(i, s)| s.place.map(|p| (i, p, s.real.unwrap()))).collect();
+        assert!(placed.len() > COMMON.len(), "{}: only {} Reals are plain fields", A::IDENTIFIER, placed.len());
+        for (i, place, _) in &placed {
+            place.write(&mut fmu, 1000.0 + *i as f64);
+        }
+        for (i, place, access) in &placed {
+            let name = slots[*i].meta.name;
+            assert_eq!(access.read(&fmu.io, &fmu.model), 1000.0 + *i as f64, "{}: {name}", A::IDENTIFIER);
+            assert_eq!(place.read(&fmu), 1000.0 + *i as f64, "{}: {name}", A::IDENTIFIER);
+        }
+    }
+
+    #[test]
+    fn every_place_is_its_own_field_in_every_model() {
+        use crate::absorber::{ball_screw::BallScrew, cable::Cable, hydraulic::Hydraulic, pneumatic::Pneumatic};
+        places_are_the_fields::<RackPinion>();
+        places_are_the_fields::<BallScrew>();
+        places_are_the_fields::<Cable>();
+        places_are_the_fields::<Hydraulic>();
+        places_are_the_fields::<Pneumatic>();
     }
 
     #[test]

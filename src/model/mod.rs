@@ -12,7 +12,7 @@ pub use adapter::{DynModel, Extra, Fmu, LastStep, VarError, EXTRA};
 pub use derivatives::A_MAX;
 pub use dispatch::settable;
 pub use common::{Io, COMMON};
-pub use table::{Access, Var};
+pub use table::{Access, Field, Var};
 
 /// Sink for what a model wants the user to know during a step.
 pub trait Notify {
