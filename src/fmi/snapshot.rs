@@ -26,7 +26,7 @@ use crate::model::DynModel;
 use crate::registry::ModelEntry;
 
 pub const MAGIC: [u8; 8] = *b"EHSAstat";
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 /// Marks memory as a live [`Snapshot`] of this library.
 const TAG: u64 = 0x4548_5341_5354_4154;
 

@@ -100,13 +100,19 @@ pub struct LastStep {
     pub a: f64,
     /// Step size [s].
     pub h: f64,
-    /// Rate of the acceleration over the last two steps [m/s³] (0 after the first).
-    pub jerk: f64,
+    /// Acceleration over the step before [m/s²] (`a` itself after the first).
+    pub a_before: f64,
 }
 
 impl LastStep {
-    pub fn of(io: &Io, h: f64, jerk: f64) -> Self {
-        LastStep { inputs: [io.v, io.r_load, io.r_load_compression], a: io.a, h, jerk }
+    pub fn of(io: &Io, h: f64, a_before: f64) -> Self {
+        LastStep { inputs: [io.v, io.r_load, io.r_load_compression], a: io.a, h, a_before }
+    }
+
+    /// Rate of the acceleration over the last two steps [m/s³] (0 after the
+    /// first), worked out when asked rather than on every step.
+    pub fn jerk(&self) -> f64 {
+        (self.a - self.a_before) / self.h
     }
 
     /// `now` (the outputs at the end of the step) with the step's inputs.
@@ -178,7 +184,7 @@ impl<A: Absorber> Fmu<A> {
     #[inline(always)]
     fn step_is_finite(&self) -> bool {
         let computed: f64 = self.dispatch.computed.iter().map(|get| get(&self.model)).sum();
-        self.io.sum_is_finite() && computed.is_finite()
+        self.io.step_outputs_sum_is_finite() && computed.is_finite()
     }
 
     /// The step's failure if a Real is NaN or infinite after it; a sum can
@@ -259,27 +265,24 @@ impl<A: Absorber> DynModel for Fmu<A> {
 
     #[inline]
     fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), VarError> {
-        for (&vr, out) in vrs.iter().zip(out) {
-            let x = match self.dispatch.slots.get(vr as usize) {
-                Some(Slot { place: Some(place), .. }) => place.read(self),
-                _ => self.get_by_accessor(vr),
-            };
-            if !x.is_finite() {
-                return Err(self.get_refusal(vr));
+        // Plain fields here; from the first other value (or a non-finite
+        // one) on, the general path, out of line: the loop makes no call.
+        for k in 0..vrs.len().min(out.len()) {
+            match self.dispatch.slots.get(vrs[k] as usize) {
+                Some(Slot { place: Some(place), .. }) if place.read(self).is_finite() => out[k] = place.read(self),
+                _ => return self.get_reals_slowly(&vrs[k..], &mut out[k..]),
             }
-            *out = x;
         }
         Ok(())
     }
 
     #[inline]
     fn set_reals(&mut self, vrs: &[u32], values: &[f64], running: bool) -> Result<(), VarError> {
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let slot = self.dispatch.slots.get(vr as usize).copied();
-            match slot.filter(|s| s.settable[running as usize] && s.min <= x && x <= s.max) {
-                Some(Slot { place: Some(place), .. }) => place.write(self, x),
-                Some(Slot { real: Some(access), .. }) if self.set_by_accessor(access, x) => {}
-                _ => return Err(self.refusal(vr, x, running)),
+        for k in 0..vrs.len().min(values.len()) {
+            let (vr, x) = (vrs[k], values[k]);
+            match self.dispatch.slots.get(vr as usize).copied() {
+                Some(slot @ Slot { place: Some(place), .. }) if slot.admits(x, running) => place.write(self, x),
+                _ => return self.set_reals_slowly(&vrs[k..], &values[k..], running),
             }
         }
         Ok(())
@@ -356,8 +359,8 @@ impl<A: Absorber> DynModel for Fmu<A> {
             self.non_finite_step()?;
         }
         self.extra.steps = self.extra.steps.saturating_add(1);
-        let jerk = self.last.map_or(0.0, |l| (self.io.a - l.a) / h);
-        self.last = Some(LastStep::of(&self.io, h, jerk));
+        let a_before = self.last.map_or(self.io.a, |l| l.a);
+        self.last = Some(LastStep::of(&self.io, h, a_before));
         Ok(())
     }
 
@@ -397,27 +400,31 @@ impl<A: Absorber> DynModel for Fmu<A> {
 }
 
 impl<A: Absorber> Fmu<A> {
-    /// A Real that is not a plain field (or not a Real: NaN, refused after).
+    /// [`DynModel::get_reals`] through the accessors, with the refusals.
     #[cold]
     #[inline(never)]
-    fn get_by_accessor(&self, vr: u32) -> f64 {
-        self.get_real(vr).unwrap_or(f64::NAN)
-    }
-
-    /// A settable Real that is not a plain field: false if it has no setter.
-    #[cold]
-    #[inline(never)]
-    fn set_by_accessor(&mut self, access: RealAccess<A>, x: f64) -> bool {
-        self.write_real(access, x)
-    }
-
-    /// Why [`DynModel::get_reals`] refused `vr` (the slow path).
-    #[cold]
-    fn get_refusal(&self, vr: u32) -> VarError {
-        match self.get_real(vr) {
-            Ok(x) => VarError::NotFinite { name: self.dispatch.slots[vr as usize].meta.name, value: x },
-            Err(e) => e,
+    fn get_reals_slowly(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), VarError> {
+        for (&vr, out) in vrs.iter().zip(out) {
+            let x = self.get_real(vr)?;
+            if !x.is_finite() {
+                return Err(VarError::NotFinite { name: self.dispatch.slots[vr as usize].meta.name, value: x });
+            }
+            *out = x;
         }
+        Ok(())
+    }
+
+    /// [`DynModel::set_reals`] through the accessors, with the refusals.
+    #[cold]
+    #[inline(never)]
+    fn set_reals_slowly(&mut self, vrs: &[u32], values: &[f64], running: bool) -> Result<(), VarError> {
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let access = self.dispatch.slots.get(vr as usize).filter(|s| s.admits(x, running)).and_then(|s| s.real);
+            if !access.is_some_and(|access| self.write_real(access, x)) {
+                return Err(self.refusal(vr, x, running));
+            }
+        }
+        Ok(())
     }
 
     /// Why [`DynModel::set_reals`] refused `x` for `vr` (the slow path).

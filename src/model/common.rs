@@ -42,12 +42,14 @@ pub struct Io {
 }
 
 impl Io {
-    /// Whether every field is finite. A sum is cheap enough for every step
-    /// and NaN or ±inf in any term makes it non-finite; a sum that
-    /// overflows only sends the caller to its exact (slow) search.
-    pub fn sum_is_finite(&self) -> bool {
-        let Io { v, a, r_load, r_load_compression, f, p_elec, x, u_gen, i_gen, omega_gen, p_mech, e_elec, e_mech } = *self;
-        (v + a + r_load + r_load_compression + f + p_elec + x + u_gen + i_gen + omega_gen + p_mech + e_elec + e_mech).is_finite()
+    /// Whether every field a step writes is finite (the inputs are finite
+    /// however they are written: range-checked sets, start values, checked
+    /// deserialisation). A sum is cheap enough for every step and NaN or
+    /// ±inf in any term makes it non-finite; a sum that overflows only sends
+    /// the caller to its exact (slow) search.
+    pub fn step_outputs_sum_is_finite(&self) -> bool {
+        let Io { a, f, p_elec, x, u_gen, i_gen, omega_gen, p_mech, e_elec, e_mech, .. } = *self;
+        (a + f + p_elec + x + u_gen + i_gen + omega_gen + p_mech + e_elec + e_mech).is_finite()
     }
 }
 

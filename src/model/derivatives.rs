@@ -70,7 +70,7 @@ impl<A: Absorber> Fmu<A> {
 
     /// The last step, or the present state before any step.
     fn last_step(&self) -> LastStep {
-        self.last.unwrap_or(LastStep::of(&self.io, H_DEFAULT, 0.0))
+        self.last.unwrap_or(LastStep::of(&self.io, H_DEFAULT, self.io.a))
     }
 
     /// The output trend: three probe steps of the last step size on a
@@ -97,7 +97,7 @@ impl<A: Absorber> Fmu<A> {
         probe.io = last.io(&self.io);
         let mut y = [vec![0.0; vrs.len()], vec![0.0; vrs.len()], vec![0.0; vrs.len()]];
         for (j, yj) in y.iter_mut().enumerate() {
-            let a = last.a + last.jerk * (j as f64 + 1.5) * last.h;
+            let a = last.a + last.jerk() * (j as f64 + 1.5) * last.h;
             probe.dv = Some(a.clamp(-A_MAX, A_MAX));
             probe.do_step(last.h, &mut Silent).map_err(|e| format!("probe step failed: {}", e.reason))?;
             for (slot, &vr) in yj.iter_mut().zip(vrs) {

@@ -101,6 +101,13 @@ impl<A: Absorber> Slot<A> {
         Slot { meta, real: Some(real(get, set)), place, settable, min, max }
     }
 
+    /// Whether `x` may be set now (`running`: between steps): a settable
+    /// Real and `min <= x <= max`.
+    #[inline(always)]
+    pub fn admits(&self, x: f64, running: bool) -> bool {
+        self.settable[running as usize] && self.min <= x && x <= self.max
+    }
+
     /// A variable that is not a Real.
     fn unread(meta: &'static Variable) -> Self {
         Slot { meta, real: None, place: None, settable: [false; 2], min: 0.0, max: 0.0 }
