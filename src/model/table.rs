@@ -136,13 +136,14 @@ macro_rules! output {
     };
 }
 
-/// The [`Field`] of `$M.$f`, which the getter beside it types as `f64`.
+/// The [`Field`] of `$M.$f`; does not compile unless that field is an `f64`.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! field_at {
-    ($M:ty, $($f:ident).+) => {
-        // SAFETY: the getter `|m: &$M| m.$f` next to this, a `fn(&$M) -> f64`,
-        // only compiles if the field is an f64.
+    ($M:ty, $($f:ident).+) => {{
+        let _is_f64: fn(&$M) -> f64 = |m: &$M| m.$($f).+;
+        // SAFETY: the line above compiles only if the field is an f64, and
+        // `offset_of!` reaches it without a deref.
         unsafe { $crate::model::Field::<$M>::at(::core::mem::offset_of!($M, $($f).+)) }
-    };
+    }};
 }
