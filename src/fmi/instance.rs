@@ -42,6 +42,13 @@ pub struct Instance {
 /// Relative tolerance on communication points: masters accumulate t += h.
 const TIME_RTOL: f64 = 1e-9;
 
+/// How far a time near `t` may be off after steps of `h` (a plain compare:
+/// `f64::max`'s NaN handling costs a host ~8 instructions a step; `h` is
+/// checked finite beside every use).
+fn time_slack(t: f64, h: f64) -> f64 {
+    TIME_RTOL * if t.abs() > h { t.abs() } else { h }
+}
+
 /// Collects model warnings during a step for the logger.
 struct Warnings<'a> {
     logger: &'a Logger,
@@ -348,8 +355,8 @@ impl Instance {
     fn check_step(&self, t: f64, h: f64) -> Result<(), Failure> {
         let time = self.clock.time;
         let h_valid = h > 0.0 && h <= f64::MAX;
-        let on_time = (t - time).abs() <= TIME_RTOL * if time.abs() > h { time.abs() } else { h };
-        let before_stop = self.clock.stop_time.is_none_or(|s| t + h <= s + TIME_RTOL * s.abs().max(h));
+        let on_time = (t - time).abs() <= time_slack(time, h);
+        let before_stop = self.clock.stop_time.is_none_or(|s| t + h <= s + time_slack(s, h));
         if h_valid && on_time && before_stop {
             Ok(())
         } else {

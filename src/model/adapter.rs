@@ -268,8 +268,8 @@ impl<A: Absorber> DynModel for Fmu<A> {
         // Plain fields here; from the first other value (or a non-finite
         // one) on, the general path, out of line: the loop makes no call.
         for k in 0..vrs.len().min(out.len()) {
-            match self.dispatch.slots.get(vrs[k] as usize) {
-                Some(Slot { place: Some(place), .. }) if place.read(self).is_finite() => out[k] = place.read(self),
+            match self.dispatch.slots.get(vrs[k] as usize).and_then(|s| s.place).map(|place| place.read(self)) {
+                Some(x) if x.is_finite() => out[k] = x,
                 _ => return self.get_reals_slowly(&vrs[k..], &mut out[k..]),
             }
         }

@@ -1,6 +1,7 @@
 //! Value-reference dispatch resolved once per instance from the variable
 //! tables, so that the per-step `fmi2SetReal`/`fmi2GetReal` of a host is
-//! an index, a range test and one call (the tables stay the one source).
+//! an index, a range test and a load or store of a plain field (a call
+//! for the few Reals with derived accessors); the tables stay the one source.
 
 use model_description::{Causality, Initial, Variability, Variable};
 
