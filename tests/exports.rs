@@ -1,9 +1,16 @@
-//! The shared library exports exactly the FMI 2.0 functions and links
-//! nothing beyond the C runtime. Needs the release build (`build-fmu` or
-//! `cargo build --release`), which the test command does first.
+//! Every binary inside every built FMU (dist/*.fmu and the separate
+//! aarch64 archives) exports exactly the 34 FMI 2.0 functions and imports
+//! only system libraries. Each format is read with its own tool: `readelf`
+//! for ELF, the mingw `objdump -p` for PE, `llvm-nm` for Mach-O. Needs the
+//! FMUs (`cargo run --release -p build-fmu`), which the test command builds
+//! first. The platforms every FMU must carry are EHSA_PLATFORMS
+//! (default "linux64 win64 aarch64-linux"; "linux64" after `--host-only`).
 
-use std::path::PathBuf;
+use std::io::Read;
+use std::path::{Path, PathBuf};
 use std::process::Command;
+
+use ehsa::registry::MODELS;
 
 /// The 34 functions of fmi2Functions.h.
 const FMI2_FUNCTIONS: [&str; 34] = [
@@ -16,41 +23,189 @@ const FMI2_FUNCTIONS: [&str; 34] = [
     "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus",
 ];
 
-fn library() -> PathBuf {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
-    let lib = target.join("release").join("libehsa.so");
-    assert!(lib.exists(), "{} missing: run `cargo run --release -p build-fmu` first", lib.display());
-    lib
+/// Shared libraries an ELF binary may need: the C runtime only.
+const ELF_SYSTEM_LIBS: [&str; 4] = ["libc.so.6", "libm.so.6", "libgcc_s.so.1", "ld-linux"];
+
+/// DLLs the Windows binary imports, all part of Windows 10 and later.
+/// Rust's std links them: bcryptprimitives.dll for `ProcessPrng` (random
+/// hash keys; Windows 10+), userenv and ws2_32 for parts of std the FMU
+/// never calls. libgcc and winpthread are linked in statically.
+const PE_SYSTEM_DLLS: [&str; 7] = [
+    "api-ms-win-core-synch-l1-2-0.dll", "bcryptprimitives.dll", "kernel32.dll", "msvcrt.dll", "ntdll.dll", "userenv.dll",
+    "ws2_32.dll",
+];
+
+/// macOS libraries the dylib may link.
+const MACHO_SYSTEM_LIBS: [&str; 1] = ["/usr/lib/libSystem.B.dylib"];
+
+fn dist() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("dist")
+}
+
+fn required_platforms() -> Vec<String> {
+    let list = std::env::var("EHSA_PLATFORMS").unwrap_or_else(|_| "linux64 win64 aarch64-linux".into());
+    list.split_whitespace().map(String::from).collect()
 }
 
 fn run(cmd: &str, args: &[&str]) -> String {
     let out = Command::new(cmd).args(args).output().unwrap_or_else(|e| panic!("cannot run {cmd}: {e}"));
-    assert!(out.status.success(), "{cmd} failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{cmd} {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
     String::from_utf8(out.stdout).unwrap()
 }
 
-#[test]
-fn exports_exactly_the_34_fmi2_functions() {
-    let lib = library();
-    let listing = run("nm", &["-D", "--defined-only", lib.to_str().unwrap()]);
-    let mut exported: Vec<&str> = listing
+/// Every `binaries/...` entry of one archive, written out to `dir`.
+fn binaries(fmu: &Path, dir: &Path) -> Vec<(String, PathBuf)> {
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(fmu).unwrap()).unwrap();
+    let names: Vec<String> = zip.file_names().filter(|n| n.starts_with("binaries/")).map(String::from).collect();
+    names
+        .into_iter()
+        .map(|name| {
+            let mut bytes = Vec::new();
+            zip.by_name(&name).unwrap().read_to_end(&mut bytes).unwrap();
+            let path = dir.join(name.replace('/', "_"));
+            std::fs::write(&path, bytes).unwrap();
+            (name, path)
+        })
+        .collect()
+}
+
+enum Format {
+    Elf,
+    Pe,
+    MachO,
+}
+
+fn format_of(path: &Path) -> Format {
+    let head = std::fs::read(path).unwrap();
+    match head.get(..4) {
+        Some([0x7f, b'E', b'L', b'F']) => Format::Elf,
+        Some([b'M', b'Z', ..]) => Format::Pe,
+        Some([0xca, 0xfe, 0xba, 0xbe] | [0xcf, 0xfa, 0xed, 0xfe]) => Format::MachO,
+        other => panic!("{}: unknown binary format {other:?}", path.display()),
+    }
+}
+
+/// (exported fmi2 functions, other exported functions, imported libraries).
+type Interface = (Vec<String>, Vec<String>, Vec<String>);
+
+fn elf_interface(path: &str) -> Interface {
+    let (mut fmi2, mut other) = (Vec::new(), Vec::new());
+    // readelf reads any architecture's ELF; columns: Num Value Size Type Bind Vis Ndx Name.
+    for l in run("readelf", &["-W", "--dyn-syms", path]).lines() {
+        let f: Vec<&str> = l.split_whitespace().collect();
+        if f.len() >= 8 && f[3] == "FUNC" && f[4] == "GLOBAL" && f[6] != "UND" {
+            let name = f[7].split('@').next().unwrap().to_string();
+            if name.starts_with("fmi2") { fmi2.push(name) } else { other.push(name) }
+        }
+    }
+    let needed = run("readelf", &["-W", "-d", path])
         .lines()
-        .filter_map(|l| l.split_whitespace().nth(2))
-        .filter(|s| s.starts_with("fmi2"))
+        .filter(|l| l.contains("(NEEDED)"))
+        .filter_map(|l| Some(l.split('[').nth(1)?.trim_end_matches(']').to_string()))
         .collect();
-    exported.sort_unstable();
-    let mut expected = FMI2_FUNCTIONS.to_vec();
-    expected.sort_unstable();
-    assert_eq!(exported, expected);
+    (fmi2, other, needed)
+}
+
+fn pe_interface(path: &str) -> Interface {
+    let dump = run("x86_64-w64-mingw32-objdump", &["-p", path]);
+    let (mut fmi2, mut other, mut imports) = (Vec::new(), Vec::new(), Vec::new());
+    let mut in_exports = false;
+    for l in dump.lines() {
+        if l.starts_with("[Ordinal/Name Pointer] Table") {
+            in_exports = true;
+        } else if in_exports {
+            // Rows look like "\t[   0] fmi2CancelStep"; a blank line ends the table.
+            match l.trim().split_once(']') {
+                Some((_, name)) => {
+                    let name = name.trim().to_string();
+                    if name.starts_with("fmi2") { fmi2.push(name) } else { other.push(name) }
+                }
+                None => in_exports = false,
+            }
+        }
+        if let Some(dll) = l.trim().strip_prefix("DLL Name: ") {
+            imports.push(dll.to_ascii_lowercase());
+        }
+    }
+    (fmi2, other, imports)
+}
+
+fn macho_interface(path: &str) -> Interface {
+    let (mut fmi2, mut other) = (Vec::new(), Vec::new());
+    for arch in ["x86_64", "arm64"] {
+        for name in run("llvm-nm-14", &["--extern-only", "--defined-only", "-j", "--arch", arch, path]).lines() {
+            // Mach-O C symbols carry a leading underscore.
+            let name = name.trim().trim_start_matches('_').to_string();
+            if name.starts_with("fmi2") { fmi2.push(format!("{arch}:{name}")) } else { other.push(format!("{arch}:{name}")) }
+        }
+    }
+    let libs = run("llvm-objdump-14", &["--macho", "--dylibs-used", "--arch", "x86_64", path])
+        .lines()
+        .skip(1)
+        .filter_map(|l| l.split_whitespace().next().map(String::from))
+        .collect();
+    let fmi2 = fmi2.into_iter().filter_map(|n| n.strip_prefix("x86_64:").map(String::from)).collect();
+    (fmi2, other, libs)
+}
+
+/// Every binary of every archive: (archive, entry in it, file on disk).
+fn every_binary(dir: &Path) -> Vec<(PathBuf, String, PathBuf)> {
+    let mut archives = Vec::new();
+    for entry in MODELS {
+        archives.push(dist().join(format!("{}.fmu", entry.identifier)));
+        archives.push(dist().join("aarch64-linux").join(format!("{}.fmu", entry.identifier)));
+    }
+    let required = required_platforms();
+    let mut out = Vec::new();
+    for fmu in archives {
+        let aarch64 = fmu.parent().unwrap().ends_with("aarch64-linux");
+        let wanted: Vec<&str> = if aarch64 {
+            if required.iter().any(|p| p == "aarch64-linux") { vec!["linux64"] } else { vec![] }
+        } else {
+            required.iter().filter(|p| p.as_str() != "aarch64-linux").map(String::as_str).collect()
+        };
+        if wanted.is_empty() && !fmu.exists() {
+            continue;
+        }
+        assert!(fmu.exists(), "{} missing: run `cargo run --release -p build-fmu`", fmu.display());
+        let sub = dir.join(if aarch64 { "aarch64" } else { "main" });
+        std::fs::create_dir_all(&sub).unwrap();
+        let found = binaries(&fmu, &sub);
+        for folder in wanted {
+            assert!(found.iter().any(|(n, _)| n.starts_with(&format!("binaries/{folder}/"))), "{} has no {folder}", fmu.display());
+        }
+        out.extend(found.into_iter().map(|(name, path)| (fmu.clone(), name, path)));
+    }
+    out
 }
 
 #[test]
-fn links_only_the_c_runtime() {
-    let lib = library();
-    let listing = run("ldd", &[lib.to_str().unwrap()]);
-    let allowed = ["linux-vdso", "libc.so", "libm.so", "libgcc_s.so", "ld-linux"];
-    for line in listing.lines().map(str::trim).filter(|l| !l.is_empty()) {
-        assert!(allowed.iter().any(|a| line.contains(a)), "unexpected dependency: {line}");
+fn every_binary_exports_exactly_the_34_fmi2_functions_and_imports_only_system_libraries() {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("exports");
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut expected: Vec<String> = FMI2_FUNCTIONS.iter().map(|s| s.to_string()).collect();
+    expected.sort_unstable();
+    let found = every_binary(&dir);
+    assert!(!found.is_empty());
+    for (fmu, name, path) in found {
+        let file = path.to_str().unwrap();
+        let (mut fmi2, other, imports) = match format_of(&path) {
+            Format::Elf => elf_interface(file),
+            Format::Pe => pe_interface(file),
+            Format::MachO => macho_interface(file),
+        };
+        let at = format!("{} {name}", fmu.display());
+        fmi2.sort_unstable();
+        assert_eq!(fmi2, expected, "{at}: fmi2 exports");
+        assert!(other.is_empty(), "{at}: exports beyond FMI: {other:?}");
+        let allowed: &[&str] = match format_of(&path) {
+            Format::Elf => &ELF_SYSTEM_LIBS,
+            Format::Pe => &PE_SYSTEM_DLLS,
+            Format::MachO => &MACHO_SYSTEM_LIBS,
+        };
+        for lib in &imports {
+            assert!(allowed.iter().any(|a| lib.starts_with(a)), "{at}: imports {lib}, not a system library");
+        }
+        assert!(!imports.is_empty(), "{at}: no imports read (tool output changed?)");
     }
 }

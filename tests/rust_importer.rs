@@ -2,8 +2,9 @@
 //! .fmu from dist/, instantiates, steps the reference drive, saves and
 //! restores the FMU state, and must get bit for bit the results of the
 //! library run in-process (so the packaged binary is this code). The run is
-//! written to target/tmp/importer-runs/<model>.txt for the Python test that
-//! compares fmpy and libcosim with it.
+//! written to target/tmp/importer-runs/<model>.txt (or EHSA_IMPORTER_RUNS)
+//! for the Python test that compares fmpy and libcosim with it, and for the
+//! cross-platform comparison with linux64.
 
 mod common;
 
@@ -85,7 +86,9 @@ fn in_process_run(entry: &ModelEntry) -> Vec<(f64, f64)> {
 
 #[test]
 fn the_fmi_crate_importer_runs_every_built_fmu_like_the_library() {
-    let runs = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("importer-runs");
+    // EHSA_IMPORTER_RUNS keeps another platform's runs apart (the cross tests).
+    let runs = std::env::var_os("EHSA_IMPORTER_RUNS")
+        .map_or_else(|| PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("importer-runs"), PathBuf::from);
     std::fs::create_dir_all(&runs).unwrap();
     for entry in MODELS {
         let imported = imported_run(entry);

@@ -1,35 +1,56 @@
-//! `cargo run --release -p build-fmu [-- [--out DIR] [TYPE…]]`: builds the
-//! EHSA library and writes one FMI 2.0 co-simulation FMU per absorber type.
+//! `cargo run --release -p build-fmu [-- OPTIONS] [TYPE…]`: builds the EHSA
+//! library for every platform this machine has a toolchain for and writes
+//! one FMI 2.0 co-simulation FMU per absorber type.
 
 mod docs;
 mod package;
+mod platform;
 
-use std::path::PathBuf;
-use std::process::{Command, ExitCode};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 
 use ehsa::registry::{self, ModelEntry};
+use package::Binary;
+use platform::{Archive, Platform, Toolchain, PLATFORMS};
 
 const HELP: &str = "\
-build-fmu: build the EHSA shared library and package FMI 2.0 Co-Simulation FMUs
+build-fmu: build the EHSA shared library for every platform it can and
+package FMI 2.0 Co-Simulation FMUs
 
 USAGE:
-    cargo run --release -p build-fmu [-- [--out DIR] [TYPE...]]
+    cargo run --release -p build-fmu [-- [OPTIONS] [TYPE...]]
+
+OUTPUT:
+    dist/<id>.fmu                 linux64 + win64 (x86_64, Windows 10 or later)
+                                  [+ darwin64 with --macos]
+    dist/aarch64-linux/<id>.fmu   aarch64 Linux binary under binaries/linux64
+                                  (FMI 2.0 has no aarch64 folder)
 
 OPTIONS:
     --out DIR        folder for the .fmu files (default: dist)
+    --host-only      build only for this machine's platform
+    --macos          also build darwin64, a universal x86_64 + arm64 dylib
+                     (cargo-zigbuild). UNTESTED: it links here, but nothing
+                     here can load a Mach-O, so it has never been run.
+    --require-all    fail if a default platform cannot be built (the test
+                     command uses it)
     --variables-md   print the README's variable tables and exit (no build)
     -h, --help       this text
 
+Cross toolchains: `bash scripts/cross-toolchains.sh` installs them on Debian.
+A platform without one is skipped, with the reason on one line.
 TYPE is a model identifier; without any, every absorber type is packaged.";
 
 struct Args {
     out: PathBuf,
     types: Vec<&'static ModelEntry>,
+    host_only: bool,
+    macos: bool,
+    require_all: bool,
 }
 
 fn parse(args: &[String]) -> Result<Option<Args>, String> {
-    let mut out = workspace_root().join("dist");
-    let mut types = Vec::new();
+    let mut a = Args { out: workspace_root().join("dist"), types: Vec::new(), host_only: false, macos: false, require_all: false };
     let mut it = args.iter();
     while let Some(arg) = it.next() {
         match arg.as_str() {
@@ -40,48 +61,103 @@ fn parse(args: &[String]) -> Result<Option<Args>, String> {
                 }
                 std::process::exit(0);
             }
-            "--out" => out = PathBuf::from(it.next().ok_or("--out needs a folder")?),
-            name => types.push(registry::by_identifier(name).ok_or_else(|| {
+            "--out" => a.out = PathBuf::from(it.next().ok_or("--out needs a folder")?),
+            "--host-only" => a.host_only = true,
+            "--macos" => a.macos = true,
+            "--require-all" => a.require_all = true,
+            name => a.types.push(registry::by_identifier(name).ok_or_else(|| {
                 let known: Vec<_> = registry::MODELS.iter().map(|m| m.identifier).collect();
                 format!("unknown absorber type '{name}'; known: {}", known.join(", "))
             })?),
         }
     }
-    if types.is_empty() {
-        types = registry::MODELS.iter().collect();
+    if a.types.is_empty() {
+        a.types = registry::MODELS.iter().collect();
     }
-    Ok(Some(Args { out, types }))
+    Ok(Some(a))
 }
 
 fn workspace_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().expect("build-fmu sits in the workspace").to_path_buf()
 }
 
-/// Build the cdylib in release mode and return its path.
-fn build_library() -> Result<PathBuf, String> {
-    let root = workspace_root();
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = Command::new(cargo)
-        .args(["build", "--release", "--lib", "-p", "ehsa"])
-        .current_dir(&root)
-        .status()
-        .map_err(|e| format!("cannot run cargo: {e}"))?;
-    if !status.success() {
-        return Err("cargo build of the ehsa library failed".into());
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| workspace_root().join("target"), PathBuf::from)
+}
+
+/// Why `p` is not built this run, if it is not.
+fn left_out(p: &Platform, host: &str, args: &Args) -> Option<String> {
+    if args.host_only && p.triple != host {
+        Some("--host-only".into())
+    } else if p.opt_in && !args.macos {
+        Some("opt-in: --macos".into())
+    } else {
+        None
     }
-    let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
-    let lib = target.join("release").join(format!("{}ehsa{}", std::env::consts::DLL_PREFIX, std::env::consts::DLL_SUFFIX));
+}
+
+/// Build the library for `p` and return where it is.
+fn build(p: &Platform, tc: &Toolchain) -> Result<PathBuf, String> {
+    let status = platform::build_command(p, tc)
+        .current_dir(workspace_root())
+        .status()
+        .map_err(|e| format!("cannot run the {} build: {e}", p.name))?;
+    if !status.success() {
+        return Err(format!("the {} build of the ehsa library failed", p.name));
+    }
+    let lib = platform::artifact_path(&target_dir(), p, tc);
     lib.exists().then_some(lib.clone()).ok_or_else(|| format!("built library not found at {}", lib.display()))
 }
 
+/// Build every platform that can be built; one line each on what happened.
+fn build_all(args: &Args) -> Result<Vec<(&'static Platform, Binary)>, String> {
+    let host = platform::host_triple()?;
+    let mut built = Vec::new();
+    for p in PLATFORMS {
+        let tc = match left_out(p, &host, args).map_or_else(|| platform::toolchain(p, &host), Err) {
+            Ok(tc) => tc,
+            Err(why) => {
+                println!("build-fmu: skipped {} ({}): {why}", p.name, p.triple);
+                if args.require_all && !p.opt_in && !args.host_only {
+                    return Err(format!("--require-all: {} cannot be built", p.name));
+                }
+                continue;
+            }
+        };
+        let library = build(p, &tc)?;
+        println!("build-fmu: built {} ({}, {})", p.name, p.triple, tc.describe());
+        built.push((p, Binary { folder: p.fmi2_folder(), suffix: p.suffix(), library }));
+    }
+    Ok(built)
+}
+
+fn archive_dir(out: &Path, archive: Archive) -> PathBuf {
+    match archive {
+        Archive::Main => out.to_path_buf(),
+        Archive::Separate(folder) => out.join(folder),
+    }
+}
+
 fn run(args: Args) -> Result<(), String> {
-    let platform = package::fmi_platform(std::env::consts::OS, std::env::consts::ARCH)
-        .ok_or("FMI 2.0 defines no platform folder for this OS/architecture")?;
-    let library = build_library()?;
-    std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
-    for entry in args.types {
-        let path = package::write_fmu(entry, &library, platform, &args.out)?;
-        println!("wrote {}", path.display());
+    let built = build_all(&args)?;
+    let archives = [Archive::Main].into_iter().chain(PLATFORMS.iter().map(|p| p.archive).filter(|a| *a != Archive::Main));
+    for archive in archives {
+        let binaries: Vec<&Binary> = built.iter().filter(|(p, _)| p.archive == archive).map(|(_, b)| b).collect();
+        let dir = archive_dir(&args.out, archive);
+        for entry in &args.types {
+            let stale = dir.join(format!("{}.fmu", entry.identifier));
+            if binaries.is_empty() {
+                // An archive of an earlier run would be tested as if just built.
+                if stale.exists() {
+                    std::fs::remove_file(&stale).map_err(|e| format!("cannot remove {}: {e}", stale.display()))?;
+                    println!("removed {} (its platform was not built)", stale.display());
+                }
+                continue;
+            }
+            let path = package::write_fmu(entry, &binaries, &dir)?;
+            let folders: Vec<_> = binaries.iter().map(|b| b.folder).collect();
+            println!("wrote {} ({})", path.display(), folders.join(" + "));
+        }
     }
     Ok(())
 }

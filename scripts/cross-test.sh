@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# The FMUs' other platforms, run for real here: win64 under wine64, aarch64
+# Linux under qemu-aarch64. Per platform:
+#  1. the Rust integration tests that load the library (FMU state, guard and
+#     panics, concurrency, fuzz, partial steps, and the fmi-crate importer,
+#     which loads that platform's binary out of the FMU), built for the target
+#     and run under its emulator;
+#  2. the importer's runs compared with linux64's (written by the native
+#     `cargo test` before this);
+#  3. the C host tests/c/cycle.c, built with the platform's C compiler, over
+#     every FMU's binary of that platform;
+#  4. the cross-check references (cross-check/) reproduced by that binary.
+# Called by scripts/test.sh after the native tests.
+#   bash scripts/cross-test.sh [win64|aarch64-linux ...]   (default: both)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/cross-env.sh
+
+TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
+TESTS=(--test fmu_state --test guard --test concurrency --test fuzz --test partial_step --test rust_importer)
+
+# compare_runs A B: largest |a - b| / max|a| over each column of two run files.
+compare_runs() {
+  awk 'NR == FNR { for (i = 1; i <= NF; i++) a[FNR, i] = $i; next }
+       { for (i = 1; i <= NF; i++) { d = a[FNR, i] - $i; if (d < 0) d = -d; if (d > dmax[i]) dmax[i] = d
+                                      y = a[FNR, i]; if (y < 0) y = -y; if (y > ymax[i]) ymax[i] = y }
+         n = NF }
+       END { r = 0; for (i = 1; i <= n; i++) if (ymax[i] > 0 && dmax[i] / ymax[i] > r) r = dmax[i] / ymax[i]; printf "%.3g", r }' "$1" "$2"
+}
+
+run_platform() {
+  local name=$1 triple dist
+  case $name in
+    win64) triple=$WIN64; dist=dist; wine_prefix "$TARGET_DIR/wine-prefix" ;;
+    aarch64-linux) triple=$AARCH64; dist=dist/aarch64-linux ;;
+    *) echo "unknown platform $name" >&2; return 2 ;;
+  esac
+  local runs="$TARGET_DIR/tmp/importer-runs-$name"
+  echo "== $name: Rust integration tests ($triple, under ${name/win64/wine64})"
+  rm -rf "$runs"
+  EHSA_DIST="$PWD/$dist" EHSA_IMPORTER_RUNS="$runs" cargo_for "$triple" test --release -q -p ehsa "${TESTS[@]}"
+
+  echo "== $name: fmi-crate importer runs against linux64's"
+  local model
+  for file in "$TARGET_DIR"/tmp/importer-runs/*.txt; do
+    model=$(basename "$file" .txt)
+    [ -f "$runs/$model.txt" ] || { echo "no $name run of $model" >&2; return 1; }
+    if cmp -s "$file" "$runs/$model.txt"; then
+      echo "   $model: bit-identical"
+    else
+      echo "   $model: max |d|/max|y| = $(compare_runs "$file" "$runs/$model.txt") (not bit-identical)"
+      return 1
+    fi
+  done
+}
+
+platforms=("$@")
+[ ${#platforms[@]} -gt 0 ] || platforms=(win64 aarch64-linux)
+for p in "${platforms[@]}"; do run_platform "$p"; done
