@@ -1,66 +1,46 @@
 /* Plain C host for scripts/valgrind.sh: instantiate -> simulate -> FMU
  * state save/restore/serialize/deserialize (and a refused corrupted buffer)
  * -> derivatives -> free, on one FMU binary. Exits non-zero if any call
- * returns an unexpected status. Types written out from the FMI 2.0
- * headers (fmi2TypesPlatform.h, default platform). */
-#include <dlfcn.h>
+ * returns an unexpected status. Builds with gcc on Linux (x86_64,
+ * aarch64) and with mingw for Windows; types and loader in fmu_lib.h. */
+#include "fmu_lib.h"
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-typedef void *comp;
-typedef void *fmustate;
-typedef unsigned int vref;
-typedef void (*logger_t)(void *, const char *, int, const char *, const char *, ...);
-typedef struct {
-    logger_t logger;
-    void *(*allocate)(size_t, size_t);
-    void (*free)(void *);
-    void (*step_finished)(void *, int);
-    void *env;
-} callbacks;
-
 static void logger(void *env, const char *name, int status, const char *cat, const char *msg, ...) {
     (void)env;
     if (getenv("CYCLE_VERBOSE")) fprintf(stderr, "[%s %d %s] %s\n", name, status, cat, msg);
-}
-
-static void *lib;
-static void *sym(const char *name) {
-    void *f = dlsym(lib, name);
-    if (!f) { fprintf(stderr, "missing %s\n", name); exit(2); }
-    return f;
 }
 
 static int failures;
 #define EXPECT(call, want) do { int s_ = (call); if (s_ != (want)) { fprintf(stderr, "%s:%d %s -> %d, want %d\n", __FILE__, __LINE__, #call, s_, want); failures++; } } while (0)
 
 int main(int argc, char **argv) {
-    if (argc != 4) { fprintf(stderr, "usage: cycle LIB.so GUID STEPS\n"); return 2; }
-    lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-    if (!lib) { fprintf(stderr, "%s\n", dlerror()); return 2; }
-    comp (*instantiate)(const char *, int, const char *, const char *, const callbacks *, int, int) = sym("fmi2Instantiate");
-    void (*free_instance)(comp) = sym("fmi2FreeInstance");
-    int (*setup)(comp, int, double, double, int, double) = sym("fmi2SetupExperiment");
-    int (*enter_init)(comp) = sym("fmi2EnterInitializationMode");
-    int (*exit_init)(comp) = sym("fmi2ExitInitializationMode");
-    int (*terminate)(comp) = sym("fmi2Terminate");
-    int (*reset)(comp) = sym("fmi2Reset");
-    int (*set_real)(comp, const vref *, size_t, const double *) = sym("fmi2SetReal");
-    int (*get_real)(comp, const vref *, size_t, double *) = sym("fmi2GetReal");
-    int (*get_string)(comp, const vref *, size_t, const char **) = sym("fmi2GetString");
-    int (*do_step)(comp, double, double, int) = sym("fmi2DoStep");
-    int (*get_state)(comp, fmustate *) = sym("fmi2GetFMUstate");
-    int (*set_state)(comp, fmustate) = sym("fmi2SetFMUstate");
-    int (*free_state)(comp, fmustate *) = sym("fmi2FreeFMUstate");
-    int (*state_size)(comp, fmustate, size_t *) = sym("fmi2SerializedFMUstateSize");
-    int (*serialize)(comp, fmustate, char *, size_t) = sym("fmi2SerializeFMUstate");
-    int (*deserialize)(comp, const char *, size_t, fmustate *) = sym("fmi2DeSerializeFMUstate");
-    int (*dir_deriv)(comp, const vref *, size_t, const vref *, size_t, const double *, double *) = sym("fmi2GetDirectionalDerivative");
-    int (*set_in_deriv)(comp, const vref *, size_t, const int *, const double *) = sym("fmi2SetRealInputDerivatives");
-    int (*get_out_deriv)(comp, const vref *, size_t, const int *, double *) = sym("fmi2GetRealOutputDerivatives");
+    if (argc != 4) { fprintf(stderr, "usage: cycle LIB GUID STEPS\n"); return 2; }
+    if (!fmu_lib_open(argv[1])) return 2;
+    comp (*instantiate)(const char *, int, const char *, const char *, const callbacks *, int, int) = fmu_sym("fmi2Instantiate");
+    void (*free_instance)(comp) = fmu_sym("fmi2FreeInstance");
+    int (*setup)(comp, int, double, double, int, double) = fmu_sym("fmi2SetupExperiment");
+    int (*enter_init)(comp) = fmu_sym("fmi2EnterInitializationMode");
+    int (*exit_init)(comp) = fmu_sym("fmi2ExitInitializationMode");
+    int (*terminate)(comp) = fmu_sym("fmi2Terminate");
+    int (*reset)(comp) = fmu_sym("fmi2Reset");
+    int (*set_real)(comp, const vref *, size_t, const double *) = fmu_sym("fmi2SetReal");
+    int (*get_real)(comp, const vref *, size_t, double *) = fmu_sym("fmi2GetReal");
+    int (*get_string)(comp, const vref *, size_t, const char **) = fmu_sym("fmi2GetString");
+    int (*do_step)(comp, double, double, int) = fmu_sym("fmi2DoStep");
+    int (*get_state)(comp, fmustate *) = fmu_sym("fmi2GetFMUstate");
+    int (*set_state)(comp, fmustate) = fmu_sym("fmi2SetFMUstate");
+    int (*free_state)(comp, fmustate *) = fmu_sym("fmi2FreeFMUstate");
+    int (*state_size)(comp, fmustate, size_t *) = fmu_sym("fmi2SerializedFMUstateSize");
+    int (*serialize)(comp, fmustate, char *, size_t) = fmu_sym("fmi2SerializeFMUstate");
+    int (*deserialize)(comp, const char *, size_t, fmustate *) = fmu_sym("fmi2DeSerializeFMUstate");
+    int (*dir_deriv)(comp, const vref *, size_t, const vref *, size_t, const double *, double *) = fmu_sym("fmi2GetDirectionalDerivative");
+    int (*set_in_deriv)(comp, const vref *, size_t, const int *, const double *) = fmu_sym("fmi2SetRealInputDerivatives");
+    int (*get_out_deriv)(comp, const vref *, size_t, const int *, double *) = fmu_sym("fmi2GetRealOutputDerivatives");
 
     callbacks cb = {logger, NULL, NULL, NULL, NULL};
     int steps = atoi(argv[3]);
@@ -112,7 +92,7 @@ int main(int argc, char **argv) {
         EXPECT(terminate(c), 0);
         free_instance(c);
     }
-    dlclose(lib);
+    fmu_lib_close();
     if (failures) fprintf(stderr, "%d unexpected statuses\n", failures);
     return failures ? 1 : 0;
 }
