@@ -4,7 +4,6 @@
 
 WIN64=x86_64-pc-windows-gnu
 AARCH64=aarch64-unknown-linux-gnu
-WINE=/usr/lib/wine/wine64
 QEMU_AARCH64=(qemu-aarch64-static -L /usr/aarch64-linux-gnu)
 CLANG_INCLUDE=$(ls -d /usr/lib/llvm-*/lib/clang/*/include 2>/dev/null | sort -V | tail -n 1)
 
@@ -23,7 +22,7 @@ cargo_for() {
   # the aarch64 libc's.
   case $triple in
     "$WIN64") env+=("BINDGEN_EXTRA_CLANG_ARGS_${triple//-/_}=-I$CLANG_INCLUDE"
-                    "CARGO_TARGET_${upper}_RUNNER=$WINE") ;;
+                    "CARGO_TARGET_${upper}_RUNNER=${WINE[*]}") ;;
     "$AARCH64") env+=("BINDGEN_EXTRA_CLANG_ARGS_${triple//-/_}=--sysroot=/usr/aarch64-linux-gnu -I$CLANG_INCLUDE"
                       "CARGO_TARGET_${upper}_RUNNER=${QEMU_AARCH64[*]}") ;;
   esac
@@ -35,16 +34,6 @@ cargo_for() {
   fi
 }
 
-# wine_prefix DIR: a private wine prefix, made once, with the test-only
-# ProcessPrng stand-in (tests/c/process_prng.c) in its system32. Rust's std
-# imports ProcessPrng from bcryptprimitives.dll, which Windows 10 and later
-# have and Wine 8 does not: without it no Rust DLL or program loads under
-# wine. The stand-in is never shipped: the FMUs carry only ehsa's DLL.
-wine_prefix() {
-  export WINEPREFIX=$1 WINEDEBUG=-all
-  local sys32=$WINEPREFIX/drive_c/windows/system32
-  if [ ! -f "$sys32/bcryptprimitives.dll" ]; then
-    "$WINE" wineboot -i >/dev/null 2>&1 </dev/null
-    x86_64-w64-mingw32-gcc -shared -O2 -o "$sys32/bcryptprimitives.dll" tests/c/process_prng.c -lbcrypt
-  fi
-}
+# wine_env (scripts/wine-env.sh): the private wine prefix with the
+# test-only ProcessPrng stand-in.
+source "$(dirname "${BASH_SOURCE[0]}")/wine-env.sh"

@@ -31,7 +31,7 @@ compare_runs() {
 run_platform() {
   local name=$1 triple dist
   case $name in
-    win64) triple=$WIN64; dist=dist; wine_prefix "$TARGET_DIR/wine-prefix" ;;
+    win64) triple=$WIN64; dist=dist; wine_env ;;
     aarch64-linux) triple=$AARCH64; dist=dist/aarch64-linux ;;
     *) echo "unknown platform $name" >&2; return 2 ;;
   esac
