@@ -9,7 +9,7 @@
 #   bash scripts/cross-check.sh check PLATFORM [LIB]
 #       PLATFORM linux64 (gcc, dist/<id>.fmu binaries/linux64/<id>.so),
 #       win64 (mingw, under Wine; dist/<id>.fmu binaries/win64/<id>.dll) or
-#       aarch64 (aarch64-linux-gnu-gcc, under qemu-aarch64-static;
+#       aarch64-linux (aarch64-linux-gnu-gcc, under qemu-aarch64-static;
 #       dist/aarch64-linux/<id>.fmu binaries/linux64/<id>.so). Runs every
 #       model of cross-check/ on that binary and compares with <id>_ref.csv.
 #       LIB: use this bare library (ehsa.dll / libehsa.so) for every model
@@ -61,11 +61,11 @@ esac
 run=()
 case "$platform" in
   linux64) cc=gcc exe=crosscheck dist=dist ext=so dir=linux64 ;;
-  aarch64) cc=aarch64-linux-gnu-gcc exe=crosscheck dist=dist/aarch64-linux ext=so dir=linux64
+  aarch64-linux) cc=aarch64-linux-gnu-gcc exe=crosscheck dist=dist/aarch64-linux ext=so dir=linux64
            run=(qemu-aarch64-static -L /usr/aarch64-linux-gnu) ;;
   win64) cc=x86_64-w64-mingw32-gcc exe=crosscheck.exe dist=dist ext=dll dir=win64
          source scripts/wine-env.sh; wine_env; run=("${WINE[@]}") ;;
-  *) echo "unknown platform '$platform' (linux64, win64, aarch64)" >&2; exit 2 ;;
+  *) echo "unknown platform '$platform' (linux64, win64, aarch64-linux)" >&2; exit 2 ;;
 esac
 command -v "$cc" >/dev/null || { echo "$cc not found" >&2; exit 1; }
 [ ${#run[@]} -eq 0 ] || command -v "${run[0]}" >/dev/null || { echo "${run[0]} not found" >&2; exit 1; }

@@ -29,14 +29,15 @@ compare_runs() {
 }
 
 run_platform() {
-  local name=$1 triple dist
+  local name=$1 triple dist cc folder ext run=()
   case $name in
-    win64) triple=$WIN64; dist=dist; wine_env ;;
-    aarch64-linux) triple=$AARCH64; dist=dist/aarch64-linux ;;
+    win64) triple=$WIN64 dist=dist cc=x86_64-w64-mingw32-gcc folder=win64 ext=dll; wine_env; run=("${WINE[@]}") ;;
+    aarch64-linux) triple=$AARCH64 dist=dist/aarch64-linux cc=aarch64-linux-gnu-gcc folder=linux64 ext=so
+                   run=("${QEMU_AARCH64[@]}") ;;
     *) echo "unknown platform $name" >&2; return 2 ;;
   esac
   local runs="$TARGET_DIR/tmp/importer-runs-$name"
-  echo "== $name: Rust integration tests ($triple, under ${name/win64/wine64})"
+  echo "== $name: Rust integration tests ($triple, under ${run[0]##*/})"
   rm -rf "$runs"
   EHSA_DIST="$PWD/$dist" EHSA_IMPORTER_RUNS="$runs" cargo_for "$triple" test --release -q -p ehsa "${TESTS[@]}"
 
@@ -52,6 +53,24 @@ run_platform() {
       return 1
     fi
   done
+
+  echo "== $name: C host tests/c/cycle.c ($cc) over every FMU's $folder binary"
+  local work host="$TARGET_DIR/cross-check/$name/cycle$([ "$name" != win64 ] || echo .exe)" fmu id guid lib
+  work=$(mktemp -d)
+  mkdir -p "$(dirname "$host")"
+  "$cc" -std=c11 -D_GNU_SOURCE -O1 -Wall -Wextra -Werror -o "$host" tests/c/cycle.c $([ "$name" = win64 ] || echo -ldl -lm)
+  for fmu in "$dist"/*.fmu; do
+    id=$(basename "$fmu" .fmu)
+    unzip -q -o "$fmu" -d "$work/$id"
+    guid=$(sed -n 's/.* guid="\([^"]*\)".*/\1/p' "$work/$id/modelDescription.xml" | head -1)
+    lib="$work/$id/binaries/$folder/$id.$ext"
+    [ "$name" != win64 ] || lib=$(to_winpath "$lib")
+    "${run[@]}" "$host" "$lib" "$guid" 400 </dev/null
+    echo "   $id: full FMI cycle OK"
+  done
+  rm -rf "$work"
+
+  bash scripts/cross-check.sh check "$name"
 }
 
 platforms=("$@")

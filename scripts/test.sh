@@ -1,29 +1,33 @@
 #!/usr/bin/env bash
 # The one test command (README, .ci/run): installs what the tests need,
-# builds every FMU, then runs the Rust tests (incl. the fmi-crate importer
-# and a bounded ABI fuzz run), the Python tests (fmpy, libcosim, fmutool)
-# and valgrind memcheck over a full FMI cycle of every FMU.
+# builds every FMU for every platform, then runs the Rust tests (incl. the
+# fmi-crate importer and a bounded ABI fuzz run), the same tests and C hosts
+# for win64 under wine and aarch64 Linux under qemu, the cross-check
+# references, the Python tests (fmpy, libcosim, fmutool) and valgrind
+# memcheck over a full FMI cycle of every FMU.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# fmi-sys (a dev-dependency: the ABI type check and the Rust importer test)
-# runs bindgen, which needs libclang. The FMU build itself does not.
-if ! ldconfig -p | grep 'libclang\(-[0-9.]*\)\?\.so' >/dev/null; then  # no -q: with pipefail, an early exit would SIGPIPE ldconfig
-  echo "== installing libclang (needed by fmi-sys's bindgen)"
-  if [ "$(id -u)" = 0 ]; then SUDO=""; else SUDO="sudo"; fi
-  $SUDO apt-get update -qq
-  $SUDO apt-get install -y -qq --no-install-recommends libclang1-14 libclang-common-14-dev >/dev/null
-fi
+# The cross toolchains (mingw, wine, qemu, aarch64 gcc, Debian's Rust with
+# std sources) and libclang, which fmi-sys's bindgen needs for the Rust
+# tests (a dev-dependency: the FMU build itself does not need it).
+bash scripts/cross-toolchains.sh
 
 echo "== python venv (.venv) from requirements-test.txt"
 if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi
 .venv/bin/python -m pip install -q --disable-pip-version-check -r requirements-test.txt
 
-echo "== building every FMU"
-cargo run --release -q -p build-fmu
+echo "== building every FMU, every platform"
+cargo run --release -q -p build-fmu -- --require-all
 
 echo "== cargo test"
 cargo test --workspace --release -q
+
+echo "== win64 under wine, aarch64 Linux under qemu (scripts/cross-test.sh)"
+bash scripts/cross-test.sh
+
+echo "== cross-check references on linux64"
+bash scripts/cross-check.sh check linux64
 
 echo "== pytest"
 # Where `cargo test` left the Rust importer's runs (honours CARGO_TARGET_DIR);
