@@ -9,6 +9,11 @@
 //! - [`physics`], [`solver`]: components and the stiff integrator they share.
 //! - [`registry`]: the list of absorber types this library serves.
 
+// Every transcendental function goes through the pure-Rust `libm` crate, not
+// std's f64 methods (the platform's libm): outputs are bit-identical on
+// linux64, win64 and aarch64. clippy.toml lists the methods this denies.
+#![deny(clippy::disallowed_methods)]
+
 pub mod absorber;
 pub mod fmi;
 pub mod model;

@@ -7,6 +7,9 @@
 //! fmi2Fatal comes with a logger message; no panic reached the guard; every
 //! Real read with fmi2OK is finite. Bounded run: EHSA_FUZZ_CALLS (default
 //! 100 000) calls from seed EHSA_FUZZ_SEED (default 1).
+// Host-side code: std's math is fine here (clippy.toml's rule is for the FMU
+// code in src/, which must give the same bits on every platform).
+#![allow(clippy::disallowed_methods)]
 
 mod common;
 

@@ -3,6 +3,9 @@
 //! the registry run without a single allocation (a counting global
 //! allocator sees every one made in this process, the FMU's included: the
 //! exported functions are called in-process).
+// Host-side code: std's math is fine here (clippy.toml's rule is for the FMU
+// code in src/, which must give the same bits on every platform).
+#![allow(clippy::disallowed_methods)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::ffi::CString;

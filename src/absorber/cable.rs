@@ -105,7 +105,8 @@ impl Cable {
     /// divides only the k_mu² part by η_mu.
     fn core_mass(&self) -> f64 {
         let k_mu = self.k_mu;
-        let at_pt2 = self.j_pt2 + (self.j_mu * (k_mu - 1.0).powi(2) + k_mu * k_mu * self.j_m) / self.eta_mu;
+        let relative = k_mu - 1.0;
+        let at_pt2 = self.j_pt2 + (self.j_mu * (relative * relative) + k_mu * k_mu * self.j_m) / self.eta_mu;
         let at_pg = self.j_pg + (self.j_pt1 + self.k_pt * self.k_pt * at_pt2 / self.eta_pt2) / self.eta_pt1;
         at_pg / (self.eta_pg * self.r_pg * self.r_pg)
     }
@@ -119,7 +120,7 @@ impl Cable {
 
     /// Maximum torque the cable passes without slip, eqs. (2)–(3).
     fn no_slip_torque(&self) -> f64 {
-        let tau_c = (self.mu * self.theta_s2).exp();
+        let tau_c = libm::exp(self.mu * self.theta_s2);
         2.0 * self.t_p * self.r_pg * (tau_c - 1.0) / (tau_c + 1.0)
     }
 
@@ -263,7 +264,7 @@ mod tests {
     #[test]
     fn no_slip_limit_of_eq_2() {
         let m = defaults();
-        let tau_c = (0.15f64 * 6.0 * std::f64::consts::PI).exp();
+        let tau_c = libm::exp(0.15 * 6.0 * std::f64::consts::PI);
         assert!((m.m_max - 2.0 * 1000.0 * 0.01 * (tau_c - 1.0) / (tau_c + 1.0)).abs() < 1e-12);
     }
 }

@@ -154,8 +154,9 @@ impl Hydraulic {
         // blended over v_ε so the force is smooth through v = 0.
         let q_eps = a.g * self.v_eps;
         let extension = 0.5 * (1.0 + smooth_sign(v, self.v_eps));
-        let p_ext = p_acc - self.valve2.pressure_drop(a.g * v, q_eps);
-        let p_comp = p_rod - self.valve1.pressure_drop(a.g * v, q_eps);
+        let factor = CheckValve::flow_factor(a.g * v, q_eps);
+        let p_ext = p_acc - self.valve2.pressure_drop_with(a.g * v, factor);
+        let p_comp = p_rod - self.valve1.pressure_drop_with(a.g * v, factor);
         let p_cap_raw = extension * p_ext + (1.0 - extension) * p_comp;
         let p_cap = smooth_max(p_cap_raw, 0.0, CAVITATION_WIDTH);
         // F = A_c·P_down − A_g·P_up in gauge pressure (eq. 40's first line),
@@ -360,7 +361,7 @@ mod tests {
         assert!(rel(dp, (m.k_pi + k_pc) * q) < 5e-4, "eqs. (15), (23): {}", rel(dp, (m.k_pi + k_pc) * q));
         // Valve 2 feeds the cap end from the accumulator node, eq. (37).
         let dp_v2 = m.p_acc - m.p_cap;
-        assert!((dp_v2 / (m.valve2.c_v * (a.g * v).powf(2.0 / 3.0)) - 1.0).abs() < 1e-4);
+        assert!((dp_v2 / (m.valve2.c_v * libm::pow(a.g * v, 2.0 / 3.0)) - 1.0).abs() < 1e-4);
     }
 
     #[test]
@@ -368,7 +369,7 @@ mod tests {
         // Sharp ±0.5 m/s reversals every 0.1 s, then a 1.655 Hz, ±50 mm sine;
         // the reference holds the same input and integrates with rtol 1e-10.
         let v = |t: f64| if t < 0.4 { if (t / 0.1).floor() as i64 % 2 == 0 { 0.5 } else { -0.5 } } else {
-            0.05 * 2.0 * std::f64::consts::PI * 1.655 * (2.0 * std::f64::consts::PI * 1.655 * t).cos()
+            0.05 * 2.0 * std::f64::consts::PI * 1.655 * libm::cos(2.0 * std::f64::consts::PI * 1.655 * t)
         };
         for h in [1e-4, 1e-3, 2e-2] {
             let mut fmu = started(53.0);

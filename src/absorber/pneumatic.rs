@@ -168,11 +168,9 @@ impl Step<'_> {
         let (x_p, v_p) = m.piston(y[5], self.v);
         // Check valves: intake from the atmosphere, delivery to the receiver.
         let intake = (m.intake.mass_flow(p_a, p1, m.t_a), m.intake.mass_flow(p_a, p2, m.t_a));
-        let delivery = (
-            m.delivery.mass_flow(p1, pr, gas.temperature(p1)),
-            m.delivery.mass_flow(p2, pr, gas.temperature(p2)),
-        );
-        let relief = opening(pr - m.p_relief, m.dp_relief) * m.relief.mass_flow(pr, p_a, rgas.temperature(pr));
+        let delivery = (m.delivery.mass_flow_from(&gas, p1, pr), m.delivery.mass_flow_from(&gas, p2, pr));
+        let relief_open = opening(pr - m.p_relief, m.dp_relief);
+        let relief = if relief_open > 0.0 { relief_open * m.relief.mass_flow_from(&rgas, pr, p_a) } else { 0.0 };
         // Regulator and motor: throttling keeps the receiver's polytrope.
         let p_in = m.regulator.outlet(pr);
         let f_gas = m.a2 * (p2 - p_a) - m.a1 * (p1 - p_a);
@@ -456,7 +454,7 @@ mod tests {
         let w = 2.0 * PI * f;
         let steps = (t_end / h).round() as usize;
         for k in 0..steps {
-            fmu.io.v = amp * w * (w * k as f64 * h).cos();
+            fmu.io.v = amp * w * libm::cos(w * k as f64 * h);
             fmu.do_step(h, sink).unwrap();
         }
     }

@@ -135,7 +135,7 @@ mod tests {
         let mut crossings = 0;
         for k in 0..3000 {
             let i_before = fmu.model.i;
-            fmu.io.v = 0.2 * (k as f64 * 0.013).sin() + 0.05 * (k as f64 * 0.21).sin();
+            fmu.io.v = 0.2 * libm::sin(k as f64 * 0.013) + 0.05 * libm::sin(k as f64 * 0.21);
             fmu.do_step(1e-3, &mut Quiet).unwrap();
             crossings += (i_before * fmu.model.i < 0.0) as usize;
         }
@@ -168,7 +168,7 @@ mod tests {
         for _ in 0..100 {
             m.step(1e-3, &mut io, &mut Quiet).unwrap();
         }
-        let c_eq = 2753.0f64.powi(2) * 0.137 * 0.137 / (0.781 * (6.6 + 30.0));
+        let c_eq = 2753.0 * 2753.0 * 0.137 * 0.137 / (0.781 * (6.6 + 30.0));
         assert!((io.f / 0.1 - c_eq).abs() < 1e-6 * c_eq, "{} vs {c_eq}", io.f / 0.1);
         // 4977 N·s/m: paper 001 Fig. 13 gives about 5000 at 30 Ω.
         assert!((c_eq - 5000.0).abs() < 0.01 * 5000.0);

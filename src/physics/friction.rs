@@ -32,7 +32,7 @@ impl Stribeck {
     fn stribeck(&self, v: f64) -> f64 {
         if self.v_st > 0.0 {
             let u = v / self.v_st;
-            (2.0 * std::f64::consts::E).sqrt() * (self.f_brk - self.f_c) * (-u * u).exp() * u
+            (2.0 * std::f64::consts::E).sqrt() * (self.f_brk - self.f_c) * libm::exp(-u * u) * u
         } else {
             0.0
         }
@@ -62,7 +62,7 @@ impl Stribeck {
 /// tanh(v / width): a sign function without a jump (width 0: plain sign).
 pub fn smooth_sign(v: f64, width: f64) -> f64 {
     if width > 0.0 {
-        (v / width).tanh()
+        libm::tanh(v / width)
     } else {
         v.signum() * (v != 0.0) as u8 as f64
     }
@@ -101,6 +101,6 @@ mod tests {
     #[test]
     fn without_a_hump_it_is_the_smooth_coulomb_law() {
         let f = Stribeck { f_c: 3.0, v_t: 1e-3, ..Default::default() };
-        assert_eq!(f.force(2e-3), 3.0 * 2.0f64.tanh());
+        assert_eq!(f.force(2e-3), 3.0 * libm::tanh(2.0));
     }
 }

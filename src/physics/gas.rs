@@ -4,7 +4,7 @@
 /// Pressure [Pa] of a gas at volume `v` [m³] that was at `p0` [Pa] and
 /// `v0` [m³], compressed or expanded with polytropic index `n`.
 pub fn polytropic_pressure(p0: f64, v0: f64, v: f64, n: f64) -> f64 {
-    p0 * (v0 / v).powf(n)
+    p0 * libm::pow(v0 / v, n)
 }
 
 /// Work [J] the gas does on its boundary going from `v0` to `v` along the

@@ -7,7 +7,8 @@
 /// [Pa/(m³/s)], paper 000 eq. (23) with kinematic viscosity ν [m²/s]
 /// (ρ·ν is the dynamic viscosity the law needs).
 pub fn laminar_line(rho: f64, nu: f64, length: f64, bore: f64) -> f64 {
-    128.0 * rho * nu * length / (std::f64::consts::PI * bore.powi(4))
+    let bore2 = bore * bore;
+    128.0 * rho * nu * length / (std::f64::consts::PI * (bore2 * bore2))
 }
 
 /// Spring-loaded check valve, paper 000 eq. (24) read consistently: the
@@ -26,7 +27,20 @@ impl CheckValve {
     /// linear (the leakage regime of a nearly closed valve):
     /// Δp = C_v·Q·(Q² + Q_ε²)^(−1/6).
     pub fn pressure_drop(&self, q: f64, q_eps: f64) -> f64 {
-        self.c_v * q * (q * q + q_eps * q_eps).powf(-1.0 / 6.0)
+        self.pressure_drop_with(q, Self::flow_factor(q, q_eps))
+    }
+
+    /// The factor (Q² + Q_ε²)^(−1/6) of [`Self::pressure_drop`]: valves that
+    /// pass the same flow share one: one `pow` for all of them (the optimiser
+    /// merges calls to std's pow, an intrinsic it knows to be pure, but cannot
+    /// be relied on to merge calls into the libm crate).
+    pub fn flow_factor(q: f64, q_eps: f64) -> f64 {
+        libm::pow(q * q + q_eps * q_eps, -1.0 / 6.0)
+    }
+
+    /// [`Self::pressure_drop`] from a [`Self::flow_factor`] at the same `q`.
+    pub fn pressure_drop_with(&self, q: f64, factor: f64) -> f64 {
+        self.c_v * q * factor
     }
 }
 
@@ -67,7 +81,7 @@ impl Motor {
     pub fn torque(&self, dp: f64, omega: f64) -> f64 {
         let s = dp * omega;
         let excess = if s >= 0.0 { 1.0 / self.eta_v - self.eta_m } else { 1.0 / (self.eta_v * self.eta_v * self.eta_m) - 1.0 / self.eta_v };
-        let factor = 1.0 / self.eta_v - excess * (s / QUADRANT_SCALE).tanh();
+        let factor = 1.0 / self.eta_v - excess * libm::tanh(s / QUADRANT_SCALE);
         self.q * dp * factor
     }
 
@@ -88,7 +102,7 @@ impl Motor {
 /// Equal to x within 1e-13·w once x − floor > 30·w; never below floor.
 pub fn smooth_max(x: f64, floor: f64, width: f64) -> f64 {
     let z = (x - floor) / width;
-    let softplus = if z > 30.0 { z } else { z.exp().ln_1p() };
+    let softplus = if z > 30.0 { z } else { libm::log1p(libm::exp(z)) };
     floor + width * softplus
 }
 
@@ -122,17 +136,17 @@ mod tests {
     fn valve_is_two_thirds_power_above_its_flow_scale_and_linear_below() {
         let v = CheckValve { c_v: 1e8 };
         let q = 1e-3;
-        assert!((v.pressure_drop(q, 2e-6) / (1e8 * q.powf(2.0 / 3.0)) - 1.0).abs() < 1e-5);
+        assert!((v.pressure_drop(q, 2e-6) / (1e8 * libm::pow(q, 2.0 / 3.0)) - 1.0).abs() < 1e-5);
         assert_eq!(v.pressure_drop(-q, 2e-6), -v.pressure_drop(q, 2e-6));
         let slope0 = v.pressure_drop(1e-12, 2e-6) / 1e-12;
-        assert!((slope0 - 1e8 * (2e-6f64).powf(-1.0 / 3.0)).abs() < 1e-6 * slope0);
+        assert!((slope0 - 1e8 * libm::pow(2e-6, -1.0 / 3.0)).abs() < 1e-6 * slope0);
     }
 
     #[test]
     fn laminar_line_is_hagen_poiseuille() {
         // 128·μ·L/(π d⁴) with μ = ρν = 0.04002 Pa·s, L = 2.9898 m, d = 6 mm.
         let k = laminar_line(870.0, 46e-6, 2.9898, 6e-3);
-        assert!((k / (128.0 * 870.0 * 46e-6 * 2.9898 / (std::f64::consts::PI * 6e-3f64.powi(4))) - 1.0).abs() < 1e-14);
+        assert!((k / (128.0 * 870.0 * 46e-6 * 2.9898 / (std::f64::consts::PI * (6e-3 * 6e-3 * (6e-3 * 6e-3)))) - 1.0).abs() < 1e-14);
         assert!((k - 3.7616e9).abs() < 1e6, "{k}");
     }
 
@@ -140,6 +154,6 @@ mod tests {
     fn smooth_max_is_a_floor() {
         assert_eq!(smooth_max(10.0, 0.0, 0.1), 10.0);
         assert!(smooth_max(-10.0, 0.0, 0.1) > 0.0);
-        assert!((smooth_max(0.0, 1.0, 0.5) - (1.0 + 0.5 * (-2.0f64).exp().ln_1p())).abs() < 1e-15);
+        assert!((smooth_max(0.0, 1.0, 0.5) - (1.0 + 0.5 * libm::log1p(libm::exp(-2.0)))).abs() < 1e-15);
     }
 }

@@ -38,7 +38,7 @@ impl Polytrope {
 
     /// Density ρ(p) = ρ_a·(p/p_a)^(1/n) [kg/m³].
     pub fn density(&self, p: f64) -> f64 {
-        self.rho_a() * (p / self.p_a).powf(1.0 / self.n)
+        self.rho_a() * libm::pow(p / self.p_a, 1.0 / self.n)
     }
 
     /// Temperature T(p) = T_a·(p/p_a)^((n−1)/n) [K].
@@ -50,8 +50,8 @@ impl Polytrope {
     /// k = (n−1)/n [J/kg]; R·T_a·ln(p/p_a) at n = 1.
     pub fn enthalpy(&self, p: f64) -> f64 {
         let k = (self.n - 1.0) / self.n;
-        let ln_r = (p / self.p_a).ln();
-        let g = if k.abs() < 1e-12 { ln_r } else { (k * ln_r).exp_m1() / k };
+        let ln_r = libm::log(p / self.p_a);
+        let g = if k.abs() < 1e-12 { ln_r } else { libm::expm1(k * ln_r) / k };
         R_AIR * self.t_a * g
     }
 
@@ -83,7 +83,10 @@ impl Iso6358 {
     /// Flow function ψ(r) of the pressure ratio r = p_d/p_u: 1 when choked
     /// (r ≤ b), the ISO 6358 ellipse above, linear to 0 for r > R_LINEAR.
     pub fn flow_function(&self, r: f64) -> f64 {
-        let ellipse = |r: f64| (1.0 - ((r - self.b) / (1.0 - self.b)).powi(2)).max(0.0).sqrt();
+        let ellipse = |r: f64| {
+            let s = (r - self.b) / (1.0 - self.b);
+            (1.0 - s * s).max(0.0).sqrt()
+        };
         if r <= self.b {
             1.0
         } else if r <= R_LINEAR {
@@ -99,10 +102,25 @@ impl Iso6358 {
     /// [K]: ṁ = C·p_u·ρ₀·√(T₀/T_u)·ψ(p_d/p_u); zero when p_d ≥ p_u, so the
     /// same law is a check valve.
     pub fn mass_flow(&self, p_u: f64, p_d: f64, t_u: f64) -> f64 {
-        if p_u <= 0.0 || p_d >= p_u {
+        if !Self::passes(p_u, p_d) {
             return 0.0;
         }
         self.c * p_u * RHO_ANR * (T_ANR / t_u).sqrt() * self.flow_function(p_d / p_u)
+    }
+
+    /// [`Self::mass_flow`] from a volume of `gas` at p_u, at the temperature
+    /// of its polytrope, T(p_u) — worked out only when the valve passes air
+    /// (it costs a `pow`, which the optimiser cannot be relied on to skip).
+    pub fn mass_flow_from(&self, gas: &Polytrope, p_u: f64, p_d: f64) -> f64 {
+        if !Self::passes(p_u, p_d) {
+            return 0.0;
+        }
+        self.mass_flow(p_u, p_d, gas.temperature(p_u))
+    }
+
+    /// Whether air flows from p_u to p_d (not for p_u ≤ 0 or p_d ≥ p_u).
+    fn passes(p_u: f64, p_d: f64) -> bool {
+        !(p_u <= 0.0 || p_d >= p_u)
     }
 
     pub fn check(&self, name: &str) -> Result<(), String> {
@@ -129,7 +147,8 @@ pub struct Regulator {
 impl Regulator {
     /// Outlet pressure [Pa]: ½(p + p_set − √((p − p_set)² + Δp_reg²)).
     pub fn outlet(&self, p: f64) -> f64 {
-        0.5 * (p + self.p_set - ((p - self.p_set).powi(2) + self.width * self.width).sqrt())
+        let d = p - self.p_set;
+        0.5 * (p + self.p_set - (d * d + self.width * self.width).sqrt())
     }
 }
 

@@ -29,7 +29,7 @@ const X_SERIES: f64 = 1e-4;
 pub fn span(i0: f64, emf: f64, r: f64, l: f64, t: f64) -> Span {
     let (lambda, b) = (r / l, emf / l);
     let x = lambda * t;
-    let one_minus_q = -(-x).exp_m1();
+    let one_minus_q = -libm::expm1(-x);
     let phi1 = if x > 0.0 { one_minus_q / x } else { 1.0 };
     let i = i0 * (1.0 - one_minus_q) + b * t * phi1;
     if x >= X_SERIES {
@@ -57,7 +57,7 @@ pub fn time_to_zero(i0: f64, emf: f64, r: f64, l: f64) -> f64 {
     }
     // i(t) = 0 ⇔ e^{−λt} = s/(s − i0), s = e/R: t = ln(1 + z)/λ, z = −i0·R/e > 0.
     let z = -i0 * r / emf;
-    let ratio = if z > 0.0 { z.ln_1p() / z } else { 1.0 };
+    let ratio = if z > 0.0 { libm::log1p(z) / z } else { 1.0 };
     -i0 * l / emf * ratio
 }
 

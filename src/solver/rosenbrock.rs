@@ -151,7 +151,7 @@ mod tests {
         let mut y = SVector::<f64, 1>::new(1.0);
         let mut c = Control::default();
         integrate(&Decay(3.0), &mut y, 1.0, &SVector::<f64, 1>::new(1e-9), &mut c).unwrap();
-        assert!((y[0] - (-3.0f64).exp()).abs() < 1e-6, "{}", y[0]);
+        assert!((y[0] - libm::exp(-3.0)).abs() < 1e-6, "{}", y[0]);
     }
 
     #[test]

@@ -1,6 +1,9 @@
 //! In-process FMI host for the Rust tests: calls the exported functions of
 //! the rlib directly and records what the FMU logs.
 #![allow(dead_code)]
+// Host-side code: std's math is fine here (clippy.toml's rule is for the FMU
+// code in src/, which must give the same bits on every platform).
+#![allow(clippy::disallowed_methods)]
 
 use std::cell::RefCell;
 use std::ffi::{c_char, c_void, CStr, CString};
