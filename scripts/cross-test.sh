@@ -9,7 +9,8 @@
 #     `cargo test` before this);
 #  3. the C host tests/c/cycle.c, built with the platform's C compiler, over
 #     every FMU's binary of that platform;
-#  4. the cross-check references (cross-check/) reproduced by that binary.
+#  4. the cross-check references (cross-check/) reproduced by that binary,
+#     bit for bit.
 # Called by scripts/test.sh after the native tests.
 #   bash scripts/cross-test.sh [win64|aarch64-linux ...]   (default: both)
 set -euo pipefail
@@ -70,7 +71,9 @@ run_platform() {
   done
   rm -rf "$work"
 
-  bash scripts/cross-check.sh check "$name"
+  # The FMUs call the libm crate, not the platform's libm, so every
+  # platform gives the same bits: asserted, not just within 1e-9.
+  CROSS_CHECK_TOL=0 bash scripts/cross-check.sh check "$name"
 }
 
 platforms=("$@")

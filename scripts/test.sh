@@ -20,6 +20,9 @@ if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi
 echo "== building every FMU, every platform"
 cargo run --release -q -p build-fmu -- --require-all
 
+echo "== clippy: no platform libm in the FMU code (clippy.toml)"
+cargo clippy -q -p ehsa --release -- -D clippy::disallowed_methods
+
 echo "== cargo test"
 cargo test --workspace --release -q
 
@@ -27,7 +30,7 @@ echo "== win64 under wine, aarch64 Linux under qemu (scripts/cross-test.sh)"
 bash scripts/cross-test.sh
 
 echo "== cross-check references on linux64"
-bash scripts/cross-check.sh check linux64
+CROSS_CHECK_TOL=0 bash scripts/cross-check.sh check linux64
 
 echo "== pytest"
 # Where `cargo test` left the Rust importer's runs (honours CARGO_TARGET_DIR);

@@ -35,7 +35,9 @@ impl CheckValve {
     /// merges calls to std's pow, an intrinsic it knows to be pure, but cannot
     /// be relied on to merge calls into the libm crate).
     pub fn flow_factor(q: f64, q_eps: f64) -> f64 {
-        libm::pow(q * q + q_eps * q_eps, -1.0 / 6.0)
+        // x^(-1/6) as 1/cbrt(sqrt(x)): half the cost of the libm crate's
+        // pow, within an ulp of it.
+        1.0 / libm::cbrt((q * q + q_eps * q_eps).sqrt())
     }
 
     /// [`Self::pressure_drop`] from a [`Self::flow_factor`] at the same `q`.

@@ -178,8 +178,10 @@ impl Drop for Host {
     }
 }
 
-/// The reference drive: x = A sin(ωt), A = 10 mm, 2 Hz.
+/// The reference drive: x = A sin(ωt), A = 10 mm, 2 Hz. The libm crate's
+/// cos, so every platform's test runs feed the same bits (compared in
+/// scripts/cross-test.sh).
 pub fn velocity(t: f64) -> f64 {
     let w = 2.0 * std::f64::consts::PI * 2.0;
-    0.01 * w * (w * t).cos()
+    0.01 * w * libm::cos(w * t)
 }
