@@ -131,6 +131,15 @@ fn build_all(args: &Args) -> Result<Vec<(&'static Platform, Binary)>, String> {
     Ok(built)
 }
 
+/// A platform as an archive holds it: its name, and its folder where that differs.
+fn describe(p: &Platform) -> String {
+    if p.name == p.fmi2_folder() {
+        p.name.to_string()
+    } else {
+        format!("{} in binaries/{}", p.name, p.fmi2_folder())
+    }
+}
+
 fn archive_dir(out: &Path, archive: Archive) -> PathBuf {
     match archive {
         Archive::Main => out.to_path_buf(),
@@ -142,7 +151,8 @@ fn run(args: Args) -> Result<(), String> {
     let built = build_all(&args)?;
     let archives = [Archive::Main].into_iter().chain(PLATFORMS.iter().map(|p| p.archive).filter(|a| *a != Archive::Main));
     for archive in archives {
-        let binaries: Vec<&Binary> = built.iter().filter(|(p, _)| p.archive == archive).map(|(_, b)| b).collect();
+        let (platforms, binaries): (Vec<&Platform>, Vec<&Binary>) =
+            built.iter().filter(|(p, _)| p.archive == archive).map(|(p, b)| (*p, b)).unzip();
         let dir = archive_dir(&args.out, archive);
         for entry in &args.types {
             let stale = dir.join(format!("{}.fmu", entry.identifier));
@@ -155,8 +165,8 @@ fn run(args: Args) -> Result<(), String> {
                 continue;
             }
             let path = package::write_fmu(entry, &binaries, &dir)?;
-            let folders: Vec<_> = binaries.iter().map(|b| b.folder).collect();
-            println!("wrote {} ({})", path.display(), folders.join(" + "));
+            let held: Vec<_> = platforms.iter().map(|p| describe(p)).collect();
+            println!("wrote {} ({})", path.display(), held.join(" + "));
         }
     }
     Ok(())
