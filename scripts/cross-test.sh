@@ -10,7 +10,9 @@
 #  3. the C host tests/c/cycle.c, built with the platform's C compiler, over
 #     every FMU's binary of that platform;
 #  4. the cross-check references (cross-check/) reproduced by that binary,
-#     bit for bit.
+#     bit for bit;
+#  5. win64 only: fmpy on a Windows Python simulating every FMU from
+#     binaries/win64, bit for bit as fmpy on Linux does from linux64.
 # Called by scripts/test.sh after the native tests.
 #   bash scripts/cross-test.sh [win64|aarch64-linux ...]   (default: both)
 set -euo pipefail
@@ -74,6 +76,11 @@ run_platform() {
   # The FMUs call the libm crate, not the platform's libm, so every
   # platform gives the same bits: asserted, not just within 1e-9.
   CROSS_CHECK_TOL=0 bash scripts/cross-check.sh check "$name"
+
+  if [ "$name" = win64 ]; then
+    echo "== win64: fmpy on a Windows Python under wine against fmpy on Linux (scripts/wine-fmpy.sh)"
+    bash scripts/wine-fmpy.sh
+  fi
 }
 
 platforms=("$@")
