@@ -80,6 +80,7 @@ run_platform() {
   if [ "$name" = win64 ]; then
     echo "== win64: fmpy on a Windows Python under wine against fmpy on Linux (scripts/wine-fmpy.sh)"
     bash scripts/wine-fmpy.sh
+    "$(dirname "${WINE[0]}")/wineserver" -w  # leave no wine process behind
   fi
 }
 

@@ -3,7 +3,8 @@
 //! only system libraries. Each format is read with its own tool: `readelf`
 //! for ELF, the mingw `objdump -p` for PE, `llvm-nm` for Mach-O. Needs the
 //! FMUs (`cargo run --release -p build-fmu`), which the test command builds
-//! first. The platforms every FMU must carry are EHSA_PLATFORMS
+//! first. A macOS binary (`-- --macos`) is checked too: both slices, and
+//! their deployment target. The platforms every FMU must carry are EHSA_PLATFORMS
 //! (default "linux64 win64 aarch64-linux"; "linux64" after `--host-only`).
 
 use std::io::Read;
@@ -148,6 +149,12 @@ fn macho_interface(path: &str) -> Interface {
     (fmi2, other, libs)
 }
 
+/// The minimum macOS version of each slice (LC_BUILD_VERSION `minos`).
+fn macho_min_os(path: &str) -> Vec<String> {
+    let dump = run("llvm-objdump-14", &["--macho", "--private-headers", "--arch", "all", path]);
+    dump.lines().filter_map(|l| l.trim().strip_prefix("minos ").map(|v| v.trim().to_string())).collect()
+}
+
 /// Every binary of every archive: (archive, entry in it, file on disk).
 fn every_binary(dir: &Path) -> Vec<(PathBuf, String, PathBuf)> {
     let mut archives = Vec::new();
@@ -207,5 +214,9 @@ fn every_binary_exports_exactly_the_34_fmi2_functions_and_imports_only_system_li
             assert!(allowed.iter().any(|a| lib.starts_with(a)), "{at}: imports {lib}, not a system library");
         }
         assert!(!imports.is_empty(), "{at}: no imports read (tool output changed?)");
+        if let Format::MachO = format_of(&path) {
+            // Without MACOSX_DEPLOYMENT_TARGET the dylib would need macOS 15.
+            assert_eq!(macho_min_os(file), ["11.0", "11.0"], "{at}: deployment target of the two slices");
+        }
     }
 }
