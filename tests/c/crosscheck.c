@@ -123,15 +123,7 @@ int main(int argc, char **argv) {
     if (!nrow || rows[0] > start) die("no input row at StartTime in", argv[3]);
 
     if (!fmu_lib_open(argv[1])) return 2;
-    comp (*instantiate)(const char *, int, const char *, const char *, const callbacks *, int, int) = fmu_sym("fmi2Instantiate");
-    void (*free_instance)(comp) = fmu_sym("fmi2FreeInstance");
-    int (*setup)(comp, int, double, double, int, double) = fmu_sym("fmi2SetupExperiment");
-    int (*enter_init)(comp) = fmu_sym("fmi2EnterInitializationMode");
-    int (*exit_init)(comp) = fmu_sym("fmi2ExitInitializationMode");
-    int (*terminate)(comp) = fmu_sym("fmi2Terminate");
-    int (*set_real)(comp, const vref *, size_t, const double *) = fmu_sym("fmi2SetReal");
-    int (*get_real)(comp, const vref *, size_t, double *) = fmu_sym("fmi2GetReal");
-    int (*do_step)(comp, double, double, int) = fmu_sym("fmi2DoStep");
+    const fmi2_api fmi = fmu_api();
 
     FILE *out = fopen(argv[5], "wb"); /* "\n" line ends on every platform */
     if (!out) die("cannot write", argv[5]);
@@ -140,33 +132,33 @@ int main(int argc, char **argv) {
     fprintf(out, "\n");
 
     callbacks cb = {logger, NULL, NULL, NULL, NULL};
-    comp c = instantiate("crosscheck", 1, argv[2], NULL, &cb, 0, 1);
+    comp c = fmi.instantiate("crosscheck", 1, argv[2], NULL, &cb, 0, 1);
     if (!c) die("fmi2Instantiate failed", NULL);
     long n = lround((stop - start) / h);
     size_t row = 0; /* last row with time <= t_k (a small slack for decimal times) */
     double y[MAXCOL];
     t = start;
-    CHECK("fmi2SetupExperiment", setup(c, 1, rtol, start, 1, stop));
-    CHECK("fmi2EnterInitializationMode", enter_init(c));
+    CHECK("fmi2SetupExperiment", fmi.setup(c, 1, rtol, start, 1, stop));
+    CHECK("fmi2EnterInitializationMode", fmi.enter_init(c));
     for (long k = 0; k <= n; k++) {
         t = start + (double)k * h;
         while (row + 1 < nrow && rows[(row + 1) * ncol] <= t + 1e-6 * h) row++;
         if (k == 0) {
-            CHECK("fmi2SetReal", set_real(c, in_vr, (size_t)nin, &rows[row * ncol + 1]));
-            CHECK("fmi2ExitInitializationMode", exit_init(c));
+            CHECK("fmi2SetReal", fmi.set_real(c, in_vr, (size_t)nin, &rows[row * ncol + 1]));
+            CHECK("fmi2ExitInitializationMode", fmi.exit_init(c));
         } else {
             t = start + (double)(k - 1) * h; /* the step's start, for a message */
-            CHECK("fmi2DoStep", do_step(c, t, h, 1));
+            CHECK("fmi2DoStep", fmi.do_step(c, t, h, 1));
             t = start + (double)k * h;
         }
-        CHECK("fmi2GetReal", get_real(c, out_vr, (size_t)nout, y));
+        CHECK("fmi2GetReal", fmi.get_real(c, out_vr, (size_t)nout, y));
         fprintf(out, "%.17g", t);
         for (int i = 0; i < nout; i++) fprintf(out, ",%.17g", y[i]);
         fprintf(out, "\n");
-        if (k < n) CHECK("fmi2SetReal", set_real(c, in_vr, (size_t)nin, &rows[row * ncol + 1]));
+        if (k < n) CHECK("fmi2SetReal", fmi.set_real(c, in_vr, (size_t)nin, &rows[row * ncol + 1]));
     }
-    CHECK("fmi2Terminate", terminate(c));
-    free_instance(c);
+    CHECK("fmi2Terminate", fmi.terminate(c));
+    fmi.free_instance(c);
     fmu_lib_close();
     free(rows);
     if (fclose(out)) die("cannot write", argv[5]);

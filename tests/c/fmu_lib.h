@@ -5,6 +5,7 @@
  *   fmu_lib_open(path)  -> nonzero on success, else prints why and returns 0
  *   fmu_sym(name)       -> the function; exits with status 2 if it is missing
  *   fmu_lib_close()
+ *   fmu_api()           -> every fmi2* function the hosts call (fmi2_api)
  * plus the FMI 2.0 types the hosts use, written out from the standard's
  * headers (fmi2TypesPlatform.h, default platform: fmi2Boolean is int,
  * fmi2ValueReference unsigned int), and M_PI, which strict C11 <math.h>
@@ -68,5 +69,54 @@ static void *fmu_sym(const char *name) {
 }
 static void fmu_lib_close(void) { dlclose(fmu_lib_); }
 #endif
+
+/* The FMI 2.0 functions the hosts call, looked up once by fmu_api(). */
+typedef struct {
+    comp (*instantiate)(const char *, int, const char *, const char *, const callbacks *, int, int);
+    void (*free_instance)(comp);
+    int (*setup)(comp, int, double, double, int, double);
+    int (*enter_init)(comp);
+    int (*exit_init)(comp);
+    int (*terminate)(comp);
+    int (*reset)(comp);
+    int (*set_real)(comp, const vref *, size_t, const double *);
+    int (*get_real)(comp, const vref *, size_t, double *);
+    int (*get_string)(comp, const vref *, size_t, const char **);
+    int (*do_step)(comp, double, double, int);
+    int (*get_state)(comp, fmustate *);
+    int (*set_state)(comp, fmustate);
+    int (*free_state)(comp, fmustate *);
+    int (*state_size)(comp, fmustate, size_t *);
+    int (*serialize)(comp, fmustate, char *, size_t);
+    int (*deserialize)(comp, const char *, size_t, fmustate *);
+    int (*dir_deriv)(comp, const vref *, size_t, const vref *, size_t, const double *, double *);
+    int (*set_in_deriv)(comp, const vref *, size_t, const int *, const double *);
+    int (*get_out_deriv)(comp, const vref *, size_t, const int *, double *);
+} fmi2_api;
+
+static fmi2_api fmu_api(void) {
+    fmi2_api f;
+    f.instantiate = fmu_sym("fmi2Instantiate");
+    f.free_instance = fmu_sym("fmi2FreeInstance");
+    f.setup = fmu_sym("fmi2SetupExperiment");
+    f.enter_init = fmu_sym("fmi2EnterInitializationMode");
+    f.exit_init = fmu_sym("fmi2ExitInitializationMode");
+    f.terminate = fmu_sym("fmi2Terminate");
+    f.reset = fmu_sym("fmi2Reset");
+    f.set_real = fmu_sym("fmi2SetReal");
+    f.get_real = fmu_sym("fmi2GetReal");
+    f.get_string = fmu_sym("fmi2GetString");
+    f.do_step = fmu_sym("fmi2DoStep");
+    f.get_state = fmu_sym("fmi2GetFMUstate");
+    f.set_state = fmu_sym("fmi2SetFMUstate");
+    f.free_state = fmu_sym("fmi2FreeFMUstate");
+    f.state_size = fmu_sym("fmi2SerializedFMUstateSize");
+    f.serialize = fmu_sym("fmi2SerializeFMUstate");
+    f.deserialize = fmu_sym("fmi2DeSerializeFMUstate");
+    f.dir_deriv = fmu_sym("fmi2GetDirectionalDerivative");
+    f.set_in_deriv = fmu_sym("fmi2SetRealInputDerivatives");
+    f.get_out_deriv = fmu_sym("fmi2GetRealOutputDerivatives");
+    return f;
+}
 
 #endif
