@@ -131,21 +131,29 @@ fn pe_interface(path: &str) -> Interface {
     (fmi2, other, imports)
 }
 
+/// Symbols zig's linker defines in every dylib it makes (the Mach-O header
+/// and the DSO handle): data, not functions a host could call.
+const MACHO_LINKER_SYMBOLS: [&str; 2] = ["__dso_handle", "_mh_dylib_header"];
+
+/// The x86_64 slice's interface; the arm64 slice must export the same.
 fn macho_interface(path: &str) -> Interface {
-    let (mut fmi2, mut other) = (Vec::new(), Vec::new());
-    for arch in ["x86_64", "arm64"] {
-        for name in run("llvm-nm-14", &["--extern-only", "--defined-only", "-j", "--arch", arch, path]).lines() {
-            // Mach-O C symbols carry a leading underscore.
-            let name = name.trim().trim_start_matches('_').to_string();
-            if name.starts_with("fmi2") { fmi2.push(format!("{arch}:{name}")) } else { other.push(format!("{arch}:{name}")) }
-        }
-    }
+    let exports = |arch: &str| -> Vec<String> {
+        let listing = run("llvm-nm-14", &["--extern-only", "--defined-only", "-j", "--arch", arch, path]);
+        // Mach-O C symbols carry one leading underscore.
+        let mut names: Vec<String> = listing.lines().map(|n| n.trim().strip_prefix('_').unwrap_or(n).to_string()).collect();
+        names.retain(|n| !MACHO_LINKER_SYMBOLS.contains(&n.as_str()));
+        names.sort_unstable();
+        names
+    };
+    let (x86, arm) = (exports("x86_64"), exports("arm64"));
+    assert_eq!(x86, arm, "{path}: the two slices export different symbols");
+    let (fmi2, other) = x86.into_iter().partition(|n| n.starts_with("fmi2"));
     let libs = run("llvm-objdump-14", &["--macho", "--dylibs-used", "--arch", "x86_64", path])
         .lines()
         .skip(1)
         .filter_map(|l| l.split_whitespace().next().map(String::from))
+        .filter(|l| l != "@rpath/libehsa.dylib") // its own install name
         .collect();
-    let fmi2 = fmi2.into_iter().filter_map(|n| n.strip_prefix("x86_64:").map(String::from)).collect();
     (fmi2, other, libs)
 }
 

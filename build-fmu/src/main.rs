@@ -3,6 +3,7 @@
 //! one FMI 2.0 co-simulation FMU per absorber type.
 
 mod docs;
+mod macos;
 mod package;
 mod platform;
 
@@ -30,8 +31,9 @@ OPTIONS:
     --out DIR        folder for the .fmu files (default: dist)
     --host-only      build only for this machine's platform
     --macos          also build darwin64, a universal x86_64 + arm64 dylib
-                     (cargo-zigbuild). UNTESTED: it links here, but nothing
-                     here can load a Mach-O, so it has never been run.
+                     (cargo-zigbuild; `bash scripts/cross-toolchains.sh
+                     --macos` installs it). UNTESTED: it links here, but
+                     nothing here can load a Mach-O, so it has never run.
     --require-all    fail if a default platform cannot be built (the test
                      command uses it)
     --variables-md   print the README's variable tables and exit (no build)
@@ -98,6 +100,9 @@ fn left_out(p: &Platform, host: &str, args: &Args) -> Option<String> {
 
 /// Build the library for `p` and return where it is.
 fn build(p: &Platform, tc: &Toolchain) -> Result<PathBuf, String> {
+    if let Toolchain::Zig = tc {
+        return macos::build(&workspace_root(), &target_dir());
+    }
     let status = platform::build_command(p, tc)
         .current_dir(workspace_root())
         .status()
@@ -114,7 +119,7 @@ fn build_all(args: &Args) -> Result<Vec<(&'static Platform, Binary)>, String> {
     let host = platform::host_triple()?;
     let mut built = Vec::new();
     for p in PLATFORMS {
-        let tc = match left_out(p, &host, args).map_or_else(|| platform::toolchain(p, &host), Err) {
+        let tc = match left_out(p, &host, args).map_or_else(|| platform::toolchain(p, &host, &workspace_root()), Err) {
             Ok(tc) => tc,
             Err(why) => {
                 println!("build-fmu: skipped {} ({}): {why}", p.name, p.triple);

@@ -128,9 +128,14 @@ pub fn host_triple() -> Result<String, String> {
         .ok_or_else(|| "rustc -vV names no host triple".into())
 }
 
-fn on_path(program: &str) -> bool {
+/// `program` on PATH, else in one of `extra`.
+pub fn find_program(program: &str, extra: &[PathBuf]) -> Option<PathBuf> {
     let path = std::env::var_os("PATH").unwrap_or_default();
-    std::env::split_paths(&path).any(|dir| dir.join(program).is_file())
+    std::env::split_paths(&path).chain(extra.iter().cloned()).map(|dir| dir.join(program)).find(|p| p.is_file())
+}
+
+fn on_path(program: &str) -> bool {
+    find_program(program, &[]).is_some()
 }
 
 fn rustup_has(triple: &str) -> bool {
@@ -148,7 +153,7 @@ fn debian_std_sources() -> bool {
 }
 
 /// The toolchain that builds `p` here, or why there is none.
-pub fn toolchain(p: &Platform, host: &str) -> Result<Toolchain, String> {
+pub fn toolchain(p: &Platform, host: &str, root: &Path) -> Result<Toolchain, String> {
     if p.triple == host {
         return Ok(Toolchain::Host);
     }
@@ -156,9 +161,7 @@ pub fn toolchain(p: &Platform, host: &str) -> Result<Toolchain, String> {
         return Err(format!("no linker {linker} ({SETUP_HINT})"));
     }
     if p.is_apple() {
-        if !on_path("cargo-zigbuild") || !on_path("zig") {
-            return Err("no cargo-zigbuild/zig on PATH (pip install ziglang cargo-zigbuild, see README)".into());
-        }
+        crate::macos::tools(root)?;
         return if debian_std_sources() {
             Ok(Toolchain::Zig)
         } else {
@@ -174,26 +177,19 @@ pub fn toolchain(p: &Platform, host: &str) -> Result<Toolchain, String> {
     }
 }
 
-/// The cargo command that builds the library for `p` with `tc`.
+/// The cargo command that builds the library for `p` with `tc` (not
+/// macOS: `crate::macos::build` makes that one).
 pub fn build_command(p: &Platform, tc: &Toolchain) -> Command {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut cmd = match tc {
-        Toolchain::Host | Toolchain::Rustup => Command::new(cargo),
         Toolchain::DebianBuildStd => debian_cargo(DEBIAN_CARGO),
-        Toolchain::Zig => {
-            let mut c = debian_cargo("cargo-zigbuild");
-            // Without these the dylib needs macOS 15, and zig's linker, which
-            // ignores exported-symbol lists, exports every Rust symbol too.
-            c.env("MACOSX_DEPLOYMENT_TARGET", "11.0").env("RUSTFLAGS", "-Zdefault-visibility=hidden");
-            c
-        }
+        _ => Command::new(cargo),
     };
-    cmd.arg(if matches!(tc, Toolchain::Zig) { "zigbuild" } else { "build" });
-    cmd.args(["--release", "--lib", "-p", "ehsa"]);
+    cmd.args(["build", "--release", "--lib", "-p", "ehsa"]);
     if !matches!(tc, Toolchain::Host) {
         cmd.args(["--target", p.triple]);
     }
-    if matches!(tc, Toolchain::DebianBuildStd | Toolchain::Zig) {
+    if matches!(tc, Toolchain::DebianBuildStd) {
         cmd.arg("-Zbuild-std=std,panic_unwind");
     }
     if let Some(linker) = p.linker {
@@ -202,7 +198,7 @@ pub fn build_command(p: &Platform, tc: &Toolchain) -> Command {
     cmd
 }
 
-/// A cargo run with Debian's rustc, whichever cargo front end drives it.
+/// A cargo run with Debian's rustc.
 fn debian_cargo(program: &str) -> Command {
     let mut c = Command::new(program);
     let path = std::env::var_os("PATH").unwrap_or_default();
