@@ -22,15 +22,6 @@ source scripts/cross-env.sh
 TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
 TESTS=(--test fmu_state --test guard --test concurrency --test fuzz --test partial_step --test rust_importer)
 
-# compare_runs A B: largest |a - b| / max|a| over each column of two run files.
-compare_runs() {
-  awk 'NR == FNR { for (i = 1; i <= NF; i++) a[FNR, i] = $i; next }
-       { for (i = 1; i <= NF; i++) { d = a[FNR, i] - $i; if (d < 0) d = -d; if (d > dmax[i]) dmax[i] = d
-                                      y = a[FNR, i]; if (y < 0) y = -y; if (y > ymax[i]) ymax[i] = y }
-         n = NF }
-       END { r = 0; for (i = 1; i <= n; i++) if (ymax[i] > 0 && dmax[i] / ymax[i] > r) r = dmax[i] / ymax[i]; printf "%.3g", r }' "$1" "$2"
-}
-
 run_platform() {
   local name=$1 triple dist cc folder ext run=()
   case $name in
@@ -49,12 +40,9 @@ run_platform() {
   for file in "$TARGET_DIR"/tmp/importer-runs/*.txt; do
     model=$(basename "$file" .txt)
     [ -f "$runs/$model.txt" ] || { echo "no $name run of $model" >&2; return 1; }
-    if cmp -s "$file" "$runs/$model.txt"; then
-      echo "   $model: bit-identical"
-    else
-      echo "   $model: max |d|/max|y| = $(compare_runs "$file" "$runs/$model.txt") (not bit-identical)"
-      return 1
-    fi
+    # Bit-identity is the claim; the cross-check below gives the size of any difference.
+    cmp "$file" "$runs/$model.txt" || { echo "   $model: not bit-identical" >&2; return 1; }
+    echo "   $model: bit-identical"
   done
 
   echo "== $name: C host tests/c/cycle.c ($cc) over every FMU's $folder binary"
