@@ -4,8 +4,12 @@ limits and passivity. Paper plots extension force negative: its figures are
 compared with our tension-positive F (extension peak = max F, compression
 peak = -min F).
 
-Tests named test_deviation_* assert what the model gives where the paper
-cannot be met (reasons in hydraulic.html, "Known deviations")."""
+Tests named test_deviation_* assert the principled part where the paper
+cannot be met: the direction of the deviation and bounds computed from the
+parameters (reasons in hydraulic.html, "Known deviations"). Tests named
+test_regression_* (marker `regression`) pin the model's own numbers."""
+import functools
+
 import numpy as np
 import pytest
 
@@ -14,6 +18,15 @@ from support import Sim, sinusoid
 ID = "HydraulicEHSA"
 A = 0.05  # stroke amplitude of every paper figure [m]
 P_ATM = 101325.0
+# Closed form: hydraulic.html claims agreement "within 0.74 % of peak"; the
+# test measures 0.111 / 0.234 / 0.739 % (1.655 Hz 53 Ω, 0.62 Hz 10 Ω,
+# 0.23 Hz 100 Ω) and the peaks themselves within 0.002 %.
+CLOSED_FORM_TOL = 0.0075
+CLOSED_FORM_PEAK_TOL = 1e-4
+# Step size: hydraulic.html claims < 0.01 % against a reference with rtol
+# 1e-10; against this test's h/20 run (which carries its own error) the
+# model achieves at most 0.0165 % (sine, 1 ms): tolerance 2x that.
+STEP_TOL = 3.3e-4
 OUT = ("F", "P_elec", "x", "v", "E_elec", "E_mech", "p_acc", "p_rod", "p_cap", "Q_motor", "omega_gen")
 
 
@@ -28,11 +41,13 @@ def cycle(freq, r_load, h=1e-3, cycles=3, start=None, amplitude=A):
     return t[sel], {k: o[sel] for k, o in out.items()}, msgs
 
 
+@functools.lru_cache(maxsize=None)
 def peaks(freq, r_load, **kw):
     _, o, _ = cycle(freq, r_load, **kw)
     return o["F"].max(), -o["F"].min(), o["P_elec"].max()
 
 
+@functools.lru_cache(maxsize=None)
 def efficiency(freq, r_load):
     """Eq. (41): peak extension power over peak extension force times peak speed."""
     f_ext, _, p_peak = peaks(freq, r_load)
@@ -88,34 +103,79 @@ def test_efficiency_within_8_to_18_percent_over_loads_at_062_hz():
     assert all(0.08 <= e <= 0.18 for e in etas), etas
 
 
-# --- expected deviations (regression guards; reasons in the doc) ------------
+# --- expected deviations: direction and bounds from the parameters ----------
 
 def test_deviation_characteristic_efficiency_is_13_96_not_14_5_percent():
     # The paper's own 505.52 W / (6972 N * 0.52 m/s) is 13.95 %.
     eta = efficiency(1.655, 53.0)
-    assert abs(eta - 0.1396) < 0.0015, eta
+    paper_own = 505.52 / (6972.0 * A * 2 * np.pi * 1.655)
+    assert paper_own == pytest.approx(0.1395, abs=1e-4)
+    assert abs(eta - paper_own) < 0.0015, eta
 
 
 def test_deviation_efficiency_peaks_near_30_ohm_not_monotonic():
+    # Paper: rising monotonically as the load falls. The model's eq. (41)
+    # efficiency falls again below 30 Ω (hydraulic.html, "Known deviations").
     etas = [efficiency(0.62, r) for r in (10.0, 30.0, 50.0, 100.0)]
-    expected = [0.1650, 0.1792, 0.1539, 0.1064]
-    assert np.allclose(etas, expected, atol=0.002), etas
-    assert np.argmax(etas) == 1
+    assert np.argmax(etas) == 1, etas
+    assert etas[0] < etas[1], etas
 
 
-def test_deviation_efficiency_depends_on_speed_by_5_points_not_2():
+def test_deviation_efficiency_depends_on_speed_by_more_than_the_papers_2_points():
+    etas = [efficiency(f, 30.0) for f in (0.62, 0.45, 0.35, 0.23)]
+    # Paper: about 2 points. The gas force −A_r·P_t does not depend on speed
+    # and lowers the extension peak in eq. (41)'s denominator, relatively
+    # more at low speed: the model's efficiency rises as the speed falls.
+    assert np.all(np.diff(etas) > 0), etas
+    assert max(etas) - min(etas) > 0.02, etas
+
+
+def compression_bound(freq):
+    """Lower bound of the compression peak from the parameters alone: in
+    compression P_cap = P_rod + ΔP_v1 and P_rod = P_t + ΔP_pu + ΔP_pi ≥ P_t
+    (motor and pipe drops are positive while the rotor is driven), so
+    −F = A_r·P_rod + A_g·ΔP_v1 ≥ A_r·P_t + A_g·C_v1·(A_g·|v|)^(2/3). At
+    mid stroke (x = 0, P_t = P0) |v| is the peak A·ω."""
+    sim = Sim(ID)
+    d, d_rod, p0, c_v1 = sim.get("D", "d_rod", "P0", "C_v1")
+    sim.free()
+    a_g, a_r = np.pi / 4 * d ** 2, np.pi / 4 * d_rod ** 2
+    static = a_r * (p0 - P_ATM)
+    valve = a_g * c_v1 * (a_g * A * 2 * np.pi * freq) ** (2 / 3)
+    return static, valve
+
+
+def test_deviation_compression_peak_at_023_hz_is_above_1_kn_by_the_static_bound():
+    # Paper: compression below 1 kN at 0.23 Hz. The static gas force A_r·P_t
+    # plus valve 1 alone exceed 1 kN, so no load can bring it below.
+    static, valve = compression_bound(0.23)
+    print(f"0.23 Hz compression bound: A_r·P_t = {static:.1f} N + valve 1 = {valve:.1f} N")
+    assert static + valve > 1000.0
+    for r in (10.0, 100.0):
+        f_ext, f_comp, _ = peaks(0.23, r)
+        assert f_comp >= static + valve, (r, f_comp, static + valve)
+        assert f_comp > f_ext, (r, f_ext, f_comp)
+
+
+# --- regression pins: the model's own figures (validation report) -----------
+
+@pytest.mark.regression
+def test_regression_hydraulic_efficiencies_over_load_and_speed():
+    """Regression pin, not a validation: eq. (41) efficiencies at 0.62 Hz over
+    10/30/50/100 Ω and at 30 Ω over 0.62/0.45/0.35/0.23 Hz."""
+    etas = [efficiency(0.62, r) for r in (10.0, 30.0, 50.0, 100.0)]
+    assert np.allclose(etas, [0.1650, 0.1792, 0.1539, 0.1064], atol=0.002), etas
     etas = [efficiency(f, 30.0) for f in (0.62, 0.45, 0.35, 0.23)]
     assert np.allclose(etas, [0.1792, 0.1884, 0.1997, 0.2344], atol=0.002), etas
     assert 0.050 < max(etas) - min(etas) < 0.060
 
 
-def test_deviation_compression_peak_at_023_hz_is_about_1_05_kn():
-    # Static gas force A_r*P_t (464 N) plus valve 1 (550 N) exceed 1 kN, so
-    # at 0.23 Hz compression is not below 1 kN and exceeds extension at 10 Ohm.
+@pytest.mark.regression
+def test_regression_hydraulic_compression_peaks_at_023_hz():
+    """Regression pin, not a validation: the model's 0.23 Hz compression peaks."""
     for r, expected in ((10.0, 1066.0), (100.0, 1050.0)):
-        f_ext, f_comp, _ = peaks(0.23, r)
+        _, f_comp, _ = peaks(0.23, r)
         assert abs(f_comp - expected) < 10.0, (r, f_comp)
-        assert f_comp > f_ext, (r, f_ext, f_comp)
 
 
 # --- closed form, eqs. (20)/(33)/(40) corrected ------------------------------
@@ -145,9 +205,10 @@ def test_closed_form_agrees_without_inertia_inductance_compliance(freq, r_load):
     sel = t > t[-1] - 1 / freq
     ref = closed_form(out["x"][sel], out["v"][sel], r_load, p)
     err = np.abs(out["F"][sel] - ref).max() / np.abs(ref).max()
-    print(f"{freq} Hz {r_load} Ohm: closed-form max deviation {100 * err:.3f} % of peak")
-    assert err < 0.02, err
-    assert close(out["F"][sel].max(), ref.max(), 0.02) and close(out["F"][sel].min(), ref.min(), 0.02)
+    print(f"{freq} Hz {r_load} Ohm: closed-form max deviation {100 * err:.3f} % of peak; peaks "
+          f"{100 * (out['F'][sel].max() / ref.max() - 1):+.3f} % / {100 * (out['F'][sel].min() / ref.min() - 1):+.3f} %")
+    assert err < CLOSED_FORM_TOL, err
+    assert close(out["F"][sel].max(), ref.max(), CLOSED_FORM_PEAK_TOL) and close(out["F"][sel].min(), ref.min(), CLOSED_FORM_PEAK_TOL)
 
 
 # --- accumulator effects (section 4.1) ---------------------------------------
@@ -221,7 +282,7 @@ def test_step_size_accuracy_against_tight_reference(h, shape):
     peak = np.abs(f_ref[t_ref > 0.6]).max()
     err = np.abs(f - f_ref_at).max() / peak
     print(f"{shape} h={h}: max deviation {100 * err:.4f} % of peak {peak:.0f} N")
-    assert err < 0.005, err
+    assert err < STEP_TOL, err
     assert np.abs(f[settled]).max() < 2 * peak
 
 

@@ -1,5 +1,11 @@
 """PneumaticEHSA (paper 002) through fmpy: geometry, operating point,
-force, charging from empty, energy balance, step-size robustness, passivity."""
+force, charging from empty, energy balance, step-size robustness, passivity.
+
+Validation tests compare with an independent figure (a paper figure, the
+motor law, mass conservation, A·p); tests named test_regression_* (marker
+`regression`) pin the model's own numbers."""
+import functools
+
 import numpy as np
 import pytest
 
@@ -10,11 +16,17 @@ P_ATM = 101_325.0
 BARG = 1e5
 RPM = 60 / (2 * np.pi)
 RHO_A = P_ATM / (287.05 * 293.15)
-R_NOMINAL = 15.135  # MODELS.md: 1000 rpm at 4.2 barg
+R_NOMINAL = 15.135  # nominal load: 1000 rpm at 4.2 barg (PneumaticEHSA documentation)
 AMP = 0.049  # sinusoid amplitude [m]: almost the full 100 mm stroke
 A1 = np.pi / 4 * 0.063**2
 A2 = np.pi / 4 * (0.063**2 - 0.020**2)
-OUTS = ("F", "x", "p_1", "p_2", "p_receiver", "omega_motor", "P_shaft", "P_elec", "m_delivered",
+# Delivering force against P·A (paper 002 §IV): measured +2.08 % (cap end)
+# and +2.59 % (rod end) at 4.2 ± 0.1 barg, the delivery valves' drop.
+FORCE_TOL = 0.04
+# Mean receiver pressure at 1, 5 and 20 ms against the 0.1 ms run: measured
+# -0.0027 / -0.0161 / -0.0185 %.
+STEP_TOL = 3.5e-4
+OUTS = ("F", "x", "p_1", "p_2", "p_receiver", "p_motor", "omega_motor", "P_shaft", "P_elec", "m_delivered",
         "Q_free", "mdot_delivered", "E_mech", "E_elec", "E_stored", "E_loss")
 
 
@@ -41,6 +53,33 @@ def stroke(mean_speed, t_end, h=1e-3, charged=True, **reals):
     return f, e0, t, out, sim
 
 
+@functools.lru_cache(maxsize=None)
+def cached_stroke(mean_speed, t_end, h=1e-3):
+    """`stroke` from a charged receiver, run once per argument set."""
+    return stroke(mean_speed, t_end, h)
+
+
+@functools.lru_cache(maxsize=None)
+def params():
+    """Default parameters of the FMU the motor law and the geometry need."""
+    sim = Sim(ID)
+    names = ("D", "d", "p_a", "T_a", "D_m", "eta_m", "eta_v", "ke", "kt", "R_i", "p_set")
+    values = dict(zip(names, sim.get(*names)))
+    sim.free()
+    return values
+
+
+def motor_law(dp, r_load=R_NOMINAL):
+    """Steady vane motor on the generator (paper 002 §VIII motor, PneumaticEHSA
+    documentation): torque T = η_m·D_m·Δp balances kt·i with i = ke·ω/(R_i + R),
+    so ω = T·(R_i + R)/(ke·kt); shaft power T·ω; free air drawn
+    (p_in/p_a)·D_m·ω/η_v (isothermal inlet air). Returns (rpm, W, m³/s)."""
+    p = params()
+    torque = p["eta_m"] * p["D_m"] * dp
+    omega = torque * (p["R_i"] + r_load) / (p["ke"] * p["kt"])
+    return omega * RPM, torque * omega, (p["p_a"] + dp) / p["p_a"] * p["D_m"] * omega / p["eta_v"]
+
+
 def last_cycles(t, f, n):
     return t > t[-1] - n / f - 1e-9
 
@@ -61,13 +100,13 @@ def steady_means(f, t, out, n=5):
 @pytest.fixture(scope="module")
 def paper_reading():
     """Mean |v| = 0.4 m/s (paper 002 conclusion), charged, nominal R_load."""
-    return stroke(0.40, 20.0)
+    return cached_stroke(0.40, 20.0)
 
 
 @pytest.fixture(scope="module")
 def operating_point():
     """Mean |v| = 0.45 m/s: where this model reaches the paper's figures."""
-    return stroke(0.45, 20.0)
+    return cached_stroke(0.45, 20.0)
 
 
 def test_swept_flow_at_0_4_m_s_is_paper_1_25_l_s():
@@ -90,13 +129,64 @@ def test_operating_point_reached_at_mean_speed_0_45(operating_point):
     assert m["q_free"] == pytest.approx(1.25e-3, rel=0.05)
 
 
+def test_motor_alone_fed_4_2_barg_gives_1000_rpm_40_w_1_25_l_s():
+    """Paper 002 §VIII: the GAST motor at 4.2 barg turns at 1000 rpm, gives
+    40 W and uses 1.25 l/s of free air. The motor alone: the piston held
+    (v = 0, no delivery), a 100 l receiver charged to the set point so that
+    its pressure hardly falls, and a regulator band of 1 Pa so that the motor
+    is fed 4.2 barg. The draw is read from mass conservation in the
+    isothermal receiver (n_r = 1): Q_free = −(V_r/p_a)·dp_r/dt."""
+    v_r, h = 0.1, 1e-3
+    sim = start(V_r=v_r, dp_reg=1.0)
+    t, out = sim.run(lambda time: 0.0, 0.3, h, outputs=("p_receiver", "p_motor", "omega_motor", "P_shaft",
+                                                          "mdot_delivered"))
+    sim.free()
+    settled = t >= 0.1 - 1e-9  # the rotor settles in J·(R_i + R)/(ke·kt) = 14 ms
+    p_in = out["p_motor"][settled]
+    assert np.all(np.abs(p_in - P_ATM - 4.2 * BARG) < 1e-3 * 4.2 * BARG)  # fed 4.2 barg (receiver falls 0.03 %)
+    assert np.abs(out["mdot_delivered"]).max() < 1e-12  # no delivery: the receiver only feeds the motor
+    rpm = out["omega_motor"][settled][-1] * RPM
+    shaft = out["P_shaft"][settled][-1]
+    ts, pr = t[settled], out["p_receiver"][settled]
+    q_free = -v_r / P_ATM * (pr[-1] - pr[0]) / (ts[-1] - ts[0])
+    print(f"motor alone at 4.2 barg: {rpm:.1f} rpm, {shaft:.2f} W, {1e3 * q_free:.4f} l/s")
+    assert rpm == pytest.approx(1000, rel=0.01)
+    assert shaft == pytest.approx(40, rel=0.01)
+    assert q_free == pytest.approx(1.25e-3, rel=0.01)
+
+
 def test_paper_reading_0_4_mean_falls_short_by_mass_conservation(paper_reading):
     """At mean |v| 0.4 m/s a 20 mm rod limits the swept free air to
-    ρ_a·(A1+A2)/2·0.4 = 1.18 l/s < 1.25 l/s: the paper's point cannot be
-    reached (documented). Regression guard on the values the model gives."""
+    ρ_a·(A1+A2)/2·0.4 = 1.18 l/s, less than the 1.25 l/s the motor law
+    draws at 4.2 barg; the draw rises with the inlet pressure, so the
+    receiver must settle below 4.2 barg (documented deviation). The steady
+    state is checked against the motor law and mass conservation; the
+    model's own figures there are pinned in test_regression_*."""
     f, _, t, out, _ = paper_reading
     m = steady_means(f, t, out)
-    assert m["q_free"] < (A1 + A2) / 2 * 0.4
+    bound = (A1 + A2) / 2 * 0.4
+    assert m["q_free"] < bound < motor_law(4.2 * BARG)[2]
+    assert m["p_r"] < 4.2
+    sel = last_cycles(t, f, 5)
+    dp_in = out["p_motor"][sel].mean() - P_ATM
+    rpm, shaft, q_motor = motor_law(dp_in)
+    print(f"0.40 m/s against the motor law: rpm {m['rpm'] / rpm - 1:+.2e}, shaft {m['p_shaft'] / shaft - 1:+.2e}, "
+          f"delivered free air against the draw {m['q_free'] / q_motor - 1:+.2e}")
+    # The rotor filters the 4 Hz pressure ripple: the means obey the (linear)
+    # torque law. Measured: rpm +1.3e-6, shaft power +1.8e-4 (the ripple).
+    assert m["rpm"] == pytest.approx(rpm, rel=1e-5)
+    assert m["p_shaft"] == pytest.approx(shaft, rel=3.6e-4)
+    # Receiver in periodic steady state: what is delivered, the motor draws
+    # (measured +1.3e-4).
+    assert m["q_free"] == pytest.approx(q_motor, rel=2.5e-4)
+
+
+@pytest.mark.regression
+def test_regression_pneumatic_figures_at_mean_speed_0_40(paper_reading):
+    """Regression pin, not a validation: the model's own steady figures at
+    mean |v| 0.4 m/s (validation report, PneumaticEHSA table)."""
+    f, _, t, out, _ = paper_reading
+    m = steady_means(f, t, out)
     assert m["p_r"] == pytest.approx(3.89, rel=0.02)
     assert m["rpm"] == pytest.approx(924, rel=0.02)
     assert m["p_shaft"] == pytest.approx(34.1, rel=0.03)
@@ -111,8 +201,39 @@ def test_force_when_a_chamber_delivers_at_4_2_barg(operating_point):
     cap = near(p1) & (p1 > pr)  # cap end delivering: compression, F < 0
     rod = near(p2) & (p2 > pr)  # rod end delivering: extension, F > 0
     assert cap.sum() > 10 and rod.sum() > 10
-    assert np.median(-F[cap]) == pytest.approx(1309, rel=0.10)
-    assert np.median(F[rod]) == pytest.approx(A2 * 4.2 * BARG, rel=0.10)
+    # Paper 002 §IV: F = P·A, 1309 N on the full bore at 4.2 barg (and A2·P on the annulus).
+    cap_dev, rod_dev = np.median(-F[cap]) / (A1 * 4.2 * BARG) - 1, np.median(F[rod]) / (A2 * 4.2 * BARG) - 1
+    print(f"delivering force vs P·A: cap {100 * cap_dev:+.2f} %, rod {100 * rod_dev:+.2f} %")
+    assert A1 * 4.2 * BARG == pytest.approx(1309, rel=5e-4)
+    # The chamber stands above the receiver by the delivery valve's drop: F exceeds P·A.
+    assert 0 < cap_dev < FORCE_TOL and 0 < rod_dev < FORCE_TOL
+
+
+def test_unreachable_damping_3273_assumes_full_pressure_over_the_whole_stroke(paper_reading):
+    """Paper 002 §IV's quasi-static c = 3273 N·s/m and 523.6 W are F = P·A
+    at the full 4.2 barg on the full bore over the whole stroke at 0.4 m/s.
+    In the model a chamber must first be compressed from ambient to the
+    receiver pressure and then re-expands its dead volume: it delivers over
+    part of the stroke only, so it absorbs less than its own receiver
+    pressure times the mean area and speed, and the paper's figure cannot
+    be reached (documented; validation report)."""
+    assert A1 * 4.2 * BARG / 0.4 == pytest.approx(3273, abs=1)
+    assert A1 * 4.2 * BARG * 0.4 == pytest.approx(523.6, abs=0.1)
+    f, _, t, out, _ = paper_reading
+    sel = last_cycles(t, f, 5)
+    v = sinusoid(AMP, f)[0](t[sel] - 1e-3 / 2)  # the velocity held over each step
+    F, p1, p2, pr = (out[k][sel] for k in ("F", "p_1", "p_2", "p_receiver"))
+    delivering = ((p1 > pr) | (p2 > pr)).mean()
+    absorbed = np.mean(F * v)
+    c = absorbed / np.mean(v * v)
+    full = (A1 + A2) / 2 * (pr.mean() - P_ATM) * np.mean(np.abs(v))
+    print(f"0.40 m/s: delivering {100 * delivering:.1f} % of the time, absorbed {absorbed:.1f} W "
+          f"(full-pressure bound at the model's receiver {full:.1f} W), c = {c:.0f} N·s/m")
+    # Measured: delivering 34 % of the time, 215 W against 460 W at full pressure.
+    assert delivering < 0.5
+    assert absorbed < 0.6 * full
+    # The documented figure: 1000–1100 N·s/m (F·v mean over v² mean).
+    assert 1000 < c < 1100
 
 
 def test_empty_start_charges_monotonically_to_the_regulated_level():
@@ -138,10 +259,10 @@ def test_energy_balance(charged):
 @pytest.mark.parametrize("h", [1e-4, 1e-3, 5e-3, 2e-2])
 def test_stable_at_communication_steps(h):
     """Valve openings and reversals at every step size: finite, positive
-    pressures, no chattering (force variation per cycle as at 1 ms), same
-    mean receiver pressure and energy balance."""
+    pressures, no chattering (force variation per cycle as at 1 ms), the
+    mean receiver pressure of the finest step (0.1 ms) and the energy balance."""
     t_end = 2.0
-    f, e0, t, out, sim = stroke(0.45, t_end, h=h)
+    f, e0, t, out, sim = cached_stroke(0.45, t_end, h)
     for name, series in out.items():
         assert np.all(np.isfinite(series)), name
     assert min(out["p_1"].min(), out["p_2"].min()) > 0.3 * P_ATM
@@ -152,7 +273,11 @@ def test_stable_at_communication_steps(h):
     variation = np.abs(np.diff(out["F"][sel])).sum() / 2
     span = out["F"][sel].max() - out["F"][sel].min()
     assert variation < 2.05 * span
-    assert (out["p_receiver"][sel].mean() - P_ATM) / BARG == pytest.approx(4.15, rel=0.03)
+    f_ref, _, t_ref, ref, _ = cached_stroke(0.45, t_end, 1e-4)
+    p_mean = out["p_receiver"][sel].mean() - P_ATM
+    p_ref = ref["p_receiver"][last_cycles(t_ref, f_ref, 2)].mean() - P_ATM
+    print(f"h = {h}: mean receiver pressure {p_mean / BARG:.5f} barg, {100 * (p_mean / p_ref - 1):+.4f} % of the 0.1 ms run")
+    assert p_mean == pytest.approx(p_ref, rel=STEP_TOL)
     closure = out["E_elec"][-1] + out["E_stored"][-1] - e0 + out["E_loss"][-1]
     assert closure == pytest.approx(out["E_mech"][-1], rel=0.01)
 
