@@ -66,11 +66,21 @@ def steady_damping(identifier: str, start: dict, v: float, t_end: float = 1.5, h
     return out["F"][-1] / v
 
 
+# Table 5 designs: the documentation (README, ball_screw.html, cable.html)
+# claims the closed-form damping (ω → 0) is met within 0.1 %; measured:
+# ball screw 0.0000 %, cable at most 0.062 % (Focus, compression).
+TABLE5_TOL = 0.001
+
+
 def assert_table5_design(identifier: str, design: dict, closed_ext: float, closed_comp: float):
-    """Steady damping at ±0.05 m/s within 3 % of the closed forms, per direction."""
+    """Steady damping at ±0.05 m/s against the closed forms, per direction;
+    returns the FMU's (extension, compression) damping."""
+    measured = []
     for v, c in ((0.05, closed_ext), (-0.05, closed_comp)):
-        measured = steady_damping(identifier, design, v)
-        assert abs(measured / c - 1) < 0.03, (v, measured, c)
+        measured.append(steady_damping(identifier, design, v))
+        print(f"{identifier} {v:+} m/s: {measured[-1]:.4f} N·s/m, closed form {c:.4f} ({100 * (measured[-1] / c - 1):+.4f} %)")
+        assert abs(measured[-1] / c - 1) < TABLE5_TOL, (v, measured[-1], c)
+    return tuple(measured)
 
 
 def half_slopes(identifier: str, start: dict, f: float = 0.5, h: float = 1e-4):

@@ -22,11 +22,13 @@ def closed(R, f, tau=lead(5.0), **gen):
     return c, k - (2 * math.pi * f) ** 2 * G * G * J / ETA
 
 
-def test_check_values_of_models_md():
+def test_check_values_of_eqs_5_and_6():
+    # Eqs. (5)–(6) with paper 003 Tables 1–2 (η_bs = 0.9 assumed), evaluated
+    # by hand: m_eq = 52.81 kg; c_eq = 1524.6 N·s/m at 15 Ω, 284.88 at 109 Ω.
     sim = Sim(ID, {"R_load": 15.0})
     assert sim.get("m_eq")[0] == pytest.approx(52.81, abs=0.01)
     sim.free()
-    assert closed(15.0, 0.0)[0] == pytest.approx(1524.6, abs=0.1)
+    assert steady_damping(ID, {"R_load": 15.0}, 0.05) == pytest.approx(1524.6, rel=1e-3)
     assert steady_damping(ID, {"R_load": 109.0}, 0.05) == pytest.approx(284.88, rel=1e-3)
 
 
@@ -46,9 +48,10 @@ def test_table5_designs_compression_and_extension(design):
     gen = {k: design[k] for k in ("ke", "kt", "R_i", "L")}
     c_ext = closed(design["R_load"], 0.0, design["tau"], **gen)[0]
     c_comp = closed(design["R_load_compression"], 0.0, design["tau"], **gen)[0]
-    assert_table5_design(ID, design, c_ext, c_comp)
-    # As printed: extension damping of only 2.5-17.5 N·s/m (MODELS.md).
-    assert 2.0 < c_ext < 18.0 and c_comp > 2000.0
+    fmu_ext, fmu_comp = assert_table5_design(ID, design, c_ext, c_comp)
+    # As printed, the FMU's extension damping is only 2.5–17.5 N·s/m
+    # (ball_screw.html): the opposite asymmetry of the cable designs.
+    assert 2.0 < fmu_ext < 18.0 and fmu_comp > 2000.0
 
 
 def test_diode_gives_two_slopes():

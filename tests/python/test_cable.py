@@ -8,10 +8,10 @@ import pytest
 from scipy.linalg import expm
 from scipy.optimize import curve_fit
 
-from em_support import (A, CD_FOCUS, CD_TWIZY, MAXON_218010, assert_passive_with_consistent_energies, assert_table5_design,
-                        energy_balance, fine_reference_error, fitted, generator_ck, half_slopes, run_flags,
-                        staircase_error, steady_damping)
-from support import Sim, sinusoid
+from em_support import (A, CD_FOCUS, CD_TWIZY, MAXON_218010, SETTLE, assert_passive_with_consistent_energies,
+                        assert_table5_design, energy_balance, fine_reference_error, fitted, generator_ck, half_slopes,
+                        run_flags, sine_run, staircase_error, steady_damping)
+from support import Sim, fit_cycle, sinusoid
 
 ID = "CableEHSA"
 K_C, C_C = 1.104e6, 100.0                        # paper 004 Table 1
@@ -81,9 +81,18 @@ def test_paper_004_table_2(R, c_paper):
     assert c == pytest.approx(c_paper, rel=0.02)
 
 
-def test_damping_at_zero_load_is_the_papers_upper_bound():
-    # "a damping coefficient of less than 3500 N/(m/s)": the model's short-circuit value.
-    assert steady_damping(ID, {"R_load": 0.0}, 0.05) == pytest.approx(1e6 * 0.137 ** 2 / (ETA * 6.6), rel=2e-3)
+def test_deviation_damping_at_zero_load_exceeds_the_papers_3500_bound_by_1_2_percent():
+    # Paper 004 §III: "a damping coefficient of less than 3500 N/(m/s) can be
+    # achieved". The short circuit (R_load = 0) is the largest damping the
+    # generator gives: G²·ke·kt/(η·R_i) = 3542 N·s/m with Table 1 data and the
+    # η calibrated to Table 2, 1.2 % above the paper's bound (documented
+    # deviation, validation report).
+    c0 = 1e6 * 0.137 ** 2 / (ETA * 6.6)
+    c = steady_damping(ID, {"R_load": 0.0}, 0.05)
+    assert c == pytest.approx(c0, rel=2e-3)
+    assert 3500 < c < 3500 * 1.02
+    # c falls as 1/(R_i + R): the bound holds from about 0.08 Ω of load up.
+    assert steady_damping(ID, {"R_load": 0.1}, 0.05) < 3500
 
 
 def core_eigenvalue(R):
@@ -134,9 +143,45 @@ def test_passivity_and_energy_integrals(friction):
 
 
 def test_efficiency_eq_37_at_25_and_20_ohm():
-    # Paper 004: "with 25 Ω for extension and 20 Ω for compression ... around 60 %".
+    # Paper 004 §VI: "with 25 Ω for extension and 20 Ω for compression ... around 60 %".
+    # Bounds from the parameters: the transmission passes η of the power, the
+    # winding R/(R + R_i), and each half cycle works into one load, so the
+    # whole-cycle efficiency lies between η·20/26.6 = 0.604 and
+    # η·25/31.6 = 0.635 (the core inertia returns what it takes; the cable
+    # damper loses a little more). The assertion's floor is the paper's
+    # 0.60 itself, just under the derived 0.604; the model gives 0.62.
     *_, p_elec, p_mech = energy_balance(ID, {"R_load": 25.0, "R_load_compression": 20.0})
-    assert p_elec / p_mech == pytest.approx(0.62, abs=0.01)
+    lower, upper = (ETA * r / (r + MAXON_218010["R_i"]) for r in (20.0, 25.0))
+    assert (lower, upper) == (pytest.approx(0.604, abs=5e-4), pytest.approx(0.635, abs=5e-4))
+    print(f"efficiency {p_elec / p_mech:.4f} (bounds {lower:.4f}-{upper:.4f})")
+    assert 0.60 <= p_elec / p_mech <= upper
+
+
+@pytest.mark.parametrize("R, paper", [(15.0, 1.4), (109.0, 0.5)])
+def test_unreachable_bench_peak_power_follows_from_c_eq_not_the_papers(R, paper):
+    """Paper 004 Fig. 13: peak powers 1.4 W / 0.5 W at 15 / 109 Ω, 15 mm,
+    1 Hz. With ke = kt the load takes R·i² = η·R/(R + R_i)·c·v₁² of the
+    generator's damping c, so the peak follows from c_eq and the peak speed.
+    The model's peak does; the paper's figures would need a c_eq far below
+    the paper's own Table 2 (a fraction of the 738 N·s/m at 25 Ω for both
+    loads) and their ratio 2.8 differs from the generator law's
+    (R/(R + R_i)²)₁₅/(R/(R + R_i)²)₁₀₉ = 3.94 at any speed: not reproducible
+    (validation report)."""
+    amp, f, h = 0.015, 1.0, 1e-4
+    sim = Sim(ID, {"R_load": R})
+    t, out = sine_run(sim, f, h, outputs=("F", "P_elec"), amplitude=amp)
+    sim.free()
+    c, _, _ = fit_cycle(t, out["F"], amp, f, cycles_to_skip=math.ceil(SETTLE * f))
+    v_peak = amp * 2 * math.pi * f
+    share = ETA * R / (R + MAXON_218010["R_i"])
+    peak = out["P_elec"][t > SETTLE].max()
+    print(f"{R} Ohm: peak {peak:.3f} W, from c_eq {c:.1f}: {share * c * v_peak ** 2:.3f} W "
+          f"({peak / (share * c * v_peak ** 2) - 1:+.1e}); the paper's {paper} W needs c_eq {paper / (share * v_peak ** 2):.0f} N·s/m")
+    assert peak == pytest.approx(share * c * v_peak ** 2, rel=1e-5)  # measured -4.0e-6 / -2.7e-6
+    assert paper / (share * v_peak ** 2) < 0.4 * c
+    assert paper / (share * v_peak ** 2) < 0.4 * 738.0
+    law = lambda r: r / (r + MAXON_218010["R_i"]) ** 2
+    assert law(15.0) / law(109.0) == pytest.approx(3.94, abs=0.01) and 1.4 / 0.5 < 3.0
 
 
 def test_friction_switch_adds_eq_33_skate_and_pulley_friction():

@@ -93,7 +93,7 @@ def test_equivalent_mass_from_negative_stiffness():
     m_fit = -K / omega ** 2
     print(f"K = {K:.1f} N/m -> m_eq = {m_fit:.2f} kg (FMU m_eq = {params()['m_eq']:.2f} kg)")
     assert m_fit == pytest.approx(params()["m_eq"], rel=0.01)
-    assert m_fit == pytest.approx(119.0, rel=0.05)  # MODELS.md: ~117 kg reflected rotor + gears + rack
+    assert m_fit == pytest.approx(119.0, rel=0.05)  # ~117 kg reflected rotor + gears + rack (rack_pinion.html)
 
 
 # --- Fig. 10: the force–displacement loop tilts with frequency -------------
@@ -150,6 +150,30 @@ def test_energies_are_the_integrals_of_the_powers(h):
     assert np.all(np.diff(out["E_elec"]) >= 0)
     # x is the integral of the held velocity.
     assert np.allclose(out["x"], np.cumsum(v_in) * h, rtol=0, atol=1e-12)
+
+
+def test_unreachable_total_efficiency_56_percent_at_94_ohm_contradicts_figs_13_and_14():
+    """Paper 001 (abstract, §IV): 56 % total (60 % mechanical) efficiency at
+    94 Ω. Its own bench figures imply ≈ 73 % (≈ 78 %): Fig. 13's damping
+    c = G²·ke·kt/(η_g·(R_i + R)) at 30 and 94 Ω fixes R_i (k_v = 0); with
+    ke = kt the peak load power is R·i² = η_g·R/(R + R_i)·c·v_peak², so
+    Fig. 14's 22 W at 42 Ω and 12 W at 94 Ω fix η_g; the total efficiency of
+    a linear damper over whole cycles is η_g·R/(R + R_i). The model, fitted
+    to Figs. 13–14, gives what they imply, not 56 % (validation report)."""
+    c30, c94 = 5000.0, 1800.0
+    r_i = (c94 * 94.0 - c30 * 30.0) / (c30 - c94)
+    c_of = lambda r: c30 * (r_i + 30.0) / (r_i + r)
+    v_peak = A * 2 * math.pi * FREQ
+    eta_g = np.mean([p / (r / (r + r_i) * c_of(r) * v_peak ** 2) for r, p in ((42.0, 22.0), (94.0, 12.0))])
+    implied = eta_g * 94.0 / (94.0 + r_i)
+    t, out, v_in = sine_run(94.0)
+    sel = whole_cycles(t, FREQ)
+    model = np.mean(out["P_elec"][sel]) / np.mean(out["F"][sel] * v_in[sel])
+    print(f"Figs. 13-14 imply R_i = {r_i:.2f} Ohm, eta_g = {eta_g:.4f}, total {implied:.4f}; FMU {model:.4f}")
+    assert r_i == pytest.approx(6.0, abs=1e-9)
+    assert eta_g == pytest.approx(0.777, abs=0.002) and implied == pytest.approx(0.730, abs=0.002)
+    assert model == pytest.approx(implied, rel=1e-3)  # measured -4e-4
+    assert 0.56 < 0.8 * implied and 0.60 < 0.8 * eta_g  # the paper's figures are > 20 % below
 
 
 # --- step-size study -------------------------------------------------------
