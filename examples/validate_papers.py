@@ -130,11 +130,12 @@ def check_rack_pinion(sec: Section, out: Path, dist):
     s = r.last(2)
     eta = r.efficiency()
     sec.row("total efficiency at 94 Ω [%]", "56", f"{100 * eta:.1f}", pct(eta, 0.56),
-            "not reproducible: the paper's own damping and power figures imply ≈ 73 % (MODELS.md)")
+            "not reproducible: the paper's own damping and power figures (Figs. 13–14) imply ≈ 73 %; "
+            "test_rack_pinion.py::test_unreachable_total_efficiency_56_percent_at_94_ohm_contradicts_figs_13_and_14")
     # Generator power ke·ω·i over absorbed power: the gear train's share.
     mech = float(np.mean(ke * r.extra["omega_gen"][s] * r.extra["I_gen"][s]) / np.mean(r.F[s] * r.v[s]))
     sec.row("mechanical efficiency at 94 Ω [%]", "60", f"{100 * mech:.1f}", pct(mech, 0.60),
-            "not reproducible: implied ≈ 78 % (MODELS.md)")
+            "not reproducible: implied η_g ≈ 78 % (same test)")
     K = r.fit()[1]
     sec.row("equivalent mass from K = −ω² m_eq [kg]", "— (negative-slope loop, Fig. 10)", f"{-K / (np.pi ** 2):.1f}",
             "", f"FMU m_eq = {m_eq:.1f} kg (eq. 15)")
@@ -190,11 +191,14 @@ def check_cable(sec: Section, out: Path, dist):
         sec.row(f"c_eq at {R} Ω [N·s/m]", f"{paper}", f"{c:.0f}", pct(c, paper), "Table 2")
     c0 = bench.sine(m, 0.01, 0.5, 3, 0.0, dist=dist).fit()[0]
     sec.row("c_eq at R_load = 0 [N·s/m]", "< 3500 (§III)", f"{c0:.0f}", pct(c0, 3500),
-            "short circuit: MODELS.md gives ≈ 3540, just above the paper's bound")
+            "short circuit G²·ke·kt/(η·R_i), 1.2 % above the paper's bound (met from ≈ 0.08 Ω of load); "
+            "test_cable.py::test_deviation_damping_at_zero_load_exceeds_the_papers_3500_bound_by_1_2_percent")
     for R, paper in ((15, 1.4), (109, 0.5)):
         p = peak_last(bench.sine(m, 0.015, 1.0, 3, R, dist=dist))
         sec.row(f"peak electrical power at {R} Ω, 15 mm, 1 Hz [W]", f"{paper}", f"{p:.2f}", pct(p, paper),
-                "not reproducible: Table 1 data give ≈ 5.4 / 1.4 W; the prototype's generator must have turned slower")
+                "not reproducible: the FMU's peak is η·R/(R + R_i)·c_eq·v² of its Table 2 damping; the paper's would need "
+                "c_eq ≈ 283 / 74 N·s/m, and its ratio 2.8 is not the generator law's 3.94 at any speed; "
+                "test_cable.py::test_unreachable_bench_peak_power_follows_from_c_eq_not_the_papers")
     r = bench.sine(m, 0.01, 1.0, 3, 25.0, start={"R_load_compression": 20.0}, dist=dist)
     eta = r.efficiency()
     sec.row("efficiency, 25 Ω ext / 20 Ω comp [%]", "≈ 60", f"{100 * eta:.1f}", pct(eta, 0.60), "§VI, eq. (37)")
@@ -223,7 +227,8 @@ def check_hydraulic(sec: Section, out: Path, dist):
         sec.row(f"extension peak force, {f} Hz, {R} Ω [N]", f"{paper}", f"{fmax:.0f}", pct(fmax, paper), "Fig. 4")
     comp = -float(np.min(runs[(0.23, 10)].F[runs[(0.23, 10)].last(1)]))
     sec.row("compression peak force, 0.23 Hz, 10 Ω [N]", "< 1000", f"{comp:.0f}", pct(comp, 1000),
-            "not reproducible with the same set (MODELS.md: 1.05 kN)")
+            "not reproducible: A_r·P_t plus the valve-1 drop alone exceed 1 kN; "
+            "test_hydraulic.py::test_deviation_compression_peak_at_023_hz_is_above_1_kn_by_the_static_bound")
     r = bench.sine(m, 0.05, 1.655, 4, 53, dist=dist)
     s = r.last(1)
     for q, val, paper in (("extension peak force [N]", np.max(r.F[s]), 6972), ("compression peak force [N]", -np.min(r.F[s]), 2768),
@@ -280,7 +285,9 @@ def check_pneumatic(sec: Section, out: Path, dist):
     s = r.t > r.t[-1] - 5
     c = float(np.mean(r.F[s] * r.v[s]) / np.mean(r.v[s] ** 2))
     sec.row("equivalent damping [N·s/m]", "3273 (quasi-static)", f"{c:.0f}", pct(c, 3273),
-            "not reproducible: the paper assumes full receiver pressure over the whole stroke")
+            "not reproducible: the paper's figure is A₁·4.2 barg/0.4 m/s, full receiver pressure over the whole stroke; "
+            "the FMU's chambers deliver over part of it only; "
+            "test_pneumatic.py::test_unreachable_damping_3273_assumes_full_pressure_over_the_whole_stroke")
     pm = float(np.mean(r.F[s] * r.v[s]))
     sec.row("absorbed power [W]", "523.6 (quasi-static)", f"{pm:.1f}", pct(pm, 523.6), "same assumption")
     sec.notes.append("Where the receiver stays below 4.2 barg at a mean |v| of 0.4 m/s: the delivered free air is bounded "

@@ -1,6 +1,7 @@
 """The examples under examples/, run with small arguments: outputs exist and
 hold sane values (finite, passive), the road generator meets ISO 8608, and
 the co-simulation master reproduces a linear reference."""
+import re
 import sys
 from pathlib import Path
 
@@ -169,6 +170,12 @@ def test_validation_report_lists_every_fmu(tmp_path):
     if "RackPinionEHSA" in PRESENT:
         row = next(l for l in text.splitlines() if l.startswith("| equivalent damping at 30 Ω"))
         assert abs(float(row.split("|")[4].strip(" %"))) < 2.0   # 5000 N·s/m, paper 001 Fig. 13
+    # Each figure the model cannot reach names the test that asserts why, and that test exists.
+    tests = Path(__file__).parent
+    for row in (l for l in text.splitlines() if l.startswith("|") and "not reproducible" in l):
+        assert "::test_" in row or "(same test)" in row, row
+    for file, name in re.findall(r"(test_\w+\.py)::(test_\w+)", text):
+        assert f"def {name}(" in (tests / file).read_text(), (file, name)
 
 
 @pytest.mark.skipif(not {"BallScrewEHSA", "CableEHSA"} <= set(PRESENT), reason="BallScrewEHSA/CableEHSA not built")

@@ -5,7 +5,9 @@ import json
 import math
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
+from xml.etree import ElementTree
 
 import numpy as np
 import pytest
@@ -35,12 +37,35 @@ TESTED_FLAGS = {
 }
 
 
+def runs_on(test: str, identifier: str) -> bool:
+    """Whether `test` is a test function of this module that pytest runs on
+    `identifier`: parametrized over identifier with it among the values, and
+    not marked skip or xfail."""
+    fn = globals().get(test)
+    if not (callable(fn) and test.startswith("test_")):
+        return False
+    marks = getattr(fn, "pytestmark", [])
+    if any(m.name in ("skip", "skipif", "xfail") for m in marks):
+        return False
+    return any(m.name == "parametrize" and "identifier" in m.args[0].split(",") and identifier in m.args[1]
+               for m in marks)
+
+
 @pytest.mark.parametrize("fmu", FMUS, ids=IDS)
 def test_capability_flags_are_exactly_the_tested_ones(fmu):
-    cs = read_model_description(str(fmu)).coSimulation
+    # Read the XML itself (not fmpy's view of it): every capability attribute
+    # the CoSimulation element sets must be one this file tests.
+    with zipfile.ZipFile(fmu) as z:
+        cs = ElementTree.fromstring(z.read("modelDescription.xml")).find("CoSimulation")
+    declared = {k: v for k, v in cs.attrib.items() if k != "modelIdentifier"}
+    assert set(declared) <= set(TESTED_FLAGS), f"untested capability attributes: {set(declared) - set(TESTED_FLAGS)}"
+    parsed = read_model_description(str(fmu)).coSimulation
     for flag, (value, test) in TESTED_FLAGS.items():
-        assert getattr(cs, flag) == value, flag
-        assert test in globals(), f"{flag}: no test {test}"
+        default = 0 if isinstance(value, int) and not isinstance(value, bool) else "false"
+        raw = declared.get(flag, str(default))
+        assert (int(raw) if not isinstance(value, bool) else raw == "true") == value, (flag, raw)
+        assert getattr(parsed, flag) == value, flag
+        assert runs_on(test, fmu.stem), f"{flag}: {test} is not a test that runs on {fmu.stem}"
 
 
 def drive(sim, k0, n, derivatives=False, outputs=("F", "P_elec")):
