@@ -26,6 +26,10 @@ OUTPUT:
     dist/aarch64-linux/<id>.fmu   aarch64 Linux binary under binaries/linux64
                                   (FMI 2.0 has no aarch64 folder)
 
+Every other .fmu in these two folders is removed (one line each says so),
+so they hold only this run's archives. dist/build-manifest.txt lists the
+SHA-256 of every binary packaged (tests/fmu_binaries.rs checks it).
+
 OPTIONS:
     --out DIR        folder for the .fmu files (default: dist)
     --host-only      build only for this machine's platform
@@ -126,7 +130,7 @@ fn build_all(args: &Args) -> Result<Vec<(&'static Platform, Binary)>, String> {
         };
         let library = build(p, &tc)?;
         println!("build-fmu: built {} ({}, {})", p.name, p.triple, tc.describe());
-        built.push((p, Binary { folder: p.fmi2_folder(), suffix: p.suffix(), library }));
+        built.push((p, Binary { platform: p.name, folder: p.fmi2_folder(), suffix: p.suffix(), library }));
     }
     Ok(built)
 }
@@ -148,26 +152,74 @@ fn archive_dir(out: &Path, archive: Archive) -> PathBuf {
 }
 
 fn run(args: Args) -> Result<(), String> {
+    // Hashed before the builds: a source edited while they run leaves the
+    // manifest naming the older sources, so the test reports the FMUs stale.
+    let sources = package::sources_sha256(&workspace_root())?;
     let built = build_all(&args)?;
+    // A manifest of an earlier run would vouch for archives this run may not finish.
+    let manifest = args.out.join(package::MANIFEST);
+    if manifest.exists() {
+        std::fs::remove_file(&manifest).map_err(|e| format!("cannot remove {}: {e}", manifest.display()))?;
+    }
+    let mut packaged = Vec::new();
     let archives = [Archive::Main].into_iter().chain(PLATFORMS.iter().map(|p| p.archive).filter(|a| *a != Archive::Main));
     for archive in archives {
         let (platforms, binaries): (Vec<&Platform>, Vec<&Binary>) =
             built.iter().filter(|(p, _)| p.archive == archive).map(|(p, b)| (*p, b)).unzip();
         let dir = archive_dir(&args.out, archive);
-        for entry in &args.types {
-            let stale = dir.join(format!("{}.fmu", entry.identifier));
-            if binaries.is_empty() {
-                // An archive of an earlier run would be tested as if just built.
-                if stale.exists() {
-                    std::fs::remove_file(&stale).map_err(|e| format!("cannot remove {}: {e}", stale.display()))?;
-                    println!("removed {} (its platform was not built)", stale.display());
-                }
-                continue;
+        let mut written = Vec::new();
+        if !binaries.is_empty() {
+            for entry in &args.types {
+                let (path, members) = package::write_fmu(entry, &binaries, &dir)?;
+                let held: Vec<_> = platforms.iter().map(|p| describe(p)).collect();
+                println!("wrote {} ({})", path.display(), held.join(" + "));
+                written.push(entry.identifier);
+                packaged.extend(members);
             }
-            let path = package::write_fmu(entry, &binaries, &dir)?;
-            let held: Vec<_> = platforms.iter().map(|p| describe(p)).collect();
-            println!("wrote {} ({})", path.display(), held.join(" + "));
         }
+        remove_unbuilt(&dir, &written, !binaries.is_empty())?;
+    }
+    std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+    std::fs::write(&manifest, package::manifest(&args.out, &sources, &packaged))
+        .map_err(|e| format!("cannot write {}: {e}", manifest.display()))?;
+    println!("wrote {} (SHA-256 of the {} binaries packaged)", manifest.display(), packaged.len());
+    Ok(())
+}
+
+/// Remove every `*.fmu` directly in `dir` (not below it) that this run did
+/// not write: an archive of an earlier run (an old model, a type not asked
+/// for this time, a platform not built) would be tested as if just built.
+/// Nothing else in `dir` is touched, whatever folder `--out` names.
+fn remove_unbuilt(dir: &Path, written: &[&str], platform_built: bool) -> Result<(), String> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(entries) => entries,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(format!("cannot read {}: {e}", dir.display())),
+    };
+    let mut stale = Vec::new();
+    for entry in entries {
+        let entry = entry.map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
+        let path = entry.path();
+        let is_dir = entry.file_type().map_err(|e| format!("cannot stat {}: {e}", path.display()))?.is_dir();
+        if is_dir || path.extension().and_then(|e| e.to_str()) != Some("fmu") {
+            continue;
+        }
+        let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        if !written.contains(&stem.as_str()) {
+            stale.push((path, stem));
+        }
+    }
+    stale.sort();
+    for (path, stem) in stale {
+        let why = if registry::by_identifier(&stem).is_none() {
+            "no such absorber type"
+        } else if !platform_built {
+            "its platform was not built"
+        } else {
+            "not asked for this run"
+        };
+        std::fs::remove_file(&path).map_err(|e| format!("cannot remove {}: {e}", path.display()))?;
+        println!("removed {} ({why})", path.display());
     }
     Ok(())
 }
@@ -190,5 +242,29 @@ fn main() -> ExitCode {
             eprintln!("build-fmu: {e}\n\n{HELP}");
             ExitCode::from(2)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_fmu_files_this_run_did_not_write_are_removed() {
+        let dir = std::env::temp_dir().join(format!("build-fmu-clean-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("Kept.fmu")).unwrap(); // a folder, not an archive
+        std::fs::create_dir_all(dir.join("sub")).unwrap();
+        let files = ["HydraulicEHSA.fmu", "OldModel.fmu", "CableEHSA.fmu", "notes.txt", "HydraulicEHSA.fmu.bak", "sub/Deep.fmu"];
+        for f in files {
+            std::fs::write(dir.join(f), b"x").unwrap();
+        }
+        remove_unbuilt(&dir, &["HydraulicEHSA"], true).unwrap();
+        let left = |f: &str| dir.join(f).exists();
+        assert!(left("HydraulicEHSA.fmu") && left("notes.txt") && left("HydraulicEHSA.fmu.bak"));
+        assert!(left("Kept.fmu") && left("sub/Deep.fmu"), "folders and what is below them are left alone");
+        assert!(!left("OldModel.fmu") && !left("CableEHSA.fmu"));
+        remove_unbuilt(&dir.join("missing"), &[], false).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
