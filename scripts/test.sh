@@ -8,6 +8,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# It always runs everything: an argument that narrowed the run (a pytest -k,
+# say) would still end in success. README "Tests" shows how to run a part.
+if [ $# -ne 0 ]; then
+  echo "scripts/test.sh takes no arguments (got: $*); to run a part, see README \"Tests\"" >&2
+  exit 2
+fi
+
 # The cross toolchains (mingw, wine, qemu, aarch64 gcc, Debian's Rust with
 # std sources) and libclang, which fmi-sys's bindgen needs for the Rust
 # tests (a dev-dependency: the FMU build itself does not need it).
@@ -37,7 +44,8 @@ echo "== pytest"
 # with this set, test_libcosim.py fails rather than skips if they are missing.
 TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | .venv/bin/python -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
 export EHSA_IMPORTER_RUNS="$TARGET_DIR/tmp/importer-runs"
-.venv/bin/python -m pytest -q tests/python "$@"
+# Every test is expected to run here: a skipped one fails the run (conftest.py).
+EHSA_NO_SKIPS=1 .venv/bin/python -m pytest -q tests/python
 
 echo "== valgrind memcheck (scripts/valgrind.sh)"
 bash scripts/valgrind.sh

@@ -1,4 +1,31 @@
+import os
 import sys
 from pathlib import Path
 
+import pytest
+
 sys.path.insert(0, str(Path(__file__).parent))
+
+# The test command (scripts/test.sh) sets EHSA_NO_SKIPS=1: there every test
+# is expected to run, so a skipped (or xfailed) test fails the run, listed
+# with its reason. Run directly, pytest skips as usual (a missing FMU, say).
+NO_SKIPS = os.environ.get("EHSA_NO_SKIPS") == "1"
+_skipped: list[tuple[str, str]] = []
+
+
+def pytest_runtest_logreport(report):
+    if report.skipped:
+        reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else str(getattr(report, "wasxfail", ""))
+        _skipped.append((report.nodeid, reason))
+
+
+def pytest_sessionfinish(session, exitstatus):
+    if NO_SKIPS and _skipped and session.exitstatus == pytest.ExitCode.OK:
+        session.exitstatus = pytest.ExitCode.TESTS_FAILED
+
+
+def pytest_terminal_summary(terminalreporter):
+    if NO_SKIPS and _skipped:
+        terminalreporter.section("skipped, but expected to run (EHSA_NO_SKIPS=1)", red=True)
+        for nodeid, reason in _skipped:
+            terminalreporter.line(f"{nodeid}: {reason}")

@@ -183,11 +183,13 @@ def test_vehicle_study_small(tmp_path):
             assert cell["P_direct_W"] == pytest.approx(cell["P_scaled_W"], rel=0.01)
 
 
-@pytest.mark.skipif({"BallScrewEHSA", "CableEHSA"} <= set(PRESENT), reason="both built")
-def test_vehicle_study_says_not_built(tmp_path):
+def test_vehicle_study_says_not_built(tmp_path, monkeypatch):
+    """Run as if no FMU were built (whatever dist/ holds), so it never skips."""
     import vehicle_study
+    monkeypatch.setattr(cosim, "available", lambda dist=None: [])
     assert vehicle_study.main(["--out", str(tmp_path)]) is None
-    assert "not built" in (tmp_path / "vehicle_study.md").read_text()
+    text = (tmp_path / "vehicle_study.md").read_text()
+    assert "BallScrewEHSA" in text and "CableEHSA" in text and "not built" in text, text
 
 
 @pytest.mark.parametrize("absorber", PRESENT)
