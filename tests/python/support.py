@@ -29,6 +29,27 @@ def fmu_path(identifier: str) -> Path:
     return path
 
 
+class FMU2StatusSlave(FMU2Slave):
+    """fmpy's FMU2Slave that also hands the status of each FMI call to
+    `status_of` (fmpy raises FMICallException above fmi2Warning and returns
+    nothing from its own methods, so a warning would look like fmi2OK).
+    The name must start with "FMU2": fmpy picks the fmi2 functions by it."""
+
+    recording: list[list[int]] = []
+
+    def _call(self, fname, *args):
+        try:
+            res = super()._call(fname, *args)
+        except FMICallException as e:
+            for statuses in FMU2StatusSlave.recording:
+                statuses.append(e.status)
+            raise
+        if self._functions[fname].restype == ctypes.c_int:
+            for statuses in FMU2StatusSlave.recording:
+                statuses.append(res)
+        return res
+
+
 class Sim:
     """One FMU instance, started and initialised, with recorded log messages."""
 
@@ -42,8 +63,8 @@ class Sim:
         self.var = {v.name: v for v in self.md.modelVariables}
         self.recorder = Recorder(environment)
         self.messages = self.recorder.messages
-        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzipdir,
-                               modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=instance_name)
+        self.slave = FMU2StatusSlave(guid=self.md.guid, unzipDirectory=self.unzipdir,
+                                     modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=instance_name)
         self.slave.instantiate(loggingOn=logging_on, callbacks=self.recorder.callbacks)
         self.time = start_time
         if initialize:
@@ -160,8 +181,8 @@ class Library:
 
     def __init__(self, identifier: str):
         self.unzipdir, self.md = unpacked(identifier)
-        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.unzipdir,
-                               modelIdentifier=self.md.coSimulation.modelIdentifier)
+        self.slave = FMU2StatusSlave(guid=self.md.guid, unzipDirectory=self.unzipdir,
+                                     modelIdentifier=self.md.coSimulation.modelIdentifier)
         self.dll = self.slave.dll
 
     def instantiate(self, recorder: Recorder | None, guid: bytes | None = b"", fmu_type: int = fmi2CoSimulation,
@@ -186,13 +207,21 @@ def raw(sim: "Sim", fname: str, *args) -> int:
 
 
 def status_of(call) -> int:
-    """Status of an fmpy call: 0 if it returned (fmi2OK or fmi2Warning),
-    else the code fmpy raised on."""
+    """The worst status of the FMI calls `call` makes through an
+    `FMU2StatusSlave` (`Sim.slave`, `Library.slave`): the code fmpy raised
+    on, else the largest returned, so fmi2Warning is told from fmi2OK. fmpy
+    itself raises only above fmi2Warning and drops the status of a call that
+    returns."""
+    statuses: list[int] = []
+    FMU2StatusSlave.recording.append(statuses)
     try:
         call()
     except FMICallException as e:
         return e.status
-    return 0
+    finally:
+        FMU2StatusSlave.recording.pop()  # nested calls: last in, first out
+    assert statuses, "status_of: the call made no FMI call through an FMU2StatusSlave"
+    return max(statuses)
 
 
 def printf_text(raw_message: bytes) -> str:

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from fmpy.fmi2 import FMU2Slave, fmi2DoStepStatus, fmi2LastSuccessfulTime, fmi2ModelExchange
 
-from support import DIST, Library, Recorder, Sim, printf_text, raw, status_of, unpacked
+from support import DIST, FMI2_STATUS, Library, Recorder, Sim, printf_text, raw, status_of, unpacked
 
 FMUS = sorted(p.stem for p in DIST.glob("*.fmu"))
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
@@ -146,8 +146,7 @@ def test_misuse_is_refused_and_reset_recovers(fmu, case):
 def test_fixed_parameter_refused_while_stepping(fmu):
     sim = running(fmu)
     name = first_fixed_parameter(sim.md)
-    if name is None:
-        pytest.skip("no fixed parameter")
+    assert name is not None, "every absorber has fixed parameters"
     assert_refused(sim, lambda: _set(name, 1.0)(sim), f"'{name}'", "step complete")
     assert_reset_restores(sim)
 
@@ -205,6 +204,49 @@ def test_free_in_error_state(fmu):
     sim = running(fmu)
     assert_refused(sim, lambda: sim.slave.setReal([sim.vr["v"]], [float("nan")]), "v")
     sim.slave.freeInstance()  # allowed in the error state, without a reset
+
+
+RECOVERABLE = ["v_nan", "set_output_F", "time_ahead", "step_after_terminate"]
+
+
+@pytest.mark.parametrize("case", RECOVERABLE)
+def test_set_fmu_state_recovers_from_the_error_state(fmu, case):
+    """FMI 2.0 (fmi2Error): the simulation can be restarted from an FMU state
+    got before the error with fmi2SetFMUstate. The README's state is a copy
+    of model, clock and state machine: the restored instance is back in
+    step complete and runs on bit for bit as one that never failed."""
+    call, fragments = MISUSE[case]
+    sim, twin = running(fmu), running(fmu)
+    state = sim.slave.getFMUstate()
+    assert_refused(sim, lambda: call(sim), *fragments)
+    assert status_of(lambda: sim.slave.doStep(sim.time, H)) == ERROR  # in the error state
+    assert status_of(lambda: sim.slave.setFMUstate(state)) == OK
+    assert np.array_equal(drive(sim), drive(twin))
+    # An error state saved is an error state restored: the state machine is
+    # part of it. (Every restore is to the current communication point, as
+    # the steps' noSetFMUStatePriorToCurrentPoint promised.)
+    good = sim.slave.getFMUstate()
+    assert_refused(sim, lambda: call(sim), *fragments)
+    in_error = sim.slave.getFMUstate()
+    sim.slave.setFMUstate(good)
+    assert status_of(lambda: sim.slave.setFMUstate(in_error)) == OK
+    assert status_of(lambda: sim.slave.doStep(sim.time, H)) == ERROR
+    for s in (state, good, in_error):
+        sim.slave.freeFMUstate(s)
+    twin.free()
+    sim.slave.freeInstance()  # fmi2Terminate is refused in the error state
+
+
+def test_a_refused_set_fmu_state_leaves_the_error_state_as_it_is(fmu):
+    """fmi2SetFMUstate with a NULL state is refused and changes nothing: the
+    instance stays in the error state, and fmi2Reset still recovers it."""
+    sim = running(fmu)
+    assert_refused(sim, lambda: _set("v", float("nan"))(sim), "v = NaN")
+    before = len(sim.messages)
+    assert raw(sim, "fmi2SetFMUstate", None) == ERROR
+    assert any(s == ERROR and "fmi2SetFMUstate" in m and "NULL" in m for s, _, m in sim.messages[before:]), sim.messages[before:]
+    assert status_of(lambda: sim.slave.doStep(sim.time, H)) == ERROR
+    assert_reset_restores(sim)
 
 
 # --- instantiation ---------------------------------------------------------
@@ -308,11 +350,16 @@ def test_extreme_allowed_inputs_stay_finite(fmu, v_name):
     for h in (1e-3, 1e-12, 1.0, 100.0, 1e-3):
         status = raw(sim, "fmi2SetReal", (ctypes.c_uint * 1)(sim.vr["v"]), 1, (ctypes.c_double * 1)(v_limit))
         assert status == OK
+        before = len(sim.messages)
         status = raw(sim, "fmi2DoStep", sim.time, h, 1)
-        assert status in (OK, WARNING, DISCARD), status
+        # Legal inputs: the step is done. A warning (an end stop, say) is
+        # allowed only with the message that explains it; fmi2Discard is not.
+        new = sim.messages[before:]
+        if status == WARNING:
+            assert any(s == WARNING for s, _, _ in new), new
+        else:
+            assert status == OK, (h, FMI2_STATUS[status], new)
         assert_outputs_finite(sim)
-        if status == DISCARD:
-            break
         sim.time += h
     check_messages(sim.recorder, sim.md)
     F, v_out, P_mech = sim.get("F", "v", "P_mech")
@@ -366,6 +413,18 @@ def test_unknown_log_category_warns(fmu):
     assert len(new) == 1 and new[0][:2] == (WARNING, "logStatusWarning") and "logNoSuchCategory" in new[0][2], new
     drive(sim, 5)  # a warning leaves the instance usable
     sim.free()
+
+
+def test_status_of_tells_warning_from_ok(fmu):
+    """fmpy raises only above fmi2Warning: support.status_of still sees the
+    warning of a call that returned, and OK where there was none."""
+    sim = running(fmu)
+    assert status_of(lambda: sim.slave.setDebugLogging(True, ["logStatusWarning"])) == OK
+    assert status_of(lambda: sim.slave.setDebugLogging(True, ["logStatusWarning", "logNoSuchCategory"])) == WARNING
+    assert status_of(lambda: sim.slave.setRealInputDerivatives([sim.vr["R_load"]], [1], [0.0])) == WARNING
+    assert status_of(lambda: sim.step(H, v=0.01)) == OK
+    assert status_of(lambda: sim.slave.setReal([sim.vr["F"]], [1.0])) == ERROR
+    sim.slave.freeInstance()  # fmi2Terminate is refused in the error state
 
 
 def test_literal_percent_reaches_host_intact(fmu):
