@@ -1,0 +1,83 @@
+//! Two refusals no other test reaches: a fixed Boolean parameter set after
+//! initialisation (every model that has one), and a step whose model
+//! produces a non-finite value (a test absorber that does so on demand).
+
+mod common;
+
+use ehsa::fmi::exports::*;
+use ehsa::fmi::instance::Instance;
+use ehsa::fmi::logger::Logger;
+use ehsa::fmi::types::*;
+use ehsa::model::{Absorber, Io, Notify, StepFailure, Var};
+use ehsa::registry::{self, ModelEntry, MODELS};
+use model_description::{Causality, Kind, Variability};
+
+use common::Host;
+
+#[test]
+fn a_fixed_boolean_parameter_is_refused_after_initialisation() {
+    let mut refused = 0;
+    for entry in MODELS {
+        for (vr, var) in (entry.variables)().iter().enumerate() {
+            let fixed = var.causality == Causality::Parameter && var.variability == Variability::Fixed;
+            if !(fixed && matches!(var.kind, Kind::Boolean { .. })) {
+                continue;
+            }
+            let h = Host::started(entry, "bool");
+            let (vr, on) = (vr as u32, fmi2True);
+            assert_eq!(unsafe { fmi2SetBoolean(h.c, &vr, 1, &on) }, 3, "{} {}", entry.identifier, var.name);
+            let log = h.messages();
+            assert!(log.iter().any(|(s, m)| *s == 3 && m.contains(var.name)), "{} {}: {log:?}", entry.identifier, var.name);
+            refused += 1;
+        }
+    }
+    // friction_on (ball-screw, cable), start_charged (pneumatic), ...
+    assert!(refused >= 3, "only {refused} fixed Boolean parameters found");
+}
+
+/// Gives F = NaN in any step driven faster than 1 m/s.
+#[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
+struct NanAbove;
+
+impl Absorber for NanAbove {
+    const IDENTIFIER: &'static str = "NanAbove";
+    const DESCRIPTION: &'static str = "test absorber";
+    const VARIABLES: &'static [Var<Self>] = &[];
+    const DOC: &'static str = "";
+
+    fn initialize(&mut self, _io: &mut Io) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn step(&mut self, _h: f64, io: &mut Io, _notify: &mut dyn Notify) -> Result<(), StepFailure> {
+        io.f = if io.v > 1.0 { f64::NAN } else { io.v };
+        Ok(())
+    }
+}
+
+static NAN_ENTRY: ModelEntry = registry::entry::<NanAbove>();
+
+#[test]
+fn a_step_that_produces_a_non_finite_value_is_not_ok_and_never_reaches_the_host() {
+    let inst = Instance::new(&NAN_ENTRY, Logger::new(None, std::ptr::null_mut(), "t", true));
+    let c = Box::into_raw(Box::new(inst)) as fmi2Component;
+    let (v, f) = (0u32, 3u32);
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
+        assert_eq!(fmi2EnterInitializationMode(c), 0);
+        assert_eq!(fmi2ExitInitializationMode(c), 0);
+        assert_eq!(fmi2SetReal(c, &v, 1, &0.5), 0);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 0), 0);
+        let mut out = 0.0;
+        assert_eq!(fmi2GetReal(c, &f, 1, &mut out), 0);
+        assert_eq!(out, 0.5);
+
+        assert_eq!(fmi2SetReal(c, &v, 1, &2.0), 0);
+        let status = fmi2DoStep(c, 0.1, 0.1, 0);
+        assert!(status == 2 || status == 3, "a NaN force must not step with status {status}");
+        out = 0.0;
+        let read = fmi2GetReal(c, &f, 1, &mut out);
+        assert!(read != 0 || out.is_finite(), "fmi2GetReal gave F = {out} with fmi2OK");
+        fmi2FreeInstance(c);
+    }
+}
