@@ -189,8 +189,9 @@ fn every_truncation_and_every_flipped_payload_byte_is_refused() {
 
 #[test]
 fn a_state_of_another_model_is_refused_by_set_fmu_state() {
-    // With one model this needs a second entry: any two distinct entries.
-    let [a, b, ..] = MODELS else { return eprintln!("only one model: cross-model SetFMUstate not testable yet") };
+    // Any two distinct entries; the library has five models, so a shorter
+    // registry is a failure, not a reason to skip.
+    let [a, b, ..] = MODELS else { panic!("{} model(s) registered: this test needs two", MODELS.len()) };
     let (ha, hb) = (Host::started(a, "a"), Host::started(b, "b"));
     let s = ha.get_state();
     assert_eq!(unsafe { fmi2SetFMUstate(hb.c, s) }, 3);
@@ -204,7 +205,7 @@ fn a_state_of_another_model_is_refused_by_set_fmu_state() {
 fn a_state_whose_model_is_not_of_its_entry_is_refused() {
     // The per-step calls are compiled per model type and trust the
     // instance's model to be of its entry's type: SetFMUstate must keep it so.
-    let [a, b, ..] = MODELS else { return eprintln!("only one model: not testable yet") };
+    let [a, b, ..] = MODELS else { panic!("{} model(s) registered: this test needs two", MODELS.len()) };
     let host = Host::started(a, "a");
     let forged = Snapshot::new(a, State::StepComplete, Clock::default(), (b.create)());
     let mut s = Box::into_raw(Box::new(forged)) as fmi2FMUstate;

@@ -1,12 +1,34 @@
-//! Seeded random-sequence fuzzing of the C ABI against every model: random
-//! calls in random order with random arguments (NULL arrays, unknown value
-//! references, NaN/inf/huge values, wrong states, random and mutated bytes
-//! for fmi2DeSerializeFMUstate, states of other instances and models).
+//! Seeded random-sequence fuzzing of the C ABI against every model, with an
+//! oracle. Most calls are legal ones (chosen among the calls the state table
+//! allows in the instance's state, with valid arguments) so that runs go
+//! deep: thousands of steps, with FMU states saved, serialized and restored
+//! in between. The rest are wild: any call in any state with random
+//! arguments (NULL arrays, unknown value references, NaN/inf/huge values,
+//! random and mutated bytes for fmi2DeSerializeFMUstate, states of other
+//! instances and models, bad instantiations).
 //!
-//! Invariants after every call: a valid fmi2Status; every fmi2Error or
-//! fmi2Fatal comes with a logger message; no panic reached the guard; every
-//! Real read with fmi2OK is finite. Bounded run: EHSA_FUZZ_CALLS (default
-//! 100 000) calls from seed EHSA_FUZZ_SEED (default 1).
+//! The oracle mirrors each instance from the calls alone: its state in the
+//! FMI 2.0 co-simulation state table (`common/table.rs`, the table
+//! state_table.rs walks), its clock, and what makes a call fail. Every
+//! call's status is checked against it:
+//! - a call the table forbids is refused: fmi2Error with a message naming
+//!   the call and the state;
+//! - an allowed call returns fmi2OK, or the status documented for it
+//!   (fmi2Warning for ignored log categories and input derivatives and for
+//!   model events in a step, fmi2Discard for a step done only partly and for
+//!   status kinds that are not available), or fmi2Error for a reason the
+//!   generator states (an invalid argument it knows it produced, or a model
+//!   it drove out of its range); any other status fails the test;
+//! - fmi2Fatal never happens; a bad fmi2Instantiate returns NULL, a good one
+//!   an instance;
+//! - every Error has a message, and every Warning and Discard one where its
+//!   log category is on; no call logs a status worse than it returns;
+//! - the instance's state after the call is the mirrored one; every Real
+//!   read with fmi2OK is finite; no panic reached the guard.
+//!
+//! Bounded run: EHSA_FUZZ_CALLS (default 100 000) calls from seed
+//! EHSA_FUZZ_SEED (default 1); a value that is not a number fails the test.
+//! With --nocapture the run prints its status counts and depth.
 // Host-side code: std's math is fine here (clippy.toml's rule is for the FMU
 // code in src/, which must give the same bits on every platform).
 #![allow(clippy::disallowed_methods)]
@@ -15,10 +37,26 @@ mod common;
 
 use std::ffi::CString;
 
+use common::table::{refusal, Table};
 use common::Host;
 use ehsa::fmi::exports::*;
+use ehsa::fmi::instance::Instance;
+use ehsa::fmi::state::State;
 use ehsa::fmi::types::*;
 use ehsa::registry::{ModelEntry, MODELS};
+use model_description::{Causality, Initial, Kind, Variability, Variable};
+
+const OK: u32 = Status::Ok as u32;
+const WARNING: u32 = Status::Warning as u32;
+const DISCARD: u32 = Status::Discard as u32;
+const ERROR: u32 = Status::Error as u32;
+const FATAL: u32 = Status::Fatal as u32;
+
+/// Logger categories, in the order of the FMU's LOG_CATEGORIES.
+const CATEGORIES: [&str; 5] = ["logEvents", "logStatusWarning", "logStatusDiscard", "logStatusError", "logStatusFatal"];
+const EVENTS: usize = 0;
+const STATUS_WARNING: usize = 1;
+const STATUS_DISCARD: usize = 2;
 
 struct Rng(u64);
 
@@ -34,15 +72,21 @@ impl Rng {
     fn below(&mut self, n: usize) -> usize {
         (self.next() % n as u64) as usize
     }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
     fn chance(&mut self, p: f64) -> bool {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64 > 1.0 - p
+        self.unit() > 1.0 - p
+    }
+    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
     }
     fn real(&mut self) -> f64 {
         const SPECIAL: [f64; 12] = [0.0, -0.0, 1.0, -1.0, 1e-300, 1e300, f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 30.0, 0.1, 1e-3];
         match self.below(4) {
             0 => SPECIAL[self.below(SPECIAL.len())],
             1 => f64::from_bits(self.next()),
-            _ => ((self.next() >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 10f64.powi(self.below(8) as i32 - 3),
+            _ => (self.unit() - 0.5) * 10f64.powi(self.below(8) as i32 - 3),
         }
     }
     fn step_size(&mut self) -> f64 {
@@ -50,26 +94,319 @@ impl Rng {
     }
 }
 
+/// The standard's rule for which variables may be set (§4.2.4, the notes on
+/// the state table): inputs always; before initialisation ends, variables
+/// with an exact or approx start value; between steps (`running`), tunable
+/// parameters. Never a constant or a computed variable.
+fn settable(v: &Variable, running: bool) -> bool {
+    let writable = matches!(v.causality, Causality::Parameter | Causality::Input) && v.variability != Variability::Constant;
+    let now = if running {
+        v.causality == Causality::Input || v.variability == Variability::Tunable
+    } else {
+        v.causality == Causality::Input || matches!(v.initial, Some(Initial::Exact | Initial::Approx))
+    };
+    writable && now
+}
+
+fn reals(v: &Vars) -> &Vec<u32> {
+    &v.reals
+}
+fn integers(v: &Vars) -> &Vec<u32> {
+    &v.integers
+}
+fn booleans(v: &Vars) -> &Vec<u32> {
+    &v.booleans
+}
+fn strings(v: &Vars) -> &Vec<u32> {
+    &v.strings
+}
+fn inputs(v: &Vars) -> &Vec<u32> {
+    &v.inputs
+}
+fn outputs(v: &Vars) -> &Vec<u32> {
+    &v.outputs
+}
+
+fn is_real(v: &Variable) -> bool {
+    matches!(v.kind, Kind::Real { .. })
+}
+
+/// What the oracle knows of one instance (and of each FMU state taken of
+/// it: a state restores all of it).
+#[derive(Clone, Copy, Debug)]
+struct Mirror {
+    state: State,
+    start: f64,
+    stop: Option<f64>,
+    /// The current communication point.
+    time: f64,
+    /// The model's last initialisation succeeded (derivatives need it);
+    /// None: not known (a call that fails for two reasons at once).
+    ready: Option<bool>,
+    /// A parameter was set since the last reset: the parameter set may be
+    /// invalid, so initialisation may be refused and steps may fail.
+    dirty: bool,
+    /// An initialisation failed or a step was discarded: values may be non-finite.
+    tainted: bool,
+    /// Inputs (or an input derivative) outside the ranges of the legal
+    /// generator were set: the model may be driven out of its range.
+    wild: bool,
+    /// Size of the last step (1 ms before the first, as the FMU assumes):
+    /// derivatives probe with steps of this size.
+    last_h: f64,
+}
+
+impl Mirror {
+    fn instantiated() -> Mirror {
+        Mirror { state: State::Instantiated, start: 0.0, stop: None, time: 0.0, ready: Some(false), dirty: false, tainted: false, wild: false, last_h: 1e-3 }
+    }
+
+    fn started() -> Mirror {
+        Mirror { state: State::StepComplete, ready: Some(true), ..Mirror::instantiated() }
+    }
+
+    /// After a call in initialization mode that initialises the model
+    /// first (fmi2GetReal, fmi2GetDirectionalDerivative) and returned `s`:
+    /// without parameters set, the initialisation succeeded whatever the
+    /// call did next; with them, an Error may be either's.
+    fn initialized_by(&mut self, s: u32) {
+        if s == OK || !self.dirty {
+            (self.ready, self.tainted, self.last_h) = (Some(true), false, 1e-3);
+        } else {
+            (self.ready, self.tainted) = (None, true);
+        }
+    }
+
+    /// Why a model-dependent computation (a trial or probe step, an
+    /// overflow) may fail in this instance, if it may.
+    fn model_may_fail(&self) -> Option<&'static str> {
+        if self.dirty {
+            Some("parameters were set: the model may be out of its range")
+        } else if self.tainted {
+            Some("a step or initialisation failed: values may be non-finite")
+        } else if self.wild {
+            Some("inputs out of the sane range were set: the model may fail")
+        } else if self.last_h > 1e-2 {
+            Some("the last step was long: probe steps of its size may leave the model's range")
+        } else {
+            None
+        }
+    }
+}
+
+/// The statuses a call may return, and why an Error would be right.
+struct Expect {
+    /// Bit s set: status s is acceptable.
+    statuses: u8,
+    why: &'static str,
+}
+
+fn bit(s: u32) -> u8 {
+    1 << s
+}
+
+impl Expect {
+    fn ok() -> Expect {
+        Expect { statuses: bit(OK), why: "valid call" }
+    }
+    fn only(s: u32, why: &'static str) -> Expect {
+        Expect { statuses: bit(s), why }
+    }
+    fn refused(why: &'static str) -> Expect {
+        Expect::only(ERROR, why)
+    }
+    /// Success, or Error for `why`.
+    fn maybe(why: &'static str) -> Expect {
+        Expect { statuses: bit(OK) | bit(ERROR), why }
+    }
+    fn or(mut self, s: u32) -> Expect {
+        self.statuses |= bit(s);
+        self
+    }
+}
+
+/// The variables of one model, sorted by what the generator needs.
+struct Vars {
+    all: Vec<Variable>,
+    reals: Vec<u32>,
+    integers: Vec<u32>,
+    booleans: Vec<u32>,
+    strings: Vec<u32>,
+    inputs: Vec<u32>,
+    outputs: Vec<u32>,
+}
+
+impl Vars {
+    fn of(entry: &ModelEntry) -> Vars {
+        let all = (entry.variables)();
+        let pick = |f: &dyn Fn(&Variable) -> bool| (0..all.len() as u32).filter(|&i| f(&all[i as usize])).collect::<Vec<u32>>();
+        Vars {
+            reals: pick(&is_real),
+            integers: pick(&|v| matches!(v.kind, Kind::Integer { .. })),
+            booleans: pick(&|v| matches!(v.kind, Kind::Boolean { .. })),
+            strings: pick(&|v| matches!(v.kind, Kind::String { .. })),
+            inputs: pick(&|v| is_real(v) && v.causality == Causality::Input),
+            outputs: pick(&|v| is_real(v) && v.causality == Causality::Output),
+            all,
+        }
+    }
+
+    fn get(&self, vr: u32) -> Option<&Variable> {
+        self.all.get(vr as usize)
+    }
+}
+
+/// Inputs within these ranges keep the model in its range (the legal
+/// generator's), for the common inputs and the tunable load.
+fn sane(v: &Variable, x: f64) -> bool {
+    match v.name {
+        "v" => x.abs() <= 2.0,
+        "R_load" => (0.5..=1e4).contains(&x),
+        "R_load_compression" => x == 0.0 || (0.5..=1e4).contains(&x),
+        _ => false,
+    }
+}
+
+/// FMU states an instance keeps at most (then a new one overwrites one).
+const MAX_STATES: usize = 16;
+
 struct Slot {
     host: Host,
     entry: &'static ModelEntry,
-    states: Vec<fmi2FMUstate>,
-    bytes: Vec<Vec<u8>>,
+    model: usize,
+    m: Mirror,
+    log_on: [bool; 5],
+    states: Vec<(fmi2FMUstate, Mirror)>,
+    /// Serialized states: bytes, the model index, the state's mirror.
+    bytes: Vec<(Vec<u8>, usize, Mirror)>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Op {
+    Setup,
+    Enter,
+    Exit,
+    Terminate,
+    Reset,
+    Logging,
+    GetReal,
+    SetReal,
+    GetInteger,
+    SetInteger,
+    GetBoolean,
+    SetBoolean,
+    GetString,
+    SetString,
+    DoStep,
+    GetState,
+    SetState,
+    FreeState,
+    Serialize,
+    Deserialize,
+    DirDerivative,
+    InputDerivative,
+    OutputDerivative,
+    StatusCall,
+    CancelStep,
+    Churn,
+}
+
+const ALL_OPS: [Op; 26] = [
+    Op::Setup, Op::Enter, Op::Exit, Op::Terminate, Op::Reset, Op::Logging, Op::GetReal, Op::SetReal, Op::GetInteger,
+    Op::SetInteger, Op::GetBoolean, Op::SetBoolean, Op::GetString, Op::SetString, Op::DoStep, Op::GetState, Op::SetState,
+    Op::FreeState, Op::Serialize, Op::Deserialize, Op::DirDerivative, Op::InputDerivative, Op::OutputDerivative,
+    Op::StatusCall, Op::CancelStep, Op::Churn,
+];
+
+/// Weights of the legal calls in each state: what a master does, so that
+/// runs go deep (steps between set/get, states saved and restored, resets
+/// out of the error and terminated states).
+fn legal_ops(state: State) -> &'static [(Op, u32)] {
+    use Op::*;
+    match state {
+        State::Instantiated => &[
+            (Setup, 20), (Enter, 40), (SetReal, 15), (SetBoolean, 2), (SetInteger, 1), (SetString, 1), (InputDerivative, 3),
+            (GetState, 3), (SetState, 3), (FreeState, 2), (Serialize, 2), (Deserialize, 2), (Logging, 2), (Reset, 1), (Churn, 1),
+        ],
+        State::InitializationMode => &[
+            (Exit, 40), (SetReal, 15), (GetReal, 8), (SetBoolean, 2), (GetInteger, 1), (GetBoolean, 1), (GetString, 1),
+            (DirDerivative, 1), (InputDerivative, 2), (GetState, 2), (SetState, 2), (FreeState, 1), (Serialize, 1),
+            (Deserialize, 1), (Logging, 1), (Reset, 1),
+        ],
+        State::StepComplete => &[
+            (DoStep, 120), (SetReal, 60), (GetReal, 40), (InputDerivative, 6), (GetInteger, 3), (GetBoolean, 3),
+            (GetString, 2), (StatusCall, 6), (GetState, 6), (SetState, 6), (FreeState, 4), (Serialize, 3), (Deserialize, 3),
+            (OutputDerivative, 2), (DirDerivative, 1), (Logging, 2), (Terminate, 1), (Reset, 1), (Churn, 1),
+        ],
+        State::StepFailed => &[(SetState, 10), (Reset, 8), (GetReal, 4), (StatusCall, 3), (Terminate, 2), (GetState, 1), (OutputDerivative, 1)],
+        State::Terminated => &[(Reset, 10), (SetState, 6), (GetReal, 3), (StatusCall, 2), (GetState, 1), (Serialize, 1), (Churn, 1)],
+        State::Error | State::StepCanceled => &[(Reset, 10), (SetState, 8), (GetReal, 3), (GetState, 1), (Serialize, 1), (DirDerivative, 1)],
+        State::StepInProgress | State::Fatal => &[(Reset, 1)],
+    }
 }
 
 struct Fuzz {
     rng: Rng,
+    seed: u64,
+    table: Table,
+    vars: Vec<Vars>,
     slots: Vec<Slot>,
     calls: usize,
+    statuses: [usize; 5],
+    /// Calls the table forbade (all refused).
+    forbidden: usize,
+    /// Bad instantiations (all NULL).
+    bad_instantiations: usize,
     /// Successful deserializations, restores and steps: the run got deep.
     deserialized: usize,
     restored: usize,
     stepped: usize,
+    /// The current call draws wild arguments.
+    wild: bool,
 }
 
 impl Fuzz {
-    fn vrs(&mut self, entry: &ModelEntry) -> Vec<u32> {
-        let n = (entry.variables)().len() as u32;
+    fn new(seed: u64) -> Fuzz {
+        let mut f = Fuzz {
+            rng: Rng(seed),
+            seed,
+            table: Table::new(),
+            vars: MODELS.iter().map(Vars::of).collect(),
+            slots: Vec::new(),
+            calls: 0,
+            statuses: [0; 5],
+            forbidden: 0,
+            bad_instantiations: 0,
+            deserialized: 0,
+            restored: 0,
+            stepped: 0,
+            wild: false,
+        };
+        for _ in 0..3 {
+            f.new_slot();
+        }
+        f
+    }
+
+    fn new_slot(&mut self) {
+        let model = self.rng.below(MODELS.len());
+        let entry = &MODELS[model];
+        let (host, m) =
+            if self.rng.chance(0.5) { (Host::started(entry, "fuzz"), Mirror::started()) } else { (Host::new(entry, "fuzz"), Mirror::instantiated()) };
+        self.slots.push(Slot { host, entry, model, m, log_on: [true; 5], states: Vec::new(), bytes: Vec::new() });
+    }
+
+    fn free_slot(&mut self, i: usize) {
+        let mut slot = self.slots.swap_remove(i);
+        for (mut s, _) in slot.states.drain(..) {
+            assert!(self.table.allows(slot.m.state, "FreeFMUstate"));
+            assert_eq!(unsafe { fmi2FreeFMUstate(slot.host.c, &mut s) }, OK);
+        }
+    }
+
+    /// Value references for a wild call: mostly known ones, some unknown.
+    fn wild_vrs(&mut self, model: usize) -> Vec<u32> {
+        let n = self.vars[model].all.len() as u32;
         (0..self.rng.below(5))
             .map(|_| match self.rng.below(10) {
                 0 => u32::MAX,
@@ -79,322 +416,793 @@ impl Fuzz {
             .collect()
     }
 
-    /// Pointer to `v`, or NULL now and then even though n > 0.
+    /// 1 to 3 value references out of `pool` (none if it is empty).
+    fn some_of(&mut self, pool: &[u32]) -> Vec<u32> {
+        if pool.is_empty() {
+            return Vec::new();
+        }
+        (0..self.rng.below(3) + 1).map(|_| pool[self.rng.below(pool.len())]).collect()
+    }
+
+    /// Value references of a type: legal ones from `pool`, or wild ones.
+    fn vrs_from(&mut self, model: usize, pool: fn(&Vars) -> &Vec<u32>) -> Vec<u32> {
+        if self.wild {
+            self.wild_vrs(model)
+        } else {
+            let pool = pool(&self.vars[model]).clone();
+            self.some_of(&pool)
+        }
+    }
+
+    /// Pointer to `v`, or in a wild call NULL now and then even though n > 0.
     fn ptr<T>(&mut self, v: &[T]) -> *const T {
-        if self.rng.chance(0.03) { std::ptr::null() } else { v.as_ptr() }
+        if self.wild && self.rng.chance(0.05) { std::ptr::null() } else { v.as_ptr() }
     }
 
     fn mptr<T>(&mut self, v: &mut [T]) -> *mut T {
-        if self.rng.chance(0.03) { std::ptr::null_mut() } else { v.as_mut_ptr() }
+        if self.wild && self.rng.chance(0.05) { std::ptr::null_mut() } else { v.as_mut_ptr() }
     }
 
-    fn new_slot(&mut self) {
-        let entry = &MODELS[self.rng.below(MODELS.len())];
-        let host = if self.rng.chance(0.5) { Host::started(entry, "fuzz") } else { Host::new(entry, "fuzz") };
-        self.slots.push(Slot { host, entry, states: Vec::new(), bytes: Vec::new() });
-    }
-
-    fn free_slot(&mut self, i: usize) {
-        let mut slot = self.slots.swap_remove(i);
-        for mut s in slot.states.drain(..) {
-            // Reset first: FreeFMUstate is refused in some states (fatal).
-            unsafe { fmi2Reset(slot.host.c) };
-            assert_eq!(unsafe { fmi2FreeFMUstate(slot.host.c, &mut s) }, 0);
-        }
-    }
-
-    /// Bytes for fmi2DeSerializeFMUstate: random, or a valid buffer
-    /// truncated, extended or with bytes flipped, or valid as is.
-    fn bytes(&mut self) -> Vec<u8> {
-        let pool: Vec<Vec<u8>> = self.slots.iter().flat_map(|s| s.bytes.iter().cloned()).collect();
-        if pool.is_empty() || self.rng.chance(0.3) {
-            let n = self.rng.below(600);
-            return (0..n).map(|_| self.rng.next() as u8).collect();
-        }
-        let mut b = pool[self.rng.below(pool.len())].clone();
-        match self.rng.below(4) {
-            0 => b.truncate(self.rng.below(b.len() + 1)),
-            1 => b.extend((0..self.rng.below(8) + 1).map(|_| self.rng.next() as u8)),
-            2 => {
-                for _ in 0..self.rng.below(4) + 1 {
-                    let i = self.rng.below(b.len());
-                    b[i] ^= 1 << self.rng.below(8);
-                }
+    /// A legal value for a settable Real at time `t`: the velocity of a
+    /// 2 Hz drive with a little noise (a master's smooth input), the load in
+    /// its sane range, parameters near their start value within their bounds.
+    fn legal_value(&mut self, v: &Variable, t: f64) -> f64 {
+        match v.name {
+            "v" => 0.5 * (4.0 * std::f64::consts::PI * t).sin() + self.rng.uniform(-0.01, 0.01),
+            "R_load" => self.rng.uniform(1.0, 100.0),
+            "R_load_compression" => {
+                if self.rng.chance(0.5) { 0.0 } else { self.rng.uniform(1.0, 100.0) }
             }
+            _ => {
+                let (min, max) = v.bounds();
+                let start = match v.kind {
+                    Kind::Real { start: Some(s), .. } => s,
+                    _ => 1.0,
+                };
+                (start * self.rng.uniform(0.8, 1.25)).clamp(min, max)
+            }
+        }
+    }
+
+    /// A state of any instance (with its model and mirror), or NULL.
+    fn any_state(&mut self, own_model: Option<usize>) -> (fmi2FMUstate, Option<(usize, Mirror)>) {
+        let all: Vec<(fmi2FMUstate, usize, Mirror)> = self
+            .slots
+            .iter()
+            .flat_map(|s| s.states.iter().map(move |(p, m)| (*p, s.model, *m)))
+            .filter(|(_, model, _)| own_model.is_none_or(|o| o == *model))
+            .collect();
+        if all.is_empty() || (self.wild && self.rng.chance(0.05)) {
+            (std::ptr::null_mut(), None)
+        } else {
+            let (p, model, m) = all[self.rng.below(all.len())];
+            (p, Some((model, m)))
+        }
+    }
+
+    /// Bytes for fmi2DeSerializeFMUstate and, if they are a serialized
+    /// state as written, its model and mirror. Wild: random bytes, or a
+    /// serialized state truncated, extended or with 1 to 3 bits flipped
+    /// (CRC-32 detects every such change at these lengths), or of another model.
+    fn bytes(&mut self, own_model: usize) -> (Vec<u8>, Option<(usize, Mirror)>) {
+        let pool: Vec<(Vec<u8>, usize, Mirror)> = self
+            .slots
+            .iter()
+            .flat_map(|s| s.bytes.iter().cloned())
+            .filter(|(_, model, _)| self.wild || *model == own_model)
+            .collect();
+        if pool.is_empty() || (self.wild && self.rng.chance(0.3)) {
+            let n = self.rng.below(600);
+            return ((0..n).map(|_| self.rng.next() as u8).collect(), None);
+        }
+        let (good, model, m) = pool[self.rng.below(pool.len())].clone();
+        let mut b = good.clone();
+        if self.wild {
+            match self.rng.below(4) {
+                0 => b.truncate(self.rng.below(b.len() + 1)),
+                1 => b.extend((0..self.rng.below(8) + 1).map(|_| self.rng.next() as u8)),
+                2 => {
+                    for _ in 0..self.rng.below(3) + 1 {
+                        let i = self.rng.below(b.len());
+                        b[i] ^= 1 << self.rng.below(8);
+                    }
+                }
+                _ => {}
+            }
+        }
+        let meta = (b == good).then_some((model, m));
+        (b, meta)
+    }
+
+    fn pick_op(&mut self, state: State) -> Op {
+        if self.wild {
+            return ALL_OPS[self.rng.below(ALL_OPS.len())];
+        }
+        let ops = legal_ops(state);
+        let total: u32 = ops.iter().map(|(_, w)| w).sum();
+        let mut x = self.rng.below(total as usize) as u32;
+        for &(op, w) in ops {
+            if x < w {
+                return op;
+            }
+            x -= w;
+        }
+        unreachable!()
+    }
+
+    /// One FMI call on slot `i`, checked against the oracle: `name` in the
+    /// state table, `expect` for where it is allowed (`log_category`: where
+    /// a Warning or Discard is logged). Returns the status; on Error the
+    /// mirror is in the error state.
+    fn checked(&mut self, i: usize, name: &str, expect: Expect, log_category: usize, call: impl FnOnce() -> u32) -> u32 {
+        let state = self.slots[i].m.state;
+        let allowed = self.table.allows(state, name);
+        let expect = if allowed { expect } else { Expect::refused("forbidden by the state table") };
+        let status = call();
+        self.calls += 1;
+        let (seed, calls) = (self.seed, self.calls);
+        let at = || format!("seed {seed} call {calls}: fmi2{name} in {state:?}");
+        assert!(status <= FATAL, "{}: invalid status {status}", at());
+        self.statuses[status as usize] += 1;
+        assert_ne!(status, FATAL, "{}: fmi2Fatal", at());
+        let slot = &mut self.slots[i];
+        let log: Vec<(u32, String)> = std::mem::take(&mut *slot.host.log.lock().unwrap());
+        assert!(!log.iter().any(|(_, m)| m.contains("panic")), "{}: a panic reached the guard: {log:?}", at());
+        assert!(
+            expect.statuses & bit(status) != 0,
+            "{}: status {status}, expected one of {:05b} ({}); log {log:?}",
+            at(),
+            expect.statuses,
+            expect.why
+        );
+        let worst = log.iter().map(|(s, _)| *s).max().unwrap_or(OK);
+        assert!(worst <= status, "{}: returned {status} but logged {log:?}", at());
+        let logged = |s: u32| log.iter().any(|(t, _)| *t == s);
+        match status {
+            ERROR => assert!(logged(ERROR), "{}: Error without a message", at()),
+            WARNING if slot.log_on[log_category] => assert!(logged(WARNING), "{}: Warning without a message", at()),
+            DISCARD if slot.log_on[STATUS_DISCARD] => assert!(logged(DISCARD), "{}: Discard without a message", at()),
             _ => {}
         }
-        b
+        if !allowed {
+            self.forbidden += 1;
+            let text = refusal(name, state);
+            assert!(log.iter().any(|(_, m)| m.contains(&text)), "{}: refusal without '{text}': {log:?}", at());
+        }
+        if status == ERROR {
+            slot.m.state = State::Error;
+        }
+        status
     }
 
-    fn any_state(&mut self) -> fmi2FMUstate {
-        let all: Vec<fmi2FMUstate> = self.slots.iter().flat_map(|s| s.states.iter().copied()).collect();
-        if all.is_empty() || self.rng.chance(0.05) { std::ptr::null_mut() } else { all[self.rng.below(all.len())] }
+    /// The mirrored state is the instance's.
+    fn check_state(&self, i: usize) {
+        let slot = &self.slots[i];
+        let actual = unsafe { (*(slot.host.c as *mut Instance)).state };
+        assert_eq!(actual, slot.m.state, "seed {} call {}: the instance's state is not the oracle's", self.seed, self.calls);
     }
 
-    fn call(&mut self, i: usize) -> (u32, Vec<f64>) {
+    /// One operation on slot `i` (one or two FMI calls).
+    fn op(&mut self, i: usize) {
+        self.wild = self.rng.chance(0.2);
         let c = self.slots[i].host.c;
-        let entry = self.slots[i].entry;
-        let mut reals = Vec::new();
-        let op = self.rng.below(32);
-        let status = unsafe {
-            match op {
-                0 => {
-                    let (tol, start, stop) = (self.rng.real(), if self.rng.chance(0.8) { 0.0 } else { self.rng.real() }, self.rng.real());
-                    fmi2SetupExperiment(c, self.rng.below(2) as i32, tol, start, self.rng.below(2) as i32, stop)
+        let model = self.slots[i].model;
+        let m = self.slots[i].m;
+        let mut op = self.pick_op(m.state);
+        if op == Op::DoStep && !self.wild && m.stop.is_some_and(|s| m.time + 1e-2 > s) {
+            op = Op::Terminate; // a master ends at the stop time
+        }
+        let running = m.state == State::StepComplete;
+        match op {
+            Op::Setup => {
+                let (tol_on, stop_on) = (self.rng.below(2) as i32, self.rng.below(2) as i32);
+                let (tol, start, stop) = if self.wild {
+                    (self.rng.real(), if self.rng.chance(0.8) { 0.0 } else { self.rng.real() }, self.rng.real())
+                } else {
+                    (1e-6, 0.0, self.rng.uniform(1.0, 100.0))
+                };
+                let valid = start.is_finite()
+                    && (stop_on == 0 || (stop.is_finite() && stop >= start))
+                    && (tol_on == 0 || (tol.is_finite() && tol > 0.0));
+                let expect = if valid { Expect::ok() } else { Expect::refused("invalid tolerance, start or stop time") };
+                let s = self.checked(i, "SetupExperiment", expect, STATUS_WARNING, || unsafe { fmi2SetupExperiment(c, tol_on, tol, start, stop_on, stop) });
+                if s == OK {
+                    let m = &mut self.slots[i].m;
+                    (m.start, m.stop) = (start, (stop_on != 0).then_some(stop));
                 }
-                1 => fmi2EnterInitializationMode(c),
-                2 => fmi2ExitInitializationMode(c),
-                3 => fmi2Terminate(c),
-                4 => {
-                    self.slots[i].host.time = 0.0;
-                    fmi2Reset(c)
+            }
+            Op::Enter => {
+                if self.checked(i, "EnterInitializationMode", Expect::ok(), STATUS_WARNING, || unsafe { fmi2EnterInitializationMode(c) }) == OK {
+                    self.slots[i].m.state = State::InitializationMode;
                 }
-                5 => {
-                    let names = [c"logAll", c"logEvents", c"nonsense", c"logStatusError"];
-                    let cats: Vec<fmi2String> = (0..self.rng.below(3)).map(|_| names[self.rng.below(4)].as_ptr()).collect();
-                    fmi2SetDebugLogging(c, self.rng.below(2) as i32, cats.len(), self.ptr(&cats))
+            }
+            Op::Exit => {
+                let expect = if m.dirty { Expect::maybe("parameters were set: they may be invalid together") } else { Expect::ok() };
+                let in_init = m.state == State::InitializationMode;
+                let s = self.checked(i, "ExitInitializationMode", expect, STATUS_WARNING, || unsafe { fmi2ExitInitializationMode(c) });
+                let m = &mut self.slots[i].m;
+                if s == OK {
+                    (m.state, m.time, m.ready, m.tainted, m.last_h) = (State::StepComplete, m.start, Some(true), false, 1e-3);
+                } else if in_init {
+                    (m.ready, m.tainted) = (Some(false), true);
                 }
-                6 | 7 => {
-                    let vrs = self.vrs(entry);
-                    let mut out = vec![0.0; vrs.len()];
-                    let (pv, po) = (self.ptr(&vrs), self.mptr(&mut out));
-                    let s = fmi2GetReal(c, pv, vrs.len(), po);
-                    reals = out;
-                    s
+            }
+            Op::Terminate => {
+                if self.checked(i, "Terminate", Expect::ok(), STATUS_WARNING, || unsafe { fmi2Terminate(c) }) == OK {
+                    self.slots[i].m.state = State::Terminated;
                 }
-                8..=10 => {
-                    let vrs = self.vrs(entry);
-                    let vals: Vec<f64> = vrs.iter().map(|_| self.rng.real()).collect();
-                    fmi2SetReal(c, self.ptr(&vrs), vrs.len(), self.ptr(&vals))
+            }
+            Op::Reset => {
+                if self.checked(i, "Reset", Expect::ok(), STATUS_WARNING, || unsafe { fmi2Reset(c) }) == OK {
+                    self.slots[i].m = Mirror::instantiated();
                 }
-                11 => {
-                    let vrs = self.vrs(entry);
-                    let mut out = vec![0; vrs.len()];
-                    fmi2GetInteger(c, self.ptr(&vrs), vrs.len(), self.mptr(&mut out))
+            }
+            Op::Logging => {
+                let names = [c"logAll", c"logEvents", c"nonsense", c"logStatusError", c"logStatusWarning", c"logStatusDiscard"];
+                let picks: Vec<usize> = (0..self.rng.below(3)).map(|_| self.rng.below(names.len())).collect();
+                let cats: Vec<fmi2String> = picks.iter().map(|&k| names[k].as_ptr()).collect();
+                let on = self.rng.chance(if self.wild { 0.5 } else { 0.9 });
+                let p = self.ptr(&cats);
+                // The FMU's rule: no categories = all; otherwise only the
+                // named ones (logAll: all), unknown names ignored with a warning.
+                let mut log_on = [false; 5];
+                let mut unknown = false;
+                if cats.is_empty() {
+                    log_on = [on; 5];
                 }
-                12 => {
-                    let vrs = self.vrs(entry);
-                    let vals: Vec<i32> = vrs.iter().map(|_| self.rng.next() as i32).collect();
-                    fmi2SetInteger(c, self.ptr(&vrs), vrs.len(), self.ptr(&vals))
-                }
-                13 => {
-                    let vrs = self.vrs(entry);
-                    let mut out = vec![0; vrs.len()];
-                    fmi2GetBoolean(c, self.ptr(&vrs), vrs.len(), self.mptr(&mut out))
-                }
-                14 => {
-                    let vrs = self.vrs(entry);
-                    let vals: Vec<i32> = vrs.iter().map(|_| self.rng.below(3) as i32).collect();
-                    fmi2SetBoolean(c, self.ptr(&vrs), vrs.len(), self.ptr(&vals))
-                }
-                15 => {
-                    let vrs = self.vrs(entry);
-                    let mut out: Vec<fmi2String> = vec![std::ptr::null(); vrs.len()];
-                    let s = fmi2GetString(c, self.ptr(&vrs), vrs.len(), self.mptr(&mut out));
-                    if s == 0 {
-                        for p in out.iter().filter(|p| !p.is_null()) {
-                            assert!(std::ffi::CStr::from_ptr(*p).to_str().is_ok());
-                        }
+                for &k in &picks {
+                    match names[k].to_str().unwrap() {
+                        "logAll" => log_on = [on; 5],
+                        name => match CATEGORIES.iter().position(|c| *c == name) {
+                            Some(j) => log_on[j] = on,
+                            None => unknown = true,
+                        },
                     }
-                    s
                 }
-                16 => {
-                    let vrs = self.vrs(entry);
-                    let texts: Vec<CString> = vrs.iter().map(|_| CString::new("x").unwrap()).collect();
-                    let ptrs: Vec<fmi2String> = texts.iter().map(|t| t.as_ptr()).collect();
-                    fmi2SetString(c, self.ptr(&vrs), vrs.len(), self.ptr(&ptrs))
+                let null = p.is_null() && !cats.is_empty();
+                let expect = if null {
+                    Expect::refused("categories is NULL")
+                } else if unknown {
+                    Expect::only(WARNING, "unknown log category")
+                } else {
+                    Expect::ok()
+                };
+                // The FMU configures its logger, then warns under the new setting.
+                if !null && self.table.allows(m.state, "SetDebugLogging") {
+                    self.slots[i].log_on = log_on;
                 }
-                17..=20 => {
-                    let v = [0u32];
-                    if self.rng.chance(0.7) {
-                        let x = self.rng.real().clamp(-1.0, 1.0);
-                        let x = if x.is_nan() { 0.0 } else { x };
-                        fmi2SetReal(c, v.as_ptr(), 1, &x);
+                self.checked(i, "SetDebugLogging", expect, STATUS_WARNING, || unsafe { fmi2SetDebugLogging(c, on as i32, cats.len(), p) });
+            }
+            Op::GetReal => {
+                let vrs = self.vrs_from(model, reals);
+                let mut out = vec![0.0; vrs.len()];
+                let (pv, po) = (self.ptr(&vrs), self.mptr(&mut out));
+                let vars = &self.vars[model];
+                let expect = if (pv.is_null() || po.is_null()) && !vrs.is_empty() {
+                    Expect::refused("NULL array")
+                } else if vrs.iter().any(|&vr| !vars.get(vr).is_some_and(is_real)) {
+                    Expect::refused("unknown value reference or not a Real")
+                } else if m.state == State::InitializationMode && m.dirty {
+                    Expect::maybe("initial unknowns: parameters were set, they may be invalid")
+                } else if m.tainted {
+                    Expect::maybe("a step or initialisation failed: values may be non-finite")
+                } else {
+                    Expect::ok()
+                };
+                let init = m.state == State::InitializationMode && ((!pv.is_null() && !po.is_null()) || vrs.is_empty());
+                let s = self.checked(i, "GetReal", expect, STATUS_WARNING, || unsafe { fmi2GetReal(c, pv, vrs.len(), po) });
+                if s == OK {
+                    assert!(out.iter().all(|x| x.is_finite()), "seed {} call {}: non-finite value with fmi2OK: {out:?}", self.seed, self.calls);
+                }
+                if init {
+                    self.slots[i].m.initialized_by(s);
+                }
+            }
+            Op::SetReal => {
+                let vars = &self.vars[model];
+                let (vrs, vals): (Vec<u32>, Vec<f64>) = if self.wild {
+                    let vrs = self.wild_vrs(model);
+                    let vals = vrs.iter().map(|_| self.rng.real()).collect();
+                    (vrs, vals)
+                } else {
+                    let pool: Vec<u32> = vars.reals.iter().copied().filter(|&vr| settable(&vars.all[vr as usize], running)).collect();
+                    let inputs: Vec<u32> = pool.iter().copied().filter(|&vr| vars.all[vr as usize].causality == Causality::Input).collect();
+                    // Mostly inputs; a parameter now and then.
+                    let vrs = if self.rng.chance(0.95) { self.some_of(&inputs) } else { self.some_of(&pool) };
+                    let metas: Vec<Variable> = vrs.iter().map(|&vr| self.vars[model].all[vr as usize]).collect();
+                    let vals = metas.iter().map(|v| self.legal_value(v, m.time)).collect();
+                    (vrs, vals)
+                };
+                let (pv, px) = (self.ptr(&vrs), self.ptr(&vals));
+                let vars = &self.vars[model];
+                let valid = |vr: u32, x: f64| {
+                    vars.get(vr).is_some_and(|v| {
+                        let (min, max) = v.bounds();
+                        is_real(v) && settable(v, running) && x.is_finite() && min <= x && x <= max
+                    })
+                };
+                let expect = if (pv.is_null() || px.is_null()) && !vrs.is_empty() {
+                    Expect::refused("NULL array")
+                } else if vrs.iter().zip(&vals).any(|(&vr, &x)| !valid(vr, x)) {
+                    Expect::refused("unknown, not a Real, not settable now, non-finite or out of range")
+                } else {
+                    Expect::ok()
+                };
+                // Values before a refused one are set: count them all.
+                let touched: Vec<(Variable, f64)> = if pv.is_null() || px.is_null() {
+                    Vec::new()
+                } else {
+                    vrs.iter().zip(&vals).take_while(|(&vr, &x)| valid(vr, x)).map(|(&vr, &x)| (vars.all[vr as usize], x)).collect()
+                };
+                self.checked(i, "SetReal", expect, STATUS_WARNING, || unsafe { fmi2SetReal(c, pv, vrs.len(), px) });
+                let m = &mut self.slots[i].m;
+                for (v, x) in touched {
+                    if v.causality == Causality::Input || v.name == "R_load_compression" {
+                        m.wild |= !sane(&v, x);
+                    } else {
+                        m.dirty = true;
                     }
-                    let t = if self.rng.chance(0.9) { self.slots[i].host.time } else { self.rng.real() };
-                    let h = self.rng.step_size();
-                    let s = fmi2DoStep(c, t, h, fmi2False);
-                    if s <= 1 {
-                        self.slots[i].host.time = t + h;
+                }
+            }
+            Op::GetInteger | Op::GetBoolean | Op::GetString => {
+                let (name, pool): (&str, fn(&Vars) -> &Vec<u32>) = match op {
+                    Op::GetInteger => ("GetInteger", integers),
+                    Op::GetBoolean => ("GetBoolean", booleans),
+                    _ => ("GetString", strings),
+                };
+                let vrs = self.vrs_from(model, pool);
+                let pv = self.ptr(&vrs);
+                let mut ints = vec![0i32; vrs.len()];
+                let mut texts: Vec<fmi2String> = vec![std::ptr::null(); vrs.len()];
+                let (pi, pt) = (self.mptr(&mut ints), self.mptr(&mut texts));
+                let of_type = pool(&self.vars[model]);
+                let out_null = if op == Op::GetString { pt.is_null() } else { pi.is_null() };
+                let expect = if (pv.is_null() || out_null) && !vrs.is_empty() {
+                    Expect::refused("NULL array")
+                } else if vrs.iter().any(|vr| !of_type.contains(vr)) {
+                    Expect::refused("unknown value reference or not of this type")
+                } else {
+                    Expect::ok()
+                };
+                let s = self.checked(i, name, expect, STATUS_WARNING, || unsafe {
+                    match op {
+                        Op::GetInteger => fmi2GetInteger(c, pv, vrs.len(), pi),
+                        Op::GetBoolean => fmi2GetBoolean(c, pv, vrs.len(), pi),
+                        _ => fmi2GetString(c, pv, vrs.len(), pt),
+                    }
+                });
+                if s == OK && op == Op::GetString {
+                    for p in &texts {
+                        assert!(!p.is_null() && unsafe { std::ffi::CStr::from_ptr(*p) }.to_str().is_ok());
+                    }
+                }
+                if s == OK && op == Op::GetBoolean {
+                    assert!(ints.iter().all(|b| *b == fmi2True || *b == fmi2False), "{ints:?}");
+                }
+            }
+            Op::SetInteger | Op::SetString => {
+                let vrs = if self.wild { self.wild_vrs(model) } else { Vec::new() };
+                let pv = self.ptr(&vrs);
+                let ints: Vec<i32> = vrs.iter().map(|_| self.rng.next() as i32).collect();
+                let texts: Vec<CString> = vrs.iter().map(|_| CString::new("x").unwrap()).collect();
+                let ptrs: Vec<fmi2String> = texts.iter().map(|t| t.as_ptr()).collect();
+                let (pi, pt) = (self.ptr(&ints), self.ptr(&ptrs));
+                let name = if op == Op::SetInteger { "SetInteger" } else { "SetString" };
+                let expect = if vrs.is_empty() { Expect::ok() } else { Expect::refused("no Integer or String variable is settable") };
+                self.checked(i, name, expect, STATUS_WARNING, || unsafe {
+                    if op == Op::SetInteger { fmi2SetInteger(c, pv, vrs.len(), pi) } else { fmi2SetString(c, pv, vrs.len(), pt) }
+                });
+            }
+            Op::SetBoolean => {
+                let vars = &self.vars[model];
+                let vrs = if self.wild {
+                    self.wild_vrs(model)
+                } else {
+                    let pool: Vec<u32> = vars.booleans.iter().copied().filter(|&vr| settable(&vars.all[vr as usize], running)).collect();
+                    self.some_of(&pool)
+                };
+                let vals: Vec<i32> = vrs.iter().map(|_| self.rng.below(2) as i32).collect();
+                let (pv, pb) = (self.ptr(&vrs), self.ptr(&vals));
+                let vars = &self.vars[model];
+                let valid = |vr: u32| vars.get(vr).is_some_and(|v| matches!(v.kind, Kind::Boolean { .. }) && settable(v, running));
+                let expect = if (pv.is_null() || pb.is_null()) && !vrs.is_empty() {
+                    Expect::refused("NULL array")
+                } else if !vrs.iter().all(|&vr| valid(vr)) {
+                    Expect::refused("unknown, not a Boolean or not settable now")
+                } else {
+                    Expect::ok()
+                };
+                let touched = !pv.is_null() && !pb.is_null() && vrs.first().is_some_and(|&vr| valid(vr));
+                self.checked(i, "SetBoolean", expect, STATUS_WARNING, || unsafe { fmi2SetBoolean(c, pv, vrs.len(), pb) });
+                if touched {
+                    self.slots[i].m.dirty = true; // a Boolean parameter changes the physics
+                }
+            }
+            Op::DoStep => {
+                let (t, h) = if self.wild {
+                    (if self.rng.chance(0.7) { m.time } else { self.rng.real() }, self.rng.step_size())
+                } else {
+                    (m.time, [1e-3, 1e-3, 1e-3, 1e-3, 1e-4, 2e-3, 1e-2][self.rng.below(7)])
+                };
+                let scale = |a: f64| 1e-6 * a.abs().max(h.abs());
+                let expect = if !(h > 0.0 && h.is_finite()) {
+                    Expect::refused("step size not > 0 and finite")
+                } else if t.is_nan() || (t - m.time).abs() > scale(m.time) {
+                    Expect::refused("currentCommunicationPoint is not the end of the previous step")
+                } else if m.stop.is_some_and(|s| t + h > s + scale(s)) {
+                    Expect::refused("the step passes the stop time")
+                } else if t != m.time || m.stop.is_some_and(|s| t + h > s) {
+                    Expect::maybe("within rounding of the expected time or the stop time")
+                        .or(WARNING)
+                        .or(DISCARD)
+                } else {
+                    // Model events are warnings; a step the model can do
+                    // only partly is a Discard (documented), expected only
+                    // where the model was driven out of its range, and for
+                    // the wild long steps.
+                    let e = Expect::ok().or(WARNING);
+                    if m.model_may_fail().is_some() || h > 1e-2 { e.or(DISCARD) } else { e }
+                };
+                let s = self.checked(i, "DoStep", expect, EVENTS, || unsafe { fmi2DoStep(c, t, h, fmi2False) });
+                let m = &mut self.slots[i].m;
+                match s {
+                    OK | WARNING => {
+                        (m.time, m.last_h) = (t + h, h);
                         self.stepped += 1;
                     }
-                    s
+                    DISCARD => (m.state, m.tainted) = (State::StepFailed, true),
+                    _ => {}
                 }
-                21 => {
-                    let mut s: fmi2FMUstate = std::ptr::null_mut();
-                    let st = fmi2GetFMUstate(c, &mut s);
-                    if st == 0 {
-                        self.slots[i].states.push(s);
-                    } else {
-                        assert!(s.is_null());
+            }
+            Op::GetState => {
+                // Into a new state, or now and then over one of ours (the
+                // standard lets the FMU reuse it).
+                let n = self.slots[i].states.len();
+                let reuse = (n > 0 && (n >= MAX_STATES || self.rng.chance(0.2))).then(|| self.rng.below(n));
+                let mut s: fmi2FMUstate = reuse.map_or(std::ptr::null_mut(), |k| self.slots[i].states[k].0);
+                let before = s;
+                let st = self.checked(i, "GetFMUstate", Expect::ok(), STATUS_WARNING, || unsafe { fmi2GetFMUstate(c, &mut s) });
+                let slot = &mut self.slots[i];
+                if st == OK {
+                    assert!(!s.is_null());
+                    match reuse {
+                        Some(k) => {
+                            assert_eq!(s, before, "the reused state was replaced");
+                            slot.states[k].1 = m;
+                        }
+                        None => slot.states.push((s, m)),
                     }
-                    st
+                } else {
+                    assert_eq!(s, before, "a refused fmi2GetFMUstate changed the pointer");
                 }
-                22 => {
-                    let s = self.any_state();
-                    let st = fmi2SetFMUstate(c, s);
-                    let mut t = 0.0;
-                    if st == 0 {
-                        self.restored += 1;
-                        if fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &mut t) == 0 {
-                            self.slots[i].host.time = t;
+            }
+            Op::SetState => {
+                let (s, meta) = self.any_state(if self.wild { None } else { Some(model) });
+                let expect = match meta {
+                    None => Expect::refused("the FMU state is NULL"),
+                    Some((other, _)) if other != model => Expect::refused("a state of another model"),
+                    Some(_) => Expect::ok(),
+                };
+                if self.checked(i, "SetFMUstate", expect, STATUS_WARNING, || unsafe { fmi2SetFMUstate(c, s) }) == OK {
+                    self.slots[i].m = meta.expect("a state").1;
+                    self.restored += 1;
+                }
+            }
+            Op::FreeState => {
+                let n = self.slots[i].states.len();
+                let k = (n > 0).then(|| self.rng.below(n));
+                let mut s = k.map_or(std::ptr::null_mut(), |k| self.slots[i].states[k].0);
+                // Freeing NULL is a no-op (the standard).
+                let st = self.checked(i, "FreeFMUstate", Expect::ok(), STATUS_WARNING, || unsafe { fmi2FreeFMUstate(c, &mut s) });
+                if let (OK, Some(k)) = (st, k) {
+                    assert!(s.is_null(), "fmi2FreeFMUstate left the pointer set");
+                    self.slots[i].states.swap_remove(k);
+                }
+            }
+            Op::Serialize => {
+                let (s, meta) = self.any_state(if self.wild { None } else { Some(model) });
+                let expect = match meta {
+                    None => Expect::refused("the FMU state is NULL"),
+                    // The standard leaves a state of another instance's
+                    // model undefined here; this FMU serializes it.
+                    Some((other, _)) if other != model => Expect::maybe("a state of another model"),
+                    Some(_) => Expect::ok(),
+                };
+                let mut n = 0usize;
+                let st = self.checked(i, "SerializedFMUstateSize", expect, STATUS_WARNING, || unsafe { fmi2SerializedFMUstateSize(c, s, &mut n) });
+                if st == OK {
+                    let short = self.wild && self.rng.chance(0.2);
+                    let size = if short { n - 1 } else { n };
+                    let mut buf = vec![0u8; size];
+                    let expect = if short {
+                        Expect::refused("size is not the serialized size")
+                    } else if meta.is_some_and(|(other, _)| other != model) {
+                        Expect::maybe("a state of another model")
+                    } else {
+                        Expect::ok()
+                    };
+                    let st = self.checked(i, "SerializeFMUstate", expect, STATUS_WARNING, || unsafe {
+                        fmi2SerializeFMUstate(c, s, buf.as_mut_ptr() as *mut fmi2Byte, size)
+                    });
+                    let slot = &mut self.slots[i];
+                    if let (OK, Some((other, sm))) = (st, meta) {
+                        if slot.bytes.len() < 8 {
+                            slot.bytes.push((buf, other, sm));
+                        } else {
+                            let k = self.rng.below(8);
+                            slot.bytes[k] = (buf, other, sm);
                         }
                     }
-                    st
                 }
-                23 => match self.slots[i].states.len() {
-                    0 => 0,
-                    n => {
-                        let mut s = self.slots[i].states.swap_remove(self.rng.below(n));
-                        let st = fmi2FreeFMUstate(c, &mut s);
-                        if st != 0 {
-                            self.slots[i].states.push(s); // refused: still ours to free
+            }
+            Op::Deserialize => {
+                let (b, meta) = self.bytes(model);
+                let pb = self.ptr(&b);
+                let n = self.slots[i].states.len();
+                let reuse = (n > 0 && (n >= MAX_STATES || self.rng.chance(0.2))).then(|| self.rng.below(n));
+                let mut s: fmi2FMUstate = reuse.map_or(std::ptr::null_mut(), |k| self.slots[i].states[k].0);
+                let before = s;
+                let expect = match meta {
+                    _ if pb.is_null() && !b.is_empty() => Expect::refused("serializedState is NULL"),
+                    None => Expect::refused("not a serialized state as written (random, truncated, extended or corrupted)"),
+                    Some((other, _)) if other != model => Expect::refused("a serialized state of another model"),
+                    Some(_) => Expect::ok(),
+                };
+                let st = self.checked(i, "DeSerializeFMUstate", expect, STATUS_WARNING, || unsafe {
+                    fmi2DeSerializeFMUstate(c, pb as *const fmi2Byte, b.len(), &mut s)
+                });
+                let slot = &mut self.slots[i];
+                if st == OK {
+                    self.deserialized += 1;
+                    let sm = meta.expect("valid bytes").1;
+                    match reuse {
+                        Some(k) => {
+                            assert_eq!(s, before);
+                            slot.states[k].1 = sm;
                         }
-                        st
+                        None => slot.states.push((s, sm)),
                     }
-                },
-                24 => {
-                    let s = self.any_state();
-                    let mut n = 0usize;
-                    let st = fmi2SerializedFMUstateSize(c, s, &mut n);
-                    if st == 0 {
-                        let n = if self.rng.chance(0.1) { n.saturating_sub(1) } else { n };
-                        let mut buf = vec![0u8; n];
-                        let st2 = fmi2SerializeFMUstate(c, s, buf.as_mut_ptr() as *mut fmi2Byte, n);
-                        if st2 == 0 && self.slots[i].bytes.len() < 8 {
-                            self.slots[i].bytes.push(buf);
-                        }
-                        st2
-                    } else {
-                        st
-                    }
+                } else {
+                    assert_eq!(s, before, "a refused fmi2DeSerializeFMUstate changed the pointer");
                 }
-                25 | 26 => {
-                    let b = self.bytes();
-                    let mut s: fmi2FMUstate = std::ptr::null_mut();
-                    let st = fmi2DeSerializeFMUstate(c, self.ptr(&b) as *const fmi2Byte, b.len(), &mut s);
-                    if st == 0 {
-                        self.deserialized += 1;
-                        self.slots[i].states.push(s);
-                    } else {
-                        assert!(s.is_null());
-                    }
-                    st
+            }
+            Op::DirDerivative => {
+                let u = self.vrs_from(model, outputs);
+                let k = self.vrs_from(model, inputs);
+                let dv: Vec<f64> = k.iter().map(|_| if self.wild { self.rng.real() } else { self.rng.uniform(-1.0, 1.0) }).collect();
+                let mut out = vec![0.0; u.len()];
+                let (pu, pk, pd, po) = (self.ptr(&u), self.ptr(&k), self.ptr(&dv), self.mptr(&mut out));
+                let vars = &self.vars[model];
+                let init = m.state == State::InitializationMode;
+                let null = ((pu.is_null() || po.is_null()) && !u.is_empty()) || ((pk.is_null() || pd.is_null()) && !k.is_empty());
+                let expect = if null {
+                    Expect::refused("NULL array")
+                } else if !init && m.ready == Some(false) {
+                    Expect::refused("the model has not been initialised successfully")
+                } else if !init && m.ready.is_none() {
+                    Expect::maybe("the model's initialisation may have failed")
+                } else if !u.iter().all(|vr| vars.outputs.contains(vr)) || !k.iter().all(|vr| vars.inputs.contains(vr)) {
+                    Expect::refused("an unknown that is not a Real output or a known that is not a Real input")
+                } else if dv.iter().any(|x| !x.is_finite()) {
+                    Expect::refused("dvKnown not finite")
+                } else if dv.iter().any(|x| x.abs() > 1e250) {
+                    Expect::maybe("dvKnown so large that the result overflows")
+                } else if let Some(why) = m.model_may_fail() {
+                    Expect::maybe(why)
+                } else {
+                    Expect::ok()
+                };
+                let s = self.checked(i, "GetDirectionalDerivative", expect, STATUS_WARNING, || unsafe {
+                    fmi2GetDirectionalDerivative(c, pu, u.len(), pk, k.len(), pd, po)
+                });
+                if s == OK {
+                    assert!(out.iter().all(|x| x.is_finite()), "seed {} call {}: {out:?}", self.seed, self.calls);
                 }
-                27 => {
-                    let (u, k) = (self.vrs(entry), self.vrs(entry));
-                    let dv: Vec<f64> = k.iter().map(|_| self.rng.real()).collect();
-                    let mut out = vec![0.0; u.len()];
-                    let st = fmi2GetDirectionalDerivative(c, self.ptr(&u), u.len(), self.ptr(&k), k.len(), self.ptr(&dv), self.mptr(&mut out));
-                    reals = out;
-                    st
+                if init && !null {
+                    self.slots[i].m.initialized_by(s);
                 }
-                28 => {
-                    let vrs = self.vrs(entry);
-                    let order: Vec<i32> = vrs.iter().map(|_| self.rng.below(4) as i32 - 1).collect();
-                    let vals: Vec<f64> = vrs.iter().map(|_| self.rng.real()).collect();
-                    fmi2SetRealInputDerivatives(c, self.ptr(&vrs), vrs.len(), self.ptr(&order), self.ptr(&vals))
+            }
+            Op::InputDerivative => {
+                let (vrs, order, vals): (Vec<u32>, Vec<i32>, Vec<f64>) = if self.wild {
+                    let vrs = self.wild_vrs(model);
+                    let order = vrs.iter().map(|_| self.rng.below(4) as i32 - 1).collect();
+                    let vals = vrs.iter().map(|_| self.rng.real()).collect();
+                    (vrs, order, vals)
+                } else {
+                    let v = self.vars[model].inputs[0];
+                    (vec![v], vec![1], vec![self.rng.uniform(-10.0, 10.0)])
+                };
+                let (pv, po, px) = (self.ptr(&vrs), self.ptr(&order), self.ptr(&vals));
+                let vars = &self.vars[model];
+                let v_ref = vars.all.iter().position(|v| v.name == "v").unwrap() as u32;
+                let null = (pv.is_null() || po.is_null() || px.is_null()) && !vrs.is_empty();
+                let valid = |(&vr, (&o, &x)): (&u32, (&i32, &f64))| {
+                    vars.get(vr).is_some_and(|v| settable(v, running) && is_real(v) && v.causality == Causality::Input)
+                        && o >= 1
+                        && x.is_finite()
+                        && !(vr == v_ref && o == 1 && x.abs() > 1e6)
+                };
+                let all_valid = vrs.iter().zip(order.iter().zip(&vals)).all(valid);
+                let ignored = vrs.iter().zip(&order).any(|(&vr, &o)| vr != v_ref || o != 1);
+                let expect = if null {
+                    Expect::refused("NULL array")
+                } else if !all_valid {
+                    Expect::refused("not a settable Real input, order < 1, value not finite or |dv/dt| > 1e6")
+                } else if ignored {
+                    Expect::only(WARNING, "only dv/dt (order 1) is used: the others are ignored")
+                } else {
+                    Expect::ok()
+                };
+                let used: Vec<f64> = if null {
+                    Vec::new()
+                } else {
+                    vrs.iter().zip(order.iter().zip(&vals)).take_while(|&e| valid(e)).filter(|(&vr, (&o, _))| vr == v_ref && o == 1).map(|(_, (_, &x))| x).collect()
+                };
+                self.checked(i, "SetRealInputDerivatives", expect, STATUS_WARNING, || unsafe {
+                    fmi2SetRealInputDerivatives(c, pv, vrs.len(), po, px)
+                });
+                if used.iter().any(|x| x.abs() > 50.0) {
+                    self.slots[i].m.wild = true;
                 }
-                29 => {
-                    let vrs = self.vrs(entry);
-                    let order: Vec<i32> = vrs.iter().map(|_| self.rng.below(3) as i32).collect();
-                    let mut out = vec![0.0; vrs.len()];
-                    let st = fmi2GetRealOutputDerivatives(c, self.ptr(&vrs), vrs.len(), self.ptr(&order), self.mptr(&mut out));
-                    reals = out;
-                    st
+            }
+            Op::OutputDerivative => {
+                let vrs = self.vrs_from(model, outputs);
+                let order: Vec<i32> = vrs.iter().map(|_| if self.wild { self.rng.below(3) as i32 } else { 1 }).collect();
+                let mut out = vec![0.0; vrs.len()];
+                let (pv, po, px) = (self.ptr(&vrs), self.ptr(&order), self.mptr(&mut out));
+                let vars = &self.vars[model];
+                let expect = if (pv.is_null() || po.is_null() || px.is_null()) && !vrs.is_empty() {
+                    Expect::refused("NULL array")
+                } else if m.ready == Some(false) {
+                    Expect::refused("the model has not been initialised successfully")
+                } else if m.ready.is_none() {
+                    Expect::maybe("the model's initialisation may have failed")
+                } else if !vrs.iter().zip(&order).all(|(vr, &o)| vars.outputs.contains(vr) && o == 1) {
+                    Expect::refused("not a Real output, or an order other than 1")
+                } else if let Some(why) = m.model_may_fail() {
+                    Expect::maybe(why)
+                } else {
+                    Expect::ok()
+                };
+                let s = self.checked(i, "GetRealOutputDerivatives", expect, STATUS_WARNING, || unsafe {
+                    fmi2GetRealOutputDerivatives(c, pv, vrs.len(), po, px)
+                });
+                if s == OK {
+                    assert!(out.iter().all(|x| x.is_finite()), "seed {} call {}: {out:?}", self.seed, self.calls);
                 }
-                30 => {
-                    let kind = self.rng.below(5) as u32;
-                    let (mut st, mut r, mut i_, mut b, mut s) = (0u32, 0.0, 0, 0, std::ptr::null());
-                    match self.rng.below(6) {
+            }
+            Op::StatusCall => {
+                let kind = self.rng.below(5) as u32;
+                let which = self.rng.below(5);
+                let (mut st, mut r, mut i_, mut b, mut s) = (0u32, f64::NAN, 0, 7, std::ptr::null());
+                // Only the last successful time and "terminated" are
+                // available; this FMU never returns fmi2Pending.
+                let available = (which == 1 && kind == fmi2LastSuccessfulTime) || (which == 3 && kind == fmi2Terminated);
+                let expect = if available { Expect::ok() } else { Expect::only(DISCARD, "status kind not available") };
+                let name = ["GetStatus", "GetRealStatus", "GetIntegerStatus", "GetBooleanStatus", "GetStringStatus"][which];
+                let status = self.checked(i, name, expect, STATUS_DISCARD, || unsafe {
+                    match which {
                         0 => fmi2GetStatus(c, kind, &mut st),
                         1 => fmi2GetRealStatus(c, kind, &mut r),
                         2 => fmi2GetIntegerStatus(c, kind, &mut i_),
                         3 => fmi2GetBooleanStatus(c, kind, &mut b),
-                        4 => fmi2GetStringStatus(c, kind, &mut s),
-                        _ => fmi2CancelStep(c),
+                        _ => fmi2GetStringStatus(c, kind, &mut s),
                     }
+                });
+                if status == OK && which == 1 {
+                    // Between steps, the end of the last one (after a
+                    // Discard, the time up to which the step was done).
+                    assert!(r.is_finite() && (m.state != State::StepComplete || r == m.time), "last successful time {r}, mirror {m:?}");
                 }
-                _ => {
-                    // Instance churn, and instantiation with bad arguments.
-                    let guid = CString::new(if self.rng.chance(0.5) { entry.guid() } else { "{nope}".into() }).unwrap();
-                    let kind = if self.rng.chance(0.5) { fmi2CoSimulation } else { 0 };
-                    let funcs = fmi2CallbackFunctions {
-                        logger: None,
-                        allocateMemory: None,
-                        freeMemory: None,
-                        stepFinished: None,
-                        componentEnvironment: std::ptr::null_mut(),
-                    };
-                    let bad = fmi2Instantiate(c"x".as_ptr(), kind, guid.as_ptr(), std::ptr::null(), &funcs, 0, 0);
-                    if !bad.is_null() {
-                        fmi2FreeInstance(bad);
-                    }
-                    if self.slots.len() > 1 && self.rng.chance(0.5) {
-                        self.free_slot(i);
-                    } else if self.slots.len() < 6 {
-                        self.new_slot();
-                    }
-                    return (0, Vec::new());
+                if status == OK && which == 3 {
+                    assert_eq!(b, fmi2False);
                 }
             }
-        };
-        (status, reals)
+            Op::CancelStep => {
+                // Steps are synchronous: never in "step in progress", so
+                // the table refuses this everywhere.
+                self.checked(i, "CancelStep", Expect::ok(), STATUS_WARNING, || unsafe { fmi2CancelStep(c) });
+            }
+            Op::Churn => {
+                self.churn(i);
+                return;
+            }
+        }
+        self.check_state(i);
     }
 
-    fn check(&mut self, i: usize, status: u32, reals: &[f64]) {
-        assert!(status <= 4, "invalid status {status}");
-        let log: Vec<(u32, String)> = std::mem::take(&mut *self.slots[i].host.log.lock().unwrap());
-        assert!(!log.iter().any(|(_, m)| m.contains("panic")), "a panic reached the guard: {log:?}");
-        if status >= 3 {
-            assert!(log.iter().any(|(s, _)| *s == status), "status {status} without a message (call {})", self.calls);
+    /// Instantiation with good and bad arguments, then a slot freed or added.
+    fn churn(&mut self, i: usize) {
+        let entry = self.slots[i].entry;
+        let good_guid = !self.wild || self.rng.chance(0.5);
+        let guid = CString::new(if good_guid { entry.guid() } else { "{nope}".into() }).unwrap();
+        let good_kind = !self.wild || self.rng.chance(0.5);
+        let kind = if good_kind { fmi2CoSimulation } else { 0 /* fmi2ModelExchange */ };
+        let names = [c"x", c""];
+        let good_name = !self.wild || self.rng.chance(0.8);
+        let name = if good_name { names[0].as_ptr() } else if self.rng.chance(0.5) { names[1].as_ptr() } else { std::ptr::null() };
+        let log: Box<common::Log> = Box::default();
+        let funcs = fmi2CallbackFunctions {
+            logger: common::env_logger(),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &*log as *const common::Log as *mut std::ffi::c_void,
+        };
+        let inst = unsafe { fmi2Instantiate(name, kind, guid.as_ptr(), std::ptr::null(), &funcs, 0, 0) };
+        self.calls += 1;
+        let why = format!("seed {} call {}: fmi2Instantiate (GUID ok {good_guid}, type ok {good_kind}, name ok {good_name})", self.seed, self.calls);
+        if good_guid && good_kind && good_name {
+            assert!(!inst.is_null(), "{why}: no instance");
+            assert!(log.lock().unwrap().is_empty(), "{why}: {:?}", log.lock().unwrap());
+            unsafe { fmi2FreeInstance(inst) };
+        } else {
+            self.bad_instantiations += 1;
+            assert!(inst.is_null(), "{why}: an instance for bad arguments");
+            assert!(log.lock().unwrap().iter().any(|(s, _)| *s == ERROR), "{why}: no message");
         }
-        if status == 0 {
-            assert!(reals.iter().all(|x| x.is_finite()), "non-finite value with fmi2OK: {reals:?}");
+        if self.slots.len() > 1 && self.rng.chance(0.5) {
+            self.free_slot(i);
+        } else if self.slots.len() < 6 {
+            self.new_slot();
         }
     }
 }
 
-#[test]
-fn random_call_sequences_never_crash_and_always_explain_errors() {
-    let seed = std::env::var("EHSA_FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(1);
-    let calls = std::env::var("EHSA_FUZZ_CALLS").ok().and_then(|s| s.parse().ok()).unwrap_or(100_000);
-    let mut f = Fuzz { rng: Rng(seed), slots: Vec::new(), calls: 0, deserialized: 0, restored: 0, stepped: 0 };
-    for _ in 0..3 {
-        f.new_slot();
+/// A number from the environment, or `default` if the variable is unset;
+/// anything else fails the test (a typo must not silently run the defaults).
+fn env_number<T: std::str::FromStr>(name: &str, default: T) -> T
+where
+    T::Err: std::fmt::Display,
+{
+    match std::env::var(name) {
+        Err(std::env::VarError::NotPresent) => default,
+        Err(e) => panic!("{name}: {e}"),
+        Ok(s) => s.trim().parse().unwrap_or_else(|e| panic!("{name}={s:?} is not a valid number: {e}")),
     }
-    let mut statuses = [0usize; 5];
+}
+
+#[test]
+fn random_call_sequences_follow_the_state_table_and_the_oracle() {
+    let seed: u64 = env_number("EHSA_FUZZ_SEED", 1);
+    let calls: usize = env_number("EHSA_FUZZ_CALLS", 100_000);
+    assert!(calls >= 1000, "EHSA_FUZZ_CALLS={calls}: at least 1000 calls, for the depth checks");
+    let started = std::time::Instant::now();
+    let mut f = Fuzz::new(seed);
     while f.calls < calls {
         let i = f.rng.below(f.slots.len());
-        let (status, reals) = f.call(i);
-        f.calls += 1;
-        if i < f.slots.len() {
-            f.check(i, status, &reals);
-            // A master resets after an error; so do we, mostly, to get deep.
-            if status == 3 && f.rng.chance(0.7) {
-                f.slots[i].host.time = 0.0;
-                unsafe { fmi2Reset(f.slots[i].host.c) };
-                if f.rng.chance(0.5) {
-                    let c = f.slots[i].host.c;
-                    unsafe {
-                        fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
-                        fmi2EnterInitializationMode(c);
-                        fmi2ExitInitializationMode(c);
-                    }
-                }
-                f.slots[i].host.log.lock().unwrap().clear();
-            }
-        }
-        statuses[status as usize] += 1;
+        f.op(i);
     }
     while !f.slots.is_empty() {
         f.free_slot(0);
     }
+    let n = f.calls;
+    let s = f.statuses;
+    let pct = |k: usize| 100.0 * k as f64 / n as f64;
     eprintln!(
-        "fuzz seed {seed}: {calls} calls, statuses OK/Warning/Discard/Error/Fatal = {statuses:?}; {} steps, {} restores, {} deserializations",
-        f.stepped, f.restored, f.deserialized
+        "fuzz seed {seed}: {n} calls in {:.1} s; OK {} ({:.1} %), Warning {} ({:.1} %), Discard {} ({:.1} %), Error {} ({:.1} %), Fatal {}; \
+         {} refused by the state table, {} bad instantiations; {} steps, {} restores, {} deserializations",
+        started.elapsed().as_secs_f64(),
+        s[0],
+        pct(s[0]),
+        s[1],
+        pct(s[1]),
+        s[2],
+        pct(s[2]),
+        s[3],
+        pct(s[3]),
+        s[4],
+        f.forbidden,
+        f.bad_instantiations,
+        f.stepped,
+        f.restored,
+        f.deserialized
     );
-    // The run explored both the happy and the refused paths.
-    assert!(statuses[0] > calls / 4 && statuses[3] > calls / 100, "{statuses:?}");
-    assert!(f.deserialized > 0 && f.restored > 0 && f.stepped > calls / 50, "{} {} {}", f.deserialized, f.restored, f.stepped);
+    assert_eq!(s[4], 0);
+    // Deep runs that still explore the refused paths.
+    assert!(pct(s[3]) < 30.0, "{:.1} % Error: too few legal calls", pct(s[3]));
+    assert!(f.forbidden > n / 100 && s[3] > n / 50, "{} forbidden calls, {} Errors: too few refusals", f.forbidden, s[3]);
+    assert!(f.stepped >= n / 50, "{} steps in {n} calls: not deep", f.stepped);
+    assert!(f.restored > n / 1000 && f.deserialized > n / 1000, "{} restores, {} deserializations", f.restored, f.deserialized);
+    assert!(s[1] > 0 && s[2] > 0, "no Warning or no Discard: {s:?}");
 }

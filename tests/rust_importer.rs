@@ -15,7 +15,7 @@ use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::{FmiImport, FmiStatus};
 
 use common::{velocity, vr, Host};
-use ehsa::registry::{ModelEntry, MODELS};
+use ehsa::registry::{by_identifier, ModelEntry, MODELS};
 
 const H: f64 = 1e-3;
 const STEPS: usize = 500;
@@ -102,14 +102,23 @@ fn the_fmi_crate_importer_runs_every_built_fmu_like_the_library() {
     }
 }
 
+/// Both directions: each registered model has its FMU in dist/, and each
+/// FMU in dist/ is a registered model (an orphan left by an older build
+/// would otherwise be tested by the Python suite as if it were current).
 #[test]
-fn every_fmu_in_dist_is_a_registered_model() {
+fn dist_holds_exactly_the_registered_models() {
     let names: Vec<String> = std::fs::read_dir(dist())
         .expect("dist/ exists")
-        .filter_map(|e| e.ok()?.path().file_stem()?.to_str().map(String::from))
-        .filter(|n| !n.contains('.'))
+        .filter_map(|e| {
+            let path = e.ok()?.path();
+            (path.extension()? == "fmu").then(|| path.file_stem()?.to_str().map(String::from))?
+        })
         .collect();
     for entry in MODELS {
         assert!(names.iter().any(|n| n == entry.identifier), "no dist/{}.fmu", entry.identifier);
     }
+    for name in &names {
+        assert!(by_identifier(name).is_some(), "dist/{name}.fmu is not a registered model (an orphan of another build?)");
+    }
+    assert_eq!(names.len(), MODELS.len(), "{names:?}");
 }

@@ -1,91 +1,56 @@
 //! Walks every cell of the FMI 2.0 co-simulation state table (standard
-//! §4.2.4): each function is called in each state, and must be refused
-//! (fmi2Error plus a message naming the call and the state) exactly where
-//! the standard forbids it. The expected table below is transcribed per
-//! state from the standard, independently of `src/fmi/state.rs`.
+//! §4.2.4) for every model: each function is called in each state with
+//! valid arguments, and must be refused (fmi2Error plus a message naming the
+//! call and the state) exactly where the standard forbids it, and elsewhere
+//! return the status it documents (fmi2OK, or fmi2Discard with a message
+//! for the status kinds this FMU never has). The expected table is the one
+//! in `common/table.rs`, transcribed from the standard independently of
+//! `src/fmi/state.rs`.
 
 mod common;
 
+use common::table::{expected_allowed, refusal, ALL};
 use common::*;
 use ehsa::fmi::exports::*;
 use ehsa::fmi::instance::Instance;
 use ehsa::fmi::state::{State, ALL_STATES};
 use ehsa::fmi::types::*;
-use ehsa::registry::MODELS;
+use ehsa::registry::{ModelEntry, MODELS};
 
-const GET: [&str; 4] = ["GetReal", "GetInteger", "GetBoolean", "GetString"];
-const SET: [&str; 4] = ["SetReal", "SetInteger", "SetBoolean", "SetString"];
-const FMU_STATE: [&str; 6] =
-    ["GetFMUstate", "SetFMUstate", "FreeFMUstate", "SerializedFMUstateSize", "SerializeFMUstate", "DeSerializeFMUstate"];
-const STATUS: [&str; 5] = ["GetStatus", "GetRealStatus", "GetIntegerStatus", "GetBooleanStatus", "GetStringStatus"];
-
-fn expected_allowed(state: State) -> Vec<&'static str> {
-    let mut v: Vec<&str> = Vec::new();
-    let common_tail = |v: &mut Vec<&str>| {
-        v.extend(["SetDebugLogging", "FreeInstance", "Reset"]);
-        v.extend(FMU_STATE);
-    };
-    match state {
-        State::Instantiated => {
-            common_tail(&mut v);
-            v.extend(["SetupExperiment", "EnterInitializationMode", "SetRealInputDerivatives"]);
-            v.extend(SET);
-        }
-        State::InitializationMode => {
-            common_tail(&mut v);
-            v.extend(["ExitInitializationMode", "GetDirectionalDerivative", "SetRealInputDerivatives"]);
-            v.extend(GET);
-            v.extend(SET);
-        }
-        State::StepComplete => {
-            common_tail(&mut v);
-            v.extend(["Terminate", "GetDirectionalDerivative", "SetRealInputDerivatives", "GetRealOutputDerivatives", "DoStep"]);
-            v.extend(GET);
-            v.extend(SET);
-            v.extend(STATUS);
-        }
-        State::StepInProgress => {
-            v.extend(["SetDebugLogging", "CancelStep"]);
-            v.extend(STATUS);
-        }
-        State::StepFailed => {
-            common_tail(&mut v);
-            v.extend(["Terminate", "GetDirectionalDerivative", "GetRealOutputDerivatives"]);
-            v.extend(GET);
-            v.extend(STATUS);
-        }
-        State::StepCanceled | State::Error => {
-            common_tail(&mut v);
-            v.extend(["GetDirectionalDerivative", "GetRealOutputDerivatives"]);
-            v.extend(GET);
-        }
-        State::Terminated => {
-            common_tail(&mut v);
-            v.extend(["GetDirectionalDerivative", "GetRealOutputDerivatives"]);
-            v.extend(GET);
-            v.extend(STATUS);
-        }
-        State::Fatal => {}
+/// What a call with the arguments of [`call`] returns where it is allowed.
+fn documented(name: &str) -> u32 {
+    match name {
+        // This FMU never returns fmi2Pending: these kinds are not available.
+        "GetStatus" | "GetIntegerStatus" | "GetStringStatus" => Status::Discard as u32,
+        _ => Status::Ok as u32,
     }
-    v
 }
 
-const ALL: [&str; 31] = [
-    "SetDebugLogging", "FreeInstance", "SetupExperiment", "EnterInitializationMode", "ExitInitializationMode",
-    "Terminate", "Reset", "GetReal", "GetInteger", "GetBoolean", "GetString", "SetReal", "SetInteger", "SetBoolean",
-    "SetString", "GetFMUstate", "SetFMUstate", "FreeFMUstate", "SerializedFMUstateSize", "SerializeFMUstate",
-    "DeSerializeFMUstate", "GetDirectionalDerivative", "SetRealInputDerivatives", "GetRealOutputDerivatives",
-    "DoStep", "CancelStep", "GetStatus", "GetRealStatus", "GetIntegerStatus", "GetBooleanStatus", "GetStringStatus",
-];
+/// Valid arguments for every call: value references of the model, and an
+/// FMU state of the instance with its serialized bytes.
+struct Args {
+    f: u32,
+    v: u32,
+    steps: u32,
+    identifier: u32,
+    boolean: Option<u32>,
+    saved: fmi2FMUstate,
+    bytes: Vec<u8>,
+}
 
-/// Call `name` on `c` with valid arguments; returns its status (FreeInstance: 0).
-unsafe fn call(c: fmi2Component, name: &str, f_vr: u32, v_vr: u32) -> u32 {
+/// Call `name` on `c`; returns its status (FreeInstance: 0) and any FMU
+/// state the call made (for the caller to free).
+unsafe fn call(c: fmi2Component, name: &str, a: &mut Args) -> (u32, fmi2FMUstate) {
     let (mut r, mut i, mut b, mut s, mut st) = (0.0f64, 0i32, 0i32, std::ptr::null::<fmi2Char>(), 0u32);
-    let mut fmu_state: fmi2FMUstate = std::ptr::null_mut();
+    let mut made: fmi2FMUstate = std::ptr::null_mut();
     let mut size = 0usize;
     let order = 1i32;
     let null_vr = std::ptr::null::<u32>();
-    match name {
+    let (nb, pb) = match &a.boolean {
+        Some(vr) => (1, vr as *const u32),
+        None => (0, null_vr),
+    };
+    let status = match name {
         "SetDebugLogging" => fmi2SetDebugLogging(c, 1, 0, std::ptr::null()),
         "FreeInstance" => {
             fmi2FreeInstance(c);
@@ -96,23 +61,44 @@ unsafe fn call(c: fmi2Component, name: &str, f_vr: u32, v_vr: u32) -> u32 {
         "ExitInitializationMode" => fmi2ExitInitializationMode(c),
         "Terminate" => fmi2Terminate(c),
         "Reset" => fmi2Reset(c),
-        "GetReal" => fmi2GetReal(c, &f_vr, 1, &mut r),
-        "GetInteger" => fmi2GetInteger(c, null_vr, 0, &mut i),
-        "GetBoolean" => fmi2GetBoolean(c, null_vr, 0, &mut b),
-        "GetString" => fmi2GetString(c, null_vr, 0, &mut s),
-        "SetReal" => fmi2SetReal(c, &v_vr, 1, &0.1),
+        "GetReal" => fmi2GetReal(c, &a.f, 1, &mut r),
+        "GetInteger" => fmi2GetInteger(c, &a.steps, 1, &mut i),
+        "GetBoolean" => fmi2GetBoolean(c, pb, nb, &mut b),
+        "GetString" => fmi2GetString(c, &a.identifier, 1, &mut s),
+        "SetReal" => fmi2SetReal(c, &a.v, 1, &0.1),
+        // No Integer or String variable is settable, nor a Boolean in every
+        // state: an empty set is the valid call in each.
         "SetInteger" => fmi2SetInteger(c, null_vr, 0, &i),
         "SetBoolean" => fmi2SetBoolean(c, null_vr, 0, &b),
         "SetString" => fmi2SetString(c, null_vr, 0, &s),
-        "GetFMUstate" => fmi2GetFMUstate(c, &mut fmu_state),
-        "SetFMUstate" => fmi2SetFMUstate(c, fmu_state),
-        "FreeFMUstate" => fmi2FreeFMUstate(c, &mut fmu_state),
-        "SerializedFMUstateSize" => fmi2SerializedFMUstateSize(c, fmu_state, &mut size),
-        "SerializeFMUstate" => fmi2SerializeFMUstate(c, fmu_state, std::ptr::null_mut(), 0),
-        "DeSerializeFMUstate" => fmi2DeSerializeFMUstate(c, std::ptr::null(), 0, &mut fmu_state),
-        "GetDirectionalDerivative" => fmi2GetDirectionalDerivative(c, &f_vr, 1, &v_vr, 1, &1.0, &mut r),
-        "SetRealInputDerivatives" => fmi2SetRealInputDerivatives(c, &v_vr, 1, &order, &0.0),
-        "GetRealOutputDerivatives" => fmi2GetRealOutputDerivatives(c, &f_vr, 1, &order, &mut r),
+        "GetFMUstate" => fmi2GetFMUstate(c, &mut made),
+        "SetFMUstate" => fmi2SetFMUstate(c, a.saved),
+        "FreeFMUstate" => {
+            let s = fmi2FreeFMUstate(c, &mut a.saved);
+            if s == 0 {
+                assert!(a.saved.is_null(), "fmi2FreeFMUstate left the pointer set");
+            }
+            s
+        }
+        "SerializedFMUstateSize" => {
+            let s = fmi2SerializedFMUstateSize(c, a.saved, &mut size);
+            if s == 0 {
+                assert_eq!(size, a.bytes.len());
+            }
+            s
+        }
+        "SerializeFMUstate" => {
+            let mut buf = vec![0u8; a.bytes.len()];
+            let s = fmi2SerializeFMUstate(c, a.saved, buf.as_mut_ptr() as *mut fmi2Byte, buf.len());
+            if s == 0 {
+                assert_eq!(buf, a.bytes);
+            }
+            s
+        }
+        "DeSerializeFMUstate" => fmi2DeSerializeFMUstate(c, a.bytes.as_ptr() as *const fmi2Byte, a.bytes.len(), &mut made),
+        "GetDirectionalDerivative" => fmi2GetDirectionalDerivative(c, &a.f, 1, &a.v, 1, &1.0, &mut r),
+        "SetRealInputDerivatives" => fmi2SetRealInputDerivatives(c, &a.v, 1, &order, &0.0),
+        "GetRealOutputDerivatives" => fmi2GetRealOutputDerivatives(c, &a.f, 1, &order, &mut r),
         "DoStep" => fmi2DoStep(c, 0.0, 1e-3, 1),
         "CancelStep" => fmi2CancelStep(c),
         "GetStatus" => fmi2GetStatus(c, fmi2DoStepStatus, &mut st),
@@ -121,54 +107,98 @@ unsafe fn call(c: fmi2Component, name: &str, f_vr: u32, v_vr: u32) -> u32 {
         "GetBooleanStatus" => fmi2GetBooleanStatus(c, fmi2Terminated, &mut b),
         "GetStringStatus" => fmi2GetStringStatus(c, fmi2PendingStatus, &mut s),
         other => panic!("no call for {other}"),
+    };
+    if status == 0 {
+        assert!(r.is_finite(), "{name} gave {r}");
     }
+    (status, made)
 }
 
-#[test]
-fn every_state_function_cell_follows_the_standard() {
-    let entry = &MODELS[0];
-    let (f_vr, v_vr) = (vr(entry, "F"), vr(entry, "v"));
+fn walk(entry: &'static ModelEntry) -> usize {
+    let model = entry.identifier;
+    let boolean = (entry.variables)().iter().position(|v| matches!(v.kind, model_description::Kind::Boolean { .. }));
     let mut checked = 0;
     for state in ALL_STATES {
         let allowed = expected_allowed(state);
         for name in ALL {
             // Initialised first, so the values behind each state are valid.
             let c = initialized(entry);
+            let mut saved: fmi2FMUstate = std::ptr::null_mut();
+            let mut bytes = Vec::new();
+            unsafe {
+                assert_eq!(fmi2GetFMUstate(c, &mut saved), 0);
+                let mut n = 0;
+                assert_eq!(fmi2SerializedFMUstateSize(c, saved, &mut n), 0);
+                bytes.resize(n, 0u8);
+                assert_eq!(fmi2SerializeFMUstate(c, saved, bytes.as_mut_ptr() as *mut fmi2Byte, n), 0);
+                if name == "FreeInstance" {
+                    assert_eq!(fmi2FreeFMUstate(c, &mut saved), 0);
+                }
+            }
+            let mut args = Args {
+                f: vr(entry, "F"),
+                v: vr(entry, "v"),
+                steps: vr(entry, "steps"),
+                identifier: vr(entry, "model_identifier"),
+                boolean: boolean.map(|i| i as u32),
+                saved,
+                bytes,
+            };
             unsafe { (*(c as *mut Instance)).state = state };
             take_log();
-            let status = unsafe { call(c, name, f_vr, v_vr) };
-            let refusal = format!("fmi2{name} is not allowed in state '{}'", state.name());
+            let (status, made) = unsafe { call(c, name, &mut args) };
             let log = take_log();
-            let refused = log.iter().any(|(s, _, m)| *s == Status::Error as u32 && m.contains(&refusal));
+            let refused = log.iter().any(|(s, _, m)| *s == Status::Error as u32 && m.contains(&refusal(name, state)));
+            let at = format!("{model}: {name} in {state:?}");
             if allowed.contains(&name) {
-                assert!(!refused, "{name} in {state:?} was refused: {log:?}");
+                assert!(!refused, "{at} was refused: {log:?}");
+                assert_eq!(status, documented(name), "{at}: {log:?}");
+                let worst = log.iter().map(|(s, ..)| *s).max().unwrap_or(0);
+                assert!(worst <= status, "{at} returned {status} but logged {log:?}");
+                if status == Status::Discard as u32 {
+                    assert!(log.iter().any(|(s, _, m)| *s == status && m.contains("not available")), "{at}: {log:?}");
+                }
             } else {
                 if name != "FreeInstance" {
-                    assert_eq!(status, Status::Error as u32, "{name} in {state:?} returned {status}");
+                    assert_eq!(status, Status::Error as u32, "{at} returned {status}");
                 }
-                assert!(refused, "{name} in {state:?}: no message naming the call and state: {log:?}");
+                assert!(refused, "{at}: no message naming the call and state: {log:?}");
             }
             if name != "FreeInstance" || refused {
                 unsafe {
                     (*(c as *mut Instance)).state = State::Error;
+                    for mut s in [made, args.saved] {
+                        if !s.is_null() {
+                            assert_eq!(fmi2FreeFMUstate(c, &mut s), 0);
+                        }
+                    }
                     fmi2FreeInstance(c);
                 }
             }
             checked += 1;
         }
     }
-    assert_eq!(checked, 9 * 31);
+    checked
+}
+
+#[test]
+fn every_state_function_cell_follows_the_standard_in_every_model() {
+    assert_eq!(MODELS.len(), 5);
+    for entry in MODELS {
+        assert_eq!(walk(entry), 9 * 31, "{}", entry.identifier);
+    }
 }
 
 #[test]
 fn a_refused_call_leaves_the_instance_in_the_error_state() {
-    let entry = &MODELS[0];
-    let c = instantiate(entry);
-    unsafe {
-        assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 1), Status::Error as u32);
-        assert_eq!((*(c as *mut Instance)).state, State::Error);
-        assert_eq!(fmi2Reset(c), Status::Ok as u32);
-        assert_eq!((*(c as *mut Instance)).state, State::Instantiated);
-        fmi2FreeInstance(c);
+    for entry in MODELS {
+        let c = instantiate(entry);
+        unsafe {
+            assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 1), Status::Error as u32);
+            assert_eq!((*(c as *mut Instance)).state, State::Error);
+            assert_eq!(fmi2Reset(c), Status::Ok as u32);
+            assert_eq!((*(c as *mut Instance)).state, State::Instantiated);
+            fmi2FreeInstance(c);
+        }
     }
 }

@@ -2,9 +2,10 @@
 //! reads back (through fmi-schema, an independent parser) with the same
 //! variables, in value-reference order.
 
-use ehsa::registry::MODELS;
+use ehsa::absorber::rack_pinion::RackPinion;
+use ehsa::registry::{entry, ModelEntry, MODELS};
 use fmi_schema::fmi2::{Fmi2ModelDescription, ScalarVariableElement};
-use model_description::{unit, Causality, Kind};
+use model_description::{unit, Causality, Kind, Variable};
 
 #[test]
 fn every_table_is_well_formed() {
@@ -57,11 +58,54 @@ fn model_description_reads_back_in_value_reference_order() {
     }
 }
 
+/// The GUIDs as released. A GUID changes with the model's interface (its
+/// variable table, the capabilities, the crate version): when this test
+/// fails, the change must be deliberate, and then these literals are
+/// updated with it (an FMU of the old GUID no longer loads this binary).
+const PINNED_GUIDS: [(&str, &str); 5] = [
+    ("RackPinionEHSA", "{406820d6-904f-17ee-c694-447f77656c41}"),
+    ("HydraulicEHSA", "{d36ca5da-c3d1-326f-aafe-834f5146e64a}"),
+    ("PneumaticEHSA", "{2d816424-209a-c546-3ab4-fde0888039e7}"),
+    ("BallScrewEHSA", "{5e66e7ba-9da0-4a21-2da8-568168e54896}"),
+    ("CableEHSA", "{30c8367f-56f7-8a9b-abb3-c1a9651dcea4}"),
+];
+
 #[test]
-fn guids_are_stable_and_distinct() {
-    let guids: Vec<String> = MODELS.iter().map(|m| m.guid()).collect();
-    assert_eq!(guids, MODELS.iter().map(|m| m.guid()).collect::<Vec<_>>());
-    for (i, g) in guids.iter().enumerate() {
-        assert!(guids[..i].iter().all(|h| h != g));
+fn guids_are_the_pinned_ones_and_distinct() {
+    let guids: Vec<(&str, String)> = MODELS.iter().map(|m| (m.identifier, m.guid())).collect();
+    let pinned: Vec<(&str, String)> = PINNED_GUIDS.iter().map(|(m, g)| (*m, g.to_string())).collect();
+    assert_eq!(guids, pinned, "the GUIDs changed: if the interface change is deliberate, update PINNED_GUIDS");
+    for (i, (_, g)) in guids.iter().enumerate() {
+        assert!(guids[..i].iter().all(|(_, h)| h != g), "duplicate GUID {g}");
     }
+}
+
+/// The first model's table with one description changed.
+fn changed_description() -> Vec<Variable> {
+    let mut vars = (MODELS[0].variables)();
+    vars[0].description = "changed";
+    vars
+}
+
+/// The first model's table with one start value changed.
+fn changed_start() -> Vec<Variable> {
+    let mut vars = (MODELS[0].variables)();
+    let i = vars.iter().position(|v| v.causality == Causality::Parameter).expect("a parameter");
+    if let Kind::Real { start: Some(s), .. } = &mut vars[i].kind {
+        *s += 1.0;
+    } else {
+        panic!("{}: not a Real parameter", vars[i].name);
+    }
+    vars
+}
+
+#[test]
+fn a_guid_changes_when_its_table_changes() {
+    let base = &MODELS[0];
+    for (what, variables) in [("a description", changed_description as fn() -> Vec<Variable>), ("a start value", changed_start)] {
+        let changed = ModelEntry { variables, ..entry::<RackPinion>() };
+        assert_eq!(changed.identifier, base.identifier);
+        assert_ne!(changed.guid(), base.guid(), "changing {what} kept the GUID");
+    }
+    assert_eq!(entry::<RackPinion>().guid(), base.guid(), "the same table gives the same GUID");
 }

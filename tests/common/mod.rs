@@ -5,6 +5,8 @@
 // code in src/, which must give the same bits on every platform).
 #![allow(clippy::disallowed_methods)]
 
+pub mod table;
+
 use std::cell::RefCell;
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
