@@ -154,11 +154,18 @@ struct Mirror {
     /// Size of the last step (1 ms before the first, as the FMU assumes):
     /// derivatives probe with steps of this size.
     last_h: f64,
+    /// The velocity input as set, and the dv/dt pending for the next step.
+    v: f64,
+    ramp: Option<f64>,
+    /// The adapter's acceleration estimate: (v, h) of the previous step,
+    /// and (a, h, a of the step before, v at its end) of the last one.
+    prev: Option<(f64, f64)>,
+    last: Option<(f64, f64, f64, f64)>,
 }
 
 impl Mirror {
     fn instantiated() -> Mirror {
-        Mirror { state: State::Instantiated, start: 0.0, stop: None, time: 0.0, ready: Some(false), dirty: false, tainted: false, wild: false, last_h: 1e-3 }
+        Mirror { state: State::Instantiated, start: 0.0, stop: None, time: 0.0, ready: Some(false), dirty: false, tainted: false, wild: false, last_h: 1e-3, v: 0.0, ramp: None, prev: None, last: None }
     }
 
     fn started() -> Mirror {
@@ -171,10 +178,40 @@ impl Mirror {
     /// call did next; with them, an Error may be either's.
     fn initialized_by(&mut self, s: u32) {
         if s == OK || !self.dirty {
-            (self.ready, self.tainted, self.last_h) = (Some(true), false, 1e-3);
+            (self.ready, self.tainted, self.last_h, self.prev, self.last) = (Some(true), false, 1e-3, None, None);
         } else {
             (self.ready, self.tainted) = (None, true);
         }
+    }
+
+    /// A step of `h` done: the adapter's acceleration estimate (the
+    /// master's dv/dt, else the backward difference of the velocity).
+    fn stepped(&mut self, h: f64) {
+        let v0 = self.v;
+        let a = match self.ramp.take() {
+            Some(s) => {
+                self.v = v0 + s * h;
+                s
+            }
+            None => self.prev.map_or(0.0, |(vp, hp)| (v0 - vp) / hp),
+        };
+        let a_before = self.last.map_or(a, |l| l.0);
+        (self.prev, self.last) = (Some((v0, h)), Some((a, h, a_before, self.v)));
+    }
+
+    /// Why fmi2GetRealOutputDerivatives' probe steps may fail: they continue
+    /// the last step's acceleration and its rate, and an input jump makes
+    /// them extrapolate the velocity far out of the drive's range.
+    fn probes_may_fail(&self) -> Option<&'static str> {
+        let (a, h, a_before, mut v) = self.last.unwrap_or((0.0, 1e-3, 0.0, self.v));
+        let jerk = (a - a_before) / h;
+        for j in 0..3 {
+            v += (a + jerk * (j as f64 + 1.5) * h).clamp(-1e6, 1e6) * h;
+            if v.is_nan() || v.abs() > 5.0 {
+                return Some("the probe steps extrapolate the velocity beyond 5 m/s");
+            }
+        }
+        self.model_may_fail()
     }
 
     /// Why a model-dependent computation (a trial or probe step, an
@@ -622,7 +659,7 @@ impl Fuzz {
                 let s = self.checked(i, "ExitInitializationMode", expect, STATUS_WARNING, || unsafe { fmi2ExitInitializationMode(c) });
                 let m = &mut self.slots[i].m;
                 if s == OK {
-                    (m.state, m.time, m.ready, m.tainted, m.last_h) = (State::StepComplete, m.start, Some(true), false, 1e-3);
+                    (m.state, m.time, m.ready, m.tainted, m.last_h, m.prev, m.last) = (State::StepComplete, m.start, Some(true), false, 1e-3, None, None);
                 } else if in_init {
                     (m.ready, m.tainted) = (Some(false), true);
                 }
@@ -737,6 +774,9 @@ impl Fuzz {
                 self.checked(i, "SetReal", expect, STATUS_WARNING, || unsafe { fmi2SetReal(c, pv, vrs.len(), px) });
                 let m = &mut self.slots[i].m;
                 for (v, x) in touched {
+                    if v.name == "v" {
+                        m.v = x;
+                    }
                     if v.causality == Causality::Input || v.name == "R_load_compression" {
                         m.wild |= !sane(&v, x);
                     } else {
@@ -848,9 +888,10 @@ impl Fuzz {
                 match s {
                     OK | WARNING => {
                         (m.time, m.last_h) = (t + h, h);
+                        m.stepped(h);
                         self.stepped += 1;
                     }
-                    DISCARD => (m.state, m.tainted) = (State::StepFailed, true),
+                    DISCARD => (m.state, m.tainted, m.ramp) = (State::StepFailed, true, None),
                     _ => {}
                 }
             }
@@ -1041,8 +1082,12 @@ impl Fuzz {
                 self.checked(i, "SetRealInputDerivatives", expect, STATUS_WARNING, || unsafe {
                     fmi2SetRealInputDerivatives(c, pv, vrs.len(), po, px)
                 });
+                let m = &mut self.slots[i].m;
+                if let Some(&x) = used.last() {
+                    m.ramp = Some(x);
+                }
                 if used.iter().any(|x| x.abs() > 50.0) {
-                    self.slots[i].m.wild = true;
+                    m.wild = true;
                 }
             }
             Op::OutputDerivative => {
@@ -1059,7 +1104,7 @@ impl Fuzz {
                     Expect::maybe("the model's initialisation may have failed")
                 } else if !vrs.iter().zip(&order).all(|(vr, &o)| vars.outputs.contains(vr) && o == 1) {
                     Expect::refused("not a Real output, or an order other than 1")
-                } else if let Some(why) = m.model_may_fail() {
+                } else if let Some(why) = m.probes_may_fail() {
                     Expect::maybe(why)
                 } else {
                     Expect::ok()
