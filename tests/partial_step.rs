@@ -2,6 +2,8 @@
 //! it (standard §4.2.3), with a test absorber whose solver "fails" half-way
 //! through any step driven faster than 1 m/s.
 
+mod common;
+
 use ehsa::fmi::exports::*;
 use ehsa::fmi::instance::Instance;
 use ehsa::fmi::logger::Logger;
@@ -39,14 +41,7 @@ impl Absorber for HalfWay {
 static ENTRY: ModelEntry = registry::entry::<HalfWay>();
 
 fn started() -> fmi2Component {
-    let inst = Instance::new(&ENTRY, Logger::new(None, std::ptr::null_mut(), "t", true));
-    let c = Box::into_raw(Box::new(inst)) as fmi2Component;
-    unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 1.0, 0, 0.0), 0);
-        assert_eq!(fmi2EnterInitializationMode(c), 0);
-        assert_eq!(fmi2ExitInitializationMode(c), 0);
-    }
-    c
+    common::started_test_model(&ENTRY, 1.0)
 }
 
 #[test]

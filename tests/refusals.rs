@@ -5,8 +5,6 @@
 mod common;
 
 use ehsa::fmi::exports::*;
-use ehsa::fmi::instance::Instance;
-use ehsa::fmi::logger::Logger;
 use ehsa::fmi::types::*;
 use ehsa::model::{Absorber, Io, Notify, StepFailure, Var};
 use ehsa::registry::{self, ModelEntry, MODELS};
@@ -59,13 +57,9 @@ static NAN_ENTRY: ModelEntry = registry::entry::<NanAbove>();
 
 #[test]
 fn a_step_that_produces_a_non_finite_value_is_not_ok_and_never_reaches_the_host() {
-    let inst = Instance::new(&NAN_ENTRY, Logger::new(None, std::ptr::null_mut(), "t", true));
-    let c = Box::into_raw(Box::new(inst)) as fmi2Component;
+    let c = common::started_test_model(&NAN_ENTRY, 0.0);
     let (v, f) = (0u32, 3u32);
     unsafe {
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
-        assert_eq!(fmi2EnterInitializationMode(c), 0);
-        assert_eq!(fmi2ExitInitializationMode(c), 0);
         assert_eq!(fmi2SetReal(c, &v, 1, &0.5), 0);
         assert_eq!(fmi2DoStep(c, 0.0, 0.1, 0), 0);
         let mut out = 0.0;

@@ -12,6 +12,8 @@ use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
 
 use ehsa::fmi::exports::*;
+use ehsa::fmi::instance::Instance;
+use ehsa::fmi::logger::Logger;
 use ehsa::fmi::types::*;
 use ehsa::registry::ModelEntry;
 
@@ -186,4 +188,17 @@ impl Drop for Host {
 pub fn velocity(t: f64) -> f64 {
     let w = 2.0 * std::f64::consts::PI * 2.0;
     0.01 * w * libm::cos(w * t)
+}
+
+/// An instance of a test model (an entry no GUID reaches), without a
+/// logger, set up at `start` and initialised: ready for fmi2DoStep.
+pub fn started_test_model(entry: &'static ModelEntry, start: f64) -> fmi2Component {
+    let inst = Instance::new(entry, Logger::new(None, std::ptr::null_mut(), "t", true));
+    let c = Box::into_raw(Box::new(inst)) as fmi2Component;
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, start, 0, 0.0), 0);
+        assert_eq!(fmi2EnterInitializationMode(c), 0);
+        assert_eq!(fmi2ExitInitializationMode(c), 0);
+    }
+    c
 }
