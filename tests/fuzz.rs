@@ -284,7 +284,7 @@ impl Vars {
             strings: pick(&|v| matches!(v.kind, Kind::String { .. })),
             inputs: pick(&|v| is_real(v) && v.causality == Causality::Input),
             outputs: pick(&|v| is_real(v) && v.causality == Causality::Output),
-            all,
+            all: all.to_vec(),
         }
     }
 

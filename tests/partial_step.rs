@@ -8,40 +8,16 @@ use ehsa::fmi::exports::*;
 use ehsa::fmi::instance::Instance;
 use ehsa::fmi::logger::Logger;
 use ehsa::fmi::types::*;
-use ehsa::model::{Absorber, Io, Notify, StepFailure, Var};
-use ehsa::registry::{self, ModelEntry};
+use ehsa::registry::{ModelEntry, TEST_MODELS};
 
-#[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
-struct HalfWay {
-    /// Time integrated so far [s]: the "state".
-    t: f64,
+/// The test absorber whose solver "fails" half-way through any step
+/// driven faster than 1 m/s.
+fn half_way() -> &'static ModelEntry {
+    TEST_MODELS.iter().find(|m| m.identifier == "HalfWay").expect("feature test-models")
 }
-
-impl Absorber for HalfWay {
-    const IDENTIFIER: &'static str = "HalfWay";
-    const DESCRIPTION: &'static str = "test absorber";
-    const VARIABLES: &'static [Var<Self>] = &[];
-    const DOC: &'static str = "";
-
-    fn initialize(&mut self, _io: &mut Io) -> Result<(), String> {
-        Ok(())
-    }
-
-    fn step(&mut self, h: f64, io: &mut Io, _notify: &mut dyn Notify) -> Result<(), StepFailure> {
-        if io.v > 1.0 {
-            self.t += h / 2.0;
-            return Err(StepFailure { done: h / 2.0, reason: "solver gave up".into() });
-        }
-        self.t += h;
-        io.f = self.t;
-        Ok(())
-    }
-}
-
-static ENTRY: ModelEntry = registry::entry::<HalfWay>();
 
 fn started() -> fmi2Component {
-    common::started_test_model(&ENTRY, 1.0)
+    common::started_test_model(half_way(), 1.0)
 }
 
 #[test]
@@ -118,7 +94,7 @@ fn types_platform_and_version_are_the_standard_strings() {
 
 #[test]
 fn derivatives_of_a_model_that_was_never_initialised_are_refused() {
-    let inst = Instance::new(&ENTRY, Logger::new(None, std::ptr::null_mut(), "t", true));
+    let inst = Instance::new(half_way(), Logger::new(None, std::ptr::null_mut(), "t", true));
     let c = Box::into_raw(Box::new(inst)) as fmi2Component;
     let (f, v) = (3u32, 0u32);
     let mut out = 0.0;
@@ -129,13 +105,4 @@ fn derivatives_of_a_model_that_was_never_initialised_are_refused() {
         assert_eq!(fmi2GetDirectionalDerivative(c, &f, 1, &v, 1, &1.0, &mut out), 3);
         fmi2FreeInstance(c);
     }
-}
-
-/// The per-step calls trust the model to be of the type they were compiled
-/// for: an entry that pairs one type's model with another's calls is refused.
-#[test]
-#[should_panic(expected = "create and hot calls of different types")]
-fn an_entry_whose_calls_are_of_another_type_is_refused() {
-    let mixed = ModelEntry { hot: registry::entry::<ehsa::absorber::rack_pinion::RackPinion>().hot, ..registry::entry::<HalfWay>() };
-    Instance::new(Box::leak(Box::new(mixed)), Logger::new(None, std::ptr::null_mut(), "t", true));
 }

@@ -6,8 +6,7 @@ mod common;
 
 use ehsa::fmi::exports::*;
 use ehsa::fmi::types::*;
-use ehsa::model::{Absorber, Io, Notify, StepFailure, Var};
-use ehsa::registry::{self, ModelEntry, MODELS};
+use ehsa::registry::{ModelEntry, MODELS, TEST_MODELS};
 use model_description::{Causality, Kind, Variability};
 
 use common::Host;
@@ -33,31 +32,14 @@ fn a_fixed_boolean_parameter_is_refused_after_initialisation() {
     assert!(refused >= 3, "only {refused} fixed Boolean parameters found");
 }
 
-/// Gives F = NaN in any step driven faster than 1 m/s.
-#[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
-struct NanAbove;
-
-impl Absorber for NanAbove {
-    const IDENTIFIER: &'static str = "NanAbove";
-    const DESCRIPTION: &'static str = "test absorber";
-    const VARIABLES: &'static [Var<Self>] = &[];
-    const DOC: &'static str = "";
-
-    fn initialize(&mut self, _io: &mut Io) -> Result<(), String> {
-        Ok(())
-    }
-
-    fn step(&mut self, _h: f64, io: &mut Io, _notify: &mut dyn Notify) -> Result<(), StepFailure> {
-        io.f = if io.v > 1.0 { f64::NAN } else { io.v };
-        Ok(())
-    }
+/// The test absorber that gives F = NaN in any step driven faster than 1 m/s.
+fn nan_above() -> &'static ModelEntry {
+    TEST_MODELS.iter().find(|m| m.identifier == "NanAbove").expect("feature test-models")
 }
-
-static NAN_ENTRY: ModelEntry = registry::entry::<NanAbove>();
 
 #[test]
 fn a_step_that_produces_a_non_finite_value_is_not_ok_and_never_reaches_the_host() {
-    let c = common::started_test_model(&NAN_ENTRY, 0.0);
+    let c = common::started_test_model(nan_above(), 0.0);
     let (v, f) = (0u32, 3u32);
     unsafe {
         assert_eq!(fmi2SetReal(c, &v, 1, &0.5), 0);

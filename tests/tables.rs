@@ -2,8 +2,7 @@
 //! reads back (through fmi-schema, an independent parser) with the same
 //! variables, in value-reference order.
 
-use ehsa::absorber::rack_pinion::RackPinion;
-use ehsa::registry::{entry, ModelEntry, MODELS};
+use ehsa::registry::{guid, MODELS};
 use fmi_schema::fmi2::{Fmi2ModelDescription, ScalarVariableElement};
 use model_description::{unit, Causality, Kind, Variable};
 
@@ -43,12 +42,12 @@ fn model_description_reads_back_in_value_reference_order() {
     for entry in MODELS {
         let guid = entry.guid();
         let vars = (entry.variables)();
-        let xml = model_description::write_xml(&entry.model_info(&guid), &vars);
+        let xml = model_description::write_xml(&entry.model_info(&guid), vars);
         let md: Fmi2ModelDescription = fmi_schema::deserialize(&xml).unwrap_or_else(|e| panic!("{}: {e:?}", entry.identifier));
         assert_eq!(md.guid, guid);
         let parsed = &md.model_variables.variables;
         assert_eq!(parsed.len(), vars.len());
-        for (i, (p, v)) in parsed.iter().zip(&vars).enumerate() {
+        for (i, (p, v)) in parsed.iter().zip(vars).enumerate() {
             assert_eq!((p.name.as_str(), p.value_reference), (v.name, i as u32));
             let is_real = matches!(p.elem, ScalarVariableElement::Real(_));
             assert_eq!(is_real, matches!(v.kind, Kind::Real { .. }), "{}", v.name);
@@ -82,14 +81,14 @@ fn guids_are_the_pinned_ones_and_distinct() {
 
 /// The first model's table with one description changed.
 fn changed_description() -> Vec<Variable> {
-    let mut vars = (MODELS[0].variables)();
+    let mut vars = (MODELS[0].variables)().to_vec();
     vars[0].description = "changed";
     vars
 }
 
 /// The first model's table with one start value changed.
 fn changed_start() -> Vec<Variable> {
-    let mut vars = (MODELS[0].variables)();
+    let mut vars = (MODELS[0].variables)().to_vec();
     let i = vars.iter().position(|v| v.causality == Causality::Parameter).expect("a parameter");
     if let Kind::Real { start: Some(s), .. } = &mut vars[i].kind {
         *s += 1.0;
@@ -103,9 +102,7 @@ fn changed_start() -> Vec<Variable> {
 fn a_guid_changes_when_its_table_changes() {
     let base = &MODELS[0];
     for (what, variables) in [("a description", changed_description as fn() -> Vec<Variable>), ("a start value", changed_start)] {
-        let changed = ModelEntry { variables, ..entry::<RackPinion>() };
-        assert_eq!(changed.identifier, base.identifier);
-        assert_ne!(changed.guid(), base.guid(), "changing {what} kept the GUID");
+        assert_ne!(guid(base.identifier, &variables()), base.guid(), "changing {what} kept the GUID");
     }
-    assert_eq!(entry::<RackPinion>().guid(), base.guid(), "the same table gives the same GUID");
+    assert_eq!(guid(base.identifier, (base.variables)()), base.guid(), "the same table gives the same GUID");
 }

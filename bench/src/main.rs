@@ -129,7 +129,7 @@ fn fixed_steps(args: &[String], floor: bool) -> Result<(), String> {
     };
     if floor {
         let id = option(args, "--model").ok_or("--model ID needed")?;
-        let mut s = floor::for_model(id).ok_or(format!("no floor for {id}: add it in bench/src/floor.rs"))??;
+        let mut s = floor::for_model(id).ok_or(format!("no model {id} in the registry"))??;
         run(s.as_mut(), &mut out)?;
     } else {
         let fmu = host::Fmu::load(Path::new(option(args, "--fmu").ok_or("--fmu PATH needed")?))?;

@@ -13,31 +13,39 @@
 use model_description::Variable as V;
 
 use super::electromagnetic::{Friction, Limits, Rigid};
-use crate::model::{Absorber, Io, Notify, StepFailure, Var};
-use crate::physics::dc_generator::{non_negative, positive, DcGenerator};
+use crate::model::{Absorber, Io, Notify, StepFailure, Variables};
+use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
 use crate::physics::transmission::Transmission;
-use crate::{em_variables, field, output};
+use crate::validate::{non_negative, positive};
 
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize, Variables)]
 pub struct BallScrew {
-    /// Generator (ke, kt, R_i, L), Maxon 218010, paper 003 Table 1.
-    pub gen: DcGenerator,
-    /// Rated speed and current of the generator, with their alarms.
-    pub limits: Limits,
-    /// Nut friction (translational) and screw-shaft friction (rotational), eq. (33) of paper 004.
-    pub friction: Friction,
     /// Screw lead τ [m/rad] (5 mm/rev), paper 003 Table 2.
+    #[var(V::real("tau", "m/rad", "Screw lead tau: piston travel per screw angle (eq. 4)").parameter(LEAD, "paper 003 Table 2 (5 mm/rev)").display("mm/rev").min(1e-6))]
     pub tau: f64,
     /// Ball-screw efficiency η_bs [-], eq. (2); not given in the paper.
+    #[var(V::real("eta_bs", "1", "Ball-screw efficiency eta_bs (eq. 2)").parameter(0.9, "assumed: paper 003 gives none (typical 0.85-0.95)").range(0.01, 1.0))]
     pub eta_bs: f64,
     /// Generator rotor inertia J_m [kg·m²], paper 003 Table 2.
+    #[var(V::real("J_m", "kg.m2", "Generator rotor inertia J_m (eq. 3)").parameter(1.21e-5, "paper 003 Table 2").display("g.cm2").min(0.0))]
     pub j_m: f64,
     /// Screw inertia J_s [kg·m²], paper 003 Table 2.
+    #[var(V::real("J_s", "kg.m2", "Screw inertia J_s (eq. 2)").parameter(1.8e-5, "paper 003 Table 2").display("g.cm2").min(0.0))]
     pub j_s: f64,
+    /// Equivalent mass m_eq [kg], eq. (5); calculated.
+    #[var(V::real("m_eq", "kg", "Equivalent mass G^2 (J_m + J_s)/eta_bs (eq. 5)").calculated())]
+    pub m_eq: f64,
+    /// Generator (ke, kt, R_i, L), Maxon 218010, paper 003 Table 1.
+    #[flatten(GeneratorSpec::MAXON_218010)]
+    pub gen: DcGenerator,
+    /// Rated speed and current of the generator, with their alarms.
+    #[flatten(MAXON)]
+    pub limits: Limits,
+    /// Nut friction (translational) and screw-shaft friction (rotational), eq. (33) of paper 004.
+    #[flatten([2e-3, 3e-3])]
+    pub friction: Friction,
     /// Screw as a transmission G = 1/τ, η_bs; derived.
     pub screw: Transmission,
-    /// Equivalent mass m_eq [kg], eq. (5); calculated.
-    pub m_eq: f64,
     /// Generator current i [A], the state.
     pub i: f64,
 }
@@ -51,7 +59,6 @@ impl BallScrew {
     }
 }
 
-type M = BallScrew;
 const MAXON: &str = "Maxon 218010, paper 003 Table 1";
 /// 5 mm/rev as m/rad.
 const LEAD: f64 = 5e-3 / (2.0 * std::f64::consts::PI);
@@ -61,13 +68,6 @@ impl Absorber for BallScrew {
     const DESCRIPTION: &'static str =
         "Ball-screw electromagnetic energy-harvesting shock absorber BS-EHSA (Bowen et al., Energies 2020)";
     const DOC: &'static str = include_str!("ball_screw.html");
-    const VARIABLES: &'static [Var<Self>] = em_variables!(M, MAXON, "screw and rotor shaft", 2e-3, 3e-3, [
-        field!(M, tau, V::real("tau", "m/rad", "Screw lead tau: piston travel per screw angle (eq. 4)").parameter(LEAD, "paper 003 Table 2 (5 mm/rev)").display("mm/rev").min(1e-6)),
-        field!(M, eta_bs, V::real("eta_bs", "1", "Ball-screw efficiency eta_bs (eq. 2)").parameter(0.9, "assumed: paper 003 gives none (typical 0.85-0.95)").range(0.01, 1.0)),
-        field!(M, j_m, V::real("J_m", "kg.m2", "Generator rotor inertia J_m (eq. 3)").parameter(1.21e-5, "paper 003 Table 2").display("g.cm2").min(0.0)),
-        field!(M, j_s, V::real("J_s", "kg.m2", "Screw inertia J_s (eq. 2)").parameter(1.8e-5, "paper 003 Table 2").display("g.cm2").min(0.0)),
-        output!(M, m_eq, V::real("m_eq", "kg", "Equivalent mass G^2 (J_m + J_s)/eta_bs (eq. 5)").calculated()),
-    ]);
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.gen.check()?;
@@ -94,15 +94,15 @@ impl Absorber for BallScrew {
 mod tests {
     use super::*;
     use crate::absorber::electromagnetic::Count as Quiet;
-    use crate::model::{DynModel, Fmu};
+    use crate::model::Adapter;
 
     #[test]
     fn closed_form_mass_and_steady_damping() {
-        let mut fmu = Fmu::<BallScrew>::new();
+        let mut fmu = Adapter::<BallScrew>::default();
         fmu.io.r_load = 15.0;
         fmu.io.v = 0.1;
         fmu.initialize().unwrap();
-        // MODELS.md check values: m_eq = 52.81 kg; c_eq(15 Ω) = 1524.6 N·s/m.
+        // docs/models/ball_screw.md check values: m_eq = 52.81 kg; c_eq(15 Ω) = 1524.6 N·s/m.
         assert!((fmu.model.m_eq - 52.81).abs() < 0.01, "{}", fmu.model.m_eq);
         let mut q = Quiet(0);
         for _ in 0..100 {
@@ -114,7 +114,7 @@ mod tests {
 
     #[test]
     fn over_speed_warns_once_and_flags() {
-        let mut fmu = Fmu::<BallScrew>::new();
+        let mut fmu = Adapter::<BallScrew>::default();
         fmu.io.v = 1.1; // 1.1 m/s · 1257 rad/m = 1382 rad/s > 12 000 rpm
         fmu.initialize().unwrap();
         let mut q = Quiet(0);

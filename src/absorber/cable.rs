@@ -16,59 +16,87 @@
 use model_description::Variable as V;
 use nalgebra::SVector;
 
-use super::electromagnetic::{Alarm, Circuit, Friction, Limits};
-use crate::model::{Absorber, Io, Notify, StepFailure, Var};
-use crate::physics::dc_generator::{non_negative, positive, DcGenerator};
+use super::electromagnetic::{Alarm, DiodeLoad, Friction, Limits};
+use crate::model::{Absorber, Io, Notify, StepFailure, Variables};
+use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
 use crate::physics::transmission::Transmission;
 use crate::solver::{integrate, Control, OdeSystem, SolveError};
-use crate::{em_variables, field, output};
+use crate::validate::{non_negative, positive};
 
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize, Variables)]
 pub struct Cable {
-    /// Generator (ke, kt, R_i, L), Maxon 218010, paper 004 Table 1.
-    pub gen: DcGenerator,
-    /// Rated speed and current of the generator, with their alarms.
-    pub limits: Limits,
-    /// Skate-guide friction (translational) and pulley-shaft friction (rotational), eq. (33).
-    pub friction: Friction,
     /// Generator pulley radius R_pg [m], paper 004 Table 1.
+    #[var(V::real("R_pg", "m", "Generator pulley radius R_pg (eq. 11)").parameter(0.01, T1).display("mm"))]
     pub r_pg: f64,
     /// Band-pulley transmission ratio k_pt = R_pt1/R_pt2 [-], eq. (19).
+    #[var(V::real("k_pt", "1", "Band-pulley transmission ratio k_pt (eq. 19)").parameter(2.0, T1))]
     pub k_pt: f64,
     /// Multiplier ratio k_mu [-], eq. (18).
+    #[var(V::real("k_mu", "1", "Multiplier ratio k_mu (eq. 18)").parameter(5.0, T1))]
     pub k_mu: f64,
     /// Inertias J_pt1, J_pt2, J_pg, J_mu, J_m [kg·m²], paper 004 Table 1.
+    #[var(V::real("J_pt1", "kg.m2", "Inertia of the first (large) band pulley J_pt1").parameter(2.33e-5, T1).display("g.cm2").min(0.0))]
     pub j_pt1: f64,
+    #[var(V::real("J_pt2", "kg.m2", "Inertia of the second (small) band pulley J_pt2").parameter(8.23e-7, T1).display("g.cm2").min(0.0))]
     pub j_pt2: f64,
+    #[var(V::real("J_pg", "kg.m2", "Inertia of the generator pulley J_pg").parameter(8.1e-6, T1).display("g.cm2").min(0.0))]
     pub j_pg: f64,
+    #[var(V::real("J_mu", "kg.m2", "Inertia of the multiplier J_mu (turns at (k_mu - 1) times its input, eq. 14)").parameter(1e-5, T1).display("g.cm2").min(0.0))]
     pub j_mu: f64,
+    #[var(V::real("J_m", "kg.m2", "Generator rotor inertia J_m").parameter(1.21e-5, T1).display("g.cm2").min(0.0))]
     pub j_m: f64,
     /// Stage efficiencies η_pt1, η_pg, η_pt2, η_mu [-], eqs. (5), (12)–(14).
+    #[var(V::real("eta_pt1", "1", "Efficiency of the first band pulley (eq. 12)").parameter(ETA, ETA_SRC).range(0.01, 1.0))]
     pub eta_pt1: f64,
+    #[var(V::real("eta_pg", "1", "Efficiency of the cable on the generator pulley (eq. 5)").parameter(ETA, ETA_SRC).range(0.01, 1.0))]
     pub eta_pg: f64,
+    #[var(V::real("eta_pt2", "1", "Efficiency of the second band pulley (eq. 13)").parameter(ETA, ETA_SRC).range(0.01, 1.0))]
     pub eta_pt2: f64,
+    #[var(V::real("eta_mu", "1", "Efficiency of the multiplier (eq. 14)").parameter(ETA, ETA_SRC).range(0.01, 1.0))]
     pub eta_mu: f64,
     /// Cable stiffness k_c [N/m] and damping c_c [N·s/m], eqs. (6)–(7).
+    #[var(V::real("k_c", "N/m", "Cable stiffness k_c (eqs. 6-7)").parameter(1.104e6, T1).display("kN/m"))]
     pub k_c: f64,
+    #[var(V::real("c_c", "N.s/m", "Cable damping c_c (eqs. 6-7)").parameter(100.0, T1).min(0.0))]
     pub c_c: f64,
     /// Cable pretension T_p [N], friction coefficient μ [-] and wrap angle θ_s2 [rad], eqs. (2)–(3).
+    #[var(V::real("T_p", "N", "Cable pretension T_p (eq. 2)").parameter(1000.0, "assumed: paper 004 gives none").min(0.0))]
     pub t_p: f64,
+    #[var(V::real("mu", "1", "Friction coefficient cable on pulley mu (eq. 3)").parameter(0.15, "assumed: steel on aluminium").min(0.0))]
     pub mu: f64,
+    #[var(V::real("theta_s2", "rad", "Wrap angle of the cable on the generator pulley theta_s2 (eq. 3)").parameter(6.0 * std::f64::consts::PI, "assumed: three turns on the threaded pulley").display("deg").min(0.0))]
     pub theta_s2: f64,
-    /// Generator speed per x₁ travel G = k_mu·k_pt/R_pg and the chain efficiency; derived.
-    pub drive: Transmission,
     /// Core mass m* [kg] from the stage energy balances (eq. (24)/(26) corrected).
+    #[var(V::real("m_star", "kg", "Core mass m* from the stage energy balances (eq. 24/26 corrected)").calculated())]
     pub m_star: f64,
     /// m* as eq. (24)/(26) print it [kg], for comparison only.
+    #[var(V::real("m_star_printed", "kg", "Core mass m* as eq. 24/26 print it (not used)").calculated())]
     pub m_star_printed: f64,
+    /// Generator speed per x₁ travel G = k_mu·k_pt/R_pg and the chain efficiency; derived.
+    #[var(ratio => V::real("G", "rad/m", "Generator angle per pulley-side travel k_mu k_pt / R_pg").calculated())]
+    #[var(efficiency => V::real("eta", "1", "Chain efficiency eta_pt1 eta_pg eta_pt2 eta_mu").calculated())]
+    pub drive: Transmission,
     /// No-slip torque limit M_max [N·m], eq. (2).
+    #[var(V::real("M_max", "N.m", "No-slip torque limit 2 T_p R_pg (tau_c - 1)/(tau_c + 1) (eqs. 2-3)").calculated())]
     pub m_max: f64,
+    /// States: pulley-side travel x₁ [m], its velocity v₁ [m/s], current i [A].
+    #[var(V::real("x_1", "m", "Pulley-side cable travel x1 = R_pg theta_pg (eq. 11)").output().display("mm"))]
+    pub x1: f64,
     /// Torque the cable must pass to the generator pulley F_c·R_pg [N·m].
+    #[var(V::real("T_pg", "N.m", "Torque the cable passes to the generator pulley F_cable R_pg").output())]
     pub t_pg: f64,
     /// Cable slipping on the pulley: |T_pg| > M_max.
+    #[var(on => V::boolean("cable_slip", "Cable torque above the no-slip limit M_max at the end of the step").output())]
     pub slip: Alarm,
-    /// States: pulley-side travel x₁ [m], its velocity v₁ [m/s], current i [A].
-    pub x1: f64,
+    /// Generator (ke, kt, R_i, L), Maxon 218010, paper 004 Table 1.
+    #[flatten(CABLE_GEN)]
+    pub gen: DcGenerator,
+    /// Rated speed and current of the generator, with their alarms.
+    #[flatten(MAXON)]
+    pub limits: Limits,
+    /// Skate-guide friction (translational) and pulley-shaft friction (rotational), eq. (33).
+    #[flatten([0.02, 0.03])]
+    pub friction: Friction,
     pub v1: f64,
     pub i: f64,
     ctrl: Control,
@@ -77,7 +105,7 @@ pub struct Cable {
 /// The ODE over one step: y = [x, x₁, v₁, i, E_elec, E_mech].
 struct Ode<'a> {
     m: &'a Cable,
-    circuit: Circuit<'a>,
+    circuit: DiodeLoad<'a>,
     v: f64,
     /// Skate friction at the held velocity [N].
     f_skate: f64,
@@ -142,7 +170,7 @@ impl Cable {
         let f_cable = self.cable_force(x, self.x1, io.v, self.v1);
         self.t_pg = f_cable * self.r_pg;
         io.f = f_cable + self.friction.force(io.v);
-        Circuit::new(&self.gen, io).write(io, self.drive.omega(self.v1), self.i);
+        DiodeLoad::new(&self.gen, io).write(io, self.drive.omega(self.v1), self.i);
     }
 }
 
@@ -160,10 +188,10 @@ impl OdeSystem<N> for Ode<'_> {
 /// Error scales: 0.1 nm of travel is 0.1 mN of cable force; 0.1 µA; 0.1 µJ.
 const ATOL: SVector<f64, N> = SVector::<f64, N>::new(1e-10, 1e-10, 1e-8, 1e-7, 1e-7, 1e-7);
 
-type M = Cable;
 const MAXON: &str = "Maxon 218010, paper 004 Table 1";
+const CABLE_GEN: GeneratorSpec = GeneratorSpec { sources: [MAXON; 4], ..GeneratorSpec::MAXON_218010 };
 const T1: &str = "paper 004 Table 1";
-/// Equal split of the calibrated product 0.8031 (MODELS.md).
+/// Equal split of the calibrated product 0.8031 (docs/models/cable.md).
 const ETA: f64 = 0.94666;
 const ETA_SRC: &str = "assumed equal split of 0.8031, calibrated to paper 004 Table 2";
 
@@ -172,33 +200,6 @@ impl Absorber for Cable {
     const DESCRIPTION: &'static str =
         "Cable-drive electromagnetic energy-harvesting shock absorber CD-EHSA (Bowen et al., paper 004 / Energies 2020)";
     const DOC: &'static str = include_str!("cable.html");
-    const VARIABLES: &'static [Var<Self>] = em_variables!(M, MAXON, "generator-pulley shaft", 0.02, 0.03, [
-        field!(M, r_pg, V::real("R_pg", "m", "Generator pulley radius R_pg (eq. 11)").parameter(0.01, T1).display("mm")),
-        field!(M, k_pt, V::real("k_pt", "1", "Band-pulley transmission ratio k_pt (eq. 19)").parameter(2.0, T1)),
-        field!(M, k_mu, V::real("k_mu", "1", "Multiplier ratio k_mu (eq. 18)").parameter(5.0, T1)),
-        field!(M, j_pt1, V::real("J_pt1", "kg.m2", "Inertia of the first (large) band pulley J_pt1").parameter(2.33e-5, T1).display("g.cm2").min(0.0)),
-        field!(M, j_pt2, V::real("J_pt2", "kg.m2", "Inertia of the second (small) band pulley J_pt2").parameter(8.23e-7, T1).display("g.cm2").min(0.0)),
-        field!(M, j_pg, V::real("J_pg", "kg.m2", "Inertia of the generator pulley J_pg").parameter(8.1e-6, T1).display("g.cm2").min(0.0)),
-        field!(M, j_mu, V::real("J_mu", "kg.m2", "Inertia of the multiplier J_mu (turns at (k_mu - 1) times its input, eq. 14)").parameter(1e-5, T1).display("g.cm2").min(0.0)),
-        field!(M, j_m, V::real("J_m", "kg.m2", "Generator rotor inertia J_m").parameter(1.21e-5, T1).display("g.cm2").min(0.0)),
-        field!(M, eta_pt1, V::real("eta_pt1", "1", "Efficiency of the first band pulley (eq. 12)").parameter(ETA, ETA_SRC).range(0.01, 1.0)),
-        field!(M, eta_pg, V::real("eta_pg", "1", "Efficiency of the cable on the generator pulley (eq. 5)").parameter(ETA, ETA_SRC).range(0.01, 1.0)),
-        field!(M, eta_pt2, V::real("eta_pt2", "1", "Efficiency of the second band pulley (eq. 13)").parameter(ETA, ETA_SRC).range(0.01, 1.0)),
-        field!(M, eta_mu, V::real("eta_mu", "1", "Efficiency of the multiplier (eq. 14)").parameter(ETA, ETA_SRC).range(0.01, 1.0)),
-        field!(M, k_c, V::real("k_c", "N/m", "Cable stiffness k_c (eqs. 6-7)").parameter(1.104e6, T1).display("kN/m")),
-        field!(M, c_c, V::real("c_c", "N.s/m", "Cable damping c_c (eqs. 6-7)").parameter(100.0, T1).min(0.0)),
-        field!(M, t_p, V::real("T_p", "N", "Cable pretension T_p (eq. 2)").parameter(1000.0, "assumed: paper 004 gives none").min(0.0)),
-        field!(M, mu, V::real("mu", "1", "Friction coefficient cable on pulley mu (eq. 3)").parameter(0.15, "assumed: steel on aluminium").min(0.0)),
-        field!(M, theta_s2, V::real("theta_s2", "rad", "Wrap angle of the cable on the generator pulley theta_s2 (eq. 3)").parameter(6.0 * std::f64::consts::PI, "assumed: three turns on the threaded pulley").display("deg").min(0.0)),
-        output!(M, m_star, V::real("m_star", "kg", "Core mass m* from the stage energy balances (eq. 24/26 corrected)").calculated()),
-        output!(M, m_star_printed, V::real("m_star_printed", "kg", "Core mass m* as eq. 24/26 print it (not used)").calculated()),
-        output!(M, drive.ratio, V::real("G", "rad/m", "Generator angle per pulley-side travel k_mu k_pt / R_pg").calculated()),
-        output!(M, drive.efficiency, V::real("eta", "1", "Chain efficiency eta_pt1 eta_pg eta_pt2 eta_mu").calculated()),
-        output!(M, m_max, V::real("M_max", "N.m", "No-slip torque limit 2 T_p R_pg (tau_c - 1)/(tau_c + 1) (eqs. 2-3)").calculated()),
-        output!(M, x1, V::real("x_1", "m", "Pulley-side cable travel x1 = R_pg theta_pg (eq. 11)").output().display("mm")),
-        output!(M, t_pg, V::real("T_pg", "N.m", "Torque the cable passes to the generator pulley F_cable R_pg").output()),
-        Var::boolean(V::boolean("cable_slip", "Cable torque above the no-slip limit M_max at the end of the step").output(), |m: &M| m.slip.on),
-    ]);
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.check()?;
@@ -217,7 +218,7 @@ impl Absorber for Cable {
     fn step(&mut self, h: f64, io: &mut Io, notify: &mut dyn Notify) -> Result<(), StepFailure> {
         let mut y = SVector::<f64, N>::from([io.x, self.x1, self.v1, self.i, io.e_elec, io.e_mech]);
         let mut ctrl = self.ctrl;
-        let ode = Ode { m: self, circuit: Circuit::new(&self.gen, io), v: io.v, f_skate: self.friction.force(io.v) };
+        let ode = Ode { m: self, circuit: DiodeLoad::new(&self.gen, io), v: io.v, f_skate: self.friction.force(io.v) };
         let result = integrate(&ode, &mut y, h, &ATOL, &mut ctrl);
         self.ctrl = ctrl;
         (self.x1, self.v1, self.i, io.e_elec, io.e_mech) = (y[1], y[2], y[3], y[4], y[5]);
@@ -236,7 +237,7 @@ mod tests {
     use super::*;
 
     fn defaults() -> Cable {
-        let mut fmu = crate::model::Fmu::<Cable>::new();
+        let mut fmu = crate::model::Adapter::<Cable>::default();
         let mut io = fmu.io;
         fmu.model.initialize(&mut io).unwrap();
         fmu.model
@@ -245,7 +246,7 @@ mod tests {
     #[test]
     fn core_mass_consistent_and_as_printed() {
         let m = defaults();
-        // Stage by stage: 23.42 kg; eq. (24) as printed: 23.66 kg (MODELS.md).
+        // Stage by stage: 23.42 kg; eq. (24) as printed: 23.66 kg (docs/models/cable.md).
         assert!((m.m_star - 23.420).abs() < 0.005, "{}", m.m_star);
         assert!((m.m_star_printed - 23.664).abs() < 0.005, "{}", m.m_star_printed);
         // With all efficiencies 1 both agree: the difference is only where η_mu divides.

@@ -2,10 +2,12 @@
 //! share: the generator with its diode load as the electrical state, the
 //! rigid converter that drives it, and the generator limits.
 
+use model_description::Variable as V;
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Io, Notify};
-use crate::physics::dc_generator::{positive, DcGenerator};
+use crate::model::{Io, Notify, Variables};
+use crate::physics::dc_generator::DcGenerator;
+use crate::validate::positive;
 use crate::physics::diode::load_for;
 use crate::physics::friction::Stribeck;
 use crate::physics::rl_circuit::{self, Span};
@@ -14,15 +16,15 @@ use crate::physics::transmission::Transmission;
 /// The generator and its diode load circuit over one communication step
 /// (R_load for positive current, R_load_compression for negative).
 #[derive(Clone, Copy)]
-pub struct Circuit<'a> {
+pub struct DiodeLoad<'a> {
     pub gen: &'a DcGenerator,
     r_pos: f64,
     r_neg: f64,
 }
 
-impl<'a> Circuit<'a> {
+impl<'a> DiodeLoad<'a> {
     pub fn new(gen: &'a DcGenerator, io: &Io) -> Self {
-        Circuit { gen, r_pos: io.r_load, r_neg: io.r_load_compression }
+        DiodeLoad { gen, r_pos: io.r_load, r_neg: io.r_load_compression }
     }
 
     /// di/dt [A/s] and the load power R·i² [W] at rotor speed ω [rad/s]:
@@ -85,7 +87,7 @@ impl Rigid {
     /// the outputs at the end.
     pub fn step(&self, h: f64, io: &mut Io, i: &mut f64) {
         let emf = self.gen.emf(self.gear.omega(io.v));
-        let (span, e_load) = Circuit::new(&self.gen, io).exact_span(*i, emf, h);
+        let (span, e_load) = DiodeLoad::new(&self.gen, io).exact_span(*i, emf, h);
         // F is linear in i, so ∫F·v dt is F at the mean current times v·h.
         io.e_mech += self.force(span.charge / h) * io.v * h;
         io.e_elec += e_load;
@@ -96,13 +98,13 @@ impl Rigid {
     /// F and the electrical outputs for current `i`.
     pub fn write(&self, io: &mut Io, i: f64) {
         io.f = self.force(i);
-        Circuit::new(&self.gen, io).write(io, self.gear.omega(io.v), i);
+        DiodeLoad::new(&self.gen, io).write(io, self.gear.omega(io.v), i);
     }
 }
 
 /// A condition the user must hear about: a flag output that follows it and
 /// one logged warning per instance, the first time it holds.
-#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Alarm {
     /// Holds at the end of the last step.
     pub on: bool,
@@ -119,14 +121,20 @@ impl Alarm {
     }
 }
 
-/// Rated limits of the generator (paper 003 Tables 1 and 6) and their alarms.
-#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
+/// Rated limits of the generator (paper 003 Tables 1 and 6) and their
+/// alarms. The spec is the source of the defaults.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, Variables)]
+#[variables(spec = &'static str)]
 pub struct Limits {
     /// Maximum permissible speed [rad/s] (12 000 rpm for both Maxon generators)
+    #[var(V::real("omega_max", "rad/s", "Maximum permissible generator speed (alarm above)").parameter(400.0 * std::f64::consts::PI, *spec).display("rpm"))]
     pub omega_max: f64,
     /// Rated (maximum continuous) current [A]
+    #[var(V::real("I_max", "A", "Rated/maximum generator current (alarm above)").parameter(1.38, *spec))]
     pub i_max: f64,
+    #[var(on => V::boolean("over_speed", "Generator speed above omega_max at the end of the step").output())]
     pub over_speed: Alarm,
+    #[var(on => V::boolean("over_current", "Generator current above I_max at the end of the step").output())]
     pub over_current: Alarm,
 }
 
@@ -149,14 +157,26 @@ impl Limits {
 }
 
 /// Friction of paper 004 eq. (33) on the translational stage (piston side)
-/// and on one rotating shaft, switched on or off as a whole.
-#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize)]
+/// and on the rotating shaft (the screw of the ball-screw, the generator
+/// pulley of the cable), switched on or off as a whole. The spec is the
+/// assumed default torque levels [T_c, T_brk] [N·m] of that shaft.
+#[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, Variables)]
+#[variables(spec = [f64; 2])]
 pub struct Friction {
     /// Friction on (the closed forms of papers 003/004 hold with it off)
+    #[var(V::boolean("friction_on", "Switch the Stribeck friction of paper 004 eq. (33) on").parameter(0.0, "off: the closed forms and paper 004 Table 2 exclude friction"))]
     pub on: bool,
     /// Translational law [N] over the piston velocity [m/s]
+    #[var(f_c => V::real("F_c", "N", "Coulomb friction of the translational stage (eq. 33)").parameter(5.0, "assumed (paper 004 fits it, gives no value)").min(0.0))]
+    #[var(f_brk => V::real("F_brk", "N", "Breakaway friction of the translational stage (eq. 33)").parameter(8.0, "assumed").min(0.0))]
+    #[var(get breakaway_velocity, set set_breakaway_velocity => V::real("v_brk", "m/s", "Breakaway velocity of the translational stage (eq. 33)").parameter(0.01, "assumed").min(0.0))]
+    #[var(sigma => V::real("f_v", "N.s/m", "Viscous friction of the translational stage (eq. 33)").parameter(0.0, "assumed").min(0.0))]
     pub linear: Stribeck,
     /// Rotational law [N·m] over the shaft speed [rad/s]
+    #[var(f_c => V::real("T_c", "N.m", "Coulomb friction torque on the rotating shaft (eq. 33)").parameter(spec[0], "assumed").min(0.0))]
+    #[var(f_brk => V::real("T_brk", "N.m", "Breakaway friction torque on the rotating shaft (eq. 33)").parameter(spec[1], "assumed").min(0.0))]
+    #[var(get breakaway_velocity, set set_breakaway_velocity => V::real("omega_brk", "rad/s", "Breakaway speed of the rotating shaft (eq. 33)").parameter(1.0, "assumed").min(0.0))]
+    #[var(sigma => V::real("t_v", "N.m.s/rad", "Viscous friction on the rotating shaft (eq. 33)").parameter(0.0, "assumed").min(0.0))]
     pub rotary: Stribeck,
 }
 
@@ -175,37 +195,6 @@ impl Friction {
         self.linear.check("translational")?;
         self.rotary.check("rotational")
     }
-}
-
-/// The table rows the ball-screw and cable models share — generator
-/// (ke, kt, R_i, L), its limits and alarms, and the switchable friction —
-/// after the model's own rows. Fields: `gen`, `limits`, `friction`.
-/// `$shaft` names the rotating shaft whose friction is modelled; `$t_c`,
-/// `$t_brk` [N·m] are its assumed default levels.
-#[macro_export]
-macro_rules! em_variables {
-    ($M:ty, $gen_source:expr, $shaft:literal, $t_c:expr, $t_brk:expr, [$($row:expr),* $(,)?]) => {
-        &[
-            $($row,)*
-            $crate::field!($M, gen.ke, V::real("ke", "V.s/rad", "Generator voltage constant ke = 1/K_re (paper 003 Table 1)").parameter(0.137, $gen_source)),
-            $crate::field!($M, gen.kt, V::real("kt", "N.m/A", "Generator torque constant kt (paper 003 Table 1)").parameter(0.137, $gen_source)),
-            $crate::field!($M, gen.r_i, V::real("R_i", "Ohm", "Generator internal resistance R_i (paper 003 Table 1)").parameter(6.6, $gen_source).min(0.0)),
-            $crate::field!($M, gen.l, V::real("L", "H", "Generator inductance L_i (paper 003 Table 1)").parameter(1.7e-3, $gen_source).display("mH")),
-            $crate::field!($M, limits.omega_max, V::real("omega_max", "rad/s", "Maximum permissible generator speed (alarm above)").parameter(400.0 * std::f64::consts::PI, $gen_source).display("rpm")),
-            $crate::field!($M, limits.i_max, V::real("I_max", "A", "Rated/maximum generator current (alarm above)").parameter(1.38, $gen_source)),
-            $crate::model::Var::boolean(V::boolean("over_speed", "Generator speed above omega_max at the end of the step").output(), |m: &$M| m.limits.over_speed.on),
-            $crate::model::Var::boolean(V::boolean("over_current", "Generator current above I_max at the end of the step").output(), |m: &$M| m.limits.over_current.on),
-            $crate::model::Var::boolean_mut(V::boolean("friction_on", "Switch the Stribeck friction of paper 004 eq. (33) on").parameter(0.0, "off: the closed forms and paper 004 Table 2 exclude friction"), |m: &$M| m.friction.on, |m: &mut $M, b| m.friction.on = b),
-            $crate::field!($M, friction.linear.f_c, V::real("F_c", "N", "Coulomb friction of the translational stage (eq. 33)").parameter(5.0, "assumed (paper 004 fits it, gives no value)").min(0.0)),
-            $crate::field!($M, friction.linear.f_brk, V::real("F_brk", "N", "Breakaway friction of the translational stage (eq. 33)").parameter(8.0, "assumed").min(0.0)),
-            $crate::model::Var::real_mut(V::real("v_brk", "m/s", "Breakaway velocity of the translational stage (eq. 33)").parameter(0.01, "assumed").min(0.0), |m: &$M| m.friction.linear.breakaway_velocity(), |m: &mut $M, x| m.friction.linear.set_breakaway_velocity(x)),
-            $crate::field!($M, friction.linear.sigma, V::real("f_v", "N.s/m", "Viscous friction of the translational stage (eq. 33)").parameter(0.0, "assumed").min(0.0)),
-            $crate::field!($M, friction.rotary.f_c, V::real("T_c", "N.m", concat!("Coulomb friction torque on the ", $shaft, " (eq. 33)")).parameter($t_c, "assumed").min(0.0)),
-            $crate::field!($M, friction.rotary.f_brk, V::real("T_brk", "N.m", concat!("Breakaway friction torque on the ", $shaft, " (eq. 33)")).parameter($t_brk, "assumed").min(0.0)),
-            $crate::model::Var::real_mut(V::real("omega_brk", "rad/s", concat!("Breakaway speed of the ", $shaft, " (eq. 33)")).parameter(1.0, "assumed").min(0.0), |m: &$M| m.friction.rotary.breakaway_velocity(), |m: &mut $M, x| m.friction.rotary.set_breakaway_velocity(x)),
-            $crate::field!($M, friction.rotary.sigma, V::real("t_v", "N.m.s/rad", concat!("Viscous friction on the ", $shaft, " (eq. 33)")).parameter(0.0, "assumed").min(0.0)),
-        ]
-    };
 }
 
 /// A notify sink that counts warnings, for the models' unit tests.
@@ -237,7 +226,7 @@ mod tests {
     fn diode_circuit_routes_each_polarity_to_its_load() {
         let gen = DcGenerator { ke: 0.1, kt: 0.1, r_i: 1.0, l: 1e-3 };
         let io = Io { r_load: 9.0, r_load_compression: 4.0, ..Io::default() };
-        let c = Circuit::new(&gen, &io);
+        let c = DiodeLoad::new(&gen, &io);
         assert_eq!(c.rates(0.0, 2.0), ((0.0 - 10.0 * 2.0) / 1e-3, 9.0 * 4.0));
         assert_eq!(c.rates(0.0, -2.0), ((0.0 + 5.0 * 2.0) / 1e-3, 4.0 * 4.0));
     }

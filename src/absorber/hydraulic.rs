@@ -16,14 +16,14 @@
 use model_description::{Variable as V, P_ATM};
 use nalgebra::SVector;
 
-use crate::model::{Absorber, Io, Notify, StepFailure, Var};
-use crate::physics::dc_generator::{non_negative, positive, DcGenerator};
+use crate::model::{Absorber, Io, Notify, StepFailure, Variables};
+use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
+use crate::validate::{non_negative, positive};
 use crate::physics::diode::load_for;
 use crate::physics::friction::smooth_sign;
 use crate::physics::gas::polytropic_pressure;
 use crate::physics::hydraulics::{laminar_line, smooth_max, CheckValve, Motor};
 use crate::solver::{integrate, Control, OdeSystem};
-use crate::{field, output};
 
 /// Width [Pa] of the cavitation floor at 0 Pa absolute (vapour/air release).
 const CAVITATION_WIDTH: f64 = 5e3;
@@ -32,56 +32,81 @@ const CAVITATION_WIDTH: f64 = 5e3;
 const GAS_MIN: f64 = 0.05;
 const GAS_WIDTH: f64 = 0.01;
 
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize, Variables)]
 pub struct Hydraulic {
     /// Cylinder bore D [m], paper 000 §4.4.
+    #[var(V::real("D", "m", "Cylinder bore D (section 4.4)").parameter(0.05, "paper 000 section 4.4").display("mm"))]
     pub d_bore: f64,
     /// Piston-rod diameter d_rod [m], eqs. (20), (33).
+    #[var(V::real("d_rod", "m", "Piston-rod diameter d_rod (eqs. 20, 33)").parameter(0.02, "assumed").display("mm"))]
     pub d_rod: f64,
     /// Hydraulic motor (q, η_v, η_m), eqs. (7)–(8).
+    #[var(q => V::real("q", "m3/rad", "Motor displacement q (eq. 7), per radian; display per revolution").parameter(1e-5 / std::f64::consts::TAU, "assumed (only ke/q is identifiable)").display("cm3/rev"))]
+    #[var(eta_v => V::real("eta_v", "1", "Motor volumetric efficiency eta_v (eq. 7)").parameter(0.95, "assumed").range(0.01, 1.0))]
+    #[var(eta_m => V::real("eta_m", "1", "Motor mechanical efficiency eta_m (eq. 8)").parameter(0.92, "assumed").range(0.01, 1.0))]
     pub motor: Motor,
     /// Generator (ke, kt, R_in, L_in), eqs. (9)–(11).
+    #[flatten(HYDRAULIC_GEN)]
     pub gen: DcGenerator,
     /// Motor plus generator rotor inertia J_g [kg·m²], eq. (10).
+    #[var(V::real("J_g", "kg.m2", "Motor plus generator rotor inertia J_g (eq. 10)").parameter(2e-5, "assumed").display("g.cm2"))]
     pub j_g: f64,
     /// Oil density ρ [kg/m³], eq. (23).
+    #[var(V::real("rho", "kg/m3", "Oil density rho (eq. 23)").parameter(870.0, "assumed (ISO VG46)"))]
     pub rho: f64,
     /// Oil kinematic viscosity ν [m²/s], eq. (23).
+    #[var(V::real("nu", "m2/s", "Oil kinematic viscosity nu (eq. 23)").parameter(46e-6, "assumed (ISO VG46 at 40 degC)").display("mm2/s"))]
     pub nu: f64,
     /// Line bore d_pi [m], eq. (23).
+    #[var(V::real("d_pi", "m", "Hydraulic line bore d_pi (eq. 23)").parameter(6e-3, "assumed").display("mm"))]
     pub d_pi: f64,
     /// Line length L_pi [m], eq. (23).
+    #[var(V::real("L_pi", "m", "Hydraulic line length L_pi (eq. 23)").parameter(2.9898, CAL).min(0.0))]
     pub l_pi: f64,
     /// Accumulator gas pressure at x = 0, P0 [Pa absolute], eq. (25).
+    #[var(V::real("P0", "Pa", "Accumulator gas pressure at x = 0, absolute (eq. 25)").parameter(1.4777e6 + P_ATM, CAL).display("barg"))]
     pub p0: f64,
     /// Accumulator gas volume at x = 0, V0 [m³], eq. (25).
+    #[var(V::real("V0", "m3", "Accumulator gas volume at x = 0 (eq. 25)").parameter(0.25e-3, "assumed").display("l"))]
     pub v0: f64,
     /// Polytropic index n [-], eq. (25).
+    #[var(V::real("n", "1", "Polytropic index of the accumulator gas (eq. 25)").parameter(1.4, "assumed (adiabatic nitrogen)").range(1.0, 2.0))]
     pub n_poly: f64,
     /// Check valve 1 (cap → rod end, compression), eq. (24).
+    #[var(c_v => V::real("C_v1", "Pa/(m3/s)^(2/3)", "Check valve 1 coefficient, dp = C_v1 Q^(2/3) (eq. 24)").parameter(1.0347e8, CAL).min(0.0))]
     pub valve1: CheckValve,
     /// Check valve 2 (accumulator node → cap end, extension), eq. (24).
+    #[var(c_v => V::real("C_v2", "Pa/(m3/s)^(2/3)", "Check valve 2 coefficient, dp = C_v2 Q^(2/3) (eq. 24)").parameter(3.6434e7, CAL).min(0.0))]
     pub valve2: CheckValve,
     /// Effective bulk modulus of oil and hose β [Pa].
+    #[var(V::real("beta", "Pa", "Effective bulk modulus of oil and hose in V_h").parameter(1e9, "assumed (oil 1.5 GPa softened by the hose)").display("MPa"))]
     pub beta: f64,
     /// Lumped compliant volume V_h (rod-end chamber, hose, motor inlet) [m³].
+    #[var(V::real("V_h", "m3", "Compliant volume: rod-end chamber, hose and motor inlet").parameter(1.8e-4, "assumed (annulus x 60 mm + 6 mm x 3 m hose)").display("l").min(1e-6))]
     pub v_h: f64,
     /// Velocity scale v_ε [m/s] below which the rectifier's valves turn linear.
+    #[var(V::real("v_eps", "m/s", "Velocity below which the check valves turn linear (smooth rectifier)").parameter(1e-3, "numerical choice").display("mm/s"))]
     pub v_eps: f64,
     /// Line coefficient k_pi [Pa/(m³/s)], eq. (23); calculated.
+    #[var(V::real("k_pi", "Pa/(m3/s)", "Line loss coefficient 128 rho nu L_pi/(pi d_pi^4) (eq. 23)").calculated())]
     pub k_pi: f64,
+    /// Outputs: accumulator, rod-end and cap-end pressures [Pa absolute],
+    /// motor flow [m³/s], accumulator gas volume [m³].
+    #[var(V::real("p_acc", "Pa", "Accumulator pressure P_t, absolute (eq. 27)").output().display("bar"))]
+    pub p_acc: f64,
+    #[var(V::real("p_rod", "Pa", "Rod-end chamber pressure (P_down), absolute").output().display("bar"))]
+    pub p_rod: f64,
+    #[var(V::real("p_cap", "Pa", "Cap-end chamber pressure (P_up), absolute").output().display("bar"))]
+    pub p_cap: f64,
+    #[var(V::real("Q_motor", "m3/s", "Flow through the hydraulic motor (eq. 7)").output().display("l/min"))]
+    pub q_motor: f64,
+    #[var(V::real("V_gas", "m3", "Accumulator gas volume (eq. 26)").output().display("l"))]
+    pub v_gas: f64,
     /// States: rod-volume pressure before the cavitation floor [Pa absolute],
     /// rotor speed ω [rad/s], generator current i [A].
     pub p_lin: f64,
     pub omega: f64,
     pub i: f64,
-    /// Outputs: accumulator, rod-end and cap-end pressures [Pa absolute],
-    /// motor flow [m³/s], accumulator gas volume [m³].
-    pub p_acc: f64,
-    pub p_rod: f64,
-    pub p_cap: f64,
-    pub q_motor: f64,
-    pub v_gas: f64,
     /// Physical limits already reported (once per run each).
     reported: Reported,
     ctrl: Control,
@@ -103,7 +128,7 @@ struct Areas {
 }
 
 /// The circuit at one state and velocity.
-struct Circuit {
+struct HydraulicPoint {
     /// Gas volume before the limit stop [m³].
     v_raw: f64,
     v_gas: f64,
@@ -117,7 +142,7 @@ struct Circuit {
 }
 
 /// The ODE over one communication step: y = [x, p_lin, ω, i, E_elec, E_mech].
-struct Step<'a> {
+struct HydraulicOde<'a> {
     m: &'a Hydraulic,
     v: f64,
     r_pos: f64,
@@ -139,7 +164,7 @@ impl Hydraulic {
         if v >= 0.0 { a.c * v } else { -a.r * v }
     }
 
-    fn circuit(&self, x: f64, p_lin: f64, omega: f64, v: f64) -> Circuit {
+    fn circuit(&self, x: f64, p_lin: f64, omega: f64, v: f64) -> HydraulicPoint {
         let a = self.areas();
         // Accumulator, eqs. (25)–(27): it gives oil in extension (eq. 26),
         // less what the compliant volume has stored beyond its start (mass
@@ -162,11 +187,11 @@ impl Hydraulic {
         // F = A_c·P_down − A_g·P_up in gauge pressure (eq. 40's first line),
         // which is tension-positive; atmosphere acts on the rod's end.
         let force = a.c * p_rod - a.g * p_cap + a.r * P_ATM;
-        Circuit { v_raw, v_gas, p_acc, p_rod, p_cap_raw, p_cap, q_motor: self.motor.flow(omega), force }
+        HydraulicPoint { v_raw, v_gas, p_acc, p_rod, p_cap_raw, p_cap, q_motor: self.motor.flow(omega), force }
     }
 }
 
-impl OdeSystem<6> for Step<'_> {
+impl OdeSystem<6> for HydraulicOde<'_> {
     fn rhs(&self, y: &SVector<f64, 6>) -> SVector<f64, 6> {
         let m = self.m;
         let (x, p_lin, omega, i) = (y[0], y[1], y[2], y[3]);
@@ -234,44 +259,19 @@ impl Hydraulic {
     }
 }
 
-type M = Hydraulic;
 const CAL: &str = "calibrated to paper 000 sections 4.1, 4.4 and conclusion 3 (shared MODELS.md)";
+/// Generator of paper 000: ke, kt and R_in calibrated, L_in assumed.
+const HYDRAULIC_GEN: GeneratorSpec = GeneratorSpec {
+    defaults: [0.39954, 0.39954, 13.204, 2e-3],
+    sources: [CAL, CAL, CAL, "assumed"],
+    names: ["R_in", "L_in"],
+};
 
 impl Absorber for Hydraulic {
     const IDENTIFIER: &'static str = "HydraulicEHSA";
     const DESCRIPTION: &'static str =
         "Hydraulic energy-harvesting shock absorber with check-valve rectifier, accumulator, motor and generator (Wu & Xu, 2020)";
     const DOC: &'static str = include_str!("hydraulic.html");
-    const VARIABLES: &'static [Var<Self>] = &[
-        field!(M, d_bore, V::real("D", "m", "Cylinder bore D (section 4.4)").parameter(0.05, "paper 000 section 4.4").display("mm")),
-        field!(M, d_rod, V::real("d_rod", "m", "Piston-rod diameter d_rod (eqs. 20, 33)").parameter(0.02, "assumed").display("mm")),
-        field!(M, motor.q, V::real("q", "m3/rad", "Motor displacement q (eq. 7), per radian; display per revolution").parameter(1e-5 / std::f64::consts::TAU, "assumed (only ke/q is identifiable)").display("cm3/rev")),
-        field!(M, motor.eta_v, V::real("eta_v", "1", "Motor volumetric efficiency eta_v (eq. 7)").parameter(0.95, "assumed").range(0.01, 1.0)),
-        field!(M, motor.eta_m, V::real("eta_m", "1", "Motor mechanical efficiency eta_m (eq. 8)").parameter(0.92, "assumed").range(0.01, 1.0)),
-        field!(M, gen.ke, V::real("ke", "V.s/rad", "Generator voltage constant ke (eq. 9)").parameter(0.39954, CAL)),
-        field!(M, gen.kt, V::real("kt", "N.m/A", "Generator torque constant kt (eq. 10)").parameter(0.39954, CAL)),
-        field!(M, gen.r_i, V::real("R_in", "Ohm", "Generator internal resistance R_in (eq. 11)").parameter(13.204, CAL).min(0.0)),
-        field!(M, gen.l, V::real("L_in", "H", "Generator internal inductance L_in (eq. 11)").parameter(2e-3, "assumed").display("mH")),
-        field!(M, j_g, V::real("J_g", "kg.m2", "Motor plus generator rotor inertia J_g (eq. 10)").parameter(2e-5, "assumed").display("g.cm2")),
-        field!(M, rho, V::real("rho", "kg/m3", "Oil density rho (eq. 23)").parameter(870.0, "assumed (ISO VG46)")),
-        field!(M, nu, V::real("nu", "m2/s", "Oil kinematic viscosity nu (eq. 23)").parameter(46e-6, "assumed (ISO VG46 at 40 degC)").display("mm2/s")),
-        field!(M, d_pi, V::real("d_pi", "m", "Hydraulic line bore d_pi (eq. 23)").parameter(6e-3, "assumed").display("mm")),
-        field!(M, l_pi, V::real("L_pi", "m", "Hydraulic line length L_pi (eq. 23)").parameter(2.9898, CAL).min(0.0)),
-        field!(M, p0, V::real("P0", "Pa", "Accumulator gas pressure at x = 0, absolute (eq. 25)").parameter(1.4777e6 + P_ATM, CAL).display("barg")),
-        field!(M, v0, V::real("V0", "m3", "Accumulator gas volume at x = 0 (eq. 25)").parameter(0.25e-3, "assumed").display("l")),
-        field!(M, n_poly, V::real("n", "1", "Polytropic index of the accumulator gas (eq. 25)").parameter(1.4, "assumed (adiabatic nitrogen)").range(1.0, 2.0)),
-        field!(M, valve1.c_v, V::real("C_v1", "Pa/(m3/s)^(2/3)", "Check valve 1 coefficient, dp = C_v1 Q^(2/3) (eq. 24)").parameter(1.0347e8, CAL).min(0.0)),
-        field!(M, valve2.c_v, V::real("C_v2", "Pa/(m3/s)^(2/3)", "Check valve 2 coefficient, dp = C_v2 Q^(2/3) (eq. 24)").parameter(3.6434e7, CAL).min(0.0)),
-        field!(M, beta, V::real("beta", "Pa", "Effective bulk modulus of oil and hose in V_h").parameter(1e9, "assumed (oil 1.5 GPa softened by the hose)").display("MPa")),
-        field!(M, v_h, V::real("V_h", "m3", "Compliant volume: rod-end chamber, hose and motor inlet").parameter(1.8e-4, "assumed (annulus x 60 mm + 6 mm x 3 m hose)").display("l").min(1e-6)),
-        field!(M, v_eps, V::real("v_eps", "m/s", "Velocity below which the check valves turn linear (smooth rectifier)").parameter(1e-3, "numerical choice").display("mm/s")),
-        output!(M, k_pi, V::real("k_pi", "Pa/(m3/s)", "Line loss coefficient 128 rho nu L_pi/(pi d_pi^4) (eq. 23)").calculated()),
-        output!(M, p_acc, V::real("p_acc", "Pa", "Accumulator pressure P_t, absolute (eq. 27)").output().display("bar")),
-        output!(M, p_rod, V::real("p_rod", "Pa", "Rod-end chamber pressure (P_down), absolute").output().display("bar")),
-        output!(M, p_cap, V::real("p_cap", "Pa", "Cap-end chamber pressure (P_up), absolute").output().display("bar")),
-        output!(M, q_motor, V::real("Q_motor", "m3/s", "Flow through the hydraulic motor (eq. 7)").output().display("l/min")),
-        output!(M, v_gas, V::real("V_gas", "m3", "Accumulator gas volume (eq. 26)").output().display("l")),
-    ];
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.check()?;
@@ -286,7 +286,7 @@ impl Absorber for Hydraulic {
     fn step(&mut self, h: f64, io: &mut Io, notify: &mut dyn Notify) -> Result<(), StepFailure> {
         let mut y = SVector::<f64, 6>::from([io.x, self.p_lin, self.omega, self.i, io.e_elec, io.e_mech]);
         let mut ctrl = self.ctrl;
-        let s = Step { m: self, v: io.v, r_pos: io.r_load, r_neg: io.r_load_compression };
+        let s = HydraulicOde { m: self, v: io.v, r_pos: io.r_load, r_neg: io.r_load_compression };
         let result = integrate(&s, &mut y, h, &ATOL, &mut ctrl);
         self.ctrl = ctrl;
         (self.p_lin, self.omega, self.i, io.e_elec, io.e_mech) = (y[1], y[2], y[3], y[4], y[5]);
@@ -303,7 +303,7 @@ impl Absorber for Hydraulic {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{DynModel, Fmu};
+    use crate::model::Adapter;
 
     #[derive(Default)]
     struct Log(Vec<String>);
@@ -313,15 +313,15 @@ mod tests {
         }
     }
 
-    fn started(r_load: f64) -> Fmu<Hydraulic> {
-        let mut fmu = Fmu::<Hydraulic>::new();
+    fn started(r_load: f64) -> Adapter<Hydraulic> {
+        let mut fmu = Adapter::<Hydraulic>::default();
         fmu.io.r_load = r_load;
         fmu.initialize().unwrap();
         fmu
     }
 
     /// Force samples at the end of each step for v(t) held over `hold`.
-    fn run(fmu: &mut Fmu<Hydraulic>, v: impl Fn(f64) -> f64, t_end: f64, h: f64, hold: f64) -> Vec<f64> {
+    fn run(fmu: &mut Adapter<Hydraulic>, v: impl Fn(f64) -> f64, t_end: f64, h: f64, hold: f64) -> Vec<f64> {
         let n = (t_end / h).round() as usize;
         let mut log = Log::default();
         (0..n)
@@ -400,10 +400,10 @@ mod tests {
 
     #[test]
     fn unphysical_parameters_are_refused() {
-        let mut fmu = Fmu::<Hydraulic>::new();
+        let mut fmu = Adapter::<Hydraulic>::default();
         fmu.model.d_rod = 0.06;
         assert!(fmu.initialize().unwrap_err().contains("rod diameter"));
-        let mut fmu = Fmu::<Hydraulic>::new();
+        let mut fmu = Adapter::<Hydraulic>::default();
         fmu.model.j_g = 0.0;
         assert!(fmu.initialize().unwrap_err().contains("J_g"));
     }

@@ -14,14 +14,14 @@ use model_description::Variable as V;
 use nalgebra::{SMatrix, SVector};
 use std::f64::consts::PI;
 
-use crate::model::{Absorber, Access, Io, Notify, StepFailure, Var};
+use crate::model::{Absorber, Io, Notify, StepFailure, Variables};
 use crate::physics::air_motor::VaneMotor;
-use crate::physics::dc_generator::{non_negative, positive, DcGenerator};
+use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
+use crate::validate::{non_negative, positive};
 use crate::physics::diode::load_for;
 use crate::physics::friction::Stribeck;
 use crate::physics::pneumatic::{opening, Iso6358, Polytrope, Regulator};
 use crate::solver::{integrate, Control, OdeSystem};
-use crate::{field, output};
 
 /// Number of states: [p₁, p₂, p_r, ω, i, x, E_mech, E_elec, E_loss, m_del].
 const N: usize = 10;
@@ -31,56 +31,101 @@ const DYNAMIC: usize = 6;
 /// physically: it only keeps the algebra finite on a rejected trial step).
 const P_FLOOR: f64 = 1.0;
 
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize, Variables)]
 pub struct Pneumatic {
     /// Bore D [m], JOUCOMATIC CIS 63 NA 100, paper 002 §III.
+    #[var(V::real("D", "m", "Cylinder bore D (paper 002 section III)").parameter(0.063, "paper 002 section III (JOUCOMATIC CIS 63 NA 100)").display("mm"))]
     pub bore: f64,
     /// Rod diameter d [m] (ISO 15552 for a 63 mm bore), assumed.
+    #[var(V::real("d", "m", "Rod diameter d").parameter(0.020, "assumed: ISO 15552 rod of a 63 mm bore (MODELS.md)").display("mm"))]
     pub rod: f64,
     /// Stroke s [m], paper 002 §III (CIS 63 NA 100).
+    #[var(V::real("stroke", "m", "Cylinder stroke; x = 0 is mid stroke").parameter(0.100, "paper 002 section III (CIS 63 NA 100)").display("mm"))]
     pub stroke: f64,
     /// Dead length at each end l₀ [m]: dead volume A·l₀, assumed.
+    #[var(V::real("l_dead", "m", "Dead length at each end (dead volume A*l_dead)").parameter(0.002, "assumed (MODELS.md)").display("mm"))]
     pub dead: f64,
     /// Receiver volume V_r [m³], assumed.
+    #[var(V::real("V_r", "m3", "Receiver volume").parameter(1e-3, "assumed (MODELS.md)").display("l"))]
     pub v_r: f64,
     /// Chamber polytropic index n [-].
+    #[var(V::real("n", "1", "Polytropic index of the chambers").parameter(1.2, "assumed (MODELS.md)").range(1.0, 1.67))]
     pub n: f64,
     /// Receiver polytropic index n_r [-] (1: walls keep it at ambient temperature).
+    #[var(V::real("n_r", "1", "Polytropic index of the receiver (1: walls keep it at ambient temperature)").parameter(1.0, "assumed: residence time of seconds; isothermal motor air as in the MODELS.md calibration").range(1.0, 1.67))]
     pub n_r: f64,
     /// Ambient pressure p_a [Pa] and temperature T_a [K].
+    #[var(V::real("p_a", "Pa", "Ambient pressure").parameter(ATM, "standard atmosphere").display("bar"))]
     pub p_a: f64,
+    #[var(V::real("T_a", "K", "Ambient temperature").parameter(293.15, "ISO 8778 reference"))]
     pub t_a: f64,
     /// Intake check valves (atmosphere → chamber), ISO 6358.
+    #[var(c => V::real("C_intake", "m3/(s.Pa)", "ISO 6358 sonic conductance of each intake check valve").parameter(3e-8, VALVE).min(0.0))]
+    #[var(b => V::real("b_intake", "1", "ISO 6358 critical pressure ratio of the intake valves").parameter(0.3, VALVE).range(0.0, 0.99))]
     pub intake: Iso6358,
     /// Delivery check valves (chamber → receiver), ISO 6358.
+    #[var(c => V::real("C_delivery", "m3/(s.Pa)", "ISO 6358 sonic conductance of each delivery check valve").parameter(3e-8, VALVE).min(0.0))]
+    #[var(b => V::real("b_delivery", "1", "ISO 6358 critical pressure ratio of the delivery valves").parameter(0.3, VALVE).range(0.0, 0.99))]
     pub delivery: Iso6358,
     /// Relief valve (receiver → atmosphere), ISO 6358 when fully open.
+    #[var(c => V::real("C_relief", "m3/(s.Pa)", "ISO 6358 sonic conductance of the fully open relief valve").parameter(3e-8, VALVE).min(0.0))]
+    #[var(b => V::real("b_relief", "1", "ISO 6358 critical pressure ratio of the relief valve").parameter(0.3, VALVE).range(0.0, 0.99))]
     pub relief: Iso6358,
     /// Relief cracking pressure p_relief [Pa] (absolute) and band to full opening [Pa].
+    #[var(V::real("p_relief", "Pa", "Relief cracking pressure (absolute)").parameter(6e5 + ATM, "assumed: 6 barg (paper 002 section VI)").display("barg"))]
     pub p_relief: f64,
+    #[var(V::real("dp_relief", "Pa", "Pressure rise from cracking to full relief opening").parameter(0.2e5, "assumed").display("bar"))]
     pub dp_relief: f64,
     /// Regulator to the air motor, set point 4.2 barg (paper 002 §VIII).
+    #[var(p_set => V::real("p_set", "Pa", "Regulator set point (absolute)").parameter(4.2e5 + ATM, P2).display("barg"))]
+    #[var(width => V::real("dp_reg", "Pa", "Width of the regulator's smooth min (droop band)").parameter(0.1e5, "numerical choice").display("bar"))]
     pub regulator: Regulator,
     /// Vane air motor, GAST 1AM class (paper 002 §VIII).
+    #[var(d_m => V::real("D_m", "m3/rad", "Air-motor displacement").parameter(11.66e-6 / (2.0 * PI), CAL).display("cm3/rev"))]
+    #[var(eta_m => V::real("eta_m", "1", "Air-motor mechanical (torque) efficiency").parameter(0.490, CAL).range(0.01, 1.0))]
+    #[var(eta_v => V::real("eta_v", "1", "Air-motor volumetric efficiency").parameter(0.8, "assumed (MODELS.md)").range(0.01, 1.0))]
+    #[var(dp_start => V::real("dp_motor_start", "Pa", "Gauge pressure band over which the motor starts to take air").parameter(5e3, "numerical choice").display("bar"))]
     pub motor: VaneMotor,
     /// Motor bearing/vane friction beyond η_m [N·m], rotational Stribeck.
+    #[var(f_c => V::real("T_c_motor", "N.m", "Coulomb friction of motor and generator beyond eta_m").parameter(0.0, "none: eta_m is calibrated with it").min(0.0))]
+    #[var(sigma => V::real("b_motor", "N.m.s/rad", "Viscous friction of motor and generator beyond eta_m").parameter(0.0, "none: eta_m is calibrated with it").min(0.0))]
+    #[var(v_t => V::real("omega_t", "rad/s", "Width of the motor friction's smooth sign").parameter(1.0, "numerical choice").min(0.0))]
     pub motor_friction: Stribeck,
     /// Rotor inertia of motor plus generator J [kg·m²].
+    #[var(V::real("J", "kg.m2", "Rotor inertia of air motor plus generator").parameter(5e-5, GEN).display("g.cm2"))]
     pub j: f64,
+    #[flatten(PNEUMATIC_GEN)]
     pub gen: DcGenerator,
     /// Piston and rod seal friction (paper 002 §V neglects it).
+    #[var(f_c => V::real("F_c", "N", "Coulomb seal friction of piston and rod (smooth sign)").parameter(0.0, "paper 002 section V: negligible").min(0.0))]
+    #[var(sigma => V::real("sigma_seal", "N.s/m", "Viscous seal friction").parameter(0.0, "paper 002 section V: negligible").min(0.0))]
+    #[var(v_t => V::real("v_t", "m/s", "Width of the seal friction's smooth sign").parameter(1e-3, "numerical choice").min(0.0))]
     pub seal: Stribeck,
     /// Parallel passive damper c_p [N·s/m] (paper 002 §V configuration).
+    #[var(V::real("c_p", "N.s/m", "Parallel passive damper beside the cylinder (paper 002 section V)").parameter(0.0, "off by default").min(0.0))]
     pub c_p: f64,
     /// Start with the receiver at the regulated pressure (else at ambient).
+    #[var(V::boolean("start_charged", "Start with the receiver at the regulator set point (false: at ambient pressure)").parameter(1.0, "user choice"))]
     pub start_charged: bool,
+    /// Quantities reported at the end of the last step.
+    #[var(p1 => V::real("p_1", "Pa", "Cap-end chamber pressure").output().display("barg"))]
+    #[var(p2 => V::real("p_2", "Pa", "Rod-end chamber pressure").output().display("barg"))]
+    #[var(p_r => V::real("p_receiver", "Pa", "Receiver pressure").output().display("barg"))]
+    #[var(p_motor => V::real("p_motor", "Pa", "Regulated air-motor inlet pressure").output().display("barg"))]
+    #[var(omega => V::real("omega_motor", "rad/s", "Air-motor speed (coupled to the generator)").output().display("rpm"))]
+    #[var(p_shaft => V::real("P_shaft", "W", "Air-motor shaft power into the generator").output())]
+    #[var(mdot_delivered => V::real("mdot_delivered", "kg/s", "Air mass flow delivered to the receiver").output().display("g/s"))]
+    #[var(q_free => V::real("Q_free", "m3/s", "Delivered flow as free air (ambient density)").output().display("l/s"))]
+    #[var(q_swept => V::real("Q_swept", "m3/s", "Swept volume rate of the compressing chamber (paper 002 Q = A v)").output().display("l/s"))]
+    #[var(m_delivered => V::real("m_delivered", "kg", "Air mass delivered to the receiver since start").output().display("g"))]
+    #[var(e_stored => V::real("E_stored", "J", "Stored energy: available energy of chambers and receiver, rotor and inductor").output())]
+    #[var(e_loss => V::real("E_loss", "J", "Energy lost since start (valves, regulator, motor, friction, windings, relief, damper, end stop)").output())]
+    pub out: Report,
     /// Piston areas A₁ (cap end) and A₂ (rod end) [m²], from D and d.
     pub a1: f64,
     pub a2: f64,
     /// State vector at the end of the last step.
     y: [f64; N],
-    /// Quantities reported at the end of the last step.
-    pub out: Report,
     end_stop_logged: bool,
     ctrl: Control,
 }
@@ -103,7 +148,7 @@ pub struct Report {
 }
 
 /// The ODE over one communication step, with the inputs held.
-struct Step<'a> {
+struct PneumaticOde<'a> {
     m: &'a Pneumatic,
     v: f64,
     r_pos: f64,
@@ -136,7 +181,7 @@ impl Pneumatic {
 
 /// The circuit at one state: pressures, flows, torques and forces, from
 /// which the derivatives, losses and reportables follow.
-struct Circuit {
+struct AirPoint {
     p: [f64; 3],
     /// Flow exergy h [J/kg] of chambers, receiver and motor inlet.
     h: [f64; 4],
@@ -159,8 +204,8 @@ struct Circuit {
     force: f64,
 }
 
-impl Step<'_> {
-    fn circuit(&self, y: &SVector<f64, N>) -> Circuit {
+impl PneumaticOde<'_> {
+    fn circuit(&self, y: &SVector<f64, N>) -> AirPoint {
         let m = self.m;
         let (gas, rgas, p_a) = (m.chamber_gas(), m.receiver_gas(), m.p_a);
         let (p1, p2, pr) = (y[0].max(P_FLOOR), y[1].max(P_FLOOR), y[2].max(P_FLOOR));
@@ -175,7 +220,7 @@ impl Step<'_> {
         let p_in = m.regulator.outlet(pr);
         let f_gas = m.a2 * (p2 - p_a) - m.a1 * (p1 - p_a);
         let f_seal = m.seal.force(v_p);
-        Circuit {
+        AirPoint {
             p: [p1, p2, pr],
             h: [gas.enthalpy(p1), gas.enthalpy(p2), rgas.enthalpy(pr), rgas.enthalpy(p_in)],
             volumes: m.volumes(x_p),
@@ -200,7 +245,7 @@ impl Step<'_> {
     /// Sum of the component losses [W]. Each is a non-negative power of its
     /// own component, except the end stop's (work on the travel the piston
     /// cannot follow) and a generator with ke ≠ kt.
-    fn losses(&self, c: &Circuit) -> f64 {
+    fn losses(&self, c: &AirPoint) -> f64 {
         let (m, v) = (self.m, self.v);
         let [h1, h2, hr, h_in] = c.h;
         let valves = -c.intake.0 * h1 - c.intake.1 * h2 + c.delivery.0 * (h1 - hr) + c.delivery.1 * (h2 - hr)
@@ -212,7 +257,7 @@ impl Step<'_> {
         valves + motor + generator + mechanical
     }
 
-    fn derivatives(&self, c: &Circuit) -> SVector<f64, N> {
+    fn derivatives(&self, c: &AirPoint) -> SVector<f64, N> {
         let m = self.m;
         let (gas, rgas) = (m.chamber_gas(), m.receiver_gas());
         let [p1, p2, pr] = c.p;
@@ -232,7 +277,7 @@ impl Step<'_> {
     }
 
     /// Available energy of the air plus rotor and inductor energy [J].
-    fn stored(&self, c: &Circuit) -> f64 {
+    fn stored(&self, c: &AirPoint) -> f64 {
         let m = self.m;
         let (gas, rgas) = (m.chamber_gas(), m.receiver_gas());
         gas.energy(c.p[0], c.volumes.0) + gas.energy(c.p[1], c.volumes.1) + rgas.energy(c.p[2], m.v_r)
@@ -245,7 +290,7 @@ impl Step<'_> {
 /// is far below a pascal or a millimetre).
 const FD_SCALE: [f64; DYNAMIC] = [1e3, 1e3, 1e3, 1.0, 1e-2, 1e-3];
 
-impl OdeSystem<N> for Step<'_> {
+impl OdeSystem<N> for PneumaticOde<'_> {
     fn rhs(&self, y: &SVector<f64, N>) -> SVector<f64, N> {
         self.derivatives(&self.circuit(y))
     }
@@ -271,8 +316,8 @@ const ATOL: SVector<f64, N> = SVector::<f64, N>::from_array_storage(nalgebra::Ar
 ]]));
 
 impl Pneumatic {
-    fn step_system(&self, io: &Io) -> Step<'_> {
-        Step { m: self, v: io.v, r_pos: io.r_load, r_neg: io.r_load_compression }
+    fn step_system(&self, io: &Io) -> PneumaticOde<'_> {
+        PneumaticOde { m: self, v: io.v, r_pos: io.r_load, r_neg: io.r_load_compression }
     }
 
     fn set_outputs(&mut self, io: &mut Io) {
@@ -337,9 +382,10 @@ impl Pneumatic {
     }
 }
 
-type M = Pneumatic;
 const P2: &str = "paper 002 section VIII";
 const CAL: &str = "calibrated in MODELS.md (GAST 1AM at 4.2 barg: 1000 rpm, 40 W, 1.25 l/s)";
+/// A ~50 W DC generator matched to the air motor (assumed).
+const PNEUMATIC_GEN: GeneratorSpec = GeneratorSpec { defaults: [0.25, 0.25, 2.0, 2e-3], sources: [GEN; 4], names: ["R_i", "L"] };
 const GEN: &str = "assumed (MODELS.md)";
 const VALVE: &str = "assumed, MODELS.md (3/8 in check valve class)";
 const ATM: f64 = 101_325.0;
@@ -349,59 +395,6 @@ impl Absorber for Pneumatic {
     const DESCRIPTION: &'static str =
         "Pneumatic energy-harvesting shock absorber: double-acting cylinder, receiver, regulator, vane air motor and DC generator (Zakaria & Sahari, IJSRET 2017)";
     const DOC: &'static str = include_str!("pneumatic.html");
-    const VARIABLES: &'static [Var<Self>] = &[
-        field!(M, bore, V::real("D", "m", "Cylinder bore D (paper 002 section III)").parameter(0.063, "paper 002 section III (JOUCOMATIC CIS 63 NA 100)").display("mm")),
-        field!(M, rod, V::real("d", "m", "Rod diameter d").parameter(0.020, "assumed: ISO 15552 rod of a 63 mm bore (MODELS.md)").display("mm")),
-        field!(M, stroke, V::real("stroke", "m", "Cylinder stroke; x = 0 is mid stroke").parameter(0.100, "paper 002 section III (CIS 63 NA 100)").display("mm")),
-        field!(M, dead, V::real("l_dead", "m", "Dead length at each end (dead volume A*l_dead)").parameter(0.002, "assumed (MODELS.md)").display("mm")),
-        field!(M, v_r, V::real("V_r", "m3", "Receiver volume").parameter(1e-3, "assumed (MODELS.md)").display("l")),
-        field!(M, n, V::real("n", "1", "Polytropic index of the chambers").parameter(1.2, "assumed (MODELS.md)").range(1.0, 1.67)),
-        field!(M, n_r, V::real("n_r", "1", "Polytropic index of the receiver (1: walls keep it at ambient temperature)").parameter(1.0, "assumed: residence time of seconds; isothermal motor air as in the MODELS.md calibration").range(1.0, 1.67)),
-        field!(M, p_a, V::real("p_a", "Pa", "Ambient pressure").parameter(ATM, "standard atmosphere").display("bar")),
-        field!(M, t_a, V::real("T_a", "K", "Ambient temperature").parameter(293.15, "ISO 8778 reference")),
-        field!(M, intake.c, V::real("C_intake", "m3/(s.Pa)", "ISO 6358 sonic conductance of each intake check valve").parameter(3e-8, VALVE).min(0.0)),
-        field!(M, delivery.c, V::real("C_delivery", "m3/(s.Pa)", "ISO 6358 sonic conductance of each delivery check valve").parameter(3e-8, VALVE).min(0.0)),
-        field!(M, intake.b, V::real("b_intake", "1", "ISO 6358 critical pressure ratio of the intake valves").parameter(0.3, VALVE).range(0.0, 0.99)),
-        field!(M, delivery.b, V::real("b_delivery", "1", "ISO 6358 critical pressure ratio of the delivery valves").parameter(0.3, VALVE).range(0.0, 0.99)),
-        field!(M, relief.c, V::real("C_relief", "m3/(s.Pa)", "ISO 6358 sonic conductance of the fully open relief valve").parameter(3e-8, VALVE).min(0.0)),
-        field!(M, relief.b, V::real("b_relief", "1", "ISO 6358 critical pressure ratio of the relief valve").parameter(0.3, VALVE).range(0.0, 0.99)),
-        field!(M, p_relief, V::real("p_relief", "Pa", "Relief cracking pressure (absolute)").parameter(6e5 + ATM, "assumed: 6 barg (paper 002 section VI)").display("barg")),
-        field!(M, dp_relief, V::real("dp_relief", "Pa", "Pressure rise from cracking to full relief opening").parameter(0.2e5, "assumed").display("bar")),
-        field!(M, regulator.p_set, V::real("p_set", "Pa", "Regulator set point (absolute)").parameter(4.2e5 + ATM, P2).display("barg")),
-        field!(M, regulator.width, V::real("dp_reg", "Pa", "Width of the regulator's smooth min (droop band)").parameter(0.1e5, "numerical choice").display("bar")),
-        field!(M, motor.d_m, V::real("D_m", "m3/rad", "Air-motor displacement").parameter(11.66e-6 / (2.0 * PI), CAL).display("cm3/rev")),
-        field!(M, motor.eta_m, V::real("eta_m", "1", "Air-motor mechanical (torque) efficiency").parameter(0.490, CAL).range(0.01, 1.0)),
-        field!(M, motor.eta_v, V::real("eta_v", "1", "Air-motor volumetric efficiency").parameter(0.8, "assumed (MODELS.md)").range(0.01, 1.0)),
-        field!(M, motor.dp_start, V::real("dp_motor_start", "Pa", "Gauge pressure band over which the motor starts to take air").parameter(5e3, "numerical choice").display("bar")),
-        field!(M, motor_friction.f_c, V::real("T_c_motor", "N.m", "Coulomb friction of motor and generator beyond eta_m").parameter(0.0, "none: eta_m is calibrated with it").min(0.0)),
-        field!(M, motor_friction.sigma, V::real("b_motor", "N.m.s/rad", "Viscous friction of motor and generator beyond eta_m").parameter(0.0, "none: eta_m is calibrated with it").min(0.0)),
-        field!(M, motor_friction.v_t, V::real("omega_t", "rad/s", "Width of the motor friction's smooth sign").parameter(1.0, "numerical choice").min(0.0)),
-        field!(M, j, V::real("J", "kg.m2", "Rotor inertia of air motor plus generator").parameter(5e-5, GEN).display("g.cm2")),
-        field!(M, gen.ke, V::real("ke", "V.s/rad", "Generator voltage constant").parameter(0.25, GEN)),
-        field!(M, gen.kt, V::real("kt", "N.m/A", "Generator torque constant").parameter(0.25, GEN)),
-        field!(M, gen.r_i, V::real("R_i", "Ohm", "Generator internal resistance").parameter(2.0, GEN).min(0.0)),
-        field!(M, gen.l, V::real("L", "H", "Generator inductance").parameter(2e-3, GEN).display("mH")),
-        field!(M, seal.f_c, V::real("F_c", "N", "Coulomb seal friction of piston and rod (smooth sign)").parameter(0.0, "paper 002 section V: negligible").min(0.0)),
-        field!(M, seal.sigma, V::real("sigma_seal", "N.s/m", "Viscous seal friction").parameter(0.0, "paper 002 section V: negligible").min(0.0)),
-        field!(M, seal.v_t, V::real("v_t", "m/s", "Width of the seal friction's smooth sign").parameter(1e-3, "numerical choice").min(0.0)),
-        field!(M, c_p, V::real("c_p", "N.s/m", "Parallel passive damper beside the cylinder (paper 002 section V)").parameter(0.0, "off by default").min(0.0)),
-        Var {
-            meta: V::boolean("start_charged", "Start with the receiver at the regulator set point (false: at ambient pressure)").parameter(1.0, "user choice"),
-            access: Access::Boolean { get: |m: &M| m.start_charged, set: Some(|m: &mut M, b| m.start_charged = b) },
-        },
-        output!(M, out.p1, V::real("p_1", "Pa", "Cap-end chamber pressure").output().display("barg")),
-        output!(M, out.p2, V::real("p_2", "Pa", "Rod-end chamber pressure").output().display("barg")),
-        output!(M, out.p_r, V::real("p_receiver", "Pa", "Receiver pressure").output().display("barg")),
-        output!(M, out.p_motor, V::real("p_motor", "Pa", "Regulated air-motor inlet pressure").output().display("barg")),
-        output!(M, out.omega, V::real("omega_motor", "rad/s", "Air-motor speed (coupled to the generator)").output().display("rpm")),
-        output!(M, out.p_shaft, V::real("P_shaft", "W", "Air-motor shaft power into the generator").output()),
-        output!(M, out.mdot_delivered, V::real("mdot_delivered", "kg/s", "Air mass flow delivered to the receiver").output().display("g/s")),
-        output!(M, out.q_free, V::real("Q_free", "m3/s", "Delivered flow as free air (ambient density)").output().display("l/s")),
-        output!(M, out.q_swept, V::real("Q_swept", "m3/s", "Swept volume rate of the compressing chamber (paper 002 Q = A v)").output().display("l/s")),
-        output!(M, out.m_delivered, V::real("m_delivered", "kg", "Air mass delivered to the receiver since start").output().display("g")),
-        output!(M, out.e_stored, V::real("E_stored", "J", "Stored energy: available energy of chambers and receiver, rotor and inductor").output()),
-        output!(M, out.e_loss, V::real("E_loss", "J", "Energy lost since start (valves, regulator, motor, friction, windings, relief, damper, end stop)").output()),
-    ];
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.check()?;
@@ -433,7 +426,7 @@ impl Absorber for Pneumatic {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{DynModel, Fmu};
+    use crate::model::Adapter;
 
     struct Silent(u32);
     impl Notify for Silent {
@@ -442,15 +435,15 @@ mod tests {
         }
     }
 
-    fn model() -> Fmu<Pneumatic> {
-        let mut fmu = Fmu::<Pneumatic>::new();
+    fn model() -> Adapter<Pneumatic> {
+        let mut fmu = Adapter::<Pneumatic>::default();
         fmu.io.r_load = 15.135;
         fmu.initialize().unwrap();
         fmu
     }
 
     /// Sinusoid x = X sin(2πft) with mean |v| = 4Xf, stepped at h.
-    fn run(fmu: &mut Fmu<Pneumatic>, amp: f64, f: f64, t_end: f64, h: f64, sink: &mut Silent) {
+    fn run(fmu: &mut Adapter<Pneumatic>, amp: f64, f: f64, t_end: f64, h: f64, sink: &mut Silent) {
         let w = 2.0 * PI * f;
         let steps = (t_end / h).round() as usize;
         for k in 0..steps {
@@ -468,7 +461,7 @@ mod tests {
 
     #[test]
     fn energy_balances_and_pressures_stay_positive() {
-        let mut fmu = Fmu::<Pneumatic>::new();
+        let mut fmu = Adapter::<Pneumatic>::default();
         fmu.io.r_load = 15.135;
         fmu.model.start_charged = false;
         fmu.model.seal.f_c = 20.0;
@@ -507,7 +500,7 @@ mod tests {
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
         for _ in 0..20_000 {
-            let step = Step { m: &fmu.model, v: 4.0 * rand() - 2.0, r_pos: 15.0, r_neg: 0.0 };
+            let step = PneumaticOde { m: &fmu.model, v: 4.0 * rand() - 2.0, r_pos: 15.0, r_neg: 0.0 };
             let y = SVector::<f64, N>::from([
                 0.3e5 + 8e5 * rand(), 0.3e5 + 8e5 * rand(), 1e5 + 7e5 * rand(),
                 300.0 * rand() - 20.0, 4.0 * rand() - 1.0, 0.099 * rand() - 0.0495,

@@ -18,32 +18,46 @@
 
 use model_description::Variable as V;
 
-use crate::model::{Absorber, Io, Notify, StepFailure, Var};
-use crate::physics::dc_generator::{non_negative, positive, DcGenerator};
 use super::electromagnetic::Rigid;
+use crate::model::{Absorber, Io, Notify, StepFailure, Variables};
+use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
 use crate::physics::friction::Stribeck;
 use crate::physics::transmission::Transmission;
-use crate::{field, output};
+use crate::validate::{non_negative, positive};
 
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+const MAXON: &str = "Maxon 218010, paper 003 Table 1";
+const FIGS: &str = "calibrated to paper 001 Figs. 13-14 (docs/models/rack_pinion.md)";
+
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize, Variables)]
 pub struct RackPinion {
-    /// Generator (ke, kt, R_i, L), Maxon 218010, paper 003 Table 1.
-    pub gen: DcGenerator,
     /// Overall gear transmission G = k_g/r [rad/m] and efficiency η_g, eq. (14).
+    #[var(ratio => V::real("G", "rad/m", "Overall transmission G = k_g/r, rotor angle per piston travel (eq. 14)").parameter(2753.0, FIGS))]
+    #[var(efficiency => V::real("eta_g", "1", "Overall gear efficiency eta_g (eq. 14)").parameter(0.781, FIGS).range(0.01, 1.0))]
     pub gear: Transmission,
     /// Overall gear ratio k_g [-], paper 001 §II-C.
+    #[var(V::real("k_g", "1", "Overall gear ratio pinion to rotor k_g (sets r = k_g/G)").parameter(50.0, "paper 001 section II-C"))]
     pub k_g: f64,
     /// Gear-train inertia at the pinion shaft J_g [kg·m²], eq. (15).
+    #[var(V::real("J_g", "kg.m2", "Gear-train inertia at the pinion shaft J_g (eq. 15)").parameter(2e-5, "assumed").display("g.cm2").min(0.0))]
     pub j_g: f64,
     /// Generator rotor inertia J_m [kg·m²], paper 003 Table 1.
+    #[var(V::real("J_m", "kg.m2", "Generator rotor inertia J_m (eq. 15)").parameter(1.21e-5, MAXON).display("g.cm2").min(0.0))]
     pub j_m: f64,
     /// Rack plus moving casing mass m_r + m_c [kg], eq. (15).
+    #[var(V::real("m_rc", "kg", "Rack plus moving casing mass m_r + m_c (eq. 15)").parameter(1.5, "assumed").min(0.0))]
     pub m_rc: f64,
     /// Viscous damping between the cylinders k_v [N·s/m], eq. (14).
+    #[var(V::real("k_v", "N.s/m", "Viscous damping between the cylinders k_v (eq. 14)").parameter(0.0, "calibration needs none (paper 001 Fig. 13)").min(0.0))]
     pub k_v: f64,
+    /// Generator (ke, kt, R_i, L), Maxon 218010, paper 003 Table 1.
+    #[flatten(GeneratorSpec::MAXON_218010)]
+    pub gen: DcGenerator,
     /// Seal friction (off by default; paper 001 reports it small).
+    #[var(f_c => V::real("F_c", "N", "Coulomb seal friction (smooth sign)").parameter(0.0, "off by default: paper 001 reports small dry friction").min(0.0))]
+    #[var(v_t => V::real("v_t", "m/s", "Width of the friction's smooth sign").parameter(1e-3, "numerical choice").min(0.0))]
     pub friction: Stribeck,
     /// Equivalent mass m_eq [kg], eq. (15); calculated.
+    #[var(V::real("m_eq", "kg", "Equivalent mass (J_g + J_m k_g^2/eta_g)/r^2 + m_rc (eq. 15)").calculated())]
     pub m_eq: f64,
     /// Generator current i [A], the state.
     pub i: f64,
@@ -63,30 +77,11 @@ impl RackPinion {
     }
 }
 
-type M = RackPinion;
-const MAXON: &str = "Maxon 218010, paper 003 Table 1";
-
 impl Absorber for RackPinion {
     const IDENTIFIER: &'static str = "RackPinionEHSA";
     const DESCRIPTION: &'static str =
         "Rack-pinion electromagnetic energy-harvesting shock absorber (Li, Zuo et al., IEEE TVT 2013)";
     const DOC: &'static str = include_str!("rack_pinion.html");
-    const VARIABLES: &'static [Var<Self>] = &[
-        field!(M, gear.ratio, V::real("G", "rad/m", "Overall transmission G = k_g/r, rotor angle per piston travel (eq. 14)").parameter(2753.0, "calibrated to paper 001 Figs. 13-14 (see doc)")),
-        field!(M, gear.efficiency, V::real("eta_g", "1", "Overall gear efficiency eta_g (eq. 14)").parameter(0.781, "calibrated to paper 001 Figs. 13-14 (see doc)").range(0.01, 1.0)),
-        field!(M, k_g, V::real("k_g", "1", "Overall gear ratio pinion to rotor k_g (sets r = k_g/G)").parameter(50.0, "paper 001 section II-C")),
-        field!(M, j_g, V::real("J_g", "kg.m2", "Gear-train inertia at the pinion shaft J_g (eq. 15)").parameter(2e-5, "assumed").display("g.cm2").min(0.0)),
-        field!(M, j_m, V::real("J_m", "kg.m2", "Generator rotor inertia J_m (eq. 15)").parameter(1.21e-5, MAXON).display("g.cm2").min(0.0)),
-        field!(M, m_rc, V::real("m_rc", "kg", "Rack plus moving casing mass m_r + m_c (eq. 15)").parameter(1.5, "assumed").min(0.0)),
-        field!(M, k_v, V::real("k_v", "N.s/m", "Viscous damping between the cylinders k_v (eq. 14)").parameter(0.0, "calibration needs none (paper 001 Fig. 13)").min(0.0)),
-        field!(M, gen.ke, V::real("ke", "V.s/rad", "Generator voltage constant ke (eq. 8)").parameter(0.137, MAXON)),
-        field!(M, gen.kt, V::real("kt", "N.m/A", "Generator torque constant kt (eq. 6)").parameter(0.137, MAXON)),
-        field!(M, gen.r_i, V::real("R_i", "Ohm", "Generator internal resistance r_i (eq. 8)").parameter(6.6, MAXON).min(0.0)),
-        field!(M, gen.l, V::real("L", "H", "Generator inductance L (eq. 8)").parameter(1.7e-3, MAXON).display("mH")),
-        field!(M, friction.f_c, V::real("F_c", "N", "Coulomb seal friction (smooth sign)").parameter(0.0, "off by default: paper 001 reports small dry friction").min(0.0)),
-        field!(M, friction.v_t, V::real("v_t", "m/s", "Width of the friction's smooth sign").parameter(1e-3, "numerical choice").min(0.0)),
-        output!(M, m_eq, V::real("m_eq", "kg", "Equivalent mass (J_g + J_m k_g^2/eta_g)/r^2 + m_rc (eq. 15)").calculated()),
-    ];
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.gen.check()?;
@@ -109,15 +104,15 @@ impl Absorber for RackPinion {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{DynModel, Fmu};
+    use crate::model::Adapter;
 
     struct Quiet;
     impl Notify for Quiet {
         fn warning(&mut self, _: &str) {}
     }
 
-    fn model(r_i: f64, r_load: f64, r_compression: f64) -> Fmu<RackPinion> {
-        let mut fmu = Fmu::<RackPinion>::new();
+    fn model(r_i: f64, r_load: f64, r_compression: f64) -> Adapter<RackPinion> {
+        let mut fmu = Adapter::<RackPinion>::default();
         fmu.model.gen.r_i = r_i;
         (fmu.io.r_load, fmu.io.r_load_compression) = (r_load, r_compression);
         fmu.initialize().unwrap();
@@ -160,7 +155,7 @@ mod tests {
 
     #[test]
     fn steady_force_is_the_eq_16_damping() {
-        let mut fmu = Fmu::<RackPinion>::new();
+        let mut fmu = Adapter::<RackPinion>::default();
         fmu.io.r_load = 30.0;
         fmu.io.v = 0.1;
         let (mut m, mut io) = (fmu.model.clone(), fmu.io);
@@ -176,13 +171,13 @@ mod tests {
 
     #[test]
     fn m_eq_is_eq_15() {
-        let mut fmu = Fmu::<RackPinion>::new();
+        let mut fmu = Adapter::<RackPinion>::default();
         let (mut m, mut io) = (fmu.model.clone(), fmu.io);
         m.initialize(&mut io).unwrap();
         fmu.model = m;
         let r = 50.0 / 2753.0;
         let expected = (2e-5 + 1.21e-5 * 2500.0 / 0.781) / (r * r) + 1.5;
         assert!((fmu.model.m_eq - expected).abs() < 1e-9 * expected);
-        assert!((fmu.model.m_eq - 119.0).abs() < 1.0, "MODELS.md: m_eq ≈ 119 kg");
+        assert!((fmu.model.m_eq - 119.0).abs() < 1.0, "docs/models/rack_pinion.md: m_eq ≈ 119 kg");
     }
 }

@@ -4,7 +4,7 @@
 
 use std::ffi::CStr;
 
-use super::guard::{guarded, guarded_static, instance};
+use super::guard::{guarded, guarded_static};
 use super::instance::{Failure, FmiResult, Instance};
 use super::logger::{Category, Logger};
 use super::snapshot::Snapshot;
@@ -184,10 +184,7 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
-    match instance(c) {
-        Some(inst) => (inst.entry.hot.get_real)(inst, vr, nvr, value),
-        None => Status::Error as fmi2Status,
-    }
+    guarded(c, Func::GetReal, |inst| inst.get_real(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?))
 }
 
 #[no_mangle]
@@ -207,10 +204,7 @@ pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueRef
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
-    match instance(c) {
-        Some(inst) => (inst.entry.hot.set_real)(inst, vr, nvr, value),
-        None => Status::Error as fmi2Status,
-    }
+    guarded(c, Func::SetReal, |inst| inst.set_real(slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?))
 }
 
 #[no_mangle]
@@ -362,10 +356,7 @@ pub unsafe extern "C" fn fmi2DoStep(
     communicationStepSize: fmi2Real,
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
-    match instance(c) {
-        Some(inst) => (inst.entry.hot.do_step)(inst, currentCommunicationPoint, communicationStepSize),
-        None => Status::Error as fmi2Status,
-    }
+    guarded(c, Func::DoStep, |inst| inst.do_step(currentCommunicationPoint, communicationStepSize))
 }
 
 #[no_mangle]

@@ -3,14 +3,15 @@
 
 use std::ffi::CString;
 
-use model_description::{Kind, Variable};
+use model_description::{Causality, Kind, Variable};
 
 use super::logger::{Category, Logger};
+use super::settable::{settable, writable, RealSet};
 use super::snapshot::{Clock, Snapshot};
 use super::state::{Func, State};
 use super::types::{fmi2String, Status};
-use crate::model::{settable, DynModel, Notify, StepFailure, VarError};
-use crate::registry::ModelEntry;
+use crate::model::{Notify, StepFailure};
+use crate::registry::{Model, ModelEntry};
 
 /// A refused call: the status (Error or Fatal) and what to tell the user.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,12 +32,17 @@ pub struct Instance {
     pub state: State,
     pub logger: Logger,
     pub entry: &'static ModelEntry,
-    /// Always of the type `entry.create` makes (`entry.hot.is_own`): set
-    /// only in [`Instance::new`] and [`Instance::restore`], which check it.
-    model: Box<dyn DynModel>,
+    /// The entry's variables, by value reference.
+    variables: &'static [Variable],
+    /// The set rule of each variable, by value reference.
+    sets: Vec<RealSet>,
+    model: Model,
     clock: Clock,
     /// Strings handed out by the last fmi2GetString (valid until the next call).
     strings: Vec<CString>,
+    /// In initialization mode: values were set since the model last
+    /// initialised, so the initial unknowns must be worked out again.
+    stale: bool,
 }
 
 /// Relative tolerance on communication points: masters accumulate t += h.
@@ -62,33 +68,28 @@ impl Notify for Warnings<'_> {
     }
 }
 
-#[cold]
-#[inline(never)]
-fn get_refused(e: VarError) -> Failure {
-    match e {
-        VarError::NotFinite { name, value } => {
-            Failure::error(format!("fmi2GetReal: {name} = {value}: the model failed (a step returned fmi2Discard)"))
-        }
-        e => Failure::error(format!("fmi2GetReal: {e}")),
-    }
-}
-
 impl Instance {
     pub fn new(entry: &'static ModelEntry, logger: Logger) -> Self {
-        let model = (entry.create)();
-        assert!((entry.hot.is_own)(model.as_ref()), "{}: create and hot calls of different types", entry.identifier);
+        let variables = (entry.variables)();
         Instance {
             state: State::Instantiated,
             logger,
             entry,
-            model,
+            variables,
+            sets: variables.iter().map(RealSet::of).collect(),
+            model: (entry.create)(),
             clock: Clock::default(),
             strings: Vec::new(),
+            stale: true,
         }
     }
 
-    pub fn model(&self) -> &dyn DynModel {
-        self.model.as_ref()
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    fn variable(&self, vr: u32) -> Option<&'static Variable> {
+        self.variables.get(vr as usize)
     }
 
     /// Check the state table and tell the user which call, in which state.
@@ -119,6 +120,7 @@ impl Instance {
 
     pub fn enter_initialization_mode(&mut self) -> FmiResult {
         self.state = State::InitializationMode;
+        self.stale = true;
         Ok(Status::Ok)
     }
 
@@ -131,7 +133,24 @@ impl Instance {
     }
 
     fn initialize(&mut self) -> Result<(), Failure> {
-        self.model.initialize().map_err(|e| Failure::error(format!("invalid parameters: {e}")))
+        self.model.initialize().map_err(|e| Failure::error(format!("invalid parameters: {e}")))?;
+        self.stale = false;
+        Ok(())
+    }
+
+    /// In initialization mode the initial unknowns reflect the values set
+    /// so far: initialise again if any were set since the last time.
+    fn refresh(&mut self) -> Result<(), Failure> {
+        if self.state == State::InitializationMode && self.stale {
+            self.initialize()?;
+        }
+        Ok(())
+    }
+
+    /// A set changed the model: in initialization mode, the initial
+    /// unknowns must be worked out again.
+    fn changed(&mut self) {
+        self.stale = true;
     }
 
     pub fn terminate(&mut self) -> FmiResult {
@@ -143,42 +162,52 @@ impl Instance {
         self.model.reset();
         self.state = State::Instantiated;
         self.clock = Clock::default();
+        self.changed();
         Ok(Status::Ok)
     }
 
-    /// The model as its own type, without a test per call.
-    ///
-    /// # Safety
-    /// `M` is the type of this instance's entry (the one of `entry.hot`).
-    #[inline(always)]
-    unsafe fn own<M: DynModel>(model: &mut dyn DynModel) -> &mut M {
-        debug_assert!((model as &dyn std::any::Any).is::<M>());
-        // SAFETY: the model is of its entry's type (see the field), which is `M`.
-        &mut *(model as *mut dyn DynModel as *mut M)
-    }
-
-    /// # Safety
-    /// As [`Self::own`].
-    #[inline(always)]
-    pub(super) unsafe fn get_real<M: DynModel>(&mut self, vrs: &[u32], values: &mut [f64]) -> FmiResult {
-        if self.state == State::InitializationMode {
-            // Initial unknowns reflect the values set so far.
-            self.initialize()?;
+    pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> FmiResult {
+        self.refresh()?;
+        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+            match self.model.get_real(vr) {
+                Some(x) if x.is_finite() => *out = x,
+                _ => return Err(self.get_refused(vr)),
+            }
         }
-        Self::own::<M>(self.model.as_mut()).get_reals(vrs, values).map_err(get_refused)?;
         Ok(Status::Ok)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn get_refused(&self, vr: u32) -> Failure {
+        let Some(meta) = self.variable(vr) else {
+            return Failure::error(format!("fmi2GetReal: unknown value reference {vr}"));
+        };
+        match self.model.get_real(vr) {
+            Some(x) => Failure::error(format!("fmi2GetReal: {} = {x}: the model failed (a step returned fmi2Discard)", meta.name)),
+            None => Failure::error(format!("fmi2GetReal: variable '{}' is not of type Real", meta.name)),
+        }
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [i32]) -> FmiResult {
-        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            *out = self.model.get_boolean(*vr).map_err(|e| Failure::error(format!("fmi2GetBoolean: {e}")))? as i32;
+        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+            *out = self.model.get_boolean(vr).ok_or_else(|| self.wrong_type(Func::GetBoolean, vr, "Boolean"))? as i32;
         }
         Ok(Status::Ok)
+    }
+
+    /// Why a get of type `expected` was refused for `vr`.
+    #[cold]
+    fn wrong_type(&self, func: Func, vr: u32, expected: &str) -> Failure {
+        match self.variable(vr) {
+            Some(meta) => Failure::error(format!("{}: variable '{}' is not of type {expected}", func.name(), meta.name)),
+            None => Failure::error(format!("{}: unknown value reference {vr}", func.name())),
+        }
     }
 
     /// Which variables may be set now (standard §4.2.4, notes on the table).
     fn check_settable(&self, func: Func, vr: u32) -> Result<(), Failure> {
-        let Some(meta) = self.model.variable(vr) else {
+        let Some(meta) = self.variable(vr) else {
             return Err(Failure::error(format!("{}: unknown value reference {vr}", func.name())));
         };
         if settable(meta, self.running()) {
@@ -199,43 +228,72 @@ impl Instance {
         Failure::error(format!("{}: variable '{name}' ({causality:?}, {variability:?}) cannot be set in state '{state}'", func.name()))
     }
 
-    /// # Safety
-    /// As [`Self::own`].
-    #[inline(always)]
-    pub(super) unsafe fn set_real<M: DynModel>(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         let running = self.running();
-        Self::own::<M>(self.model.as_mut()).set_reals(vrs, values, running).map_err(|e| self.set_refused(e))?;
+        for (&vr, &x) in vrs.iter().zip(values) {
+            match self.sets.get(vr as usize) {
+                Some(rule) if rule.admits(x, running) => {
+                    self.model.set_real(vr, x);
+                }
+                _ => return Err(self.set_refused(vr, x)),
+            }
+        }
+        self.changed();
         Ok(Status::Ok)
     }
 
+    /// Why [`Self::set_real`] refused `x` for `vr` (the slow path).
     #[cold]
     #[inline(never)]
-    fn set_refused(&self, e: VarError) -> Failure {
-        match e {
-            VarError::NotSettableNow(meta) => self.not_settable_now(Func::SetReal, meta),
-            e => Failure::error(format!("fmi2SetReal: {e}")),
+    fn set_refused(&self, vr: u32, x: f64) -> Failure {
+        let Some(meta) = self.variable(vr) else {
+            return Failure::error(format!("fmi2SetReal: unknown value reference {vr}"));
+        };
+        let name = meta.name;
+        if !matches!(meta.kind, Kind::Real { .. }) {
+            return Failure::error(format!("fmi2SetReal: variable '{name}' is not of type Real"));
         }
+        if !writable(meta) {
+            return Failure::error(format!("fmi2SetReal: variable '{name}' cannot be set"));
+        }
+        if !settable(meta, self.running()) {
+            return self.not_settable_now(Func::SetReal, meta);
+        }
+        if !x.is_finite() {
+            return Failure::error(format!("fmi2SetReal: {name} = {x} is not a finite number"));
+        }
+        let (min, max) = meta.bounds();
+        Failure::error(format!("fmi2SetReal: {name} = {x} is outside its declared range [{min}, {max}]"))
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
         for (&vr, &b) in vrs.iter().zip(values) {
             self.check_settable(Func::SetBoolean, vr)?;
-            self.model.set_boolean(vr, b != 0).map_err(|e| Failure::error(format!("fmi2SetBoolean: {e}")))?;
+            if !self.model.set_boolean(vr, b != 0) {
+                return Err(self.wrong_type(Func::SetBoolean, vr, "Boolean"));
+            }
+            self.changed();
         }
         Ok(Status::Ok)
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], values: &mut [i32]) -> FmiResult {
-        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
-            *out = self.model.get_integer(*vr).map_err(|e| Failure::error(format!("fmi2GetInteger: {e}")))?;
+        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+            *out = self.model.get_integer(vr).ok_or_else(|| self.wrong_type(Func::GetInteger, vr, "Integer"))?;
         }
         Ok(Status::Ok)
     }
 
     /// The strings stay valid until the next fmi2GetString on this instance.
     pub fn get_string(&mut self, vrs: &[u32], values: &mut [fmi2String]) -> FmiResult {
-        let texts: Result<Vec<&str>, _> = vrs.iter().map(|&vr| self.model.get_string(vr)).collect();
-        let texts = texts.map_err(|e| Failure::error(format!("fmi2GetString: {e}")))?;
+        let texts: Option<Vec<&str>> = vrs.iter().map(|&vr| self.model.get_string(vr)).collect();
+        let texts = match texts {
+            Some(texts) => texts,
+            None => {
+                let bad = vrs.iter().find(|&&vr| self.model.get_string(vr).is_none()).expect("one is not a String");
+                return Err(self.wrong_type(Func::GetString, *bad, "String"));
+            }
+        };
         self.strings = texts.iter().map(|t| CString::new(t.replace('\0', "")).expect("NULs removed")).collect();
         for (s, out) in self.strings.iter().zip(values.iter_mut()) {
             *out = s.as_ptr();
@@ -248,14 +306,14 @@ impl Instance {
     pub fn set_read_only(&self, func: Func, vrs: &[u32], type_name: &str) -> FmiResult {
         let Some(&vr) = vrs.first() else { return Ok(Status::Ok) };
         self.check_settable(func, vr)?;
-        let meta = self.model.variable(vr).expect("checked");
+        let meta = self.variable(vr).expect("checked");
         let same_type = matches!((meta.kind, type_name), (Kind::Integer { .. }, "Integer") | (Kind::String { .. }, "String"));
         let why = if same_type { "is read-only" } else { "is not of this type" };
         Err(Failure::error(format!("{}: variable '{}' {why}", func.name(), meta.name)))
     }
 
     pub fn snapshot(&self) -> Snapshot {
-        Snapshot::new(self.entry, self.state, self.clock, self.model.clone_box())
+        Snapshot::new(self.entry, self.state, self.clock, self.model.clone())
     }
 
     /// fmi2SetFMUstate: the snapshot must be of this model.
@@ -266,16 +324,13 @@ impl Instance {
                 s.entry.identifier, self.entry.identifier
             )));
         }
-        let model = s.model.clone_box();
-        if !(self.entry.hot.is_own)(model.as_ref()) {
-            return Err(Failure::error("fmi2SetFMUstate: internal error: the FMU state holds a model of another type"));
-        }
-        (self.state, self.clock, self.model) = (s.state, s.clock, model);
+        (self.state, self.clock, self.model) = (s.state, s.clock, s.model.clone());
+        self.changed();
         Ok(Status::Ok)
     }
 
     pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot, Failure> {
-        Snapshot::deserialize(bytes, self.entry, self.model.as_ref())
+        Snapshot::deserialize(bytes, self.entry, &self.model)
             .map_err(|e| Failure::error(format!("fmi2DeSerializeFMUstate: refused: {e}")))
     }
 
@@ -283,9 +338,10 @@ impl Instance {
         self.check_settable_all(Func::SetRealInputDerivatives, vrs)?;
         let mut ignored = Vec::new();
         for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
-            let used = self.model.set_input_derivative(vr, order, x);
-            if !used.map_err(|e| Failure::error(format!("fmi2SetRealInputDerivatives: {e}")))? {
-                ignored.push(format!("{} (order {order})", self.model.variable(vr).expect("checked").name));
+            let func = Func::SetRealInputDerivatives;
+            let used = self.real_with(func, vr, Causality::Input).and_then(|()| self.model.input_derivative(vr, order, x).map_err(|e| fail(func, e)))?;
+            if !used {
+                ignored.push(format!("{} (order {order})", self.variable(vr).expect("checked").name));
             }
         }
         if ignored.is_empty() {
@@ -303,31 +359,38 @@ impl Instance {
         vrs.iter().try_for_each(|&vr| self.check_settable(func, vr))
     }
 
+    /// Derivatives are defined for Real inputs (the knowns) and Real
+    /// outputs (the unknowns) only.
+    fn real_with(&self, func: Func, vr: u32, causality: Causality) -> Result<(), Failure> {
+        let role = if causality == Causality::Input { "input" } else { "output" };
+        match self.variable(vr) {
+            Some(v) if v.causality == causality && matches!(v.kind, Kind::Real { .. }) => Ok(()),
+            Some(v) => Err(fail(func, format!("variable '{}' (value reference {vr}) is not a Real {role}", v.name))),
+            None => Err(fail(func, format!("unknown value reference {vr}"))),
+        }
+    }
+
     pub fn output_derivatives(&self, vrs: &[u32], orders: &[i32], out: &mut [f64]) -> FmiResult {
-        self.model
-            .output_derivatives(vrs, orders, out)
-            .map_err(|e| Failure::error(format!("fmi2GetRealOutputDerivatives: {e}")))?;
+        let func = Func::GetRealOutputDerivatives;
+        vrs.iter().try_for_each(|&vr| self.real_with(func, vr, Causality::Output))?;
+        self.model.output_slopes(vrs, orders, out).map_err(|e| fail(func, e))?;
         Ok(Status::Ok)
     }
 
     pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], dv: &[f64], out: &mut [f64]) -> FmiResult {
-        if self.state == State::InitializationMode {
-            self.initialize()?;
-        }
-        self.model
-            .directional_derivative(unknowns, knowns, dv, out)
-            .map_err(|e| Failure::error(format!("fmi2GetDirectionalDerivative: {e}")))?;
+        let func = Func::GetDirectionalDerivative;
+        self.refresh()?;
+        unknowns.iter().try_for_each(|&vr| self.real_with(func, vr, Causality::Output))?;
+        knowns.iter().try_for_each(|&vr| self.real_with(func, vr, Causality::Input))?;
+        let bounds: Vec<(f64, f64)> = knowns.iter().map(|&vr| self.variables[vr as usize].bounds()).collect();
+        self.model.step_jacobian(unknowns, knowns, &bounds, dv, out).map_err(|e| fail(func, e))?;
         Ok(Status::Ok)
     }
 
-    /// # Safety
-    /// As [`Self::own`].
-    #[inline(always)]
-    pub(super) unsafe fn do_step<M: DynModel>(&mut self, t: f64, h: f64) -> FmiResult {
+    pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult {
         self.check_step(t, h)?;
-        let model = Self::own::<M>(self.model.as_mut());
         let mut warnings = Warnings { logger: &self.logger, any: false };
-        match model.do_step(h, &mut warnings) {
+        match self.model.do_step(h, &mut warnings) {
             Ok(()) => {
                 let status = if warnings.any { Status::Warning } else { Status::Ok };
                 self.clock.time = t + h;
@@ -382,8 +445,9 @@ impl Instance {
     pub fn last_successful_time(&self) -> f64 {
         self.clock.last_successful_time
     }
+}
 
-    pub fn tolerance(&self) -> Option<f64> {
-        self.clock.rtol
-    }
+/// A refusal of `func` for the reason the model gave.
+fn fail(func: Func, reason: String) -> Failure {
+    Failure::error(format!("{}: {reason}", func.name()))
 }

@@ -22,8 +22,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::state::{Func, State};
-use crate::model::DynModel;
-use crate::registry::ModelEntry;
+use crate::registry::{Model, ModelEntry};
 
 pub const MAGIC: [u8; 8] = *b"EHSAstat";
 pub const FORMAT_VERSION: u32 = 2;
@@ -57,11 +56,11 @@ pub struct Snapshot {
     pub entry: &'static ModelEntry,
     pub state: State,
     pub clock: Clock,
-    pub model: Box<dyn DynModel>,
+    pub model: Model,
 }
 
 impl Snapshot {
-    pub fn new(entry: &'static ModelEntry, state: State, clock: Clock, model: Box<dyn DynModel>) -> Self {
+    pub fn new(entry: &'static ModelEntry, state: State, clock: Clock, model: Model) -> Self {
         Snapshot { tag: TAG, entry, state, clock, model }
     }
 
@@ -98,7 +97,7 @@ impl Snapshot {
 
     /// Decode bytes that [`Snapshot::serialize`] wrote for the model of
     /// `entry`; `model` is an instance of that model (it knows the type).
-    pub fn deserialize(bytes: &[u8], entry: &'static ModelEntry, model: &dyn DynModel) -> Result<Snapshot, String> {
+    pub fn deserialize(bytes: &[u8], entry: &'static ModelEntry, model: &Model) -> Result<Snapshot, String> {
         let mut r = Reader { bytes, at: 0 };
         if r.take(8)? != MAGIC {
             return Err("not a serialized FMU state of this library (wrong magic)".into());
@@ -131,7 +130,7 @@ impl Snapshot {
             return Err("instance state out of range".into());
         }
         let model = model.load(rest)?;
-        check_finite(model.as_ref())?;
+        check_finite(entry, &model)?;
         Ok(Snapshot::new(entry, state, clock, model))
     }
 }
@@ -151,9 +150,9 @@ pub fn checksum(header: &[u8], payload: &[u8]) -> u32 {
 }
 
 /// A decoded state must not smuggle in non-finite values.
-fn check_finite(model: &dyn DynModel) -> Result<(), String> {
-    match model.non_finite() {
-        Some((name, x)) => Err(format!("variable '{name}' would be {x}")),
+fn check_finite(entry: &ModelEntry, model: &Model) -> Result<(), String> {
+    match model.first_non_finite() {
+        Some((vr, x)) => Err(format!("variable '{}' would be {x}", (entry.variables)()[vr as usize].name)),
         None => Ok(()),
     }
 }

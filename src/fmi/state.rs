@@ -50,8 +50,6 @@ macro_rules! funcs {
         #[derive(Clone, Copy, Debug, PartialEq, Eq)]
         pub enum Func { $($f),+ }
 
-        pub const ALL_FUNCS: &[Func] = &[$(Func::$f),+];
-
         impl Func {
             /// States in which the standard allows the call.
             pub fn mask(self) -> u16 {

@@ -1,93 +1,12 @@
-//! Generic adapter: value-reference dispatch, start values, the acceleration
-//! estimate, and the bookkeeping every model shares.
+//! The generic adapter around one absorber: the common inputs and outputs,
+//! the value-reference layout, start values, the acceleration estimate and
+//! the bookkeeping every model shares. It knows nothing of FMI's rules
+//! (which variable may be set when): the FMI layer applies those.
 
-use model_description::{Kind, Variable};
+use model_description::{Causality, Kind, Variable};
 
 use super::common::V_MAX;
-use super::dispatch::{self, settable, Dispatch, RealAccess, Slot};
-use super::{Absorber, Access, Io, Notify, StepFailure, Var, COMMON};
-
-/// Why a get or set was refused.
-#[derive(Clone, Debug, PartialEq)]
-pub enum VarError {
-    Unknown(u32),
-    WrongType { name: &'static str, expected: &'static str },
-    NotSettable(&'static str),
-    /// Settable, but not in the instance's present state.
-    NotSettableNow(&'static Variable),
-    OutOfRange { name: &'static str, value: f64, min: f64, max: f64 },
-    NotFinite { name: &'static str, value: f64 },
-}
-
-impl std::fmt::Display for VarError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            VarError::Unknown(vr) => write!(f, "unknown value reference {vr}"),
-            VarError::WrongType { name, expected } => write!(f, "variable '{name}' is not of type {expected}"),
-            VarError::NotSettable(name) => write!(f, "variable '{name}' cannot be set"),
-            VarError::NotSettableNow(v) => write!(f, "variable '{}' ({:?}, {:?}) cannot be set", v.name, v.causality, v.variability),
-            VarError::OutOfRange { name, value, min, max } => {
-                write!(f, "{name} = {value} is outside its declared range [{min}, {max}]")
-            }
-            VarError::NotFinite { name, value } => write!(f, "{name} = {value} is not a finite number"),
-        }
-    }
-}
-
-/// The object-safe face of a model, as the FMI layer sees it (`Any`: the
-/// FMI layer checks a model's type where it compiles calls for that type).
-pub trait DynModel: Send + std::any::Any {
-    fn variable(&self, vr: u32) -> Option<&'static Variable>;
-    fn get_real(&self, vr: u32) -> Result<f64, VarError>;
-    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), VarError>;
-    /// The host's fmi2GetReal: every value finite, or the first refusal.
-    fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), VarError>;
-    /// The host's fmi2SetReal, before initialisation ends (`running ==
-    /// false`) or between steps; values before a refused one are set.
-    fn set_reals(&mut self, vrs: &[u32], values: &[f64], running: bool) -> Result<(), VarError>;
-    fn get_boolean(&self, vr: u32) -> Result<bool, VarError>;
-    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), VarError>;
-    fn get_integer(&self, vr: u32) -> Result<i32, VarError>;
-    fn get_string(&self, vr: u32) -> Result<&'static str, VarError>;
-    /// Back to the start values.
-    fn reset(&mut self);
-    fn initialize(&mut self) -> Result<(), String>;
-    fn do_step(&mut self, h: f64, notify: &mut dyn Notify) -> Result<(), StepFailure>;
-    /// A deep copy (the FMU state of `fmi2GetFMUstate`).
-    fn clone_box(&self) -> Box<dyn DynModel>;
-    /// Append the complete model state in a pointer-free byte form.
-    fn save(&self, out: &mut Vec<u8>);
-    /// A model of the same type from bytes that [`DynModel::save`] wrote;
-    /// the bytes must be used up exactly.
-    fn load(&self, bytes: &[u8]) -> Result<Box<dyn DynModel>, String>;
-    /// `fmi2SetRealInputDerivatives` for one input: Ok(true) if used,
-    /// Ok(false) if accepted but ignored (the caller warns).
-    fn set_input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<bool, String>;
-    /// First time derivatives of Real outputs at the current communication point.
-    fn output_derivatives(&self, vrs: &[u32], orders: &[i32], out: &mut [f64]) -> Result<(), String>;
-    /// `Δunknowns = J·Δknowns` with J the derivative of the outputs after the
-    /// next step with respect to the inputs held over it.
-    fn directional_derivative(&self, unknowns: &[u32], knowns: &[u32], dv: &[f64], out: &mut [f64]) -> Result<(), String>;
-    /// The first Real that is NaN or infinite, if any.
-    fn non_finite(&self) -> Option<(&'static str, f64)>;
-}
-
-/// Counters and names the adapter adds to every model (value references
-/// after the model's own).
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
-pub struct Extra {
-    /// Communication steps completed since initialisation.
-    pub steps: i32,
-    /// The model identifier (restored from the type, never serialized).
-    #[serde(skip)]
-    pub identifier: &'static str,
-}
-
-/// The adapter's own variables.
-pub static EXTRA: [Var<Extra>; 2] = [
-    Var::integer(Variable::integer("steps", "Communication steps completed since initialisation").output(), |e| e.steps),
-    Var::string(Variable::string("model_identifier", "FMI model identifier of this absorber type").calculated(), |e| e.identifier),
-];
+use super::{Absorber, Io, Notify, StepFailure, Variables};
 
 /// The last completed step, for output derivatives and directional
 /// derivatives. Only the inputs are kept: between steps nothing else of
@@ -122,13 +41,19 @@ impl LastStep {
     }
 }
 
-/// An absorber with its common inputs/outputs.
-#[derive(Clone, Default, serde::Serialize, serde::Deserialize)]
+/// Value references: the common rows of [`Io`], then the model's own, then
+/// these two the adapter adds.
+const STEPS: u32 = 0;
+const IDENTIFIER: u32 = 1;
+
+/// An absorber with its common inputs and outputs.
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
 #[serde(bound = "")]
-pub struct Fmu<A: Absorber> {
+pub struct Adapter<A: Absorber> {
     pub io: Io,
     pub model: A,
-    pub extra: Extra,
+    /// Communication steps completed since initialisation.
+    pub steps: i32,
     /// Velocity and length of the previous step, for the acceleration estimate.
     previous: Option<(f64, f64)>,
     /// dv/dt from `fmi2SetRealInputDerivatives` for the next step [m/s²].
@@ -136,54 +61,141 @@ pub struct Fmu<A: Absorber> {
     pub(super) last: Option<LastStep>,
     /// The last initialisation succeeded: the parameters are valid.
     pub(super) ready: bool,
-    #[serde(skip)]
-    dispatch: Dispatch<A>,
+    /// Indices in `model` of its outputs and locals: with [`Io`], all that
+    /// a step can change, so the check after each step need not walk the
+    /// parameters. Derived from the rows, so never serialized.
+    #[serde(skip, default = "computed::<A>")]
+    computed: Vec<u32>,
 }
 
-/// Borrow of one table row with the struct it applies to, for the
-/// non-Real variables (Reals go through [`Dispatch`]; the common ones are
-/// all Real).
-enum Row<A: 'static> {
-    Common,
-    Model(&'static Var<A>),
-    Extra(&'static Var<Extra>),
+/// The model's output and local rows.
+fn computed<A: Absorber>() -> Vec<u32> {
+    let mut rows = Vec::new();
+    A::rows(&(), &mut rows);
+    let changes = |v: &Variable| matches!(v.causality, Causality::Output | Causality::Local) && matches!(v.kind, Kind::Real { .. });
+    (0..A::COUNT).filter(|&k| changes(&rows[k as usize])).collect()
 }
 
-impl<A: Absorber> Fmu<A> {
-    /// A model at its start values (those of the variable table: one source).
-    pub fn new() -> Self {
-        let mut fmu = Fmu::<A> { extra: Extra { steps: 0, identifier: A::IDENTIFIER }, ..Fmu::default() };
-        fmu.apply_start_values();
-        fmu
+/// Where a value reference points.
+enum Place {
+    Io(u32),
+    Model(u32),
+    Own(u32),
+}
+
+impl<A: Absorber> Default for Adapter<A> {
+    /// A model at its start values (those of the rows: one source).
+    fn default() -> Self {
+        let mut adapter = Adapter {
+            io: Io::default(),
+            model: A::default(),
+            steps: 0,
+            previous: None,
+            dv: None,
+            last: None,
+            ready: false,
+            computed: computed::<A>(),
+        };
+        adapter.apply_start_values(&Self::variables());
+        adapter
     }
+}
 
+impl<A: Absorber> Adapter<A> {
     /// All variables in value-reference order.
     pub fn variables() -> Vec<Variable> {
-        let common = COMMON.iter().map(|v| v.meta);
-        common.chain(A::VARIABLES.iter().map(|v| v.meta)).chain(EXTRA.iter().map(|v| v.meta)).collect()
+        let mut rows = Vec::new();
+        Io::rows(&(), &mut rows);
+        A::rows(&(), &mut rows);
+        rows.push(Variable::integer("steps", "Communication steps completed since initialisation").output());
+        rows.push(Variable::string("model_identifier", "FMI model identifier of this absorber type").calculated());
+        rows
     }
 
-    fn row(vr: u32) -> Option<Row<A>> {
-        let vr = vr as usize;
-        let n = COMMON.len() + A::VARIABLES.len();
-        if vr < COMMON.len() {
-            Some(Row::Common)
-        } else if vr < n {
-            Some(Row::Model(&A::VARIABLES[vr - COMMON.len()]))
+    #[inline(always)]
+    fn place(vr: u32) -> Place {
+        if vr < Io::COUNT {
+            Place::Io(vr)
+        } else if vr - Io::COUNT < A::COUNT {
+            Place::Model(vr - Io::COUNT)
         } else {
-            EXTRA.get(vr - n).map(Row::Extra)
+            Place::Own(vr - Io::COUNT - A::COUNT)
         }
     }
 
-    pub(super) fn n_variables() -> u32 {
-        (COMMON.len() + A::VARIABLES.len() + EXTRA.len()) as u32
+    #[inline(always)]
+    pub fn get_real(&self, vr: u32) -> Option<f64> {
+        match Self::place(vr) {
+            Place::Io(k) => self.io.get_real(k),
+            Place::Model(k) => self.model.get_real(k),
+            Place::Own(_) => None,
+        }
+    }
+
+    /// Write a Real without checks (the FMI layer checks); false if `vr`
+    /// is not a Real.
+    #[inline(always)]
+    pub fn set_real(&mut self, vr: u32, x: f64) -> bool {
+        match Self::place(vr) {
+            Place::Io(k) => self.io.set_real(k, x),
+            Place::Model(k) => self.model.set_real(k, x),
+            Place::Own(_) => false,
+        }
+    }
+
+    pub fn get_boolean(&self, vr: u32) -> Option<bool> {
+        match Self::place(vr) {
+            Place::Model(k) => self.model.get_boolean(k),
+            _ => None,
+        }
+    }
+
+    pub fn set_boolean(&mut self, vr: u32, b: bool) -> bool {
+        match Self::place(vr) {
+            Place::Model(k) => self.model.set_boolean(k, b),
+            _ => false,
+        }
+    }
+
+    pub fn get_integer(&self, vr: u32) -> Option<i32> {
+        matches!(Self::place(vr), Place::Own(STEPS)).then_some(self.steps)
+    }
+
+    pub fn get_string(&self, vr: u32) -> Option<&'static str> {
+        matches!(Self::place(vr), Place::Own(IDENTIFIER)).then_some(A::IDENTIFIER)
+    }
+
+    /// Outputs are not written: they are computed.
+    fn apply_start_values(&mut self, variables: &[Variable]) {
+        for (vr, v) in (0..).zip(variables) {
+            match v.kind {
+                Kind::Real { start: Some(x), .. } => {
+                    self.set_real(vr, x);
+                }
+                Kind::Boolean { start: Some(b) } => {
+                    self.set_boolean(vr, b);
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// Back to the start values.
+    pub fn reset(&mut self) {
+        *self = Self::default();
+    }
+
+    /// The value reference and value of the first Real that is NaN or
+    /// infinite: no such value may reach the host.
+    pub fn first_non_finite(&self) -> Option<(u32, f64)> {
+        (0..Io::COUNT + A::COUNT).filter_map(|vr| self.get_real(vr).map(|x| (vr, x))).find(|(_, x)| !x.is_finite())
     }
 
     /// Whether every Real is finite after a step, by a fast test: only what
     /// a step changes, summed (false sends to [`Self::non_finite_step`]).
     #[inline(always)]
     fn step_is_finite(&self) -> bool {
-        let computed: f64 = self.dispatch.computed.iter().map(|get| get(&self.model)).sum();
+        let computed: f64 = self.computed.iter().filter_map(|&k| self.model.get_real(k)).sum();
         self.io.step_outputs_sum_is_finite() && computed.is_finite()
     }
 
@@ -193,156 +205,34 @@ impl<A: Absorber> Fmu<A> {
     #[inline(never)]
     fn non_finite_step(&self) -> Result<(), StepFailure> {
         match self.first_non_finite() {
-            Some((name, x)) => Err(StepFailure { done: 0.0, reason: format!("the model produced {name} = {x}") }),
+            Some((vr, x)) => {
+                let name = Self::variables()[vr as usize].name;
+                Err(StepFailure { done: 0.0, reason: format!("the model produced {name} = {x}") })
+            }
             None => Ok(()),
         }
     }
 
-    /// The first Real that is NaN or infinite: no such value may reach the host.
-    pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
-        (0..Self::n_variables())
-            .filter_map(|vr| self.get_real(vr).ok().map(|x| (vr, x)))
-            .find(|(_, x)| !x.is_finite())
-            .map(|(vr, x)| (self.variable(vr).expect("in range").name, x))
-    }
-
-    fn apply_start_values(&mut self) {
-        for vr in 0..Self::n_variables() {
-            let slot = self.dispatch.slots[vr as usize];
-            match slot.meta.kind {
-                Kind::Real { start: Some(x), .. } => {
-                    if let Some(access) = slot.real {
-                        self.write_real(access, x);
-                    }
-                }
-                Kind::Boolean { start: Some(b) } => self.write_boolean(vr, b),
-                _ => {}
-            }
-        }
-    }
-
-    /// Write through the setter if the variable has one (start values of
-    /// outputs are not written: outputs are computed); false if it has none.
-    #[inline(always)]
-    fn write_real(&mut self, access: RealAccess<A>, x: f64) -> bool {
-        access.write(&mut self.io, &mut self.model, x)
-    }
-
-    fn write_boolean(&mut self, vr: u32, b: bool) {
-        if let Some(Row::Model(Var { access: Access::Boolean { set: Some(set), .. }, .. }))  = Self::row(vr) {
-            set(&mut self.model, b)
-        }
-    }
-}
-
-/// Settable in some state, or why not.
-fn writable(meta: &'static Variable) -> Result<(), VarError> {
-    if dispatch::writable(meta) {
-        Ok(())
-    } else {
-        Err(VarError::NotSettable(meta.name))
-    }
-}
-
-impl<A: Absorber> DynModel for Fmu<A> {
-    fn variable(&self, vr: u32) -> Option<&'static Variable> {
-        self.dispatch.slots.get(vr as usize).map(|slot| slot.meta)
-    }
-
-    fn get_real(&self, vr: u32) -> Result<f64, VarError> {
-        match self.dispatch.slots.get(vr as usize) {
-            Some(slot) => match slot.real {
-                Some(access) => Ok(access.read(&self.io, &self.model)),
-                None => Err(VarError::WrongType { name: slot.meta.name, expected: "Real" }),
-            },
-            None => Err(VarError::Unknown(vr)),
-        }
-    }
-
-    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), VarError> {
-        self.set_reals(&[vr], &[value], false)
-    }
-
-    #[inline]
-    fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), VarError> {
-        // Plain fields here; from the first other value (or a non-finite
-        // one) on, the general path, out of line: the loop makes no call.
-        for k in 0..vrs.len().min(out.len()) {
-            match self.dispatch.slots.get(vrs[k] as usize).and_then(|s| s.place).map(|place| place.read(self)) {
-                Some(x) if x.is_finite() => out[k] = x,
-                _ => return self.get_reals_slowly(&vrs[k..], &mut out[k..]),
-            }
-        }
-        Ok(())
-    }
-
-    #[inline]
-    fn set_reals(&mut self, vrs: &[u32], values: &[f64], running: bool) -> Result<(), VarError> {
-        for k in 0..vrs.len().min(values.len()) {
-            let (vr, x) = (vrs[k], values[k]);
-            match self.dispatch.slots.get(vr as usize).copied() {
-                Some(slot @ Slot { place: Some(place), .. }) if slot.admits(x, running) => place.write(self, x),
-                _ => return self.set_reals_slowly(&vrs[k..], &values[k..], running),
-            }
-        }
-        Ok(())
-    }
-
-    fn get_boolean(&self, vr: u32) -> Result<bool, VarError> {
-        match Self::row(vr) {
-            Some(Row::Model(Var { access: Access::Boolean { get, .. }, .. }))  => Ok(get(&self.model)),
-            Some(_) => Err(VarError::WrongType { name: self.variable(vr).unwrap().name, expected: "Boolean" }),
-            None => Err(VarError::Unknown(vr)),
-        }
-    }
-
-    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), VarError> {
-        let meta = self.variable(vr).ok_or(VarError::Unknown(vr))?;
-        if !matches!(meta.kind, Kind::Boolean { .. }) {
-            return Err(VarError::WrongType { name: meta.name, expected: "Boolean" });
-        }
-        writable(meta)?;
-        self.write_boolean(vr, value);
-        Ok(())
-    }
-
-    fn get_integer(&self, vr: u32) -> Result<i32, VarError> {
-        match Self::row(vr) {
-            Some(Row::Extra(Var { access: Access::Integer { get }, .. })) => Ok(get(&self.extra)),
-            Some(Row::Model(Var { access: Access::Integer { get }, .. })) => Ok(get(&self.model)),
-            Some(_) => Err(VarError::WrongType { name: self.variable(vr).unwrap().name, expected: "Integer" }),
-            None => Err(VarError::Unknown(vr)),
-        }
-    }
-
-    fn get_string(&self, vr: u32) -> Result<&'static str, VarError> {
-        match Self::row(vr) {
-            Some(Row::Extra(Var { access: Access::String { get }, .. })) => Ok(get(&self.extra)),
-            Some(Row::Model(Var { access: Access::String { get }, .. })) => Ok(get(&self.model)),
-            Some(_) => Err(VarError::WrongType { name: self.variable(vr).unwrap().name, expected: "String" }),
-            None => Err(VarError::Unknown(vr)),
-        }
-    }
-
-    fn reset(&mut self) {
-        *self = Self::new();
-    }
-
-    fn initialize(&mut self) -> Result<(), String> {
+    /// Check the parameters and set the initial state and outputs; on
+    /// failure the model stays unusable until a successful one.
+    pub fn initialize(&mut self) -> Result<(), String> {
         let io = self.io;
         self.io = Io { v: io.v, r_load: io.r_load, r_load_compression: io.r_load_compression, ..Io::default() };
-        (self.previous, self.last, self.extra.steps, self.ready) = (None, None, 0, false);
+        (self.previous, self.last, self.steps, self.ready) = (None, None, 0, false);
         self.model.initialize(&mut self.io)?;
         self.io.p_mech = self.io.f * self.io.v;
-        if let Some((name, x)) = self.first_non_finite() {
+        if let Some((vr, x)) = self.first_non_finite() {
+            let name = Self::variables()[vr as usize].name;
             return Err(format!("{name} = {x} at initialisation: the parameters are out of the model's range"));
         }
         self.ready = true;
         Ok(())
     }
 
+    /// Advance by `h` [s] with the inputs held, or ramping at the dv/dt
+    /// set for this step.
     #[inline(always)]
-    fn do_step(&mut self, h: f64, notify: &mut dyn Notify) -> Result<(), StepFailure> {
+    pub fn do_step(&mut self, h: f64, notify: &mut dyn Notify) -> Result<(), StepFailure> {
         let (v0, x0) = (self.io.v, self.io.x);
         let slope = self.dv.take();
         let result = match slope {
@@ -358,93 +248,38 @@ impl<A: Absorber> DynModel for Fmu<A> {
         if !self.step_is_finite() {
             self.non_finite_step()?;
         }
-        self.extra.steps = self.extra.steps.saturating_add(1);
+        self.steps = self.steps.saturating_add(1);
         let a_before = self.last.map_or(self.io.a, |l| l.a);
         self.last = Some(LastStep::of(&self.io, h, a_before));
         Ok(())
     }
 
-    fn clone_box(&self) -> Box<dyn DynModel> {
-        Box::new(self.clone())
+    /// The model's own step alone, with the inputs `v` [m/s] and `r_load`
+    /// [Ω] held over `h` [s]: no ramp, no bookkeeping, no checks (the
+    /// benchmark's compute floor). It still forms what the equations read:
+    /// the acceleration and the piston position. Returns (F, P_elec).
+    #[inline(always)]
+    pub fn step_physics(&mut self, v: f64, r_load: f64, h: f64, notify: &mut dyn Notify) -> Result<[f64; 2], StepFailure> {
+        let io = &mut self.io;
+        (io.a, io.v, io.r_load) = ((v - io.v) / h, v, r_load);
+        self.model.step(h, io, notify)?;
+        io.x += v * h;
+        Ok([io.f, io.p_elec])
     }
 
-    fn save(&self, out: &mut Vec<u8>) {
+    /// Append the complete state in a pointer-free byte form.
+    pub fn save(&self, out: &mut Vec<u8>) {
         let bytes = postcard::to_extend(self, std::mem::take(out)).expect("serializing to a Vec cannot fail");
         *out = bytes;
     }
 
-    fn load(&self, bytes: &[u8]) -> Result<Box<dyn DynModel>, String> {
-        let (mut fmu, rest) = postcard::take_from_bytes::<Self>(bytes).map_err(|e| format!("model state does not decode: {e}"))?;
+    /// The state that [`Self::save`] wrote; the bytes must be used up exactly.
+    pub fn load(bytes: &[u8]) -> Result<Self, String> {
+        let (adapter, rest) = postcard::take_from_bytes::<Self>(bytes).map_err(|e| format!("model state does not decode: {e}"))?;
         if !rest.is_empty() {
             return Err(format!("{} bytes left over after the model state", rest.len()));
         }
-        fmu.extra.identifier = A::IDENTIFIER;
-        Ok(Box::new(fmu))
-    }
-
-    fn set_input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<bool, String> {
-        self.input_derivative(vr, order, value)
-    }
-
-    fn output_derivatives(&self, vrs: &[u32], orders: &[i32], out: &mut [f64]) -> Result<(), String> {
-        self.output_slopes(vrs, orders, out)
-    }
-
-    fn directional_derivative(&self, unknowns: &[u32], knowns: &[u32], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
-        self.step_jacobian(unknowns, knowns, dv, out)
-    }
-
-    fn non_finite(&self) -> Option<(&'static str, f64)> {
-        self.first_non_finite()
-    }
-}
-
-impl<A: Absorber> Fmu<A> {
-    /// [`DynModel::get_reals`] through the accessors, with the refusals.
-    #[cold]
-    #[inline(never)]
-    fn get_reals_slowly(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), VarError> {
-        for (&vr, out) in vrs.iter().zip(out) {
-            let x = self.get_real(vr)?;
-            if !x.is_finite() {
-                return Err(VarError::NotFinite { name: self.dispatch.slots[vr as usize].meta.name, value: x });
-            }
-            *out = x;
-        }
-        Ok(())
-    }
-
-    /// [`DynModel::set_reals`] through the accessors, with the refusals.
-    #[cold]
-    #[inline(never)]
-    fn set_reals_slowly(&mut self, vrs: &[u32], values: &[f64], running: bool) -> Result<(), VarError> {
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let access = self.dispatch.slots.get(vr as usize).filter(|s| s.admits(x, running)).and_then(|s| s.real);
-            if !access.is_some_and(|access| self.write_real(access, x)) {
-                return Err(self.refusal(vr, x, running));
-            }
-        }
-        Ok(())
-    }
-
-    /// Why [`DynModel::set_reals`] refused `x` for `vr` (the slow path).
-    #[cold]
-    fn refusal(&self, vr: u32, x: f64, running: bool) -> VarError {
-        let Some(meta) = self.variable(vr) else { return VarError::Unknown(vr) };
-        if !matches!(meta.kind, Kind::Real { .. }) {
-            return VarError::WrongType { name: meta.name, expected: "Real" };
-        }
-        if let Err(e) = writable(meta) {
-            return e;
-        }
-        if !settable(meta, running) {
-            return VarError::NotSettableNow(meta);
-        }
-        if !x.is_finite() {
-            return VarError::NotFinite { name: meta.name, value: x };
-        }
-        let (min, max) = meta.bounds();
-        VarError::OutOfRange { name: meta.name, value: x, min, max }
+        Ok(adapter)
     }
 
     /// Piston position and mechanical power after `done` seconds of a step

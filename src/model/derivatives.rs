@@ -2,10 +2,8 @@
 //! any absorber, by stepping clones of the adapter (the models stay pure
 //! "step with held inputs" code).
 
-use model_description::{Causality, Kind};
-
 use super::adapter::LastStep;
-use super::{Absorber, DynModel, Fmu, Notify};
+use super::{Absorber, Adapter, Notify};
 
 /// Largest |dv/dt| accepted as an input derivative [m/s²] (10⁵ g: far
 /// beyond crash pulses, so only nonsense is refused).
@@ -21,7 +19,7 @@ const H_DEFAULT: f64 = 1e-3;
 /// near-linear absorbers, a truncation error far below it.
 const PERTURB: f64 = 1e-4;
 
-/// Value reference of `v` (first row of [`super::COMMON`]).
+/// Value reference of `v` (the first row of [`super::Io`]).
 const V_REF: u32 = 0;
 
 /// Model warnings during a probe are not the user's business.
@@ -31,7 +29,10 @@ impl Notify for Silent {
     fn warning(&mut self, _message: &str) {}
 }
 
-impl<A: Absorber> Fmu<A> {
+/// The value references handed to these functions are the caller's to
+/// check: Real inputs for `knowns` and input derivatives, Real outputs for
+/// `unknowns` and output derivatives.
+impl<A: Absorber> Adapter<A> {
     /// Derivatives step clones of the model: only a validly initialised one.
     fn check_ready(&self) -> Result<(), String> {
         if self.ready {
@@ -41,17 +42,9 @@ impl<A: Absorber> Fmu<A> {
         }
     }
 
-    fn real_with(&self, vr: u32, pred: fn(Causality) -> bool, role: &str) -> Result<(), String> {
-        match self.variable(vr) {
-            Some(v) if pred(v.causality) && matches!(v.kind, Kind::Real { .. }) => Ok(()),
-            Some(v) => Err(format!("variable '{}' (value reference {vr}) is not a Real {role}", v.name)),
-            None => Err(format!("unknown value reference {vr}")),
-        }
-    }
-
     /// Only dv/dt is used; R_load is a command held over each step.
-    pub(super) fn input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<bool, String> {
-        self.real_with(vr, |c| c == Causality::Input, "input")?;
+    /// Ok(true) if used, Ok(false) if accepted but ignored.
+    pub fn input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<bool, String> {
         if order < 1 {
             return Err(format!("derivative order {order} must be >= 1"));
         }
@@ -84,10 +77,9 @@ impl<A: Absorber> Fmu<A> {
     /// (−5/2·y₁ + 4·y₂ − 3/2·y₃)/h. The probes share the ramp scheme's
     /// discretisation, so their differences carry the trend and not the
     /// scheme's lag; the error is O(h²·y‴) plus the jerk estimate's O(h).
-    pub(super) fn output_slopes(&self, vrs: &[u32], orders: &[i32], out: &mut [f64]) -> Result<(), String> {
+    pub fn output_slopes(&self, vrs: &[u32], orders: &[i32], out: &mut [f64]) -> Result<(), String> {
         self.check_ready()?;
-        for (&vr, &order) in vrs.iter().zip(orders) {
-            self.real_with(vr, |c| c == Causality::Output, "output")?;
+        for &order in orders.iter().take(vrs.len()) {
             if order != 1 {
                 return Err(format!("derivative order {order} is not available (maxOutputDerivativeOrder=\"1\")"));
             }
@@ -101,7 +93,7 @@ impl<A: Absorber> Fmu<A> {
             probe.dv = Some(a.clamp(-A_MAX, A_MAX));
             probe.do_step(last.h, &mut Silent).map_err(|e| format!("probe step failed: {}", e.reason))?;
             for (slot, &vr) in yj.iter_mut().zip(vrs) {
-                *slot = probe.get_real(vr).map_err(|e| e.to_string())?;
+                *slot = probe.get_real(vr).ok_or_else(|| format!("value reference {vr} is not a Real"))?;
             }
         }
         for (k, slot) in out.iter_mut().enumerate().take(vrs.len()) {
@@ -115,33 +107,31 @@ impl<A: Absorber> Fmu<A> {
     /// acceleration estimate, same ramp if one is pending).
     fn outputs_after_step(&self, vr: u32, u: f64, unknowns: &[u32]) -> Result<Vec<f64>, String> {
         let mut c = self.clone();
-        c.set_real(vr, u).map_err(|e| e.to_string())?;
+        c.set_real(vr, u);
         c.do_step(self.last_step().h, &mut Silent).map_err(|e| format!("trial step failed: {}", e.reason))?;
-        unknowns.iter().map(|&u| c.get_real(u).map_err(|e| e.to_string())).collect()
+        unknowns.iter().map(|&u| c.get_real(u).ok_or_else(|| format!("value reference {u} is not a Real"))).collect()
     }
 
     /// Central differences of the step map, one input at a time (one-sided
     /// second order where the input's range ends), perturbation
     /// [`PERTURB`]·max(|u|, 1). The trial steps start from the same state
-    /// and solver sub-step as the real next step would.
-    pub(super) fn step_jacobian(&self, unknowns: &[u32], knowns: &[u32], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
+    /// and solver sub-step as the real next step would. `bounds` are the
+    /// declared [min, max] of each known.
+    pub fn step_jacobian(&self, unknowns: &[u32], knowns: &[u32], bounds: &[(f64, f64)], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
         self.check_ready()?;
-        unknowns.iter().try_for_each(|&vr| self.real_with(vr, |c| c == Causality::Output, "output"))?;
-        knowns.iter().try_for_each(|&vr| self.real_with(vr, |c| c == Causality::Input, "input"))?;
         if let Some(bad) = dv.iter().find(|x| !x.is_finite()) {
             return Err(format!("dvKnown {bad} is not finite"));
         }
         out.iter_mut().for_each(|x| *x = 0.0);
-        for (&vr, &d) in knowns.iter().zip(dv).filter(|(_, &d)| d != 0.0) {
-            let column = self.jacobian_column(vr, unknowns)?;
+        for ((&vr, &d), &bounds) in knowns.iter().zip(dv).zip(bounds).filter(|((_, &d), _)| d != 0.0) {
+            let column = self.jacobian_column(vr, bounds, unknowns)?;
             out.iter_mut().zip(column).for_each(|(o, j)| *o += j * d);
         }
         finite(out)
     }
 
-    fn jacobian_column(&self, vr: u32, unknowns: &[u32]) -> Result<Vec<f64>, String> {
-        let u = self.get_real(vr).map_err(|e| e.to_string())?;
-        let (min, max) = self.variable(vr).expect("checked").bounds();
+    fn jacobian_column(&self, vr: u32, (min, max): (f64, f64), unknowns: &[u32]) -> Result<Vec<f64>, String> {
+        let u = self.get_real(vr).ok_or_else(|| format!("value reference {vr} is not a Real"))?;
         let h = PERTURB * u.abs().max(1.0);
         let y = |x: f64| self.outputs_after_step(vr, x, unknowns);
         if u - h >= min && u + h <= max {
@@ -165,10 +155,11 @@ fn finite(out: &[f64]) -> Result<(), String> {
 #[cfg(test)]
 mod tests {
     use super::V_REF;
-    use crate::model::COMMON;
+    use crate::absorber::rack_pinion::RackPinion;
+    use crate::model::Adapter;
 
     #[test]
     fn the_velocity_is_where_the_derivatives_look_for_it() {
-        assert_eq!(COMMON[V_REF as usize].meta.name, "v");
+        assert_eq!(Adapter::<RackPinion>::variables()[V_REF as usize].name, "v");
     }
 }

@@ -1,18 +1,18 @@
-//! What an absorber model is, apart from FMI: a variable table over its own
-//! struct, an initialisation and a step. [`Fmu`] adapts any [`Absorber`] to
-//! the object-safe [`DynModel`] the FMI layer drives.
+//! What an absorber model is, apart from FMI: variables declared once on
+//! its struct, an initialisation and a step. [`Adapter`] wraps any
+//! [`Absorber`] with the common inputs and outputs and the bookkeeping
+//! every model shares.
 
 mod adapter;
 mod common;
 mod derivatives;
-mod dispatch;
-mod table;
+mod variables;
 
-pub use adapter::{DynModel, Extra, Fmu, LastStep, VarError, EXTRA};
+pub use adapter::{Adapter, LastStep};
+pub use common::{Io, V_MAX};
 pub use derivatives::A_MAX;
-pub use dispatch::settable;
-pub use common::{Io, COMMON};
-pub use table::{Access, Field, Var};
+pub use ehsa_derive::Variables;
+pub use variables::Variables;
 
 /// Sink for what a model wants the user to know during a step.
 pub trait Notify {
@@ -29,17 +29,18 @@ pub struct StepFailure {
 }
 
 /// One absorber model. Implementations know nothing of C or of the FMI state
-/// machine; they read inputs from and write common outputs to [`Io`].
+/// machine; they read inputs from and write common outputs to [`Io`], and
+/// declare their own variables with `#[derive(Variables)]`.
 ///
 /// Serde is required because the FMU state (`fmi2GetFMUstate`,
 /// `fmi2SerializeFMUstate`) is the model struct itself.
-pub trait Absorber: Default + Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static {
+pub trait Absorber:
+    Variables<Spec = ()> + Default + Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static
+{
     /// FMI model identifier (also the name of the shared library in the FMU).
     const IDENTIFIER: &'static str;
     /// Human-readable one-line description.
     const DESCRIPTION: &'static str;
-    /// Model-specific variables; the [`COMMON`] ones come first in the FMU.
-    const VARIABLES: &'static [Var<Self>];
     /// HTML fragment for the FMU documentation: physics, equations, sources.
     const DOC: &'static str;
 

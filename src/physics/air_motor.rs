@@ -36,7 +36,7 @@ impl VaneMotor {
     }
 
     pub fn check(&self) -> Result<(), String> {
-        super::dc_generator::positive(&[("D_m", self.d_m), ("dp_motor_start", self.dp_start)])?;
+        crate::validate::positive(&[("D_m", self.d_m), ("dp_motor_start", self.dp_start)])?;
         for (name, eta) in [("eta_m", self.eta_m), ("eta_v", self.eta_v)] {
             if !(eta > 0.0 && eta <= 1.0) {
                 return Err(format!("{name} = {eta} must be in (0, 1]"));

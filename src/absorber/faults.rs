@@ -1,0 +1,51 @@
+//! Test-only absorbers that fail on purpose (feature `test-models`): no
+//! list holds them and no GUID reaches them; the tests instantiate them
+//! directly to reach the FMI layer's failure paths.
+
+use crate::model::{Absorber, Io, Notify, StepFailure, Variables};
+
+/// Its solver "fails" half-way through any step driven faster than 1 m/s.
+#[derive(Clone, Default, serde::Serialize, serde::Deserialize, Variables)]
+pub struct HalfWay {
+    /// Time integrated so far [s]: the "state".
+    t: f64,
+}
+
+impl Absorber for HalfWay {
+    const IDENTIFIER: &'static str = "HalfWay";
+    const DESCRIPTION: &'static str = "test absorber";
+    const DOC: &'static str = "";
+
+    fn initialize(&mut self, _io: &mut Io) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn step(&mut self, h: f64, io: &mut Io, _notify: &mut dyn Notify) -> Result<(), StepFailure> {
+        if io.v > 1.0 {
+            self.t += h / 2.0;
+            return Err(StepFailure { done: h / 2.0, reason: "solver gave up".into() });
+        }
+        self.t += h;
+        io.f = self.t;
+        Ok(())
+    }
+}
+
+/// Gives F = NaN in any step driven faster than 1 m/s.
+#[derive(Clone, Default, serde::Serialize, serde::Deserialize, Variables)]
+pub struct NanAbove {}
+
+impl Absorber for NanAbove {
+    const IDENTIFIER: &'static str = "NanAbove";
+    const DESCRIPTION: &'static str = "test absorber";
+    const DOC: &'static str = "";
+
+    fn initialize(&mut self, _io: &mut Io) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn step(&mut self, _h: f64, io: &mut Io, _notify: &mut dyn Notify) -> Result<(), StepFailure> {
+        io.f = if io.v > 1.0 { f64::NAN } else { io.v };
+        Ok(())
+    }
+}
