@@ -6,8 +6,9 @@ conditions of its paper.
 Writes validation/report.md (one table per paper: quantity | paper value |
 FMU value | deviation | note) and PNGs (force–displacement loops,
 force–velocity, power and efficiency against load). Paper values and
-conditions: the papers in /work/shared/seeds and the check values of
-MODELS.md; figures the model cannot reach are listed with the reason.
+conditions: the papers (000–004, cited in each model's documentation) and
+the check values of docs/models/<type>.md; figures the model cannot reach
+are listed with the reason.
 Sign convention: F > 0 is tension (resisting extension); paper 000 plots
 extension force negative, so its "−6972 N" is our +6972 N.
 """
@@ -236,7 +237,7 @@ def check_hydraulic(sec: Section, out: Path, dist):
         sec.row(f"{q}, 1.655 Hz, 53 Ω", f"{paper}", f"{val:.1f}", pct(val, paper), "Fig. 6")
     eta = eq41_efficiency(r, 0.05, 1.655)
     sec.row("efficiency eq. (41), 1.655 Hz, 53 Ω [%]", "14.5", f"{100 * eta:.2f}", pct(eta, 0.145),
-            "the paper's own force and power figures give 13.95 % (MODELS.md)")
+            "the paper's own force and power figures give 13.95 % (docs/models/hydraulic.md)")
     sec.row("energy efficiency mean P_elec / mean F·v, 1.655 Hz, 53 Ω [%]", "—", f"{100 * r.efficiency(1):.1f}", "",
             "not a paper figure: eq. (41) divides peak values")
     u = bench.triangle(m, 0.05, 0.19, 3, 10, dist=dist)
@@ -247,7 +248,7 @@ def check_hydraulic(sec: Section, out: Path, dist):
     loads = {R: bench.sine(m, 0.05, 0.62, 3, R, dist=dist) for R in (10, 30, 50, 100)}
     effs = ", ".join(f"{100 * eq41_efficiency(loads[R], 0.05, 0.62):.1f} %" for R in loads)
     sec.row("efficiency eq. (41) at 10/30/50/100 Ω, 0.62 Hz", "8–18 %, rising as the load falls", effs, "",
-            "within 8–18 %, but not monotonic: the model peaks near 30 Ω (MODELS.md)")
+            "within 8–18 %, but not monotonic: the model peaks near 30 Ω (docs/models/hydraulic.md)")
     sec.plots(out, "hydraulic", {f"{R} Ω": loads[R] for R in loads}, loads, f"{m}: ±50 mm, 0.62 Hz (paper 000 Figs. 4–5)")
 
 
@@ -258,7 +259,7 @@ def check_pneumatic(sec: Section, out: Path, dist):
     ab = cosim.Absorber(m, dist=dist)
     have = [e for e in extra if e in ab.variables]
     p_a = ab.start("p_a") if "p_a" in ab.variables else 101325.0
-    R = 15.135   # nominal load: 1000 rpm at 4.2 barg (MODELS.md calibration)
+    R = 15.135   # nominal load: 1000 rpm at 4.2 barg (docs/models/pneumatic.md, section 3.1)
     ab.free()
     runs = {}
     amp = 0.049
@@ -336,7 +337,7 @@ CHECKS = {
         "PneumaticEHSA — paper 002 (Zakaria & Sahari 2017), §III, §VIII",
         "Bench: sinusoid 49 mm amplitude (almost the full 100 mm stroke) at 2.04 Hz, i.e. mean |v| = 0.4 m/s "
         "(the conclusions' \"average velocity\"), 20 s from a charged receiver, means over the last 5 s; "
-        "second run with 0.4 m/s as the peak velocity (§III's formula), 1.30 Hz. R_load = 15.135 Ω (MODELS.md nominal load)."),
+        "second run with 0.4 m/s as the peak velocity (§III's formula), 1.30 Hz. R_load = 15.135 Ω (nominal load: 1000 rpm at 4.2 barg, docs/models/pneumatic.md)."),
 }
 
 

@@ -186,7 +186,7 @@ def report(cells, direct, duration) -> str:
                       f"value by at most {100 * worst:.2f} %."]
     lines += ["", "## Why the FMUs differ from the paper", "",
               "- Same bench, same generator and feed: cable and ball screw harvest the same power (ratio ≈ 0.99, "
-              "/work/shared/MODELS.md). Any gain must come from the vehicle. With the Table 5 designs the two absorbers "
+              "docs/models/cable.md, section 6). Any gain must come from the vehicle. With the Table 5 designs the two absorbers "
               "do not even damp the same way: the BS designs load the generator in compression (0.6 / 3 Ω) and almost "
               "not in extension (1000 / 1300 Ω: 2.5–17.5 N·s/m), the CD designs the other way round, so the comparison "
               "mixes two different damping characteristics.",

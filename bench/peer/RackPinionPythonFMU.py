@@ -2,11 +2,12 @@
 as a PythonFMU, to compare exporters on the same physics.
 
 Same equations (paper 001 eqs. (6)-(8), (14), (15)), same parameters (the
-MODELS.md defaults), the generator current as the state, the same
-acceleration estimate (backward difference of successive velocity inputs)
-and the same integration: the exact solution of L di/dt = e - R i over the
-step (src/physics/rl_circuit.rs), split where the diode circuit switches the
-load. Written for speed in plain Python: scalars, math module, no numpy.
+defaults of src/absorber/rack_pinion.rs, derived in docs/models/rack_pinion.md),
+the generator current as the state, the same acceleration estimate (backward
+difference of successive velocity inputs) and the same integration: the exact
+solution of L di/dt = e - R i over the step (src/physics/rl_circuit.rs), split
+where the diode circuit switches the load. Written for speed in plain Python:
+scalars, math module, no numpy.
 
 Build: pythonfmu build -f bench/peer/RackPinionPythonFMU.py -d dist/peer
 """

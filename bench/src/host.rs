@@ -66,8 +66,8 @@ pub struct Fmu {
     _lib: Library,
 }
 
-/// A PythonFMU binary does not link libpython; a C host must make its
-/// symbols global before loading it (TOOLS.md). Loaded once, never closed.
+/// A PythonFMU binary (pythonfmu 0.7) does not link libpython; a C host must
+/// make its symbols global before loading it. Loaded once, never closed.
 fn preload_python() -> Result<(), String> {
     use libloading::os::unix::{Library as UnixLibrary, RTLD_GLOBAL, RTLD_NOW};
     static LOADED: std::sync::OnceLock<Result<(), String>> = std::sync::OnceLock::new();
