@@ -14,6 +14,8 @@ use crate::model::{Notify, StepFailure};
 /// say about it, and how to make one.
 pub struct ModelEntry {
     pub identifier: &'static str,
+    /// Its module in `src/absorber/` (and `docs/models/<module>.md`).
+    pub module: &'static str,
     pub description: &'static str,
     /// HTML fragment describing the physics.
     pub doc: &'static str,
@@ -82,6 +84,7 @@ macro_rules! entry {
         use $crate::model::Absorber as _;
         $crate::registry::ModelEntry {
             identifier: $module::$ty::IDENTIFIER,
+            module: stringify!($module),
             description: $module::$ty::DESCRIPTION,
             doc: $module::$ty::DOC,
             variables,

@@ -133,7 +133,7 @@ fn sources_sha256() -> String {
     }
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = Vec::new();
-    for rel in ["src", "modelDescription", "build-fmu", "Cargo.toml", "Cargo.lock"] {
+    for rel in ["src", "derive", "modelDescription", "build-fmu", "docs", "Cargo.toml", "Cargo.lock"] {
         walk(root, rel, &mut files);
     }
     files.sort();

@@ -30,7 +30,8 @@ extern "C" {
 }
 
 unsafe extern "C" fn log_message(_env: *mut c_void, name: *const c_char, status: c_uint, category: *const c_char, message: *const c_char) {
-    let text = |p: *const c_char| if p.is_null() { "?".into() } else { CStr::from_ptr(p).to_string_lossy() };
+    // SAFETY: the FMU passes NUL-terminated strings or NULL (FMI 2.0 §2.1.5).
+    let text = |p: *const c_char| if p.is_null() { "?".into() } else { unsafe { CStr::from_ptr(p) }.to_string_lossy() };
     eprintln!("[{} status {status} {}] {}", text(name), text(category), text(message));
 }
 

@@ -30,12 +30,24 @@ fn row(vr: usize, v: &Variable) -> String {
     )
 }
 
-pub fn index_html(entry: &ModelEntry, variables: &[Variable]) -> String {
+/// `model_doc`: the FMU carries `documentation/model.md` (equations,
+/// every default's derivation and source, the papers' errors).
+pub fn index_html(entry: &ModelEntry, variables: &[Variable], model_doc: bool) -> String {
     let rows: String = variables.iter().enumerate().map(|(vr, v)| row(vr, v)).collect();
+    let reference = if model_doc {
+        format!(
+            "<p>The model reference, <a href=\"model.md\">model.md</a> beside this page (<code>docs/models/{}.md</code> in the project's repository, \
+the name the sources below cite), gives the equations implemented with their paper numbers, how each default was derived and from which \
+source, the errors found in the papers, and the published figures the model reaches and those it cannot.</p>\n",
+            entry.module
+        )
+    } else {
+        String::new()
+    };
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title>\n\
 <style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:2px 6px}}</style>\n\
-</head><body>\n<h1>{id}</h1>\n<p>{desc}</p>\n{doc}\n\
+</head><body>\n<h1>{id}</h1>\n<p>{desc}</p>\n{doc}\n{reference}\
 <h3>Interface common to every EHSA FMU</h3>\n<p>Inputs v [m/s] and R_load [Ω]; outputs F [N], P_elec [W] and the internal quantities below. \
 Outputs are computed by fmi2DoStep from the inputs held over the step (fmi2GetReal after fmi2SetReal returns the last step's outputs). \
 With fmi2SetRealInputDerivatives (dv/dt, order 1) v ramps over the step and the inertial force uses the master's acceleration. \

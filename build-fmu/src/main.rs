@@ -63,7 +63,7 @@ fn parse(args: &[String]) -> Result<Option<Args>, String> {
             "-h" | "--help" => return Ok(None),
             "--variables-md" => {
                 for entry in registry::MODELS {
-                    println!("{}", docs::markdown_table(entry, &(entry.variables)()));
+                    println!("{}", docs::markdown_table(entry, (entry.variables)()));
                 }
                 std::process::exit(0);
             }
@@ -175,7 +175,7 @@ fn run(args: Args) -> Result<(), String> {
         let mut written = Vec::new();
         if !binaries.is_empty() {
             for entry in &args.types {
-                let (path, members) = package::write_fmu(entry, &binaries, &dir)?;
+                let (path, members) = package::write_fmu(entry, &binaries, &workspace_root(), &dir)?;
                 let held: Vec<_> = platforms.iter().map(|p| describe(p)).collect();
                 println!("wrote {} ({})", path.display(), held.join(" + "));
                 written.push(entry.identifier);

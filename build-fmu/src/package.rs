@@ -39,10 +39,11 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 }
 
 /// What an archive is built from, relative to the workspace root: the
-/// sources of the ehsa library, of model-description and of build-fmu (the
-/// XML and the documentation), the manifests and the lock file
-/// (`tests/fmu_binaries.rs` lists the same).
-pub const SOURCES: [&str; 5] = ["src", "modelDescription", "build-fmu", "Cargo.toml", "Cargo.lock"];
+/// sources of the ehsa library and its derive macro, of model-description
+/// and of build-fmu (the XML and the documentation), the model
+/// documentation, the manifests and the lock file (`tests/fmu_binaries.rs`
+/// lists the same).
+pub const SOURCES: [&str; 7] = ["src", "derive", "modelDescription", "build-fmu", "docs", "Cargo.toml", "Cargo.lock"];
 
 /// SHA-256 over every file of [`SOURCES`] (folders walked, any `target/`
 /// skipped), in path order: each file's `/`-separated path, a NUL, its
@@ -80,15 +81,21 @@ pub fn sources_sha256(root: &Path) -> Result<String, String> {
     Ok(hash.finalize().iter().map(|b| format!("{b:02x}")).collect())
 }
 
-/// Write `<out>/<id>.fmu` holding every binary of `binaries`; returns its
-/// path and what it packaged.
-pub fn write_fmu(entry: &ModelEntry, binaries: &[&Binary], out: &Path) -> Result<(PathBuf, Vec<Packaged>), String> {
+/// Write `<out>/<id>.fmu` holding every binary of `binaries` and the
+/// model's documentation (`docs/models/<module>.md` under `root`, as
+/// `documentation/model.md`, if the model has one); returns its path and
+/// what it packaged.
+pub fn write_fmu(entry: &ModelEntry, binaries: &[&Binary], root: &Path, out: &Path) -> Result<(PathBuf, Vec<Packaged>), String> {
     let guid = entry.guid();
     let variables = (entry.variables)();
-    let xml = model_description::write_xml(&entry.model_info(&guid), &variables);
-    let html = crate::docs::index_html(entry, &variables);
+    let xml = model_description::write_xml(&entry.model_info(&guid), variables);
+    let model_doc = std::fs::read(root.join("docs/models").join(format!("{}.md", entry.module))).ok();
+    let html = crate::docs::index_html(entry, variables, model_doc.is_some());
     let mut files: Vec<(String, Vec<u8>)> =
         vec![("modelDescription.xml".into(), xml.into_bytes()), ("documentation/index.html".into(), html.into_bytes())];
+    if let Some(doc) = model_doc {
+        files.push(("documentation/model.md".into(), doc));
+    }
     let path = out.join(format!("{}.fmu", entry.identifier));
     let mut packaged = Vec::new();
     for b in binaries {

@@ -102,7 +102,7 @@ mod tests {
         fmu.io.r_load = 15.0;
         fmu.io.v = 0.1;
         fmu.initialize().unwrap();
-        // docs/models/ball_screw.md check values: m_eq = 52.81 kg; c_eq(15 Ω) = 1524.6 N·s/m.
+        // Check values of docs/models/ball_screw.md, section 6: m_eq = 52.81 kg; c_eq(15 Ω) = 1524.6 N·s/m.
         assert!((fmu.model.m_eq - 52.81).abs() < 0.01, "{}", fmu.model.m_eq);
         let mut q = Quiet(0);
         for _ in 0..100 {

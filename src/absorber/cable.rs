@@ -92,7 +92,7 @@ pub struct Cable {
     #[flatten(CABLE_GEN)]
     pub gen: DcGenerator,
     /// Rated speed and current of the generator, with their alarms.
-    #[flatten(MAXON)]
+    #[flatten("Maxon 218010, paper 003 Table 1")]
     pub limits: Limits,
     /// Skate-guide friction (translational) and pulley-shaft friction (rotational), eq. (33).
     #[flatten([0.02, 0.03])]
@@ -191,9 +191,9 @@ const ATOL: SVector<f64, N> = SVector::<f64, N>::new(1e-10, 1e-10, 1e-8, 1e-7, 1
 const MAXON: &str = "Maxon 218010, paper 004 Table 1";
 const CABLE_GEN: GeneratorSpec = GeneratorSpec { sources: [MAXON; 4], ..GeneratorSpec::MAXON_218010 };
 const T1: &str = "paper 004 Table 1";
-/// Equal split of the calibrated product 0.8031 (docs/models/cable.md).
+/// Equal split of the calibrated product 0.8031 (docs/models/cable.md, section 4.1).
 const ETA: f64 = 0.94666;
-const ETA_SRC: &str = "assumed equal split of 0.8031, calibrated to paper 004 Table 2";
+const ETA_SRC: &str = "assumed equal split of 0.8031, calibrated to paper 004 Table 2 (docs/models/cable.md, section 4.1)";
 
 impl Absorber for Cable {
     const IDENTIFIER: &'static str = "CableEHSA";
@@ -246,7 +246,7 @@ mod tests {
     #[test]
     fn core_mass_consistent_and_as_printed() {
         let m = defaults();
-        // Stage by stage: 23.42 kg; eq. (24) as printed: 23.66 kg (docs/models/cable.md).
+        // Stage by stage: 23.42 kg; eq. (24) as printed: 23.66 kg (docs/models/cable.md, section 3).
         assert!((m.m_star - 23.420).abs() < 0.005, "{}", m.m_star);
         assert!((m.m_star_printed - 23.664).abs() < 0.005, "{}", m.m_star_printed);
         // With all efficiencies 1 both agree: the difference is only where η_mu divides.

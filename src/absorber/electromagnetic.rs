@@ -127,10 +127,10 @@ impl Alarm {
 #[variables(spec = &'static str)]
 pub struct Limits {
     /// Maximum permissible speed [rad/s] (12 000 rpm for both Maxon generators)
-    #[var(V::real("omega_max", "rad/s", "Maximum permissible generator speed (alarm above)").parameter(400.0 * std::f64::consts::PI, *spec).display("rpm"))]
+    #[var(V::real("omega_max", "rad/s", "Maximum permissible generator speed (alarm above)").parameter(400.0 * std::f64::consts::PI, spec).display("rpm"))]
     pub omega_max: f64,
     /// Rated (maximum continuous) current [A]
-    #[var(V::real("I_max", "A", "Rated/maximum generator current (alarm above)").parameter(1.38, *spec))]
+    #[var(V::real("I_max", "A", "Rated/maximum generator current (alarm above)").parameter(1.38, spec))]
     pub i_max: f64,
     #[var(on => V::boolean("over_speed", "Generator speed above omega_max at the end of the step").output())]
     pub over_speed: Alarm,

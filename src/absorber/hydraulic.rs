@@ -259,7 +259,7 @@ impl Hydraulic {
     }
 }
 
-const CAL: &str = "calibrated to paper 000 sections 4.1, 4.4 and conclusion 3 (shared MODELS.md)";
+const CAL: &str = "calibrated to paper 000 sections 4.1, 4.4 and conclusion 3 (docs/models/hydraulic.md, section 4.1)";
 /// Generator of paper 000: ke, kt and R_in calibrated, L_in assumed.
 const HYDRAULIC_GEN: GeneratorSpec = GeneratorSpec {
     defaults: [0.39954, 0.39954, 13.204, 2e-3],

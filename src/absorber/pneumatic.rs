@@ -37,22 +37,22 @@ pub struct Pneumatic {
     #[var(V::real("D", "m", "Cylinder bore D (paper 002 section III)").parameter(0.063, "paper 002 section III (JOUCOMATIC CIS 63 NA 100)").display("mm"))]
     pub bore: f64,
     /// Rod diameter d [m] (ISO 15552 for a 63 mm bore), assumed.
-    #[var(V::real("d", "m", "Rod diameter d").parameter(0.020, "assumed: ISO 15552 rod of a 63 mm bore (MODELS.md)").display("mm"))]
+    #[var(V::real("d", "m", "Rod diameter d").parameter(0.020, "assumed: ISO 15552 rod of a 63 mm bore (docs/models/pneumatic.md, section 3)").display("mm"))]
     pub rod: f64,
     /// Stroke s [m], paper 002 §III (CIS 63 NA 100).
     #[var(V::real("stroke", "m", "Cylinder stroke; x = 0 is mid stroke").parameter(0.100, "paper 002 section III (CIS 63 NA 100)").display("mm"))]
     pub stroke: f64,
     /// Dead length at each end l₀ [m]: dead volume A·l₀, assumed.
-    #[var(V::real("l_dead", "m", "Dead length at each end (dead volume A*l_dead)").parameter(0.002, "assumed (MODELS.md)").display("mm"))]
+    #[var(V::real("l_dead", "m", "Dead length at each end (dead volume A*l_dead)").parameter(0.002, "assumed: port and cushion volume (docs/models/pneumatic.md, section 3)").display("mm"))]
     pub dead: f64,
     /// Receiver volume V_r [m³], assumed.
-    #[var(V::real("V_r", "m3", "Receiver volume").parameter(1e-3, "assumed (MODELS.md)").display("l"))]
+    #[var(V::real("V_r", "m3", "Receiver volume").parameter(1e-3, "assumed: paper 002 gives no receiver size (docs/models/pneumatic.md, section 3)").display("l"))]
     pub v_r: f64,
     /// Chamber polytropic index n [-].
-    #[var(V::real("n", "1", "Polytropic index of the chambers").parameter(1.2, "assumed (MODELS.md)").range(1.0, 1.67))]
+    #[var(V::real("n", "1", "Polytropic index of the chambers").parameter(1.2, "assumed: between isothermal and adiabatic (docs/models/pneumatic.md, section 3)").range(1.0, 1.67))]
     pub n: f64,
     /// Receiver polytropic index n_r [-] (1: walls keep it at ambient temperature).
-    #[var(V::real("n_r", "1", "Polytropic index of the receiver (1: walls keep it at ambient temperature)").parameter(1.0, "assumed: residence time of seconds; isothermal motor air as in the MODELS.md calibration").range(1.0, 1.67))]
+    #[var(V::real("n_r", "1", "Polytropic index of the receiver (1: walls keep it at ambient temperature)").parameter(1.0, "assumed: residence time of seconds; isothermal motor air as in the motor calibration (docs/models/pneumatic.md, section 3.1)").range(1.0, 1.67))]
     pub n_r: f64,
     /// Ambient pressure p_a [Pa] and temperature T_a [K].
     #[var(V::real("p_a", "Pa", "Ambient pressure").parameter(ATM, "standard atmosphere").display("bar"))]
@@ -83,7 +83,7 @@ pub struct Pneumatic {
     /// Vane air motor, GAST 1AM class (paper 002 §VIII).
     #[var(d_m => V::real("D_m", "m3/rad", "Air-motor displacement").parameter(11.66e-6 / (2.0 * PI), CAL).display("cm3/rev"))]
     #[var(eta_m => V::real("eta_m", "1", "Air-motor mechanical (torque) efficiency").parameter(0.490, CAL).range(0.01, 1.0))]
-    #[var(eta_v => V::real("eta_v", "1", "Air-motor volumetric efficiency").parameter(0.8, "assumed (MODELS.md)").range(0.01, 1.0))]
+    #[var(eta_v => V::real("eta_v", "1", "Air-motor volumetric efficiency").parameter(0.8, "assumed: leakage of a small vane motor (docs/models/pneumatic.md, section 3.1)").range(0.01, 1.0))]
     #[var(dp_start => V::real("dp_motor_start", "Pa", "Gauge pressure band over which the motor starts to take air").parameter(5e3, "numerical choice").display("bar"))]
     pub motor: VaneMotor,
     /// Motor bearing/vane friction beyond η_m [N·m], rotational Stribeck.
@@ -383,11 +383,11 @@ impl Pneumatic {
 }
 
 const P2: &str = "paper 002 section VIII";
-const CAL: &str = "calibrated in MODELS.md (GAST 1AM at 4.2 barg: 1000 rpm, 40 W, 1.25 l/s)";
+const CAL: &str = "calibrated to paper 002 section VIII (GAST 1AM at 4.2 barg: 1000 rpm, 40 W, 1.25 l/s; docs/models/pneumatic.md, section 3.1)";
 /// A ~50 W DC generator matched to the air motor (assumed).
 const PNEUMATIC_GEN: GeneratorSpec = GeneratorSpec { defaults: [0.25, 0.25, 2.0, 2e-3], sources: [GEN; 4], names: ["R_i", "L"] };
-const GEN: &str = "assumed (MODELS.md)";
-const VALVE: &str = "assumed, MODELS.md (3/8 in check valve class)";
+const GEN: &str = "assumed: paper 002 names no generator (docs/models/pneumatic.md, section 3)";
+const VALVE: &str = "assumed: 3/8 in check-valve class (docs/models/pneumatic.md, section 3)";
 const ATM: f64 = 101_325.0;
 
 impl Absorber for Pneumatic {

@@ -25,8 +25,8 @@ use crate::physics::friction::Stribeck;
 use crate::physics::transmission::Transmission;
 use crate::validate::{non_negative, positive};
 
-const MAXON: &str = "Maxon 218010, paper 003 Table 1";
-const FIGS: &str = "calibrated to paper 001 Figs. 13-14 (docs/models/rack_pinion.md)";
+const MAXON: &str = "Maxon 218010, paper 003 Table 2";
+const FIGS: &str = "calibrated to paper 001 Figs. 13-14 (docs/models/rack_pinion.md, section 3.1)";
 
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize, Variables)]
 pub struct RackPinion {
@@ -178,6 +178,6 @@ mod tests {
         let r = 50.0 / 2753.0;
         let expected = (2e-5 + 1.21e-5 * 2500.0 / 0.781) / (r * r) + 1.5;
         assert!((fmu.model.m_eq - expected).abs() < 1e-9 * expected);
-        assert!((fmu.model.m_eq - 119.0).abs() < 1.0, "docs/models/rack_pinion.md: m_eq ≈ 119 kg");
+        assert!((fmu.model.m_eq - 119.0).abs() < 1.0, "docs/models/rack_pinion.md, section 6: m_eq ≈ 119 kg");
     }
 }

@@ -16,25 +16,35 @@ const VERSION: &CStr = c"2.0";
 const TYPES_PLATFORM: &CStr = c"default";
 
 /// `n` elements at `p`, or a failure naming the argument if `p` is NULL.
+///
+/// # Safety
+/// A non-null `p` points to `n` initialised elements, valid and not
+/// written elsewhere for `'a` (the host's side of every FMI call).
 #[inline(always)]
-pub(super) unsafe fn slice<'a, T>(p: *const T, n: usize, arg: &'static str) -> Result<&'a [T], Failure> {
+unsafe fn slice<'a, T>(p: *const T, n: usize, arg: &'static str) -> Result<&'a [T], Failure> {
     if n == 0 {
         Ok(&[])
     } else if p.is_null() {
         Err(null_argument(arg))
     } else {
-        Ok(std::slice::from_raw_parts(p, n))
+        // SAFETY: non-null, and `n` elements by this function's contract.
+        Ok(unsafe { std::slice::from_raw_parts(p, n) })
     }
 }
 
+/// As [`slice`], for an output array.
+///
+/// # Safety
+/// As [`slice`], and no other reference to the elements exists for `'a`.
 #[inline(always)]
-pub(super) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, arg: &'static str) -> Result<&'a mut [T], Failure> {
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, arg: &'static str) -> Result<&'a mut [T], Failure> {
     if n == 0 {
         Ok(&mut [])
     } else if p.is_null() {
         Err(null_argument(arg))
     } else {
-        Ok(std::slice::from_raw_parts_mut(p, n))
+        // SAFETY: non-null, `n` elements, unaliased by this function's contract.
+        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
     }
 }
 
@@ -44,11 +54,16 @@ fn null_argument(arg: &str) -> Failure {
     Failure::error(format!("argument {arg} is NULL"))
 }
 
+/// The C string at `p` as UTF-8, `None` if NULL or not UTF-8.
+///
+/// # Safety
+/// A non-null `p` is a NUL-terminated string valid for `'a`.
 unsafe fn text<'a>(p: fmi2String) -> Option<&'a str> {
     if p.is_null() {
         None
     } else {
-        CStr::from_ptr(p).to_str().ok()
+        // SAFETY: non-null and NUL-terminated by this function's contract.
+        unsafe { CStr::from_ptr(p) }.to_str().ok()
     }
 }
 
@@ -76,10 +91,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
         if functions.is_null() {
             return std::ptr::null_mut();
         }
-        let cb = *functions;
-        let name = text(instanceName).unwrap_or("?");
+        // SAFETY: the host passes its callbacks, checked non-null above, and
+        // NUL-terminated strings or NULL (FMI 2.0 §2.1.5).
+        let (cb, name, guid) = unsafe { (*functions, text(instanceName).unwrap_or("?"), guid(fmuGUID)) };
         let logger = Logger::new(cb.logger, cb.componentEnvironment, name, loggingOn != fmi2False);
-        match instantiate(name, fmuType, guid(fmuGUID), logger) {
+        match instantiate(name, fmuType, guid, logger) {
             Ok(instance) => Box::into_raw(Box::new(instance)) as fmi2Component,
             Err((logger, message)) => {
                 logger.log(Status::Error, Category::StatusError, &format!("fmi2Instantiate: {message}"));
@@ -90,11 +106,15 @@ pub unsafe extern "C" fn fmi2Instantiate(
 }
 
 /// The GUID argument as text, or why it is not usable.
+///
+/// # Safety
+/// As [`text`].
 unsafe fn guid<'a>(p: fmi2String) -> Result<&'a str, &'static str> {
     if p.is_null() {
         Err("fmuGUID is NULL")
     } else {
-        CStr::from_ptr(p).to_str().map_err(|_| "fmuGUID is not UTF-8 (a GUID is ASCII)")
+        // SAFETY: non-null and NUL-terminated by this function's contract.
+        unsafe { CStr::from_ptr(p) }.to_str().map_err(|_| "fmuGUID is not UTF-8 (a GUID is ASCII)")
     }
 }
 
@@ -123,7 +143,9 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
         Ok(Status::Ok)
     });
     if allowed {
-        drop(Box::from_raw(c as *mut Instance));
+        // SAFETY: `c` is an instance fmi2Instantiate boxed and the host frees
+        // once (the standard's contract; `allowed` means it was non-null).
+        drop(unsafe { Box::from_raw(c as *mut Instance) });
     }
 }
 
@@ -134,7 +156,9 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     nCategories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    guarded(c, Func::SetDebugLogging, |inst| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::SetDebugLogging, |inst| unsafe {
         let ptrs = slice(categories, nCategories, "categories[]")?;
         let names: Option<Vec<&str>> = ptrs.iter().map(|&p| text(p)).collect();
         let names = names.ok_or_else(|| Failure::error("fmi2SetDebugLogging: a category is NULL or not UTF-8"))?;
@@ -184,32 +208,44 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
-    guarded(c, Func::GetReal, |inst| inst.get_real(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?))
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::GetReal, |inst| unsafe { inst.get_real(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?) })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status {
-    guarded(c, Func::GetInteger, |inst| inst.get_integer(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?))
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::GetInteger, |inst| unsafe { inst.get_integer(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?) })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status {
-    guarded(c, Func::GetBoolean, |inst| inst.get_boolean(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?))
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::GetBoolean, |inst| unsafe { inst.get_boolean(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?) })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
-    guarded(c, Func::GetString, |inst| inst.get_string(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?))
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::GetString, |inst| unsafe { inst.get_string(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?) })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
-    guarded(c, Func::SetReal, |inst| inst.set_real(slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?))
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::SetReal, |inst| unsafe { inst.set_real(slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?) })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
-    guarded(c, Func::SetInteger, |inst| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::SetInteger, |inst| unsafe {
         slice(value, nvr, "value[]")?;
         inst.set_read_only(Func::SetInteger, slice(vr, nvr, "vr[]")?, "Integer")
     })
@@ -217,50 +253,70 @@ pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueRe
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status {
-    guarded(c, Func::SetBoolean, |inst| inst.set_boolean(slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?))
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::SetBoolean, |inst| unsafe { inst.set_boolean(slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?) })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
-    guarded(c, Func::SetString, |inst| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::SetString, |inst| unsafe {
         slice(value, nvr, "value[]")?;
         inst.set_read_only(Func::SetString, slice(vr, nvr, "vr[]")?, "String")
     })
 }
 
 /// The snapshot behind a state pointer, or a failure naming the call.
+///
+/// # Safety
+/// As [`Snapshot::from_ptr`] for a non-null `p`.
 unsafe fn snapshot<'a>(func: Func, p: fmi2FMUstate) -> Result<&'a mut Snapshot, Failure> {
     if p.is_null() {
         return Err(Failure::error(format!("{}: the FMU state is NULL", func.name())));
     }
-    Snapshot::from_ptr(p).map_err(|e| Failure::error(format!("{}: {e}", func.name())))
+    // SAFETY: non-null, and a state of this library by this function's contract.
+    unsafe { Snapshot::from_ptr(p) }.map_err(|e| Failure::error(format!("{}: {e}", func.name())))
 }
 
 /// Store `new` in `*slot`: reuse the state there if any (the standard lets
 /// the master hand back a state to overwrite), else allocate one.
+///
+/// # Safety
+/// `slot` is NULL or points to a state pointer that is NULL or one of this
+/// library's live states.
 unsafe fn put(func: Func, slot: *mut fmi2FMUstate, new: Snapshot) -> FmiResult {
-    let slot = &mut slice_mut(slot, 1, "FMUstate")?[0];
+    // SAFETY: one element at `slot` by this function's contract.
+    let slot = &mut unsafe { slice_mut(slot, 1, "FMUstate") }?[0];
     if slot.is_null() {
         *slot = Box::into_raw(Box::new(new)) as fmi2FMUstate;
     } else {
-        *snapshot(func, *slot)? = new;
+        // SAFETY: a live state of this library by this function's contract.
+        *unsafe { snapshot(func, *slot) }? = new;
     }
     Ok(Status::Ok)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    guarded(c, Func::GetFMUstate, |inst| put(Func::GetFMUstate, state, inst.snapshot()))
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::GetFMUstate, |inst| unsafe { put(Func::GetFMUstate, state, inst.snapshot()) })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    guarded(c, Func::SetFMUstate, |inst| inst.restore(snapshot(Func::SetFMUstate, state)?))
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::SetFMUstate, |inst| unsafe { inst.restore(snapshot(Func::SetFMUstate, state)?) })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    guarded(c, Func::FreeFMUstate, |_| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::FreeFMUstate, |_| unsafe {
         let slot = &mut slice_mut(state, 1, "FMUstate")?[0];
         if !slot.is_null() {
             snapshot(Func::FreeFMUstate, *slot)?;
@@ -273,7 +329,9 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUs
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
-    guarded(c, Func::SerializedFMUstateSize, |_| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::SerializedFMUstateSize, |_| unsafe {
         let out = slice_mut(size, 1, "size")?;
         out[0] = snapshot(Func::SerializedFMUstateSize, state)?.serialize().len();
         Ok(Status::Ok)
@@ -282,7 +340,9 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
-    guarded(c, Func::SerializeFMUstate, |_| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::SerializeFMUstate, |_| unsafe {
         let data = snapshot(Func::SerializeFMUstate, state)?.serialize();
         if size != data.len() {
             return Err(Failure::error(format!(
@@ -298,7 +358,9 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUs
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
-    guarded(c, Func::DeSerializeFMUstate, |inst| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::DeSerializeFMUstate, |inst| unsafe {
         let data = slice(bytes as *const u8, size, "serializedState")?;
         let new = inst.deserialize(data)?;
         put(Func::DeSerializeFMUstate, state, new)
@@ -315,7 +377,9 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     dvKnown: *const fmi2Real,
     dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
-    guarded(c, Func::GetDirectionalDerivative, |inst| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::GetDirectionalDerivative, |inst| unsafe {
         let unknowns = slice(vUnknown_ref, nUnknown, "vUnknown_ref[]")?;
         let knowns = slice(vKnown_ref, nKnown, "vKnown_ref[]")?;
         let dv = slice(dvKnown, nKnown, "dvKnown[]")?;
@@ -331,7 +395,9 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     order: *const fmi2Integer,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    guarded(c, Func::SetRealInputDerivatives, |inst| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::SetRealInputDerivatives, |inst| unsafe {
         inst.set_input_derivatives(slice(vr, nvr, "vr[]")?, slice(order, nvr, "order[]")?, slice(value, nvr, "value[]")?)
     })
 }
@@ -344,7 +410,9 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     order: *const fmi2Integer,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    guarded(c, Func::GetRealOutputDerivatives, |inst| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::GetRealOutputDerivatives, |inst| unsafe {
         inst.output_derivatives(slice(vr, nvr, "vr[]")?, slice(order, nvr, "order[]")?, slice_mut(value, nvr, "value[]")?)
     })
 }
@@ -375,7 +443,9 @@ fn not_available(inst: &Instance, func: Func, kind: fmi2StatusKind) -> FmiResult
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
-    guarded(c, Func::GetStatus, |inst| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::GetStatus, |inst| unsafe {
         slice_mut(value, 1, "value")?;
         not_available(inst, Func::GetStatus, s)
     })
@@ -383,7 +453,9 @@ pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, valu
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
-    guarded(c, Func::GetRealStatus, |inst| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::GetRealStatus, |inst| unsafe {
         let out = slice_mut(value, 1, "value")?;
         if s != fmi2LastSuccessfulTime {
             return not_available(inst, Func::GetRealStatus, s);
@@ -395,7 +467,9 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, 
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status {
-    guarded(c, Func::GetIntegerStatus, |inst| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::GetIntegerStatus, |inst| unsafe {
         slice_mut(value, 1, "value")?;
         not_available(inst, Func::GetIntegerStatus, s)
     })
@@ -403,7 +477,9 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKin
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
-    guarded(c, Func::GetBooleanStatus, |inst| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::GetBooleanStatus, |inst| unsafe {
         let out = slice_mut(value, 1, "value")?;
         if s != fmi2Terminated {
             return not_available(inst, Func::GetBooleanStatus, s);
@@ -416,7 +492,9 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKin
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
-    guarded(c, Func::GetStringStatus, |inst| {
+    // SAFETY: each pointer argument is NULL (refused) or points to as many
+    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    guarded(c, Func::GetStringStatus, |inst| unsafe {
         slice_mut(value, 1, "value")?;
         not_available(inst, Func::GetStringStatus, s)
     })

@@ -71,7 +71,8 @@ impl Snapshot {
     /// `fmi2DeSerializeFMUstate` and not have been freed (the standard's
     /// contract); the tag only catches states of other FMUs.
     pub unsafe fn from_ptr<'a>(p: *mut std::ffi::c_void) -> Result<&'a mut Snapshot, String> {
-        let s = &mut *(p as *mut Snapshot);
+        // SAFETY: a live `Snapshot` this library boxed (this function's contract).
+        let s = unsafe { &mut *(p as *mut Snapshot) };
         if s.tag == TAG {
             Ok(s)
         } else {

@@ -1,4 +1,4 @@
-//! Vane air motor (GAST 1AM class, paper 002 §VIII; MODELS.md "Pneumatic"):
+//! Vane air motor (GAST 1AM class, paper 002 §VIII; docs/models/pneumatic.md):
 //! torque `T = η_m·D_m·(p_in − p_a)`, air consumption `ṁ = ρ_in·D_m·ω/η_v`
 //! with D_m per radian. A vane motor does not expand the air: the exergy of
 //! the admitted air above `(p_in − p_a)·D_m·ω` is lost at the exhaust.
@@ -51,7 +51,7 @@ mod tests {
     use super::*;
     use std::f64::consts::PI;
 
-    /// MODELS.md calibration: 4.2 barg gives 0.382 N·m and, at 1000 rpm,
+    /// The calibration of docs/models/pneumatic.md, section 3.1: 4.2 barg gives 0.382 N·m and, at 1000 rpm,
     /// 40 W and 1.25 l/s of free air with isothermal inlet air.
     #[test]
     fn calibrated_operating_point() {

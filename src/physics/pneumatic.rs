@@ -1,5 +1,5 @@
-//! Compressed-air components (the circuit of paper 002 Fig. 2, MODELS.md
-//! "Pneumatic"): air on a polytrope through the ambient state, the ISO 6358
+//! Compressed-air components (the circuit of paper 002 Fig. 2,
+//! docs/models/pneumatic.md): air on a polytrope through the ambient state, the ISO 6358
 //! valve, a pressure regulator and a smooth valve opening.
 //!
 //! Every gas volume follows its own polytrope `p = p_a·(ρ/ρ_a)^n` through the
@@ -16,7 +16,7 @@ pub const RHO_ANR: f64 = 1.185;
 /// Reference temperature T₀ [K] of ISO 6358 conductances (ISO 8778).
 pub const T_ANR: f64 = 293.15;
 /// Pressure ratio above which the ISO 6358 flow function is linearised, so
-/// the flow has a finite slope at zero pressure difference (MODELS.md).
+/// the flow has a finite slope at zero pressure difference (docs/models/pneumatic.md, section 2).
 pub const R_LINEAR: f64 = 0.999;
 
 /// Air on the polytrope `p/ρⁿ = p_a/ρ_aⁿ` through the ambient state.
