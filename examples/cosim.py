@@ -39,14 +39,31 @@ from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2ValueReference
 
 ROOT = Path(__file__).resolve().parents[1]
 DIST = Path(os.environ.get("EHSA_DIST", ROOT / "dist"))
-#: The five absorber models the project builds.
-MODELS = ("RackPinionEHSA", "BallScrewEHSA", "CableEHSA", "HydraulicEHSA", "PneumaticEHSA")
 G = 9.81  # gravity [m/s²]
 
 
+def registered(dist: Path | str = DIST) -> tuple[str, ...]:
+    """The absorber models build-fmu packaged into dist, in the library's
+    registry order: the linux64 lines of its manifest (no list is kept here,
+    so a new absorber needs no edit of the examples)."""
+    manifest = Path(dist) / "build-manifest.txt"
+    if not manifest.exists():
+        return ()
+    ids = []
+    for line in manifest.read_text().splitlines():
+        fields = line.split(" ")
+        if len(fields) >= 4 and fields[1] == "linux64" and "/" not in fields[2]:
+            ids.append(fields[2].removesuffix(".fmu"))
+    return tuple(dict.fromkeys(ids))
+
+
+#: The absorber models the project builds (from dist/, see `registered`).
+MODELS = registered()
+
+
 def available(dist: Path | str = DIST) -> list[str]:
-    """Identifiers of the absorber FMUs present in dist, in MODELS order."""
-    return [m for m in MODELS if (Path(dist) / f"{m}.fmu").exists()]
+    """Identifiers of the absorber FMUs present in dist, in registry order."""
+    return [m for m in registered(dist) if (Path(dist) / f"{m}.fmu").exists()]
 
 
 def fmu_file(identifier: str, dist: Path | str = DIST) -> Path:

@@ -27,14 +27,18 @@ if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi
 echo "== building every FMU, every platform"
 cargo run --release -q -p build-fmu -- --require-all
 
-echo "== clippy: no platform libm in the FMU code (clippy.toml)"
-cargo clippy -q -p ehsa --release -- -D clippy::disallowed_methods
+echo "== cargo fmt --check; clippy (every target; unsafe blocks documented; no platform libm, clippy.toml)"
+cargo fmt --all --check
+cargo clippy -q --workspace --all-targets --release -- -D warnings -W clippy::undocumented_unsafe_blocks -W unsafe_op_in_unsafe_fn
 
 echo "== cargo test"
 cargo test --workspace --release -q
 
 echo "== win64 under wine, aarch64 Linux under qemu (scripts/cross-test.sh)"
 bash scripts/cross-test.sh
+
+echo "== a sixth absorber needs its file and its registry line only (scripts/sixth-model.sh)"
+bash scripts/sixth-model.sh
 
 echo "== cross-check references on linux64"
 CROSS_CHECK_TOL=0 bash scripts/cross-check.sh check linux64

@@ -157,6 +157,11 @@ pub fn by_identifier(identifier: &str) -> Option<&'static ModelEntry> {
 
 /// The adapter's calls, on whichever type the model is.
 impl Model {
+    /// The FMI model identifier of the model's type.
+    pub fn identifier(&self) -> &'static str {
+        each!(self, a => a.identifier())
+    }
+
     pub fn get_real(&self, vr: u32) -> Option<f64> {
         each!(self, a => a.get_real(vr))
     }

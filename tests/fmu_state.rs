@@ -203,8 +203,8 @@ fn a_state_of_another_model_is_refused_by_set_fmu_state() {
 
 #[test]
 fn a_state_whose_model_is_not_of_its_entry_is_refused() {
-    // The per-step calls are compiled per model type and trust the
-    // instance's model to be of its entry's type: SetFMUstate must keep it so.
+    // An instance's variable table is its entry's: its model must stay of
+    // that type, so SetFMUstate refuses a state whose model is another's.
     let [a, b, ..] = MODELS else { panic!("{} model(s) registered: this test needs two", MODELS.len()) };
     let host = Host::started(a, "a");
     let forged = Snapshot::new(a, State::StepComplete, Clock::default(), (b.create)());

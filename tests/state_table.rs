@@ -183,7 +183,7 @@ fn walk(entry: &'static ModelEntry) -> usize {
 
 #[test]
 fn every_state_function_cell_follows_the_standard_in_every_model() {
-    assert_eq!(MODELS.len(), 5);
+    assert!(!MODELS.is_empty());
     for entry in MODELS {
         assert_eq!(walk(entry), 9 * 31, "{}", entry.identifier);
     }

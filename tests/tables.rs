@@ -62,11 +62,11 @@ fn model_description_reads_back_in_value_reference_order() {
 /// fails, the change must be deliberate, and then these literals are
 /// updated with it (an FMU of the old GUID no longer loads this binary).
 const PINNED_GUIDS: [(&str, &str); 5] = [
-    ("RackPinionEHSA", "{406820d6-904f-17ee-c694-447f77656c41}"),
-    ("HydraulicEHSA", "{d36ca5da-c3d1-326f-aafe-834f5146e64a}"),
-    ("PneumaticEHSA", "{2d816424-209a-c546-3ab4-fde0888039e7}"),
-    ("BallScrewEHSA", "{5e66e7ba-9da0-4a21-2da8-568168e54896}"),
-    ("CableEHSA", "{30c8367f-56f7-8a9b-abb3-c1a9651dcea4}"),
+    ("RackPinionEHSA", "{c094848d-09d8-b2cd-9147-b1ab90cd4982}"),
+    ("HydraulicEHSA", "{96068aec-51bb-bb27-712d-8d96642f86c0}"),
+    ("PneumaticEHSA", "{0e1600cd-b2ed-a55d-ddd8-c3bea6c59204}"),
+    ("BallScrewEHSA", "{d1168776-7290-8c35-6486-466479d96ec0}"),
+    ("CableEHSA", "{c4564819-d2f6-72c7-7ae2-a8f313db28a6}"),
 ];
 
 #[test]

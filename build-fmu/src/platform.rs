@@ -186,6 +186,10 @@ pub fn build_command(p: &Platform, tc: &Toolchain) -> Command {
         _ => Command::new(cargo),
     };
     cmd.args(["build", "--release", "--lib", "-p", "ehsa"]);
+    // The library must serve the models this build-fmu packages.
+    if cfg!(feature = "sixth-model") {
+        cmd.args(["--features", "sixth-model"]);
+    }
     if !matches!(tc, Toolchain::Host) {
         cmd.args(["--target", p.triple]);
     }

@@ -84,10 +84,6 @@ impl Instance {
         }
     }
 
-    pub fn model(&self) -> &Model {
-        &self.model
-    }
-
     fn variable(&self, vr: u32) -> Option<&'static Variable> {
         self.variables.get(vr as usize)
     }
@@ -323,6 +319,9 @@ impl Instance {
                 "fmi2SetFMUstate: the FMU state is of model {}, this instance is {}",
                 s.entry.identifier, self.entry.identifier
             )));
+        }
+        if s.model.identifier() != self.entry.identifier {
+            return Err(Failure::error("fmi2SetFMUstate: internal error: the FMU state holds a model of another type"));
         }
         (self.state, self.clock, self.model) = (s.state, s.clock, s.model.clone());
         self.changed();

@@ -92,8 +92,4 @@ impl Logger {
         }
         unknown
     }
-
-    pub fn instance_name(&self) -> &str {
-        self.instance_name.to_str().unwrap_or("?")
-    }
 }

@@ -112,6 +112,10 @@ impl<A: Absorber> Adapter<A> {
         rows
     }
 
+    pub fn identifier(&self) -> &'static str {
+        A::IDENTIFIER
+    }
+
     #[inline(always)]
     fn place(vr: u32) -> Place {
         if vr < Io::COUNT {

@@ -162,7 +162,7 @@ def test_validation_report_lists_every_fmu(tmp_path):
     validate_papers.main(["--out", str(tmp_path)])
     text = (tmp_path / "report.md").read_text()
     for m in cosim.MODELS:
-        assert (f"## {m}" in text) == (m in PRESENT)
+        assert (f"## {m}" in text) == (m in PRESENT and m in validate_papers.CHECKS)
     absent = [m for m in cosim.MODELS if m not in PRESENT]
     assert f"Not built: {', '.join(absent) or 'none'}." in text
     for png in tmp_path.glob("*.png"):

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Adding an absorber is its file plus its line in src/absorber/mod.rs. The
+# test-only sixth absorber (src/absorber/viscous.rs, feature sixth-model) is
+# registered that way and nowhere else; this builds it as an FMU and shows
+# that build-fmu, the Rust tests, the bench's floor, the Python tests and
+# the examples all pick it up. Called by scripts/test.sh (after the venv).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+# Its own target folder: the shipped libraries in target/ stay as built.
+export CARGO_TARGET_DIR="$PWD/target/sixth"
+OUT="$CARGO_TARGET_DIR/dist"
+
+echo "-- build-fmu with the sixth model (host platform)"
+cargo run --release -q -p build-fmu --features sixth-model -- --host-only --out "$OUT"
+test -f "$OUT/ViscousTestEHSA.fmu" || { echo "no ViscousTestEHSA.fmu in $OUT" >&2; exit 1; }
+
+echo "-- Rust: the registry serves it; the state table holds for it; the bench has its floor"
+cargo test --release -q -p ehsa --features sixth-model --test sixth_model --test state_table
+cargo test --release -q -p ehsa-bench --features ehsa/sixth-model
+
+echo "-- Python: the tests over every FMU in dist, and the examples"
+export EHSA_DIST="$OUT"
+.venv/bin/python -m pytest -q -k ViscousTestEHSA tests/python/test_smoke.py tests/python/test_fmi_features.py tests/python/test_misuse.py
+.venv/bin/python -m pytest -q tests/python/check_sixth_model.py
