@@ -92,6 +92,9 @@ fn constants_match_the_header() {
     assert_eq!(ours::fmi2Terminated, sys::fmi2StatusKind_fmi2Terminated);
     assert_eq!(ours::fmi2True as u32, sys::fmi2True);
     assert_eq!(ours::fmi2False as u32, sys::fmi2False);
+    // SAFETY: both functions return a pointer to a static NUL-terminated
+    // string of the library (a C string literal).
     assert_eq!(unsafe { std::ffi::CStr::from_ptr(fmi2GetVersion()) }.to_bytes_with_nul(), sys::fmi2Version);
+    // SAFETY: as above.
     assert_eq!(unsafe { std::ffi::CStr::from_ptr(fmi2GetTypesPlatform()) }.to_bytes_with_nul(), sys::fmi2TypesPlatform);
 }

@@ -22,6 +22,8 @@ fn run(entry: &ModelEntry, k: usize) -> Vec<u64> {
             let s = host.get_state();
             let bytes = host.serialize(s);
             assert!(!bytes.is_empty());
+            // SAFETY: host.c is this thread's live instance; s is its live
+            // state from get_state, freed only on the next line.
             assert_eq!(unsafe { ehsa::fmi::exports::fmi2SetFMUstate(host.c, s) }, 0);
             host.free_state(s);
         }

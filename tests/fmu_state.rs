@@ -43,6 +43,8 @@ fn restoring_a_state_replays_bit_identically() {
         let (state, t0) = (host.get_state(), host.time);
         let first = run(&mut host, entry, 200);
         for _ in 0..2 {
+            // SAFETY: host.c is the Host's live instance; state is a live
+            // state from its fmi2GetFMUstate, freed only after the loop.
             assert_eq!(unsafe { fmi2SetFMUstate(host.c, state) }, 0);
             host.time = t0;
             assert_eq!(run(&mut host, entry, 200), first, "{}: replay differs", entry.identifier);
@@ -64,11 +66,16 @@ fn a_serialized_state_replays_bit_identically_in_a_fresh_instance() {
 
         let mut b = Host::new(entry, "b"); // not even initialised: the state carries everything
         let mut s: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: b.c is the Host's live instance; bytes is a live Vec of
+        // bytes.len() bytes; &mut s is a local slot holding NULL, so the FMU
+        // allocates the new state into it.
         assert_eq!(unsafe { fmi2DeSerializeFMUstate(b.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut s) }, 0);
+        // SAFETY: b.c is live; s is the live state just deserialized.
         assert_eq!(unsafe { fmi2SetFMUstate(b.c, s) }, 0);
         b.time = t0;
         assert_eq!(run(&mut b, entry, 200), expected, "{}", entry.identifier);
         let mut last = 0.0;
+        // SAFETY: b.c is live; &mut last is a local the FMU writes one Real to.
         assert_eq!(unsafe { fmi2GetRealStatus(b.c, fmi2LastSuccessfulTime, &mut last) }, 0);
         assert_eq!(last, b.time);
         b.free_state(s);
@@ -82,16 +89,24 @@ fn get_fmu_state_reuses_the_state_it_is_handed() {
         let state = host.get_state();
         run(&mut host, entry, 10);
         let mut again = state;
+        // SAFETY: host.c is the Host's live instance; &mut again is a local
+        // slot holding the live state from get_state, which the FMU overwrites.
         assert_eq!(unsafe { fmi2GetFMUstate(host.c, &mut again) }, 0);
         assert_eq!(again, state, "the handed state must be overwritten, not leaked");
         let t0 = host.time;
         let expected = run(&mut host, entry, 20);
+        // SAFETY: host.c is live; state is still a live state (overwritten in
+        // place above, not freed).
         assert_eq!(unsafe { fmi2SetFMUstate(host.c, state) }, 0);
         host.time = t0;
         assert_eq!(run(&mut host, entry, 20), expected);
         let mut s = state;
+        // SAFETY: host.c is live; &mut s is a local slot holding the live
+        // state, freed here once (the FMU sets the slot to NULL).
         assert_eq!(unsafe { fmi2FreeFMUstate(host.c, &mut s) }, 0);
         assert!(s.is_null(), "fmi2FreeFMUstate sets the pointer to NULL");
+        // SAFETY: host.c is live; &mut s is a local slot, now holding NULL,
+        // which the FMU must treat as nothing to free.
         assert_eq!(unsafe { fmi2FreeFMUstate(host.c, &mut s) }, 0, "freeing NULL is a no-op");
     }
 }
@@ -100,6 +115,9 @@ fn get_fmu_state_reuses_the_state_it_is_handed() {
 fn assert_refused(entry: &ModelEntry, bytes: &[u8], why: &str) {
     let host = Host::started(entry, "refuse");
     let mut s: fmi2FMUstate = std::ptr::null_mut();
+    // SAFETY: host.c is the Host's live instance; bytes is a slice of
+    // bytes.len() bytes (corrupted in content only, so the FMU must refuse it
+    // without reading past its end); &mut s is a local slot holding NULL.
     let status = unsafe { fmi2DeSerializeFMUstate(host.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut s) };
     assert_eq!(status, 3, "{}: a corrupted buffer ({why}) was accepted", entry.identifier);
     assert!(s.is_null(), "no state may be handed out for a refused buffer");
@@ -194,6 +212,8 @@ fn a_state_of_another_model_is_refused_by_set_fmu_state() {
     let [a, b, ..] = MODELS else { panic!("{} model(s) registered: this test needs two", MODELS.len()) };
     let (ha, hb) = (Host::started(a, "a"), Host::started(b, "b"));
     let s = ha.get_state();
+    // SAFETY: hb.c is a live instance; s is a live state of this library
+    // (from ha, of model a), which hb must refuse by its entry, not misuse.
     assert_eq!(unsafe { fmi2SetFMUstate(hb.c, s) }, 3);
     assert!(hb.messages().iter().any(|(_, m)| m.contains("is of model")));
     ha.free_state(s);
@@ -209,8 +229,12 @@ fn a_state_whose_model_is_not_of_its_entry_is_refused() {
     let host = Host::started(a, "a");
     let forged = Snapshot::new(a, State::StepComplete, Clock::default(), (b.create)());
     let mut s = Box::into_raw(Box::new(forged)) as fmi2FMUstate;
+    // SAFETY: host.c is a live instance; s is a boxed Snapshot, exactly what
+    // fmi2GetFMUstate hands out (only its model is of the wrong type, which
+    // the FMU must refuse).
     assert_eq!(unsafe { fmi2SetFMUstate(host.c, s) }, 3);
     assert!(host.messages().iter().any(|(_, m)| m.contains("holds a model of another type")), "{:?}", host.messages());
+    // SAFETY: as above; &mut s is a local slot holding that box, freed once.
     unsafe { fmi2FreeFMUstate(host.c, &mut s) };
 }
 
@@ -218,27 +242,41 @@ fn a_state_whose_model_is_not_of_its_entry_is_refused() {
 fn null_arguments_are_refused_not_dereferenced() {
     for entry in MODELS {
         let host = Host::started(entry, "null");
+        // SAFETY: host.c is a live instance; the state slot is NULL on
+        // purpose: the FMU must refuse it without dereferencing.
         unsafe {
             assert_eq!(fmi2GetFMUstate(host.c, std::ptr::null_mut()), 3);
         }
         let host = Host::started(entry, "null");
+        // SAFETY: host.c is a live instance; the state is NULL on purpose:
+        // the FMU must refuse it without dereferencing.
         unsafe {
             assert_eq!(fmi2SetFMUstate(host.c, std::ptr::null_mut()), 3);
         }
         let host = Host::started(entry, "null");
         let mut s: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: host.c is a live instance; &mut s is a local slot; the
+        // buffer is NULL on purpose (with size 10): the FMU must refuse it
+        // without dereferencing.
         unsafe {
             assert_eq!(fmi2DeSerializeFMUstate(host.c, std::ptr::null(), 10, &mut s), 3);
         }
         let host = Host::started(entry, "null");
         let st = host.get_state();
         let mut n = 0;
+        // SAFETY: host.c is a live instance; st is its live state; &mut n is
+        // a local; the buffer of the second call is NULL on purpose: the FMU
+        // must refuse it without dereferencing.
         unsafe {
             assert_eq!(fmi2SerializedFMUstateSize(host.c, st, &mut n), 0);
             assert_eq!(fmi2SerializeFMUstate(host.c, st, std::ptr::null_mut(), n), 3);
         }
         let host2 = Host::started(entry, "size");
         let mut small = vec![0u8; n - 1];
+        // SAFETY: host2.c is a live instance; st is still a live state of
+        // this library (not freed; host is alive too); small holds n - 1
+        // bytes, the size passed, one too few: the FMU must refuse without
+        // writing past it.
         unsafe {
             assert_eq!(fmi2SerializeFMUstate(host2.c, st, small.as_mut_ptr() as *mut fmi2Byte, n - 1), 3);
         }

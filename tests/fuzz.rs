@@ -437,6 +437,9 @@ impl Fuzz {
         let mut slot = self.slots.swap_remove(i);
         for (mut s, _) in slot.states.drain(..) {
             assert!(self.table.allows(slot.m.state, "FreeFMUstate"));
+            // SAFETY: slot.host.c is the slot's live instance (its Host is
+            // dropped after this loop); &mut s is a local slot holding one of
+            // its live states, each freed once, here.
             assert_eq!(unsafe { fmi2FreeFMUstate(slot.host.c, &mut s) }, OK);
         }
     }
@@ -615,6 +618,9 @@ impl Fuzz {
     /// The mirrored state is the instance's.
     fn check_state(&self, i: usize) {
         let slot = &self.slots[i];
+        // SAFETY: slot.host.c is the slot's live instance, an Instance of
+        // this crate that fmi2Instantiate boxed; no FMI call is running, so
+        // nothing else accesses it during this read of one field.
         let actual = unsafe { (*(slot.host.c as *mut Instance)).state };
         assert_eq!(actual, slot.m.state, "seed {} call {}: the instance's state is not the oracle's", self.seed, self.calls);
     }
@@ -642,6 +648,7 @@ impl Fuzz {
                     && (stop_on == 0 || (stop.is_finite() && stop >= start))
                     && (tol_on == 0 || (tol.is_finite() && tol > 0.0));
                 let expect = if valid { Expect::ok() } else { Expect::refused("invalid tolerance, start or stop time") };
+                // SAFETY: c is slot i's live instance; no other pointer argument.
                 let s = self.checked(i, "SetupExperiment", expect, STATUS_WARNING, || unsafe { fmi2SetupExperiment(c, tol_on, tol, start, stop_on, stop) });
                 if s == OK {
                     let m = &mut self.slots[i].m;
@@ -649,6 +656,7 @@ impl Fuzz {
                 }
             }
             Op::Enter => {
+                // SAFETY: c is slot i's live instance; no other pointer argument.
                 if self.checked(i, "EnterInitializationMode", Expect::ok(), STATUS_WARNING, || unsafe { fmi2EnterInitializationMode(c) }) == OK {
                     self.slots[i].m.state = State::InitializationMode;
                 }
@@ -656,6 +664,7 @@ impl Fuzz {
             Op::Exit => {
                 let expect = if m.dirty { Expect::maybe("parameters were set: they may be invalid together") } else { Expect::ok() };
                 let in_init = m.state == State::InitializationMode;
+                // SAFETY: c is slot i's live instance; no other pointer argument.
                 let s = self.checked(i, "ExitInitializationMode", expect, STATUS_WARNING, || unsafe { fmi2ExitInitializationMode(c) });
                 let m = &mut self.slots[i].m;
                 if s == OK {
@@ -665,11 +674,13 @@ impl Fuzz {
                 }
             }
             Op::Terminate => {
+                // SAFETY: c is slot i's live instance; no other pointer argument.
                 if self.checked(i, "Terminate", Expect::ok(), STATUS_WARNING, || unsafe { fmi2Terminate(c) }) == OK {
                     self.slots[i].m.state = State::Terminated;
                 }
             }
             Op::Reset => {
+                // SAFETY: c is slot i's live instance; no other pointer argument.
                 if self.checked(i, "Reset", Expect::ok(), STATUS_WARNING, || unsafe { fmi2Reset(c) }) == OK {
                     self.slots[i].m = Mirror::instantiated();
                 }
@@ -708,6 +719,9 @@ impl Fuzz {
                 if !null && self.table.allows(m.state, "SetDebugLogging") {
                     self.slots[i].log_on = log_on;
                 }
+                // SAFETY: c is slot i's live instance; p is cats (cats.len() pointers
+                // to static C strings) or, in a wild call, NULL on purpose, which the
+                // FMU must refuse without dereferencing.
                 self.checked(i, "SetDebugLogging", expect, STATUS_WARNING, || unsafe { fmi2SetDebugLogging(c, on as i32, cats.len(), p) });
             }
             Op::GetReal => {
@@ -727,6 +741,9 @@ impl Fuzz {
                     Expect::ok()
                 };
                 let init = m.state == State::InitializationMode && ((!pv.is_null() && !po.is_null()) || vrs.is_empty());
+                // SAFETY: c is slot i's live instance; pv and po are vrs and out, both
+                // of vrs.len() elements, or in a wild call NULL on purpose, which the
+                // FMU must refuse without dereferencing.
                 let s = self.checked(i, "GetReal", expect, STATUS_WARNING, || unsafe { fmi2GetReal(c, pv, vrs.len(), po) });
                 if s == OK {
                     assert!(out.iter().all(|x| x.is_finite()), "seed {} call {}: non-finite value with fmi2OK: {out:?}", self.seed, self.calls);
@@ -771,6 +788,9 @@ impl Fuzz {
                 } else {
                     vrs.iter().zip(&vals).take_while(|(&vr, &x)| valid(vr, x)).map(|(&vr, &x)| (vars.all[vr as usize], x)).collect()
                 };
+                // SAFETY: c is slot i's live instance; pv and px are vrs and vals, both
+                // of vrs.len() elements, or in a wild call NULL on purpose, which the
+                // FMU must refuse without dereferencing.
                 self.checked(i, "SetReal", expect, STATUS_WARNING, || unsafe { fmi2SetReal(c, pv, vrs.len(), px) });
                 let m = &mut self.slots[i].m;
                 for (v, x) in touched {
@@ -804,6 +824,9 @@ impl Fuzz {
                 } else {
                     Expect::ok()
                 };
+                // SAFETY: c is slot i's live instance; pv, pi and pt are vrs, ints and
+                // texts, each of vrs.len() elements, or in a wild call NULL on
+                // purpose, which the FMU must refuse without dereferencing.
                 let s = self.checked(i, name, expect, STATUS_WARNING, || unsafe {
                     match op {
                         Op::GetInteger => fmi2GetInteger(c, pv, vrs.len(), pi),
@@ -813,6 +836,9 @@ impl Fuzz {
                 });
                 if s == OK && op == Op::GetString {
                     for p in &texts {
+                        // SAFETY: non-null (checked first); fmi2GetString returned
+                        // fmi2OK, so p is a NUL-terminated string the instance
+                        // keeps until its next fmi2GetString (none in this loop).
                         assert!(!p.is_null() && unsafe { std::ffi::CStr::from_ptr(*p) }.to_str().is_ok());
                     }
                 }
@@ -829,6 +855,10 @@ impl Fuzz {
                 let (pi, pt) = (self.ptr(&ints), self.ptr(&ptrs));
                 let name = if op == Op::SetInteger { "SetInteger" } else { "SetString" };
                 let expect = if vrs.is_empty() { Expect::ok() } else { Expect::refused("no Integer or String variable is settable") };
+                // SAFETY: c is slot i's live instance; pv, pi and pt are vrs, ints and
+                // ptrs (to the live CStrings in texts), each of vrs.len() elements, or
+                // in a wild call NULL on purpose, which the FMU must refuse without
+                // dereferencing.
                 self.checked(i, name, expect, STATUS_WARNING, || unsafe {
                     if op == Op::SetInteger { fmi2SetInteger(c, pv, vrs.len(), pi) } else { fmi2SetString(c, pv, vrs.len(), pt) }
                 });
@@ -853,6 +883,9 @@ impl Fuzz {
                     Expect::ok()
                 };
                 let touched = !pv.is_null() && !pb.is_null() && vrs.first().is_some_and(|&vr| valid(vr));
+                // SAFETY: c is slot i's live instance; pv and pb are vrs and vals, both
+                // of vrs.len() elements, or in a wild call NULL on purpose, which the
+                // FMU must refuse without dereferencing.
                 self.checked(i, "SetBoolean", expect, STATUS_WARNING, || unsafe { fmi2SetBoolean(c, pv, vrs.len(), pb) });
                 if touched {
                     self.slots[i].m.dirty = true; // a Boolean parameter changes the physics
@@ -883,6 +916,7 @@ impl Fuzz {
                     let e = Expect::ok().or(WARNING);
                     if m.model_may_fail().is_some() || h > 1e-2 { e.or(DISCARD) } else { e }
                 };
+                // SAFETY: c is slot i's live instance; no other pointer argument.
                 let s = self.checked(i, "DoStep", expect, EVENTS, || unsafe { fmi2DoStep(c, t, h, fmi2False) });
                 let m = &mut self.slots[i].m;
                 match s {
@@ -902,6 +936,8 @@ impl Fuzz {
                 let reuse = (n > 0 && (n >= MAX_STATES || self.rng.chance(0.2))).then(|| self.rng.below(n));
                 let mut s: fmi2FMUstate = reuse.map_or(std::ptr::null_mut(), |k| self.slots[i].states[k].0);
                 let before = s;
+                // SAFETY: c is slot i's live instance; &mut s is a local slot holding
+                // NULL or one of the slot's live states, to overwrite.
                 let st = self.checked(i, "GetFMUstate", Expect::ok(), STATUS_WARNING, || unsafe { fmi2GetFMUstate(c, &mut s) });
                 let slot = &mut self.slots[i];
                 if st == OK {
@@ -924,6 +960,9 @@ impl Fuzz {
                     Some((other, _)) if other != model => Expect::refused("a state of another model"),
                     Some(_) => Expect::ok(),
                 };
+                // SAFETY: c is slot i's live instance; s is NULL (refused without
+                // dereferencing) or a live state of some slot (every slot's list holds
+                // only states not yet freed).
                 if self.checked(i, "SetFMUstate", expect, STATUS_WARNING, || unsafe { fmi2SetFMUstate(c, s) }) == OK {
                     self.slots[i].m = meta.expect("a state").1;
                     self.restored += 1;
@@ -934,6 +973,8 @@ impl Fuzz {
                 let k = (n > 0).then(|| self.rng.below(n));
                 let mut s = k.map_or(std::ptr::null_mut(), |k| self.slots[i].states[k].0);
                 // Freeing NULL is a no-op (the standard).
+                // SAFETY: c is slot i's live instance; &mut s is a local slot holding
+                // NULL or one of the slot's live states, removed from its list when freed.
                 let st = self.checked(i, "FreeFMUstate", Expect::ok(), STATUS_WARNING, || unsafe { fmi2FreeFMUstate(c, &mut s) });
                 if let (OK, Some(k)) = (st, k) {
                     assert!(s.is_null(), "fmi2FreeFMUstate left the pointer set");
@@ -950,6 +991,8 @@ impl Fuzz {
                     Some(_) => Expect::ok(),
                 };
                 let mut n = 0usize;
+                // SAFETY: c is slot i's live instance; s is NULL (refused without
+                // dereferencing) or a live state of some slot; &mut n is a local.
                 let st = self.checked(i, "SerializedFMUstateSize", expect, STATUS_WARNING, || unsafe { fmi2SerializedFMUstateSize(c, s, &mut n) });
                 if st == OK {
                     let short = self.wild && self.rng.chance(0.2);
@@ -962,6 +1005,9 @@ impl Fuzz {
                     } else {
                         Expect::ok()
                     };
+                    // SAFETY: c and s as above (s non-null: its size was OK);
+                    // buf holds exactly the size bytes passed (one too few
+                    // when short, which the FMU must refuse without writing).
                     let st = self.checked(i, "SerializeFMUstate", expect, STATUS_WARNING, || unsafe {
                         fmi2SerializeFMUstate(c, s, buf.as_mut_ptr() as *mut fmi2Byte, size)
                     });
@@ -989,6 +1035,10 @@ impl Fuzz {
                     Some((other, _)) if other != model => Expect::refused("a serialized state of another model"),
                     Some(_) => Expect::ok(),
                 };
+                // SAFETY: c is slot i's live instance; pb is b (b.len() bytes) or in a
+                // wild call NULL on purpose, which the FMU must refuse without
+                // dereferencing; &mut s is a local slot holding NULL or one of the
+                // slot's live states, to overwrite.
                 let st = self.checked(i, "DeSerializeFMUstate", expect, STATUS_WARNING, || unsafe {
                     fmi2DeSerializeFMUstate(c, pb as *const fmi2Byte, b.len(), &mut s)
                 });
@@ -1033,6 +1083,10 @@ impl Fuzz {
                 } else {
                     Expect::ok()
                 };
+                // SAFETY: c is slot i's live instance; pu and po are u and out (u.len()
+                // elements), pk and pd are k and dv (k.len() elements), any of them
+                // in a wild call NULL on purpose, which the FMU must refuse without
+                // dereferencing.
                 let s = self.checked(i, "GetDirectionalDerivative", expect, STATUS_WARNING, || unsafe {
                     fmi2GetDirectionalDerivative(c, pu, u.len(), pk, k.len(), pd, po)
                 });
@@ -1079,6 +1133,9 @@ impl Fuzz {
                 } else {
                     vrs.iter().zip(order.iter().zip(&vals)).take_while(|&e| valid(e)).filter(|(&vr, (&o, _))| vr == v_ref && o == 1).map(|(_, (_, &x))| x).collect()
                 };
+                // SAFETY: c is slot i's live instance; pv, po and px are vrs, order and
+                // vals, each of vrs.len() elements, or in a wild call NULL on purpose,
+                // which the FMU must refuse without dereferencing.
                 self.checked(i, "SetRealInputDerivatives", expect, STATUS_WARNING, || unsafe {
                     fmi2SetRealInputDerivatives(c, pv, vrs.len(), po, px)
                 });
@@ -1109,6 +1166,9 @@ impl Fuzz {
                 } else {
                     Expect::ok()
                 };
+                // SAFETY: c is slot i's live instance; pv, po and px are vrs, order and
+                // out, each of vrs.len() elements, or in a wild call NULL on purpose,
+                // which the FMU must refuse without dereferencing.
                 let s = self.checked(i, "GetRealOutputDerivatives", expect, STATUS_WARNING, || unsafe {
                     fmi2GetRealOutputDerivatives(c, pv, vrs.len(), po, px)
                 });
@@ -1125,6 +1185,8 @@ impl Fuzz {
                 let available = (which == 1 && kind == fmi2LastSuccessfulTime) || (which == 3 && kind == fmi2Terminated);
                 let expect = if available { Expect::ok() } else { Expect::only(DISCARD, "status kind not available") };
                 let name = ["GetStatus", "GetRealStatus", "GetIntegerStatus", "GetBooleanStatus", "GetStringStatus"][which];
+                // SAFETY: c is slot i's live instance; each call writes one value to a
+                // local of its type (st, r, i_, b, s).
                 let status = self.checked(i, name, expect, STATUS_DISCARD, || unsafe {
                     match which {
                         0 => fmi2GetStatus(c, kind, &mut st),
@@ -1146,6 +1208,7 @@ impl Fuzz {
             Op::CancelStep => {
                 // Steps are synchronous: never in "step in progress", so
                 // the table refuses this everywhere.
+                // SAFETY: c is slot i's live instance; no other pointer argument.
                 self.checked(i, "CancelStep", Expect::ok(), STATUS_WARNING, || unsafe { fmi2CancelStep(c) });
             }
             Op::Churn => {
@@ -1174,12 +1237,18 @@ impl Fuzz {
             stepFinished: None,
             componentEnvironment: &*log as *const common::Log as *mut std::ffi::c_void,
         };
+        // SAFETY: name is a static C string or, in a wild call, NULL on
+        // purpose (the FMU must refuse it without dereferencing); guid is a
+        // live CString; funcs and the Log its environment points to are
+        // locals that outlive the instance (freed just below if made); the
+        // resource location may be NULL (the FMU ignores it).
         let inst = unsafe { fmi2Instantiate(name, kind, guid.as_ptr(), std::ptr::null(), &funcs, 0, 0) };
         self.calls += 1;
         let why = format!("seed {} call {}: fmi2Instantiate (GUID ok {good_guid}, type ok {good_kind}, name ok {good_name})", self.seed, self.calls);
         if good_guid && good_kind && good_name {
             assert!(!inst.is_null(), "{why}: no instance");
             assert!(log.lock().unwrap().is_empty(), "{why}: {:?}", log.lock().unwrap());
+            // SAFETY: inst is the live instance just created, freed once, here.
             unsafe { fmi2FreeInstance(inst) };
         } else {
             self.bad_instantiations += 1;

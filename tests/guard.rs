@@ -21,10 +21,15 @@ fn a_panicking_body_gives_error_status_message_and_error_state() {
         log.iter().any(|(s, cat, m)| *s == Status::Error as u32 && cat == "logStatusError" && m.contains("boom in the model")),
         "{log:?}"
     );
+    // SAFETY: c is a live instance from fmi2Instantiate (an Instance this
+    // crate boxed); inst is the only reference to it while it is used, and
+    // its last use is before fmi2FreeInstance.
     let inst = unsafe { &mut *(c as *mut Instance) };
     assert_eq!(inst.state, State::Error);
     // The host can still recover the instance.
     assert_eq!(run(inst, Func::Reset, Instance::reset), Status::Ok);
+    // SAFETY: c is still the live instance (inst is no longer used), freed
+    // once, here.
     unsafe { ehsa::fmi::exports::fmi2FreeInstance(c) };
 }
 

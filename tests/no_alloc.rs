@@ -26,21 +26,30 @@ static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 /// The test harness runs tests on threads: one counted region at a time.
 static REGION: Mutex<()> = Mutex::new(());
 
+// SAFETY: every call is forwarded unchanged to System, so Counting keeps
+// System's guarantees; the counting around it (a const-initialised
+// thread-local Cell and an atomic) neither allocates nor unwinds.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         if COUNTING.with(|c| c.get()) {
             ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
         }
-        System.alloc(layout)
+        // SAFETY: the caller's contract for alloc (a non-zero-size layout),
+        // passed on unchanged.
+        unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        System.dealloc(ptr, layout)
+        // SAFETY: by the caller's contract, ptr was allocated by this
+        // allocator with layout, i.e. by System (every allocation goes there).
+        unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, size: usize) -> *mut u8 {
         if COUNTING.with(|c| c.get()) {
             ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
         }
-        System.realloc(ptr, layout, size)
+        // SAFETY: by the caller's contract, ptr was allocated by this
+        // allocator (so by System) with layout, and size is valid for it.
+        unsafe { System.realloc(ptr, layout, size) }
     }
 }
 
@@ -67,9 +76,13 @@ fn inner_loop_does_not_allocate() {
         fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: std::ptr::null_mut() };
     for entry in MODELS {
         let variables = (entry.variables)();
-        let inputs = [vr(&variables, "v"), vr(&variables, "R_load")];
-        let outputs = [vr(&variables, "F"), vr(&variables, "P_elec")];
+        let inputs = [vr(variables, "v"), vr(variables, "R_load")];
+        let outputs = [vr(variables, "F"), vr(variables, "P_elec")];
         let (name, guid) = (CString::new("no_alloc").unwrap(), CString::new(entry.guid()).unwrap());
+        // SAFETY: name and guid are CStrings and callbacks a local (no
+        // logger: the FMU logs nothing), all outliving the instance; c is
+        // checked non-null before use and freed once, at the end; inputs,
+        // values, outputs and out are 2-element arrays, matching nvr = 2.
         unsafe {
             let c = fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, fmi2False, fmi2False);
             assert!(!c.is_null(), "{}: fmi2Instantiate failed", entry.identifier);

@@ -24,6 +24,10 @@ fn started() -> fmi2Component {
 fn a_partial_step_is_discarded_and_reported_with_its_last_successful_time() {
     let c = started();
     let (v, f) = (0u32, 3u32);
+    // SAFETY: c is a live instance from started_test_model, freed once, at
+    // the end; every pointer is to a local or a constant (one element each,
+    // matching nvr = 1) that outlives its call; before is NULL for
+    // fmi2GetFMUstate, then the live state it made until it is freed.
     unsafe {
         assert_eq!(fmi2SetReal(c, &v, 1, &0.5), 0);
         assert_eq!(fmi2DoStep(c, 1.0, 0.1, 0), 0);
@@ -61,6 +65,9 @@ fn a_partial_step_is_discarded_and_reported_with_its_last_successful_time() {
 #[test]
 fn after_a_discard_only_the_allowed_calls_are_accepted() {
     let c = started();
+    // SAFETY: c and c2 are live instances from started_test_model, each freed
+    // once, at the end; the value pointers are to constants, one element
+    // each, matching nvr = 1.
     unsafe {
         assert_eq!(fmi2SetReal(c, &0u32, 1, &2.0), 0);
         assert_eq!(fmi2DoStep(c, 1.0, 0.1, 0), 2);
@@ -78,6 +85,8 @@ fn after_a_discard_only_the_allowed_calls_are_accepted() {
 #[test]
 fn cancel_step_is_refused_because_steps_are_synchronous() {
     let c = started();
+    // SAFETY: c is a live instance from started_test_model, freed once, here;
+    // no other pointer argument.
     unsafe {
         assert_eq!(fmi2CancelStep(c), 3, "canRunAsynchronuously=false: no step is ever in progress");
         fmi2FreeInstance(c);
@@ -86,7 +95,10 @@ fn cancel_step_is_refused_because_steps_are_synchronous() {
 
 #[test]
 fn types_platform_and_version_are_the_standard_strings() {
+    // SAFETY: both functions return a pointer to a static NUL-terminated
+    // string of the library (a C string literal).
     let platform = unsafe { std::ffi::CStr::from_ptr(fmi2GetTypesPlatform()) };
+    // SAFETY: as above.
     let version = unsafe { std::ffi::CStr::from_ptr(fmi2GetVersion()) };
     assert_eq!(platform.to_str().unwrap(), "default");
     assert_eq!(version.to_str().unwrap(), "2.0");
@@ -98,6 +110,9 @@ fn derivatives_of_a_model_that_was_never_initialised_are_refused() {
     let c = Box::into_raw(Box::new(inst)) as fmi2Component;
     let (f, v) = (3u32, 0u32);
     let mut out = 0.0;
+    // SAFETY: c is a boxed Instance, as fmi2Instantiate would return it,
+    // freed once, at the end; f, v, out and the constants are one element
+    // each, matching the counts of 1, and outlive the calls.
     unsafe {
         assert_eq!(fmi2DoStep(c, 0.0, 0.1, 0), 3, "illegal call: the instance goes to the error state");
         // Allowed in the error state by the state table, but there is no valid model to probe.

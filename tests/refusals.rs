@@ -22,6 +22,8 @@ fn a_fixed_boolean_parameter_is_refused_after_initialisation() {
             }
             let h = Host::started(entry, "bool");
             let (vr, on) = (vr as u32, fmi2True);
+            // SAFETY: h.c is the Host's live instance; vr and on are one
+            // local each, matching nvr = 1.
             assert_eq!(unsafe { fmi2SetBoolean(h.c, &vr, 1, &on) }, 3, "{} {}", entry.identifier, var.name);
             let log = h.messages();
             assert!(log.iter().any(|(s, m)| *s == 3 && m.contains(var.name)), "{} {}: {log:?}", entry.identifier, var.name);
@@ -41,6 +43,9 @@ fn nan_above() -> &'static ModelEntry {
 fn a_step_that_produces_a_non_finite_value_is_not_ok_and_never_reaches_the_host() {
     let c = common::started_test_model(nan_above(), 0.0);
     let (v, f) = (0u32, 3u32);
+    // SAFETY: c is a live instance from started_test_model, freed once, at
+    // the end; every pointer is to a local or a constant (one element each,
+    // matching nvr = 1) that outlives its call.
     unsafe {
         assert_eq!(fmi2SetReal(c, &v, 1, &0.5), 0);
         assert_eq!(fmi2DoStep(c, 0.0, 0.1, 0), 0);

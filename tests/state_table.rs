@@ -40,6 +40,11 @@ struct Args {
 
 /// Call `name` on `c`; returns its status (FreeInstance: 0) and any FMU
 /// state the call made (for the caller to free).
+///
+/// # Safety
+/// `c` is a live instance (from fmi2Instantiate, not freed; FreeInstance
+/// frees it if allowed), and `a.saved` is NULL or a live state of this
+/// library.
 unsafe fn call(c: fmi2Component, name: &str, a: &mut Args) -> (u32, fmi2FMUstate) {
     let (mut r, mut i, mut b, mut s, mut st) = (0.0f64, 0i32, 0i32, std::ptr::null::<fmi2Char>(), 0u32);
     let mut made: fmi2FMUstate = std::ptr::null_mut();
@@ -50,63 +55,71 @@ unsafe fn call(c: fmi2Component, name: &str, a: &mut Args) -> (u32, fmi2FMUstate
         Some(vr) => (1, vr as *const u32),
         None => (0, null_vr),
     };
-    let status = match name {
-        "SetDebugLogging" => fmi2SetDebugLogging(c, 1, 0, std::ptr::null()),
-        "FreeInstance" => {
-            fmi2FreeInstance(c);
-            0
-        }
-        "SetupExperiment" => fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0),
-        "EnterInitializationMode" => fmi2EnterInitializationMode(c),
-        "ExitInitializationMode" => fmi2ExitInitializationMode(c),
-        "Terminate" => fmi2Terminate(c),
-        "Reset" => fmi2Reset(c),
-        "GetReal" => fmi2GetReal(c, &a.f, 1, &mut r),
-        "GetInteger" => fmi2GetInteger(c, &a.steps, 1, &mut i),
-        "GetBoolean" => fmi2GetBoolean(c, pb, nb, &mut b),
-        "GetString" => fmi2GetString(c, &a.identifier, 1, &mut s),
-        "SetReal" => fmi2SetReal(c, &a.v, 1, &0.1),
-        // No Integer or String variable is settable, nor a Boolean in every
-        // state: an empty set is the valid call in each.
-        "SetInteger" => fmi2SetInteger(c, null_vr, 0, &i),
-        "SetBoolean" => fmi2SetBoolean(c, null_vr, 0, &b),
-        "SetString" => fmi2SetString(c, null_vr, 0, &s),
-        "GetFMUstate" => fmi2GetFMUstate(c, &mut made),
-        "SetFMUstate" => fmi2SetFMUstate(c, a.saved),
-        "FreeFMUstate" => {
-            let s = fmi2FreeFMUstate(c, &mut a.saved);
-            if s == 0 {
-                assert!(a.saved.is_null(), "fmi2FreeFMUstate left the pointer set");
+    // SAFETY: c and a.saved are as this function's contract requires; every
+    // other pointer is to a local of this function, a field of `a` or a
+    // constant, each outliving its call and holding as many elements as the
+    // count passed with it (1 for the value arrays; buf and a.bytes go with
+    // their own lengths); the NULL arrays (categories, null_vr, pb without a
+    // Boolean) go only with a count of 0.
+    let status = unsafe {
+        match name {
+            "SetDebugLogging" => fmi2SetDebugLogging(c, 1, 0, std::ptr::null()),
+            "FreeInstance" => {
+                fmi2FreeInstance(c);
+                0
             }
-            s
-        }
-        "SerializedFMUstateSize" => {
-            let s = fmi2SerializedFMUstateSize(c, a.saved, &mut size);
-            if s == 0 {
-                assert_eq!(size, a.bytes.len());
+            "SetupExperiment" => fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0),
+            "EnterInitializationMode" => fmi2EnterInitializationMode(c),
+            "ExitInitializationMode" => fmi2ExitInitializationMode(c),
+            "Terminate" => fmi2Terminate(c),
+            "Reset" => fmi2Reset(c),
+            "GetReal" => fmi2GetReal(c, &a.f, 1, &mut r),
+            "GetInteger" => fmi2GetInteger(c, &a.steps, 1, &mut i),
+            "GetBoolean" => fmi2GetBoolean(c, pb, nb, &mut b),
+            "GetString" => fmi2GetString(c, &a.identifier, 1, &mut s),
+            "SetReal" => fmi2SetReal(c, &a.v, 1, &0.1),
+            // No Integer or String variable is settable, nor a Boolean in every
+            // state: an empty set is the valid call in each.
+            "SetInteger" => fmi2SetInteger(c, null_vr, 0, &i),
+            "SetBoolean" => fmi2SetBoolean(c, null_vr, 0, &b),
+            "SetString" => fmi2SetString(c, null_vr, 0, &s),
+            "GetFMUstate" => fmi2GetFMUstate(c, &mut made),
+            "SetFMUstate" => fmi2SetFMUstate(c, a.saved),
+            "FreeFMUstate" => {
+                let s = fmi2FreeFMUstate(c, &mut a.saved);
+                if s == 0 {
+                    assert!(a.saved.is_null(), "fmi2FreeFMUstate left the pointer set");
+                }
+                s
             }
-            s
-        }
-        "SerializeFMUstate" => {
-            let mut buf = vec![0u8; a.bytes.len()];
-            let s = fmi2SerializeFMUstate(c, a.saved, buf.as_mut_ptr() as *mut fmi2Byte, buf.len());
-            if s == 0 {
-                assert_eq!(buf, a.bytes);
+            "SerializedFMUstateSize" => {
+                let s = fmi2SerializedFMUstateSize(c, a.saved, &mut size);
+                if s == 0 {
+                    assert_eq!(size, a.bytes.len());
+                }
+                s
             }
-            s
+            "SerializeFMUstate" => {
+                let mut buf = vec![0u8; a.bytes.len()];
+                let s = fmi2SerializeFMUstate(c, a.saved, buf.as_mut_ptr() as *mut fmi2Byte, buf.len());
+                if s == 0 {
+                    assert_eq!(buf, a.bytes);
+                }
+                s
+            }
+            "DeSerializeFMUstate" => fmi2DeSerializeFMUstate(c, a.bytes.as_ptr() as *const fmi2Byte, a.bytes.len(), &mut made),
+            "GetDirectionalDerivative" => fmi2GetDirectionalDerivative(c, &a.f, 1, &a.v, 1, &1.0, &mut r),
+            "SetRealInputDerivatives" => fmi2SetRealInputDerivatives(c, &a.v, 1, &order, &0.0),
+            "GetRealOutputDerivatives" => fmi2GetRealOutputDerivatives(c, &a.f, 1, &order, &mut r),
+            "DoStep" => fmi2DoStep(c, 0.0, 1e-3, 1),
+            "CancelStep" => fmi2CancelStep(c),
+            "GetStatus" => fmi2GetStatus(c, fmi2DoStepStatus, &mut st),
+            "GetRealStatus" => fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &mut r),
+            "GetIntegerStatus" => fmi2GetIntegerStatus(c, fmi2DoStepStatus, &mut i),
+            "GetBooleanStatus" => fmi2GetBooleanStatus(c, fmi2Terminated, &mut b),
+            "GetStringStatus" => fmi2GetStringStatus(c, fmi2PendingStatus, &mut s),
+            other => panic!("no call for {other}"),
         }
-        "DeSerializeFMUstate" => fmi2DeSerializeFMUstate(c, a.bytes.as_ptr() as *const fmi2Byte, a.bytes.len(), &mut made),
-        "GetDirectionalDerivative" => fmi2GetDirectionalDerivative(c, &a.f, 1, &a.v, 1, &1.0, &mut r),
-        "SetRealInputDerivatives" => fmi2SetRealInputDerivatives(c, &a.v, 1, &order, &0.0),
-        "GetRealOutputDerivatives" => fmi2GetRealOutputDerivatives(c, &a.f, 1, &order, &mut r),
-        "DoStep" => fmi2DoStep(c, 0.0, 1e-3, 1),
-        "CancelStep" => fmi2CancelStep(c),
-        "GetStatus" => fmi2GetStatus(c, fmi2DoStepStatus, &mut st),
-        "GetRealStatus" => fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &mut r),
-        "GetIntegerStatus" => fmi2GetIntegerStatus(c, fmi2DoStepStatus, &mut i),
-        "GetBooleanStatus" => fmi2GetBooleanStatus(c, fmi2Terminated, &mut b),
-        "GetStringStatus" => fmi2GetStringStatus(c, fmi2PendingStatus, &mut s),
-        other => panic!("no call for {other}"),
     };
     if status == 0 {
         assert!(r.is_finite(), "{name} gave {r}");
@@ -125,6 +138,9 @@ fn walk(entry: &'static ModelEntry) -> usize {
             let c = initialized(entry);
             let mut saved: fmi2FMUstate = std::ptr::null_mut();
             let mut bytes = Vec::new();
+            // SAFETY: c is a live instance from initialized; &mut saved is a
+            // local slot, NULL for the first call, then the live state it
+            // made; &mut n is a local; bytes holds the n bytes passed.
             unsafe {
                 assert_eq!(fmi2GetFMUstate(c, &mut saved), 0);
                 let mut n = 0;
@@ -144,8 +160,13 @@ fn walk(entry: &'static ModelEntry) -> usize {
                 saved,
                 bytes,
             };
+            // SAFETY: c is a live instance from fmi2Instantiate (an Instance
+            // this crate boxed); no FMI call is running, so nothing else
+            // accesses it during this write of one field.
             unsafe { (*(c as *mut Instance)).state = state };
             take_log();
+            // SAFETY: c is live (just set up above); args.saved is NULL (freed
+            // above for FreeInstance) or the live state made above.
             let (status, made) = unsafe { call(c, name, &mut args) };
             let log = take_log();
             let refused = log.iter().any(|(s, _, m)| *s == Status::Error as u32 && m.contains(&refusal(name, state)));
@@ -165,6 +186,10 @@ fn walk(entry: &'static ModelEntry) -> usize {
                 assert!(refused, "{at}: no message naming the call and state: {log:?}");
             }
             if name != "FreeInstance" || refused {
+                // SAFETY: c is still live (not a FreeInstance that was
+                // carried out) and freed once, here, after its states; made
+                // and args.saved are each NULL (skipped) or a live state the
+                // calls above made and did not free; &mut s is a local slot.
                 unsafe {
                     (*(c as *mut Instance)).state = State::Error;
                     for mut s in [made, args.saved] {
@@ -193,6 +218,9 @@ fn every_state_function_cell_follows_the_standard_in_every_model() {
 fn a_refused_call_leaves_the_instance_in_the_error_state() {
     for entry in MODELS {
         let c = instantiate(entry);
+        // SAFETY: c is a live instance from fmi2Instantiate (an Instance this
+        // crate boxed), freed once, at the end; the field reads happen
+        // between FMI calls, so nothing else accesses it then.
         unsafe {
             assert_eq!(fmi2DoStep(c, 0.0, 1e-3, 1), Status::Error as u32);
             assert_eq!((*(c as *mut Instance)).state, State::Error);

@@ -28,6 +28,8 @@ thread_local! {
 /// (stable Rust cannot define C-variadic functions): on x86-64 System V a
 /// variadic call to it is ABI-compatible, and the FMU passes no varargs.
 extern "C" fn record(_env: *mut c_void, _name: fmi2String, status: fmi2Status, category: fmi2String, message: fmi2String) {
+    // SAFETY: the FMU passes its category and its message as NUL-terminated
+    // strings valid for the duration of this call (FMI 2.0 §2.1.5).
     let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
     LOG.with(|l| l.borrow_mut().push((status, text(category), text(message))));
 }
@@ -54,6 +56,8 @@ pub fn instantiate(entry: &ModelEntry) -> fmi2Component {
     let name = CString::new("test").unwrap();
     let guid = CString::new(entry.guid()).unwrap();
     let cb = callbacks();
+    // SAFETY: name and guid are NUL-terminated CStrings and cb a local, all
+    // outliving the call; the resource location may be NULL (the FMU ignores it).
     let c = unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 1) };
     assert!(!c.is_null(), "instantiate {}", entry.identifier);
     c
@@ -62,6 +66,8 @@ pub fn instantiate(entry: &ModelEntry) -> fmi2Component {
 /// Instantiate, set up at t = 0, initialise: ready for fmi2DoStep.
 pub fn initialized(entry: &ModelEntry) -> fmi2Component {
     let c = instantiate(entry);
+    // SAFETY: c is a live instance from fmi2Instantiate (checked non-null);
+    // these calls take no other pointer.
     unsafe {
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
         assert_eq!(fmi2EnterInitializationMode(c), 0);
@@ -81,8 +87,13 @@ pub fn vr(entry: &ModelEntry, name: &str) -> u32 {
 pub type Log = Mutex<Vec<(u32, String)>>;
 
 unsafe extern "C" fn record_env(env: *mut c_void, _name: *const c_char, status: u32, _cat: *const c_char, msg: *const c_char) {
-    let log = &*(env as *const Log);
-    let text = CStr::from_ptr(msg).to_string_lossy().replace("%%", "%");
+    // SAFETY: env_logger's users (Host::new, fuzz.rs's churn) set the
+    // componentEnvironment to a boxed Log that outlives the instance, and the
+    // FMU passes it back unchanged.
+    let log = unsafe { &*(env as *const Log) };
+    // SAFETY: the FMU passes its message as a NUL-terminated string valid
+    // for the duration of this call (FMI 2.0 §2.1.5).
+    let text = unsafe { CStr::from_ptr(msg) }.to_string_lossy().replace("%%", "%");
     log.lock().unwrap().push((status, text));
 }
 
@@ -103,7 +114,10 @@ pub struct Host {
     pub time: f64,
 }
 
-// The component is only ever used by the thread that owns the Host.
+// SAFETY: the component is only ever used by the thread that owns the Host,
+// and nothing else points to the instance behind it: moving the Host moves
+// sole ownership of the instance. The instance uses no thread-locals; its
+// logger's environment is this Host's boxed Log, a Mutex.
 unsafe impl Send for Host {}
 
 impl Host {
@@ -117,6 +131,9 @@ impl Host {
             componentEnvironment: &*log as *const Log as *mut c_void,
         });
         let (name, guid) = (CString::new(name).unwrap(), CString::new(entry.guid()).unwrap());
+        // SAFETY: name and guid are NUL-terminated CStrings that outlive the
+        // call; callbacks is boxed and kept in the Host as long as the
+        // instance; the resource location may be NULL (the FMU ignores it).
         let c = unsafe {
             fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &*callbacks, fmi2False, fmi2True)
         };
@@ -127,6 +144,8 @@ impl Host {
     /// Instantiated and initialised at t = 0.
     pub fn started(entry: &ModelEntry, name: &str) -> Host {
         let h = Host::new(entry, name);
+        // SAFETY: h.c is a live instance from fmi2Instantiate (Host::new
+        // checked it non-null); these calls take no other pointer.
         unsafe {
             assert_eq!(fmi2SetupExperiment(h.c, fmi2False, 0.0, 0.0, fmi2False, 0.0), 0);
             assert_eq!(fmi2EnterInitializationMode(h.c), 0);
@@ -136,16 +155,21 @@ impl Host {
     }
 
     pub fn set(&self, vr: u32, x: f64) -> u32 {
+        // SAFETY: self.c is the Host's live instance; vr and x are one
+        // element each, matching nvr = 1.
         unsafe { fmi2SetReal(self.c, &vr, 1, &x) }
     }
 
     pub fn get(&self, vrs: &[u32]) -> Vec<f64> {
         let mut out = vec![0.0; vrs.len()];
+        // SAFETY: self.c is the Host's live instance; vrs and out both hold
+        // vrs.len() elements.
         assert_eq!(unsafe { fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }, 0);
         out
     }
 
     pub fn step(&mut self, h: f64) -> u32 {
+        // SAFETY: self.c is the Host's live instance; no other pointer.
         let s = unsafe { fmi2DoStep(self.c, self.time, h, fmi2True) };
         if s <= 1 {
             self.time += h;
@@ -155,19 +179,28 @@ impl Host {
 
     pub fn get_state(&self) -> fmi2FMUstate {
         let mut s: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: self.c is the Host's live instance; &mut s is a local slot
+        // holding NULL, so the FMU allocates a new state into it.
         assert_eq!(unsafe { fmi2GetFMUstate(self.c, &mut s) }, 0);
         s
     }
 
     pub fn serialize(&self, s: fmi2FMUstate) -> Vec<u8> {
         let mut n = 0usize;
+        // SAFETY: self.c is the Host's live instance; every caller passes as
+        // s a live state of this library (from get_state or a
+        // deserialization, not yet freed); &mut n is a local.
         assert_eq!(unsafe { fmi2SerializedFMUstateSize(self.c, s, &mut n) }, 0);
         let mut buf = vec![0u8; n];
+        // SAFETY: as above; buf holds exactly the n bytes passed as size.
         assert_eq!(unsafe { fmi2SerializeFMUstate(self.c, s, buf.as_mut_ptr() as *mut fmi2Byte, n) }, 0);
         buf
     }
 
     pub fn free_state(&self, mut s: fmi2FMUstate) {
+        // SAFETY: self.c is the Host's live instance; &mut s is a local slot
+        // holding what every caller passes: a live state of this library,
+        // freed once, here.
         assert_eq!(unsafe { fmi2FreeFMUstate(self.c, &mut s) }, 0);
     }
 
@@ -178,6 +211,8 @@ impl Host {
 
 impl Drop for Host {
     fn drop(&mut self) {
+        // SAFETY: self.c is the Host's live instance, freed once, here; the
+        // log and callbacks it uses are dropped only after this call.
         unsafe { fmi2FreeInstance(self.c) }
     }
 }
@@ -195,6 +230,8 @@ pub fn velocity(t: f64) -> f64 {
 pub fn started_test_model(entry: &'static ModelEntry, start: f64) -> fmi2Component {
     let inst = Instance::new(entry, Logger::new(None, std::ptr::null_mut(), "t", true));
     let c = Box::into_raw(Box::new(inst)) as fmi2Component;
+    // SAFETY: c is a boxed Instance, as fmi2Instantiate would return it;
+    // these calls take no other pointer.
     unsafe {
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, start, 0, 0.0), 0);
         assert_eq!(fmi2EnterInitializationMode(c), 0);
