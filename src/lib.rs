@@ -19,5 +19,5 @@ pub mod fmi;
 pub mod model;
 pub mod physics;
 pub mod registry;
-pub mod validate;
 pub mod solver;
+pub mod validate;

@@ -6,8 +6,8 @@
 
 use model_description::{Capabilities, LogCategory, ModelInfo, Variable};
 
-pub use crate::absorber::{Model, MODELS, TEST_MODELS};
 use crate::absorber::each;
+pub use crate::absorber::{Model, MODELS, TEST_MODELS};
 use crate::model::{Notify, StepFailure};
 
 /// One absorber type: what the model description and the documentation
@@ -220,7 +220,14 @@ impl Model {
         each!(self, a => a.output_slopes(vrs, orders, out))
     }
 
-    pub fn step_jacobian(&self, unknowns: &[u32], knowns: &[u32], bounds: &[(f64, f64)], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
+    pub fn step_jacobian(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        bounds: &[(f64, f64)],
+        dv: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
         each!(self, a => a.step_jacobian(unknowns, knowns, bounds, dv, out))
     }
 }

@@ -56,10 +56,7 @@ fn instantiate_matches_the_header_given_the_same_callback_layout() {
     assert_eq!(offset_of!(ours::fmi2CallbackFunctions, allocateMemory), offset_of!(sys::fmi2CallbackFunctions, allocateMemory));
     assert_eq!(offset_of!(ours::fmi2CallbackFunctions, freeMemory), offset_of!(sys::fmi2CallbackFunctions, freeMemory));
     assert_eq!(offset_of!(ours::fmi2CallbackFunctions, stepFinished), offset_of!(sys::fmi2CallbackFunctions, stepFinished));
-    assert_eq!(
-        offset_of!(ours::fmi2CallbackFunctions, componentEnvironment),
-        offset_of!(sys::fmi2CallbackFunctions, componentEnvironment)
-    );
+    assert_eq!(offset_of!(ours::fmi2CallbackFunctions, componentEnvironment), offset_of!(sys::fmi2CallbackFunctions, componentEnvironment));
     type OurInstantiate = unsafe extern "C" fn(
         ours::fmi2String,
         ours::fmi2Type,

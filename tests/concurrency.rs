@@ -36,17 +36,14 @@ fn run(entry: &ModelEntry, k: usize) -> Vec<u64> {
 
 #[test]
 fn eight_threads_times_every_model_match_sequential_runs() {
-    let jobs: Vec<(&'static ModelEntry, usize)> =
-        MODELS.iter().flat_map(|e| (0..THREADS).map(move |k| (e, k))).collect();
+    let jobs: Vec<(&'static ModelEntry, usize)> = MODELS.iter().flat_map(|e| (0..THREADS).map(move |k| (e, k))).collect();
     let sequential: Vec<Vec<u64>> = jobs.iter().map(|&(e, k)| run(e, k)).collect();
     // Each thread runs every model, all threads at once.
     let parallel: Vec<Vec<(usize, Vec<u64>)>> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..THREADS)
             .map(|k| {
                 let jobs = &jobs;
-                s.spawn(move || {
-                    jobs.iter().enumerate().filter(|(_, j)| j.1 == k).map(|(i, &(e, k))| (i, run(e, k))).collect::<Vec<_>>()
-                })
+                s.spawn(move || jobs.iter().enumerate().filter(|(_, j)| j.1 == k).map(|(i, &(e, k))| (i, run(e, k))).collect::<Vec<_>>())
             })
             .collect();
         handles.into_iter().map(|h| h.join().expect("thread panicked")).collect()

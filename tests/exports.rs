@@ -15,13 +15,40 @@ use ehsa::registry::MODELS;
 
 /// The 34 functions of fmi2Functions.h.
 const FMI2_FUNCTIONS: [&str; 34] = [
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate", "fmi2FreeInstance",
-    "fmi2SetupExperiment", "fmi2EnterInitializationMode", "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset",
-    "fmi2GetReal", "fmi2GetInteger", "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger",
-    "fmi2SetBoolean", "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus",
-    "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
 ];
 
 /// Shared libraries an ELF binary may need: the C runtime only.
@@ -31,10 +58,8 @@ const ELF_SYSTEM_LIBS: [&str; 4] = ["libc.so.6", "libm.so.6", "libgcc_s.so.1", "
 /// Rust's std links them: bcryptprimitives.dll for `ProcessPrng` (random
 /// hash keys; Windows 10+), userenv and ws2_32 for parts of std the FMU
 /// never calls. libgcc and winpthread are linked in statically.
-const PE_SYSTEM_DLLS: [&str; 7] = [
-    "api-ms-win-core-synch-l1-2-0.dll", "bcryptprimitives.dll", "kernel32.dll", "msvcrt.dll", "ntdll.dll", "userenv.dll",
-    "ws2_32.dll",
-];
+const PE_SYSTEM_DLLS: [&str; 7] =
+    ["api-ms-win-core-synch-l1-2-0.dll", "bcryptprimitives.dll", "kernel32.dll", "msvcrt.dll", "ntdll.dll", "userenv.dll", "ws2_32.dll"];
 
 /// macOS libraries the dylib may link.
 const MACHO_SYSTEM_LIBS: [&str; 1] = ["/usr/lib/libSystem.B.dylib"];
@@ -96,7 +121,11 @@ fn elf_interface(path: &str) -> Interface {
         let f: Vec<&str> = l.split_whitespace().collect();
         if f.len() >= 8 && f[3] == "FUNC" && f[4] == "GLOBAL" && f[6] != "UND" {
             let name = f[7].split('@').next().unwrap().to_string();
-            if name.starts_with("fmi2") { fmi2.push(name) } else { other.push(name) }
+            if name.starts_with("fmi2") {
+                fmi2.push(name)
+            } else {
+                other.push(name)
+            }
         }
     }
     let needed = run("readelf", &["-W", "-d", path])
@@ -119,7 +148,11 @@ fn pe_interface(path: &str) -> Interface {
             match l.trim().split_once(']') {
                 Some((_, name)) => {
                     let name = name.trim().to_string();
-                    if name.starts_with("fmi2") { fmi2.push(name) } else { other.push(name) }
+                    if name.starts_with("fmi2") {
+                        fmi2.push(name)
+                    } else {
+                        other.push(name)
+                    }
                 }
                 None => in_exports = false,
             }
@@ -175,7 +208,11 @@ fn every_binary(dir: &Path) -> Vec<(PathBuf, String, PathBuf)> {
     for fmu in archives {
         let aarch64 = fmu.parent().unwrap().ends_with("aarch64-linux");
         let wanted: Vec<&str> = if aarch64 {
-            if required.iter().any(|p| p == "aarch64-linux") { vec!["linux64"] } else { vec![] }
+            if required.iter().any(|p| p == "aarch64-linux") {
+                vec!["linux64"]
+            } else {
+                vec![]
+            }
         } else {
             required.iter().filter(|p| p.as_str() != "aarch64-linux").map(String::as_str).collect()
         };

@@ -49,8 +49,7 @@ struct Row {
 /// archive (relative to dist, `/`-separated) → member → row.
 fn manifest() -> BTreeMap<String, BTreeMap<String, Row>> {
     let path = dist().join(MANIFEST);
-    let text = std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("{}: {e}: run `cargo run --release -p build-fmu`", path.display()));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}: run `cargo run --release -p build-fmu`", path.display()));
     let mut out: BTreeMap<String, BTreeMap<String, Row>> = BTreeMap::new();
     for line in text.lines().filter(|l| !l.starts_with('#') && !l.starts_with("sources ") && !l.trim().is_empty()) {
         let f: Vec<&str> = line.splitn(5, ' ').collect();
@@ -151,8 +150,7 @@ fn sources_sha256() -> String {
 #[test]
 fn the_fmus_were_built_from_the_current_sources() {
     let path = dist().join(MANIFEST);
-    let text = std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("{}: {e}: run `cargo run --release -p build-fmu`", path.display()));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}: run `cargo run --release -p build-fmu`", path.display()));
     let recorded: Vec<&str> = text.lines().filter_map(|l| l.strip_prefix("sources ")).collect();
     assert_eq!(recorded.len(), 1, "{MANIFEST}: one `sources` line expected");
     assert_eq!(

@@ -165,7 +165,21 @@ struct Mirror {
 
 impl Mirror {
     fn instantiated() -> Mirror {
-        Mirror { state: State::Instantiated, start: 0.0, stop: None, time: 0.0, ready: Some(false), dirty: false, tainted: false, wild: false, last_h: 1e-3, v: 0.0, ramp: None, prev: None, last: None }
+        Mirror {
+            state: State::Instantiated,
+            start: 0.0,
+            stop: None,
+            time: 0.0,
+            ready: Some(false),
+            dirty: false,
+            tainted: false,
+            wild: false,
+            last_h: 1e-3,
+            v: 0.0,
+            ramp: None,
+            prev: None,
+            last: None,
+        }
     }
 
     fn started() -> Mirror {
@@ -349,10 +363,32 @@ enum Op {
 }
 
 const ALL_OPS: [Op; 26] = [
-    Op::Setup, Op::Enter, Op::Exit, Op::Terminate, Op::Reset, Op::Logging, Op::GetReal, Op::SetReal, Op::GetInteger,
-    Op::SetInteger, Op::GetBoolean, Op::SetBoolean, Op::GetString, Op::SetString, Op::DoStep, Op::GetState, Op::SetState,
-    Op::FreeState, Op::Serialize, Op::Deserialize, Op::DirDerivative, Op::InputDerivative, Op::OutputDerivative,
-    Op::StatusCall, Op::CancelStep, Op::Churn,
+    Op::Setup,
+    Op::Enter,
+    Op::Exit,
+    Op::Terminate,
+    Op::Reset,
+    Op::Logging,
+    Op::GetReal,
+    Op::SetReal,
+    Op::GetInteger,
+    Op::SetInteger,
+    Op::GetBoolean,
+    Op::SetBoolean,
+    Op::GetString,
+    Op::SetString,
+    Op::DoStep,
+    Op::GetState,
+    Op::SetState,
+    Op::FreeState,
+    Op::Serialize,
+    Op::Deserialize,
+    Op::DirDerivative,
+    Op::InputDerivative,
+    Op::OutputDerivative,
+    Op::StatusCall,
+    Op::CancelStep,
+    Op::Churn,
 ];
 
 /// Weights of the legal calls in each state: what a master does, so that
@@ -362,22 +398,68 @@ fn legal_ops(state: State) -> &'static [(Op, u32)] {
     use Op::*;
     match state {
         State::Instantiated => &[
-            (Setup, 20), (Enter, 40), (SetReal, 15), (SetBoolean, 2), (SetInteger, 1), (SetString, 1), (InputDerivative, 3),
-            (GetState, 3), (SetState, 3), (FreeState, 2), (Serialize, 2), (Deserialize, 2), (Logging, 2), (Reset, 1), (Churn, 1),
+            (Setup, 20),
+            (Enter, 40),
+            (SetReal, 15),
+            (SetBoolean, 2),
+            (SetInteger, 1),
+            (SetString, 1),
+            (InputDerivative, 3),
+            (GetState, 3),
+            (SetState, 3),
+            (FreeState, 2),
+            (Serialize, 2),
+            (Deserialize, 2),
+            (Logging, 2),
+            (Reset, 1),
+            (Churn, 1),
         ],
         State::InitializationMode => &[
-            (Exit, 40), (SetReal, 15), (GetReal, 8), (SetBoolean, 2), (GetInteger, 1), (GetBoolean, 1), (GetString, 1),
-            (DirDerivative, 1), (InputDerivative, 2), (GetState, 2), (SetState, 2), (FreeState, 1), (Serialize, 1),
-            (Deserialize, 1), (Logging, 1), (Reset, 1),
+            (Exit, 40),
+            (SetReal, 15),
+            (GetReal, 8),
+            (SetBoolean, 2),
+            (GetInteger, 1),
+            (GetBoolean, 1),
+            (GetString, 1),
+            (DirDerivative, 1),
+            (InputDerivative, 2),
+            (GetState, 2),
+            (SetState, 2),
+            (FreeState, 1),
+            (Serialize, 1),
+            (Deserialize, 1),
+            (Logging, 1),
+            (Reset, 1),
         ],
         State::StepComplete => &[
-            (DoStep, 120), (SetReal, 60), (GetReal, 40), (InputDerivative, 6), (GetInteger, 3), (GetBoolean, 3),
-            (GetString, 2), (StatusCall, 6), (GetState, 6), (SetState, 6), (FreeState, 4), (Serialize, 3), (Deserialize, 3),
-            (OutputDerivative, 2), (DirDerivative, 1), (Logging, 2), (Terminate, 1), (Reset, 1), (Churn, 1),
+            (DoStep, 120),
+            (SetReal, 60),
+            (GetReal, 40),
+            (InputDerivative, 6),
+            (GetInteger, 3),
+            (GetBoolean, 3),
+            (GetString, 2),
+            (StatusCall, 6),
+            (GetState, 6),
+            (SetState, 6),
+            (FreeState, 4),
+            (Serialize, 3),
+            (Deserialize, 3),
+            (OutputDerivative, 2),
+            (DirDerivative, 1),
+            (Logging, 2),
+            (Terminate, 1),
+            (Reset, 1),
+            (Churn, 1),
         ],
-        State::StepFailed => &[(SetState, 10), (Reset, 8), (GetReal, 4), (StatusCall, 3), (Terminate, 2), (GetState, 1), (OutputDerivative, 1)],
+        State::StepFailed => {
+            &[(SetState, 10), (Reset, 8), (GetReal, 4), (StatusCall, 3), (Terminate, 2), (GetState, 1), (OutputDerivative, 1)]
+        }
         State::Terminated => &[(Reset, 10), (SetState, 6), (GetReal, 3), (StatusCall, 2), (GetState, 1), (Serialize, 1), (Churn, 1)],
-        State::Error | State::StepCanceled => &[(Reset, 10), (SetState, 8), (GetReal, 3), (GetState, 1), (Serialize, 1), (DirDerivative, 1)],
+        State::Error | State::StepCanceled => {
+            &[(Reset, 10), (SetState, 8), (GetReal, 3), (GetState, 1), (Serialize, 1), (DirDerivative, 1)]
+        }
         State::StepInProgress | State::Fatal => &[(Reset, 1)],
     }
 }
@@ -428,8 +510,11 @@ impl Fuzz {
     fn new_slot(&mut self) {
         let model = self.rng.below(MODELS.len());
         let entry = &MODELS[model];
-        let (host, m) =
-            if self.rng.chance(0.5) { (Host::started(entry, "fuzz"), Mirror::started()) } else { (Host::new(entry, "fuzz"), Mirror::instantiated()) };
+        let (host, m) = if self.rng.chance(0.5) {
+            (Host::started(entry, "fuzz"), Mirror::started())
+        } else {
+            (Host::new(entry, "fuzz"), Mirror::instantiated())
+        };
         self.slots.push(Slot { host, entry, model, m, log_on: [true; 5], states: Vec::new(), bytes: Vec::new() });
     }
 
@@ -476,11 +561,19 @@ impl Fuzz {
 
     /// Pointer to `v`, or in a wild call NULL now and then even though n > 0.
     fn ptr<T>(&mut self, v: &[T]) -> *const T {
-        if self.wild && self.rng.chance(0.05) { std::ptr::null() } else { v.as_ptr() }
+        if self.wild && self.rng.chance(0.05) {
+            std::ptr::null()
+        } else {
+            v.as_ptr()
+        }
     }
 
     fn mptr<T>(&mut self, v: &mut [T]) -> *mut T {
-        if self.wild && self.rng.chance(0.05) { std::ptr::null_mut() } else { v.as_mut_ptr() }
+        if self.wild && self.rng.chance(0.05) {
+            std::ptr::null_mut()
+        } else {
+            v.as_mut_ptr()
+        }
     }
 
     /// A legal value for a settable Real at time `t`: the velocity of a
@@ -491,7 +584,11 @@ impl Fuzz {
             "v" => 0.5 * (4.0 * std::f64::consts::PI * t).sin() + self.rng.uniform(-0.01, 0.01),
             "R_load" => self.rng.uniform(1.0, 100.0),
             "R_load_compression" => {
-                if self.rng.chance(0.5) { 0.0 } else { self.rng.uniform(1.0, 100.0) }
+                if self.rng.chance(0.5) {
+                    0.0
+                } else {
+                    self.rng.uniform(1.0, 100.0)
+                }
             }
             _ => {
                 let (min, max) = v.bounds();
@@ -525,12 +622,8 @@ impl Fuzz {
     /// serialized state truncated, extended or with 1 to 3 bits flipped
     /// (CRC-32 detects every such change at these lengths), or of another model.
     fn bytes(&mut self, own_model: usize) -> (Vec<u8>, Option<(usize, Mirror)>) {
-        let pool: Vec<(Vec<u8>, usize, Mirror)> = self
-            .slots
-            .iter()
-            .flat_map(|s| s.bytes.iter().cloned())
-            .filter(|(_, model, _)| self.wild || *model == own_model)
-            .collect();
+        let pool: Vec<(Vec<u8>, usize, Mirror)> =
+            self.slots.iter().flat_map(|s| s.bytes.iter().cloned()).filter(|(_, model, _)| self.wild || *model == own_model).collect();
         if pool.is_empty() || (self.wild && self.rng.chance(0.3)) {
             let n = self.rng.below(600);
             return ((0..n).map(|_| self.rng.next() as u8).collect(), None);
@@ -649,7 +742,9 @@ impl Fuzz {
                     && (tol_on == 0 || (tol.is_finite() && tol > 0.0));
                 let expect = if valid { Expect::ok() } else { Expect::refused("invalid tolerance, start or stop time") };
                 // SAFETY: c is slot i's live instance; no other pointer argument.
-                let s = self.checked(i, "SetupExperiment", expect, STATUS_WARNING, || unsafe { fmi2SetupExperiment(c, tol_on, tol, start, stop_on, stop) });
+                let s = self.checked(i, "SetupExperiment", expect, STATUS_WARNING, || unsafe {
+                    fmi2SetupExperiment(c, tol_on, tol, start, stop_on, stop)
+                });
                 if s == OK {
                     let m = &mut self.slots[i].m;
                     (m.start, m.stop) = (start, (stop_on != 0).then_some(stop));
@@ -657,7 +752,9 @@ impl Fuzz {
             }
             Op::Enter => {
                 // SAFETY: c is slot i's live instance; no other pointer argument.
-                if self.checked(i, "EnterInitializationMode", Expect::ok(), STATUS_WARNING, || unsafe { fmi2EnterInitializationMode(c) }) == OK {
+                if self.checked(i, "EnterInitializationMode", Expect::ok(), STATUS_WARNING, || unsafe { fmi2EnterInitializationMode(c) })
+                    == OK
+                {
                     self.slots[i].m.state = State::InitializationMode;
                 }
             }
@@ -668,7 +765,8 @@ impl Fuzz {
                 let s = self.checked(i, "ExitInitializationMode", expect, STATUS_WARNING, || unsafe { fmi2ExitInitializationMode(c) });
                 let m = &mut self.slots[i].m;
                 if s == OK {
-                    (m.state, m.time, m.ready, m.tainted, m.last_h, m.prev, m.last) = (State::StepComplete, m.start, Some(true), false, 1e-3, None, None);
+                    (m.state, m.time, m.ready, m.tainted, m.last_h, m.prev, m.last) =
+                        (State::StepComplete, m.start, Some(true), false, 1e-3, None, None);
                 } else if in_init {
                     (m.ready, m.tainted) = (Some(false), true);
                 }
@@ -746,7 +844,12 @@ impl Fuzz {
                 // FMU must refuse without dereferencing.
                 let s = self.checked(i, "GetReal", expect, STATUS_WARNING, || unsafe { fmi2GetReal(c, pv, vrs.len(), po) });
                 if s == OK {
-                    assert!(out.iter().all(|x| x.is_finite()), "seed {} call {}: non-finite value with fmi2OK: {out:?}", self.seed, self.calls);
+                    assert!(
+                        out.iter().all(|x| x.is_finite()),
+                        "seed {} call {}: non-finite value with fmi2OK: {out:?}",
+                        self.seed,
+                        self.calls
+                    );
                 }
                 if init {
                     self.slots[i].m.initialized_by(s);
@@ -860,7 +963,11 @@ impl Fuzz {
                 // in a wild call NULL on purpose, which the FMU must refuse without
                 // dereferencing.
                 self.checked(i, name, expect, STATUS_WARNING, || unsafe {
-                    if op == Op::SetInteger { fmi2SetInteger(c, pv, vrs.len(), pi) } else { fmi2SetString(c, pv, vrs.len(), pt) }
+                    if op == Op::SetInteger {
+                        fmi2SetInteger(c, pv, vrs.len(), pi)
+                    } else {
+                        fmi2SetString(c, pv, vrs.len(), pt)
+                    }
                 });
             }
             Op::SetBoolean => {
@@ -905,16 +1012,18 @@ impl Fuzz {
                 } else if m.stop.is_some_and(|s| t + h > s + scale(s)) {
                     Expect::refused("the step passes the stop time")
                 } else if t != m.time || m.stop.is_some_and(|s| t + h > s) {
-                    Expect::maybe("within rounding of the expected time or the stop time")
-                        .or(WARNING)
-                        .or(DISCARD)
+                    Expect::maybe("within rounding of the expected time or the stop time").or(WARNING).or(DISCARD)
                 } else {
                     // Model events are warnings; a step the model can do
                     // only partly is a Discard (documented), expected only
                     // where the model was driven out of its range, and for
                     // the wild long steps.
                     let e = Expect::ok().or(WARNING);
-                    if m.model_may_fail().is_some() || h > 1e-2 { e.or(DISCARD) } else { e }
+                    if m.model_may_fail().is_some() || h > 1e-2 {
+                        e.or(DISCARD)
+                    } else {
+                        e
+                    }
                 };
                 // SAFETY: c is slot i's live instance; no other pointer argument.
                 let s = self.checked(i, "DoStep", expect, EVENTS, || unsafe { fmi2DoStep(c, t, h, fmi2False) });
@@ -993,7 +1102,8 @@ impl Fuzz {
                 let mut n = 0usize;
                 // SAFETY: c is slot i's live instance; s is NULL (refused without
                 // dereferencing) or a live state of some slot; &mut n is a local.
-                let st = self.checked(i, "SerializedFMUstateSize", expect, STATUS_WARNING, || unsafe { fmi2SerializedFMUstateSize(c, s, &mut n) });
+                let st = self
+                    .checked(i, "SerializedFMUstateSize", expect, STATUS_WARNING, || unsafe { fmi2SerializedFMUstateSize(c, s, &mut n) });
                 if st == OK {
                     let short = self.wild && self.rng.chance(0.2);
                     let size = if short { n - 1 } else { n };
@@ -1131,7 +1241,12 @@ impl Fuzz {
                 let used: Vec<f64> = if null {
                     Vec::new()
                 } else {
-                    vrs.iter().zip(order.iter().zip(&vals)).take_while(|&e| valid(e)).filter(|(&vr, (&o, _))| vr == v_ref && o == 1).map(|(_, (_, &x))| x).collect()
+                    vrs.iter()
+                        .zip(order.iter().zip(&vals))
+                        .take_while(|&e| valid(e))
+                        .filter(|(&vr, (&o, _))| vr == v_ref && o == 1)
+                        .map(|(_, (_, &x))| x)
+                        .collect()
                 };
                 // SAFETY: c is slot i's live instance; pv, po and px are vrs, order and
                 // vals, each of vrs.len() elements, or in a wild call NULL on purpose,
@@ -1225,10 +1340,20 @@ impl Fuzz {
         let good_guid = !self.wild || self.rng.chance(0.5);
         let guid = CString::new(if good_guid { entry.guid() } else { "{nope}".into() }).unwrap();
         let good_kind = !self.wild || self.rng.chance(0.5);
-        let kind = if good_kind { fmi2CoSimulation } else { 0 /* fmi2ModelExchange */ };
+        let kind = if good_kind {
+            fmi2CoSimulation
+        } else {
+            0 /* fmi2ModelExchange */
+        };
         let names = [c"x", c""];
         let good_name = !self.wild || self.rng.chance(0.8);
-        let name = if good_name { names[0].as_ptr() } else if self.rng.chance(0.5) { names[1].as_ptr() } else { std::ptr::null() };
+        let name = if good_name {
+            names[0].as_ptr()
+        } else if self.rng.chance(0.5) {
+            names[1].as_ptr()
+        } else {
+            std::ptr::null()
+        };
         let log: Box<common::Log> = Box::default();
         let funcs = fmi2CallbackFunctions {
             logger: common::env_logger(),
@@ -1244,7 +1369,10 @@ impl Fuzz {
         // resource location may be NULL (the FMU ignores it).
         let inst = unsafe { fmi2Instantiate(name, kind, guid.as_ptr(), std::ptr::null(), &funcs, 0, 0) };
         self.calls += 1;
-        let why = format!("seed {} call {}: fmi2Instantiate (GUID ok {good_guid}, type ok {good_kind}, name ok {good_name})", self.seed, self.calls);
+        let why = format!(
+            "seed {} call {}: fmi2Instantiate (GUID ok {good_guid}, type ok {good_kind}, name ok {good_name})",
+            self.seed, self.calls
+        );
         if good_guid && good_kind && good_name {
             assert!(!inst.is_null(), "{why}: no instance");
             assert!(log.lock().unwrap().is_empty(), "{why}: {:?}", log.lock().unwrap());

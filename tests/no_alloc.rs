@@ -72,8 +72,13 @@ fn vr(variables: &[model_description::Variable], name: &str) -> u32 {
 
 #[test]
 fn inner_loop_does_not_allocate() {
-    let callbacks =
-        fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: std::ptr::null_mut() };
+    let callbacks = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: std::ptr::null_mut(),
+    };
     for entry in MODELS {
         let variables = (entry.variables)();
         let inputs = [vr(variables, "v"), vr(variables, "R_load")];

@@ -59,7 +59,10 @@ pub fn table(fmus: &[Fmu], seconds: f64) -> Result<Vec<Value>, String> {
         for input in INPUTS {
             references.entry((ref_id, input.name())).or_insert_with(|| forces(reference, input, H_REF, seconds));
             for h in STEPS {
-                let run = references[&(ref_id, input.name())].as_ref().map_err(String::clone).and_then(|fine| Ok((forces(fmu, input, h, seconds)?, fine)));
+                let run = references[&(ref_id, input.name())]
+                    .as_ref()
+                    .map_err(String::clone)
+                    .and_then(|fine| Ok((forces(fmu, input, h, seconds)?, fine)));
                 let (coarse, fine) = match run {
                     Ok(pair) => pair,
                     Err(e) => {
@@ -69,7 +72,13 @@ pub fn table(fmus: &[Fmu], seconds: f64) -> Result<Vec<Value>, String> {
                     }
                 };
                 let (rel_rms, max_abs) = errors(&coarse, fine, h);
-                println!("{id:<22} {:<8} h = {:>6.1} ms  F error: {:>9.2e} rel. RMS, {:>9.3} N max", input.name(), h * 1e3, rel_rms, max_abs);
+                println!(
+                    "{id:<22} {:<8} h = {:>6.1} ms  F error: {:>9.2e} rel. RMS, {:>9.3} N max",
+                    input.name(),
+                    h * 1e3,
+                    rel_rms,
+                    max_abs
+                );
                 rows.push(json!({"identifier": id, "reference": format!("{ref_id} at h = 1 us"), "input": input.name(),
                                  "h": h, "seconds": seconds, "settle_seconds_excluded": SETTLE, "force_rel_rms_error": rel_rms, "force_max_abs_error_n": max_abs}));
             }

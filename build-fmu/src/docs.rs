@@ -64,10 +64,8 @@ Errors, warnings and events are reported through the FMI logger.</p>\n\
 
 /// The README's variable table of one FMU (`build-fmu --variables-md`).
 pub fn markdown_table(entry: &ModelEntry, variables: &[Variable]) -> String {
-    let mut md = format!(
-        "#### {}\n\n| vr | name | causality | unit | start | description |\n|---|---|---|---|---|---|\n",
-        entry.identifier
-    );
+    let mut md =
+        format!("#### {}\n\n| vr | name | causality | unit | start | description |\n|---|---|---|---|---|---|\n", entry.identifier);
     for (vr, v) in variables.iter().enumerate() {
         let (unit, start) = match v.kind {
             Kind::Real { unit, start, .. } => (unit.to_string(), opt(start)),

@@ -147,9 +147,7 @@ fn rustup_has(triple: &str) -> bool {
 
 /// The std sources `-Zbuild-std` needs, where Debian's rust-web-src puts them.
 fn debian_std_sources() -> bool {
-    Path::new(DEBIAN_RUSTC).is_file()
-        && Path::new(DEBIAN_CARGO).is_file()
-        && Path::new("/usr/lib/rustlib/src/rust/library/std").is_dir()
+    Path::new(DEBIAN_RUSTC).is_file() && Path::new(DEBIAN_CARGO).is_file() && Path::new("/usr/lib/rustlib/src/rust/library/std").is_dir()
 }
 
 /// The toolchain that builds `p` here, or why there is none.
@@ -162,11 +160,7 @@ pub fn toolchain(p: &Platform, host: &str, root: &Path) -> Result<Toolchain, Str
     }
     if p.is_apple() {
         crate::macos::tools(root)?;
-        return if debian_std_sources() {
-            Ok(Toolchain::Zig)
-        } else {
-            Err(format!("no Rust std sources for -Zbuild-std ({SETUP_HINT})"))
-        };
+        return if debian_std_sources() { Ok(Toolchain::Zig) } else { Err(format!("no Rust std sources for -Zbuild-std ({SETUP_HINT})")) };
     }
     if rustup_has(p.triple) {
         Ok(Toolchain::Rustup)

@@ -181,7 +181,9 @@ fn expand(input: &DeriveInput) -> syn::Result<Tokens> {
             Item::Flatten { ty, .. } => quote!(<#ty as #trait_>::COUNT),
         })
         .collect();
-    let mut consts = vec![quote!(const START_0: u32 = 0;)];
+    let mut consts = vec![quote!(
+        const START_0: u32 = 0;
+    )];
     for (k, size) in sizes.iter().enumerate() {
         let (start, next) = (&starts[k], &starts[k + 1]);
         consts.push(quote!(const #next: u32 = #start + #size;));
@@ -201,23 +203,23 @@ fn expand(input: &DeriveInput) -> syn::Result<Tokens> {
             .filter_map(|(item, pair)| {
                 let start = &pair[0];
                 match item {
-                Item::Row { kind: k, access, .. } if *k == kind => Some(match (access, get) {
-                    (Access::Place(p), true) => quote!(#start => Some(self.#p),),
-                    (Access::Place(p), false) => quote!(#start => self.#p = x,),
-                    (Access::Methods { get, .. }, true) => quote!(#start => Some(self.#get()),),
-                    (Access::Methods { set, .. }, false) => quote!(#start => self.#set(x),),
-                }),
-                Item::Row { .. } => None,
-                Item::Flatten { field, .. } => {
-                    let next = &pair[1];
-                    let range = quote!(#start..#next);
-                    Some(match (kind, get) {
-                        (Kind::Real, true) => quote!(vr @ #range => self.#field.get_real(vr - #start),),
-                        (Kind::Real, false) => quote!(vr @ #range => return self.#field.set_real(vr - #start, x),),
-                        (Kind::Boolean, true) => quote!(vr @ #range => self.#field.get_boolean(vr - #start),),
-                        (Kind::Boolean, false) => quote!(vr @ #range => return self.#field.set_boolean(vr - #start, x),),
-                    })
-                }
+                    Item::Row { kind: k, access, .. } if *k == kind => Some(match (access, get) {
+                        (Access::Place(p), true) => quote!(#start => Some(self.#p),),
+                        (Access::Place(p), false) => quote!(#start => self.#p = x,),
+                        (Access::Methods { get, .. }, true) => quote!(#start => Some(self.#get()),),
+                        (Access::Methods { set, .. }, false) => quote!(#start => self.#set(x),),
+                    }),
+                    Item::Row { .. } => None,
+                    Item::Flatten { field, .. } => {
+                        let next = &pair[1];
+                        let range = quote!(#start..#next);
+                        Some(match (kind, get) {
+                            (Kind::Real, true) => quote!(vr @ #range => self.#field.get_real(vr - #start),),
+                            (Kind::Real, false) => quote!(vr @ #range => return self.#field.set_real(vr - #start, x),),
+                            (Kind::Boolean, true) => quote!(vr @ #range => self.#field.get_boolean(vr - #start),),
+                            (Kind::Boolean, false) => quote!(vr @ #range => return self.#field.set_boolean(vr - #start, x),),
+                        })
+                    }
                 }
             })
             .collect()

@@ -9,8 +9,8 @@ mod units;
 mod variable;
 mod xml;
 
-pub use units::{unit, DisplayUnit, Unit, UNITS};
 pub use units::P_ATM;
+pub use units::{unit, DisplayUnit, Unit, UNITS};
 pub use variable::{Causality, Initial, Kind, Variability, Variable};
 pub use xml::write_xml;
 

@@ -56,11 +56,11 @@ pub static UNITS: &[Unit] = &[
     // ke [V·s/rad] and kt [N·m/A] are the same SI unit; rad is kept to show it is per radian.
     u("V.s/rad", [1, 2, -2, -1, 0, 0, 0, -1], &[]),
     u("N.m/A", [1, 2, -2, -1, 0, 0, 0, 0], &[]),
-    u("Pa", [1, -1, -2, 0, 0, 0, 0, 0], &[
-        du("bar", 1e-5),
-        DisplayUnit { name: "barg", factor: 1e-5, offset: -P_ATM * 1e-5 },
-        du("MPa", 1e-6),
-    ]),
+    u(
+        "Pa",
+        [1, -1, -2, 0, 0, 0, 0, 0],
+        &[du("bar", 1e-5), DisplayUnit { name: "barg", factor: 1e-5, offset: -P_ATM * 1e-5 }, du("MPa", 1e-6)],
+    ),
     u("Pa/(m3/s)", [1, -4, -1, 0, 0, 0, 0, 0], &[]),
     Unit { name: "Pa/(m3/s)^(2/3)", exponents: None, display: &[] },
     u("m3", [0, 3, 0, 0, 0, 0, 0, 0], &[du("l", 1e3), du("cm3", 1e6)]),

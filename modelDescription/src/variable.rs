@@ -120,10 +120,9 @@ impl Variable {
 
     pub const fn start(self, value: f64) -> Self {
         match self.kind {
-            Kind::Real { unit, display_unit, min, max, .. } => Variable {
-                kind: Kind::Real { unit, display_unit, start: Some(value), min, max },
-                ..self
-            },
+            Kind::Real { unit, display_unit, min, max, .. } => {
+                Variable { kind: Kind::Real { unit, display_unit, start: Some(value), min, max }, ..self }
+            }
             Kind::Boolean { .. } => Variable { kind: Kind::Boolean { start: Some(value != 0.0) }, ..self },
             _ => self,
         }
@@ -131,30 +130,27 @@ impl Variable {
 
     pub const fn range(self, lo: f64, hi: f64) -> Self {
         match self.kind {
-            Kind::Real { unit, display_unit, start, .. } => Variable {
-                kind: Kind::Real { unit, display_unit, start, min: Some(lo), max: Some(hi) },
-                ..self
-            },
+            Kind::Real { unit, display_unit, start, .. } => {
+                Variable { kind: Kind::Real { unit, display_unit, start, min: Some(lo), max: Some(hi) }, ..self }
+            }
             _ => self,
         }
     }
 
     pub const fn min(self, lo: f64) -> Self {
         match self.kind {
-            Kind::Real { unit, display_unit, start, max, .. } => Variable {
-                kind: Kind::Real { unit, display_unit, start, min: Some(lo), max },
-                ..self
-            },
+            Kind::Real { unit, display_unit, start, max, .. } => {
+                Variable { kind: Kind::Real { unit, display_unit, start, min: Some(lo), max }, ..self }
+            }
             _ => self,
         }
     }
 
     pub const fn display(self, display: &'static str) -> Self {
         match self.kind {
-            Kind::Real { unit, start, min, max, .. } => Variable {
-                kind: Kind::Real { unit, display_unit: Some(display), start, min, max },
-                ..self
-            },
+            Kind::Real { unit, start, min, max, .. } => {
+                Variable { kind: Kind::Real { unit, display_unit: Some(display), start, min, max }, ..self }
+            }
             _ => self,
         }
     }

@@ -46,7 +46,11 @@ fn root(w: &mut W, info: &ModelInfo, vars: &[Variable]) -> io::Result<()> {
 }
 
 fn flag(b: bool) -> &'static str {
-    if b { "true" } else { "false" }
+    if b {
+        "true"
+    } else {
+        "false"
+    }
 }
 
 /// Shortest text that reads back as the same f64.
@@ -101,21 +105,11 @@ fn unit_element(w: &mut W, u: &Unit) -> io::Result<()> {
     w.create_element("Unit").with_attribute(("name", u.name)).write_inner_content(|w| {
         if let Some(exp) = u.exponents {
             let names = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
-            let attrs: Vec<(&str, String)> = names
-                .iter()
-                .zip(exp)
-                .filter(|(_, e)| *e != 0)
-                .map(|(n, e)| (*n, e.to_string()))
-                .collect();
-            w.create_element("BaseUnit")
-                .with_attributes(attrs.iter().map(|(n, v)| (*n, v.as_str())))
-                .write_empty()?;
+            let attrs: Vec<(&str, String)> = names.iter().zip(exp).filter(|(_, e)| *e != 0).map(|(n, e)| (*n, e.to_string())).collect();
+            w.create_element("BaseUnit").with_attributes(attrs.iter().map(|(n, v)| (*n, v.as_str()))).write_empty()?;
         }
         for d in u.display {
-            let mut e = w
-                .create_element("DisplayUnit")
-                .with_attribute(("name", d.name))
-                .with_attribute(("factor", num(d.factor).as_str()));
+            let mut e = w.create_element("DisplayUnit").with_attribute(("name", d.name)).with_attribute(("factor", num(d.factor).as_str()));
             if d.offset != 0.0 {
                 e = e.with_attribute(("offset", num(d.offset).as_str()));
             }
@@ -129,9 +123,7 @@ fn unit_element(w: &mut W, u: &Unit) -> io::Result<()> {
 fn log_categories(w: &mut W, info: &ModelInfo) -> io::Result<()> {
     w.create_element("LogCategories").write_inner_content(|w| {
         for (name, description) in info.log_categories {
-            w.create_element("Category")
-                .with_attributes([("name", *name), ("description", *description)])
-                .write_empty()?;
+            w.create_element("Category").with_attributes([("name", *name), ("description", *description)]).write_empty()?;
         }
         Ok(())
     })?;
@@ -141,11 +133,7 @@ fn log_categories(w: &mut W, info: &ModelInfo) -> io::Result<()> {
 fn default_experiment(w: &mut W, info: &ModelInfo) -> io::Result<()> {
     let (start, stop, step) = info.default_experiment;
     w.create_element("DefaultExperiment")
-        .with_attributes([
-            ("startTime", num(start).as_str()),
-            ("stopTime", num(stop).as_str()),
-            ("stepSize", num(step).as_str()),
-        ])
+        .with_attributes([("startTime", num(start).as_str()), ("stopTime", num(stop).as_str()), ("stepSize", num(step).as_str())])
         .write_empty()?;
     Ok(())
 }
@@ -259,7 +247,11 @@ fn model_structure(w: &mut W, vars: &[Variable]) -> io::Result<()> {
     });
     let dependencies = |i: &str| -> &str {
         let v = &vars[i.parse::<usize>().expect("own index") - 1];
-        if matches!(v.kind, Kind::Real { .. }) { inputs.as_str() } else { "" }
+        if matches!(v.kind, Kind::Real { .. }) {
+            inputs.as_str()
+        } else {
+            ""
+        }
     };
     w.create_element("ModelStructure").write_inner_content(|w| {
         if !outputs.is_empty() {

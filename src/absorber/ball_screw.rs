@@ -21,10 +21,15 @@ use crate::validate::{non_negative, positive};
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize, Variables)]
 pub struct BallScrew {
     /// Screw lead τ [m/rad] (5 mm/rev), paper 003 Table 2.
-    #[var(V::real("tau", "m/rad", "Screw lead tau: piston travel per screw angle (eq. 4)").parameter(LEAD, "paper 003 Table 2 (5 mm/rev)").display("mm/rev").min(1e-6))]
+    #[var(V::real("tau", "m/rad", "Screw lead tau: piston travel per screw angle (eq. 4)")
+        .parameter(LEAD, "paper 003 Table 2 (5 mm/rev)")
+        .display("mm/rev")
+        .min(1e-6))]
     pub tau: f64,
     /// Ball-screw efficiency η_bs [-], eq. (2); not given in the paper.
-    #[var(V::real("eta_bs", "1", "Ball-screw efficiency eta_bs (eq. 2)").parameter(0.9, "assumed: paper 003 gives none (typical 0.85-0.95)").range(0.01, 1.0))]
+    #[var(V::real("eta_bs", "1", "Ball-screw efficiency eta_bs (eq. 2)")
+        .parameter(0.9, "assumed: paper 003 gives none (typical 0.85-0.95)")
+        .range(0.01, 1.0))]
     pub eta_bs: f64,
     /// Generator rotor inertia J_m [kg·m²], paper 003 Table 2.
     #[var(V::real("J_m", "kg.m2", "Generator rotor inertia J_m (eq. 3)").parameter(1.21e-5, "paper 003 Table 2").display("g.cm2").min(0.0))]

@@ -41,7 +41,10 @@ pub struct Cable {
     pub j_pt2: f64,
     #[var(V::real("J_pg", "kg.m2", "Inertia of the generator pulley J_pg").parameter(8.1e-6, T1).display("g.cm2").min(0.0))]
     pub j_pg: f64,
-    #[var(V::real("J_mu", "kg.m2", "Inertia of the multiplier J_mu (turns at (k_mu - 1) times its input, eq. 14)").parameter(1e-5, T1).display("g.cm2").min(0.0))]
+    #[var(V::real("J_mu", "kg.m2", "Inertia of the multiplier J_mu (turns at (k_mu - 1) times its input, eq. 14)")
+        .parameter(1e-5, T1)
+        .display("g.cm2")
+        .min(0.0))]
     pub j_mu: f64,
     #[var(V::real("J_m", "kg.m2", "Generator rotor inertia J_m").parameter(1.21e-5, T1).display("g.cm2").min(0.0))]
     pub j_m: f64,
@@ -64,7 +67,10 @@ pub struct Cable {
     pub t_p: f64,
     #[var(V::real("mu", "1", "Friction coefficient cable on pulley mu (eq. 3)").parameter(0.15, "assumed: steel on aluminium").min(0.0))]
     pub mu: f64,
-    #[var(V::real("theta_s2", "rad", "Wrap angle of the cable on the generator pulley theta_s2 (eq. 3)").parameter(6.0 * std::f64::consts::PI, "assumed: three turns on the threaded pulley").display("deg").min(0.0))]
+    #[var(V::real("theta_s2", "rad", "Wrap angle of the cable on the generator pulley theta_s2 (eq. 3)")
+        .parameter(6.0 * std::f64::consts::PI, "assumed: three turns on the threaded pulley")
+        .display("deg")
+        .min(0.0))]
     pub theta_s2: f64,
     /// Core mass m* [kg] from the stage energy balances (eq. (24)/(26) corrected).
     #[var(V::real("m_star", "kg", "Core mass m* from the stage energy balances (eq. 24/26 corrected)").calculated())]

@@ -7,11 +7,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::{Io, Notify, Variables};
 use crate::physics::dc_generator::DcGenerator;
-use crate::validate::positive;
 use crate::physics::diode::load_for;
 use crate::physics::friction::Stribeck;
 use crate::physics::rl_circuit::{self, Span};
 use crate::physics::transmission::Transmission;
+use crate::validate::positive;
 
 /// The generator and its diode load circuit over one communication step
 /// (R_load for positive current, R_load_compression for negative).
@@ -127,7 +127,9 @@ impl Alarm {
 #[variables(spec = &'static str)]
 pub struct Limits {
     /// Maximum permissible speed [rad/s] (12 000 rpm for both Maxon generators)
-    #[var(V::real("omega_max", "rad/s", "Maximum permissible generator speed (alarm above)").parameter(400.0 * std::f64::consts::PI, spec).display("rpm"))]
+    #[var(V::real("omega_max", "rad/s", "Maximum permissible generator speed (alarm above)")
+        .parameter(400.0 * std::f64::consts::PI, spec)
+        .display("rpm"))]
     pub omega_max: f64,
     /// Rated (maximum continuous) current [A]
     #[var(V::real("I_max", "A", "Rated/maximum generator current (alarm above)").parameter(1.38, spec))]
@@ -164,18 +166,27 @@ impl Limits {
 #[variables(spec = [f64; 2])]
 pub struct Friction {
     /// Friction on (the closed forms of papers 003/004 hold with it off)
-    #[var(V::boolean("friction_on", "Switch the Stribeck friction of paper 004 eq. (33) on").parameter(0.0, "off: the closed forms and paper 004 Table 2 exclude friction"))]
+    #[var(V::boolean("friction_on", "Switch the Stribeck friction of paper 004 eq. (33) on")
+        .parameter(0.0, "off: the closed forms and paper 004 Table 2 exclude friction"))]
     pub on: bool,
     /// Translational law [N] over the piston velocity [m/s]
-    #[var(f_c => V::real("F_c", "N", "Coulomb friction of the translational stage (eq. 33)").parameter(5.0, "assumed (paper 004 fits it, gives no value)").min(0.0))]
+    #[var(f_c => V::real("F_c", "N", "Coulomb friction of the translational stage (eq. 33)")
+        .parameter(5.0, "assumed (paper 004 fits it, gives no value)")
+        .min(0.0))]
     #[var(f_brk => V::real("F_brk", "N", "Breakaway friction of the translational stage (eq. 33)").parameter(8.0, "assumed").min(0.0))]
-    #[var(get breakaway_velocity, set set_breakaway_velocity => V::real("v_brk", "m/s", "Breakaway velocity of the translational stage (eq. 33)").parameter(0.01, "assumed").min(0.0))]
+    #[var(get breakaway_velocity, set set_breakaway_velocity => V::real("v_brk", "m/s", "Breakaway velocity of the translational stage (eq. 33)")
+        .parameter(0.01, "assumed")
+        .min(0.0))]
     #[var(sigma => V::real("f_v", "N.s/m", "Viscous friction of the translational stage (eq. 33)").parameter(0.0, "assumed").min(0.0))]
     pub linear: Stribeck,
     /// Rotational law [N·m] over the shaft speed [rad/s]
     #[var(f_c => V::real("T_c", "N.m", "Coulomb friction torque on the rotating shaft (eq. 33)").parameter(spec[0], "assumed").min(0.0))]
-    #[var(f_brk => V::real("T_brk", "N.m", "Breakaway friction torque on the rotating shaft (eq. 33)").parameter(spec[1], "assumed").min(0.0))]
-    #[var(get breakaway_velocity, set set_breakaway_velocity => V::real("omega_brk", "rad/s", "Breakaway speed of the rotating shaft (eq. 33)").parameter(1.0, "assumed").min(0.0))]
+    #[var(f_brk => V::real("T_brk", "N.m", "Breakaway friction torque on the rotating shaft (eq. 33)")
+        .parameter(spec[1], "assumed")
+        .min(0.0))]
+    #[var(get breakaway_velocity, set set_breakaway_velocity => V::real("omega_brk", "rad/s", "Breakaway speed of the rotating shaft (eq. 33)")
+        .parameter(1.0, "assumed")
+        .min(0.0))]
     #[var(sigma => V::real("t_v", "N.m.s/rad", "Viscous friction on the rotating shaft (eq. 33)").parameter(0.0, "assumed").min(0.0))]
     pub rotary: Stribeck,
 }
@@ -183,12 +194,20 @@ pub struct Friction {
 impl Friction {
     /// Translational friction force [N] at piston velocity v [m/s].
     pub fn force(&self, v: f64) -> f64 {
-        if self.on { self.linear.force(v) } else { 0.0 }
+        if self.on {
+            self.linear.force(v)
+        } else {
+            0.0
+        }
     }
 
     /// Rotational friction torque [N·m] at shaft speed ω [rad/s].
     pub fn torque(&self, omega: f64) -> f64 {
-        if self.on { self.rotary.force(omega) } else { 0.0 }
+        if self.on {
+            self.rotary.force(omega)
+        } else {
+            0.0
+        }
     }
 
     pub fn check(&self) -> Result<(), String> {

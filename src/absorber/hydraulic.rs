@@ -41,7 +41,9 @@ pub struct Hydraulic {
     #[var(V::real("d_rod", "m", "Piston-rod diameter d_rod (eqs. 20, 33)").parameter(0.02, "assumed").display("mm"))]
     pub d_rod: f64,
     /// Hydraulic motor (q, η_v, η_m), eqs. (7)–(8).
-    #[var(q => V::real("q", "m3/rad", "Motor displacement q (eq. 7), per radian; display per revolution").parameter(1e-5 / std::f64::consts::TAU, "assumed (only ke/q is identifiable)").display("cm3/rev"))]
+    #[var(q => V::real("q", "m3/rad", "Motor displacement q (eq. 7), per radian; display per revolution")
+        .parameter(1e-5 / std::f64::consts::TAU, "assumed (only ke/q is identifiable)")
+        .display("cm3/rev"))]
     #[var(eta_v => V::real("eta_v", "1", "Motor volumetric efficiency eta_v (eq. 7)").parameter(0.95, "assumed").range(0.01, 1.0))]
     #[var(eta_m => V::real("eta_m", "1", "Motor mechanical efficiency eta_m (eq. 8)").parameter(0.92, "assumed").range(0.01, 1.0))]
     pub motor: Motor,
@@ -70,22 +72,35 @@ pub struct Hydraulic {
     #[var(V::real("V0", "m3", "Accumulator gas volume at x = 0 (eq. 25)").parameter(0.25e-3, "assumed").display("l"))]
     pub v0: f64,
     /// Polytropic index n [-], eq. (25).
-    #[var(V::real("n", "1", "Polytropic index of the accumulator gas (eq. 25)").parameter(1.4, "assumed (adiabatic nitrogen)").range(1.0, 2.0))]
+    #[var(V::real("n", "1", "Polytropic index of the accumulator gas (eq. 25)")
+        .parameter(1.4, "assumed (adiabatic nitrogen)")
+        .range(1.0, 2.0))]
     pub n_poly: f64,
     /// Check valve 1 (cap → rod end, compression), eq. (24).
-    #[var(c_v => V::real("C_v1", "Pa/(m3/s)^(2/3)", "Check valve 1 coefficient, dp = C_v1 Q^(2/3) (eq. 24)").parameter(1.0347e8, CAL).min(0.0))]
+    #[var(c_v => V::real("C_v1", "Pa/(m3/s)^(2/3)", "Check valve 1 coefficient, dp = C_v1 Q^(2/3) (eq. 24)")
+        .parameter(1.0347e8, CAL)
+        .min(0.0))]
     pub valve1: CheckValve,
     /// Check valve 2 (accumulator node → cap end, extension), eq. (24).
-    #[var(c_v => V::real("C_v2", "Pa/(m3/s)^(2/3)", "Check valve 2 coefficient, dp = C_v2 Q^(2/3) (eq. 24)").parameter(3.6434e7, CAL).min(0.0))]
+    #[var(c_v => V::real("C_v2", "Pa/(m3/s)^(2/3)", "Check valve 2 coefficient, dp = C_v2 Q^(2/3) (eq. 24)")
+        .parameter(3.6434e7, CAL)
+        .min(0.0))]
     pub valve2: CheckValve,
     /// Effective bulk modulus of oil and hose β [Pa].
-    #[var(V::real("beta", "Pa", "Effective bulk modulus of oil and hose in V_h").parameter(1e9, "assumed (oil 1.5 GPa softened by the hose)").display("MPa"))]
+    #[var(V::real("beta", "Pa", "Effective bulk modulus of oil and hose in V_h")
+        .parameter(1e9, "assumed (oil 1.5 GPa softened by the hose)")
+        .display("MPa"))]
     pub beta: f64,
     /// Lumped compliant volume V_h (rod-end chamber, hose, motor inlet) [m³].
-    #[var(V::real("V_h", "m3", "Compliant volume: rod-end chamber, hose and motor inlet").parameter(1.8e-4, "assumed (annulus x 60 mm + 6 mm x 3 m hose)").display("l").min(1e-6))]
+    #[var(V::real("V_h", "m3", "Compliant volume: rod-end chamber, hose and motor inlet")
+        .parameter(1.8e-4, "assumed (annulus x 60 mm + 6 mm x 3 m hose)")
+        .display("l")
+        .min(1e-6))]
     pub v_h: f64,
     /// Velocity scale v_ε [m/s] below which the rectifier's valves turn linear.
-    #[var(V::real("v_eps", "m/s", "Velocity below which the check valves turn linear (smooth rectifier)").parameter(1e-3, "numerical choice").display("mm/s"))]
+    #[var(V::real("v_eps", "m/s", "Velocity below which the check valves turn linear (smooth rectifier)")
+        .parameter(1e-3, "numerical choice")
+        .display("mm/s"))]
     pub v_eps: f64,
     /// Line coefficient k_pi [Pa/(m³/s)], eq. (23); calculated.
     #[var(V::real("k_pi", "Pa/(m3/s)", "Line loss coefficient 128 rho nu L_pi/(pi d_pi^4) (eq. 23)").calculated())]

@@ -34,25 +34,39 @@ const P_FLOOR: f64 = 1.0;
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize, Variables)]
 pub struct Pneumatic {
     /// Bore D [m], JOUCOMATIC CIS 63 NA 100, paper 002 §III.
-    #[var(V::real("D", "m", "Cylinder bore D (paper 002 section III)").parameter(0.063, "paper 002 section III (JOUCOMATIC CIS 63 NA 100)").display("mm"))]
+    #[var(V::real("D", "m", "Cylinder bore D (paper 002 section III)")
+        .parameter(0.063, "paper 002 section III (JOUCOMATIC CIS 63 NA 100)")
+        .display("mm"))]
     pub bore: f64,
     /// Rod diameter d [m] (ISO 15552 for a 63 mm bore), assumed.
-    #[var(V::real("d", "m", "Rod diameter d").parameter(0.020, "assumed: ISO 15552 rod of a 63 mm bore (docs/models/pneumatic.md, section 3)").display("mm"))]
+    #[var(V::real("d", "m", "Rod diameter d")
+        .parameter(0.020, "assumed: ISO 15552 rod of a 63 mm bore (docs/models/pneumatic.md, section 3)")
+        .display("mm"))]
     pub rod: f64,
     /// Stroke s [m], paper 002 §III (CIS 63 NA 100).
-    #[var(V::real("stroke", "m", "Cylinder stroke; x = 0 is mid stroke").parameter(0.100, "paper 002 section III (CIS 63 NA 100)").display("mm"))]
+    #[var(V::real("stroke", "m", "Cylinder stroke; x = 0 is mid stroke")
+        .parameter(0.100, "paper 002 section III (CIS 63 NA 100)")
+        .display("mm"))]
     pub stroke: f64,
     /// Dead length at each end l₀ [m]: dead volume A·l₀, assumed.
-    #[var(V::real("l_dead", "m", "Dead length at each end (dead volume A*l_dead)").parameter(0.002, "assumed: port and cushion volume (docs/models/pneumatic.md, section 3)").display("mm"))]
+    #[var(V::real("l_dead", "m", "Dead length at each end (dead volume A*l_dead)")
+        .parameter(0.002, "assumed: port and cushion volume (docs/models/pneumatic.md, section 3)")
+        .display("mm"))]
     pub dead: f64,
     /// Receiver volume V_r [m³], assumed.
-    #[var(V::real("V_r", "m3", "Receiver volume").parameter(1e-3, "assumed: paper 002 gives no receiver size (docs/models/pneumatic.md, section 3)").display("l"))]
+    #[var(V::real("V_r", "m3", "Receiver volume")
+        .parameter(1e-3, "assumed: paper 002 gives no receiver size (docs/models/pneumatic.md, section 3)")
+        .display("l"))]
     pub v_r: f64,
     /// Chamber polytropic index n [-].
-    #[var(V::real("n", "1", "Polytropic index of the chambers").parameter(1.2, "assumed: between isothermal and adiabatic (docs/models/pneumatic.md, section 3)").range(1.0, 1.67))]
+    #[var(V::real("n", "1", "Polytropic index of the chambers")
+        .parameter(1.2, "assumed: between isothermal and adiabatic (docs/models/pneumatic.md, section 3)")
+        .range(1.0, 1.67))]
     pub n: f64,
     /// Receiver polytropic index n_r [-] (1: walls keep it at ambient temperature).
-    #[var(V::real("n_r", "1", "Polytropic index of the receiver (1: walls keep it at ambient temperature)").parameter(1.0, "assumed: residence time of seconds; isothermal motor air as in the motor calibration (docs/models/pneumatic.md, section 3.1)").range(1.0, 1.67))]
+    #[var(V::real("n_r", "1", "Polytropic index of the receiver (1: walls keep it at ambient temperature)")
+        .parameter(1.0, "assumed: residence time of seconds; isothermal motor air as in the motor calibration (docs/models/pneumatic.md, section 3.1)")
+        .range(1.0, 1.67))]
     pub n_r: f64,
     /// Ambient pressure p_a [Pa] and temperature T_a [K].
     #[var(V::real("p_a", "Pa", "Ambient pressure").parameter(ATM, "standard atmosphere").display("bar"))]
@@ -64,31 +78,49 @@ pub struct Pneumatic {
     #[var(b => V::real("b_intake", "1", "ISO 6358 critical pressure ratio of the intake valves").parameter(0.3, VALVE).range(0.0, 0.99))]
     pub intake: Iso6358,
     /// Delivery check valves (chamber → receiver), ISO 6358.
-    #[var(c => V::real("C_delivery", "m3/(s.Pa)", "ISO 6358 sonic conductance of each delivery check valve").parameter(3e-8, VALVE).min(0.0))]
-    #[var(b => V::real("b_delivery", "1", "ISO 6358 critical pressure ratio of the delivery valves").parameter(0.3, VALVE).range(0.0, 0.99))]
+    #[var(c => V::real("C_delivery", "m3/(s.Pa)", "ISO 6358 sonic conductance of each delivery check valve")
+        .parameter(3e-8, VALVE)
+        .min(0.0))]
+    #[var(b => V::real("b_delivery", "1", "ISO 6358 critical pressure ratio of the delivery valves")
+        .parameter(0.3, VALVE)
+        .range(0.0, 0.99))]
     pub delivery: Iso6358,
     /// Relief valve (receiver → atmosphere), ISO 6358 when fully open.
-    #[var(c => V::real("C_relief", "m3/(s.Pa)", "ISO 6358 sonic conductance of the fully open relief valve").parameter(3e-8, VALVE).min(0.0))]
+    #[var(c => V::real("C_relief", "m3/(s.Pa)", "ISO 6358 sonic conductance of the fully open relief valve")
+        .parameter(3e-8, VALVE)
+        .min(0.0))]
     #[var(b => V::real("b_relief", "1", "ISO 6358 critical pressure ratio of the relief valve").parameter(0.3, VALVE).range(0.0, 0.99))]
     pub relief: Iso6358,
     /// Relief cracking pressure p_relief [Pa] (absolute) and band to full opening [Pa].
-    #[var(V::real("p_relief", "Pa", "Relief cracking pressure (absolute)").parameter(6e5 + ATM, "assumed: 6 barg (paper 002 section VI)").display("barg"))]
+    #[var(V::real("p_relief", "Pa", "Relief cracking pressure (absolute)")
+        .parameter(6e5 + ATM, "assumed: 6 barg (paper 002 section VI)")
+        .display("barg"))]
     pub p_relief: f64,
     #[var(V::real("dp_relief", "Pa", "Pressure rise from cracking to full relief opening").parameter(0.2e5, "assumed").display("bar"))]
     pub dp_relief: f64,
     /// Regulator to the air motor, set point 4.2 barg (paper 002 §VIII).
     #[var(p_set => V::real("p_set", "Pa", "Regulator set point (absolute)").parameter(4.2e5 + ATM, P2).display("barg"))]
-    #[var(width => V::real("dp_reg", "Pa", "Width of the regulator's smooth min (droop band)").parameter(0.1e5, "numerical choice").display("bar"))]
+    #[var(width => V::real("dp_reg", "Pa", "Width of the regulator's smooth min (droop band)")
+        .parameter(0.1e5, "numerical choice")
+        .display("bar"))]
     pub regulator: Regulator,
     /// Vane air motor, GAST 1AM class (paper 002 §VIII).
     #[var(d_m => V::real("D_m", "m3/rad", "Air-motor displacement").parameter(11.66e-6 / (2.0 * PI), CAL).display("cm3/rev"))]
     #[var(eta_m => V::real("eta_m", "1", "Air-motor mechanical (torque) efficiency").parameter(0.490, CAL).range(0.01, 1.0))]
-    #[var(eta_v => V::real("eta_v", "1", "Air-motor volumetric efficiency").parameter(0.8, "assumed: leakage of a small vane motor (docs/models/pneumatic.md, section 3.1)").range(0.01, 1.0))]
-    #[var(dp_start => V::real("dp_motor_start", "Pa", "Gauge pressure band over which the motor starts to take air").parameter(5e3, "numerical choice").display("bar"))]
+    #[var(eta_v => V::real("eta_v", "1", "Air-motor volumetric efficiency")
+        .parameter(0.8, "assumed: leakage of a small vane motor (docs/models/pneumatic.md, section 3.1)")
+        .range(0.01, 1.0))]
+    #[var(dp_start => V::real("dp_motor_start", "Pa", "Gauge pressure band over which the motor starts to take air")
+        .parameter(5e3, "numerical choice")
+        .display("bar"))]
     pub motor: VaneMotor,
     /// Motor bearing/vane friction beyond η_m [N·m], rotational Stribeck.
-    #[var(f_c => V::real("T_c_motor", "N.m", "Coulomb friction of motor and generator beyond eta_m").parameter(0.0, "none: eta_m is calibrated with it").min(0.0))]
-    #[var(sigma => V::real("b_motor", "N.m.s/rad", "Viscous friction of motor and generator beyond eta_m").parameter(0.0, "none: eta_m is calibrated with it").min(0.0))]
+    #[var(f_c => V::real("T_c_motor", "N.m", "Coulomb friction of motor and generator beyond eta_m")
+        .parameter(0.0, "none: eta_m is calibrated with it")
+        .min(0.0))]
+    #[var(sigma => V::real("b_motor", "N.m.s/rad", "Viscous friction of motor and generator beyond eta_m")
+        .parameter(0.0, "none: eta_m is calibrated with it")
+        .min(0.0))]
     #[var(v_t => V::real("omega_t", "rad/s", "Width of the motor friction's smooth sign").parameter(1.0, "numerical choice").min(0.0))]
     pub motor_friction: Stribeck,
     /// Rotor inertia of motor plus generator J [kg·m²].
@@ -97,15 +129,20 @@ pub struct Pneumatic {
     #[flatten(PNEUMATIC_GEN)]
     pub gen: DcGenerator,
     /// Piston and rod seal friction (paper 002 §V neglects it).
-    #[var(f_c => V::real("F_c", "N", "Coulomb seal friction of piston and rod (smooth sign)").parameter(0.0, "paper 002 section V: negligible").min(0.0))]
+    #[var(f_c => V::real("F_c", "N", "Coulomb seal friction of piston and rod (smooth sign)")
+        .parameter(0.0, "paper 002 section V: negligible")
+        .min(0.0))]
     #[var(sigma => V::real("sigma_seal", "N.s/m", "Viscous seal friction").parameter(0.0, "paper 002 section V: negligible").min(0.0))]
     #[var(v_t => V::real("v_t", "m/s", "Width of the seal friction's smooth sign").parameter(1e-3, "numerical choice").min(0.0))]
     pub seal: Stribeck,
     /// Parallel passive damper c_p [N·s/m] (paper 002 §V configuration).
-    #[var(V::real("c_p", "N.s/m", "Parallel passive damper beside the cylinder (paper 002 section V)").parameter(0.0, "off by default").min(0.0))]
+    #[var(V::real("c_p", "N.s/m", "Parallel passive damper beside the cylinder (paper 002 section V)")
+        .parameter(0.0, "off by default")
+        .min(0.0))]
     pub c_p: f64,
     /// Start with the receiver at the regulated pressure (else at ambient).
-    #[var(V::boolean("start_charged", "Start with the receiver at the regulator set point (false: at ambient pressure)").parameter(1.0, "user choice"))]
+    #[var(V::boolean("start_charged", "Start with the receiver at the regulator set point (false: at ambient pressure)")
+        .parameter(1.0, "user choice"))]
     pub start_charged: bool,
     /// Quantities reported at the end of the last step.
     #[var(p1 => V::real("p_1", "Pa", "Cap-end chamber pressure").output().display("barg"))]
@@ -116,10 +153,13 @@ pub struct Pneumatic {
     #[var(p_shaft => V::real("P_shaft", "W", "Air-motor shaft power into the generator").output())]
     #[var(mdot_delivered => V::real("mdot_delivered", "kg/s", "Air mass flow delivered to the receiver").output().display("g/s"))]
     #[var(q_free => V::real("Q_free", "m3/s", "Delivered flow as free air (ambient density)").output().display("l/s"))]
-    #[var(q_swept => V::real("Q_swept", "m3/s", "Swept volume rate of the compressing chamber (paper 002 Q = A v)").output().display("l/s"))]
+    #[var(q_swept => V::real("Q_swept", "m3/s", "Swept volume rate of the compressing chamber (paper 002 Q = A v)")
+        .output()
+        .display("l/s"))]
     #[var(m_delivered => V::real("m_delivered", "kg", "Air mass delivered to the receiver since start").output().display("g"))]
     #[var(e_stored => V::real("E_stored", "J", "Stored energy: available energy of chambers and receiver, rotor and inductor").output())]
-    #[var(e_loss => V::real("E_loss", "J", "Energy lost since start (valves, regulator, motor, friction, windings, relief, damper, end stop)").output())]
+    #[var(e_loss => V::real("E_loss", "J", "Energy lost since start (valves, regulator, motor, friction, windings, relief, damper, end stop)")
+        .output())]
     pub out: Report,
     /// Piston areas A₁ (cap end) and A₂ (rod end) [m²], from D and d.
     pub a1: f64,

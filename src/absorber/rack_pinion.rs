@@ -38,7 +38,10 @@ pub struct RackPinion {
     #[var(V::real("k_g", "1", "Overall gear ratio pinion to rotor k_g (sets r = k_g/G)").parameter(50.0, "paper 001 section II-C"))]
     pub k_g: f64,
     /// Gear-train inertia at the pinion shaft J_g [kg·m²], eq. (15).
-    #[var(V::real("J_g", "kg.m2", "Gear-train inertia at the pinion shaft J_g (eq. 15)").parameter(2e-5, "assumed").display("g.cm2").min(0.0))]
+    #[var(V::real("J_g", "kg.m2", "Gear-train inertia at the pinion shaft J_g (eq. 15)")
+        .parameter(2e-5, "assumed")
+        .display("g.cm2")
+        .min(0.0))]
     pub j_g: f64,
     /// Generator rotor inertia J_m [kg·m²], paper 003 Table 1.
     #[var(V::real("J_m", "kg.m2", "Generator rotor inertia J_m (eq. 15)").parameter(1.21e-5, MAXON).display("g.cm2").min(0.0))]
@@ -47,13 +50,17 @@ pub struct RackPinion {
     #[var(V::real("m_rc", "kg", "Rack plus moving casing mass m_r + m_c (eq. 15)").parameter(1.5, "assumed").min(0.0))]
     pub m_rc: f64,
     /// Viscous damping between the cylinders k_v [N·s/m], eq. (14).
-    #[var(V::real("k_v", "N.s/m", "Viscous damping between the cylinders k_v (eq. 14)").parameter(0.0, "calibration needs none (paper 001 Fig. 13)").min(0.0))]
+    #[var(V::real("k_v", "N.s/m", "Viscous damping between the cylinders k_v (eq. 14)")
+        .parameter(0.0, "calibration needs none (paper 001 Fig. 13)")
+        .min(0.0))]
     pub k_v: f64,
     /// Generator (ke, kt, R_i, L), Maxon 218010, paper 003 Table 1.
     #[flatten(GeneratorSpec::MAXON_218010)]
     pub gen: DcGenerator,
     /// Seal friction (off by default; paper 001 reports it small).
-    #[var(f_c => V::real("F_c", "N", "Coulomb seal friction (smooth sign)").parameter(0.0, "off by default: paper 001 reports small dry friction").min(0.0))]
+    #[var(f_c => V::real("F_c", "N", "Coulomb seal friction (smooth sign)")
+        .parameter(0.0, "off by default: paper 001 reports small dry friction")
+        .min(0.0))]
     #[var(v_t => V::real("v_t", "m/s", "Width of the friction's smooth sign").parameter(1e-3, "numerical choice").min(0.0))]
     pub friction: Stribeck,
     /// Equivalent mass m_eq [kg], eq. (15); calculated.

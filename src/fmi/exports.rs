@@ -214,14 +214,24 @@ pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueRefer
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::GetInteger, |inst| unsafe { inst.get_integer(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?) })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::GetBoolean, |inst| unsafe { inst.get_boolean(slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?) })
@@ -242,7 +252,12 @@ pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueRefer
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::SetInteger, |inst| unsafe {
@@ -252,14 +267,24 @@ pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueRe
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::SetBoolean, |inst| unsafe { inst.set_boolean(slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?) })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::SetString, |inst| unsafe {
@@ -357,7 +382,12 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUs
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::DeSerializeFMUstate, |inst| unsafe {

@@ -329,8 +329,7 @@ impl Instance {
     }
 
     pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot, Failure> {
-        Snapshot::deserialize(bytes, self.entry, &self.model)
-            .map_err(|e| Failure::error(format!("fmi2DeSerializeFMUstate: refused: {e}")))
+        Snapshot::deserialize(bytes, self.entry, &self.model).map_err(|e| Failure::error(format!("fmi2DeSerializeFMUstate: refused: {e}")))
     }
 
     pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> FmiResult {
@@ -338,7 +337,9 @@ impl Instance {
         let mut ignored = Vec::new();
         for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
             let func = Func::SetRealInputDerivatives;
-            let used = self.real_with(func, vr, Causality::Input).and_then(|()| self.model.input_derivative(vr, order, x).map_err(|e| fail(func, e)))?;
+            let used = self
+                .real_with(func, vr, Causality::Input)
+                .and_then(|()| self.model.input_derivative(vr, order, x).map_err(|e| fail(func, e)))?;
             if !used {
                 ignored.push(format!("{} (order {order})", self.variable(vr).expect("checked").name));
             }

@@ -67,9 +67,7 @@ impl Logger {
         let message = c_text(message);
         // SAFETY: the host gave us this callback and environment for this purpose;
         // all strings are NUL-terminated and live across the call.
-        unsafe {
-            callback(self.environment, self.instance_name.as_ptr(), status as u32, category.as_ptr(), message.as_ptr())
-        }
+        unsafe { callback(self.environment, self.instance_name.as_ptr(), status as u32, category.as_ptr(), message.as_ptr()) }
     }
 
     /// `fmi2SetDebugLogging`: no categories → all set to `on`; otherwise

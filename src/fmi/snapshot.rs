@@ -43,9 +43,7 @@ pub struct Clock {
 impl Clock {
     fn is_finite(&self) -> bool {
         let opt = |x: Option<f64>| x.is_none_or(f64::is_finite);
-        [self.start_time, self.time, self.last_successful_time].iter().all(|x| x.is_finite())
-            && opt(self.stop_time)
-            && opt(self.rtol)
+        [self.start_time, self.time, self.last_successful_time].iter().all(|x| x.is_finite()) && opt(self.stop_time) && opt(self.rtol)
     }
 }
 

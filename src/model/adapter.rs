@@ -323,7 +323,10 @@ impl<A: Absorber> Adapter<A> {
         let v0 = self.io.v;
         let v_end = v0 + s * h;
         if v_end.is_nan() || v_end.abs() > V_MAX {
-            return Err(StepFailure { done: 0.0, reason: format!("v extrapolated with dv/dt = {s} m/s2 reaches {v_end} m/s, beyond +/-{V_MAX} m/s") });
+            return Err(StepFailure {
+                done: 0.0,
+                reason: format!("v extrapolated with dv/dt = {s} m/s2 reaches {v_end} m/s, beyond +/-{V_MAX} m/s"),
+            });
         }
         let h1 = h * (1.0 - TAIL);
         self.io.a = s;

@@ -17,10 +17,15 @@ pub struct Io {
     /// from successive inputs (the inertial force needs it).
     pub a: f64,
     /// External load resistance R_load [Ω], input.
-    #[var(V::real("R_load", "Ohm", "External load resistance (load command); with the diode circuit, the load for positive generator current").input(30.0).min(0.0))]
+    #[var(V::real("R_load", "Ohm", "External load resistance (load command); with the diode circuit, the load for positive generator current")
+        .input(30.0)
+        .min(0.0))]
     pub r_load: f64,
     /// Load seen by negative generator current [Ω]; 0 means "same as R_load".
-    #[var(V::real("R_load_compression", "Ohm", "Load for negative generator current (diode circuit of papers 001/003/004); 0 = same as R_load").parameter(0.0, "user choice").tunable().min(0.0))]
+    #[var(V::real("R_load_compression", "Ohm", "Load for negative generator current (diode circuit of papers 001/003/004); 0 = same as R_load")
+        .parameter(0.0, "user choice")
+        .tunable()
+        .min(0.0))]
     pub r_load_compression: f64,
     /// Absorber force F [N].
     #[var(V::real("F", "N", "Absorber force, positive in tension (resisting extension)").display("kN").output())]

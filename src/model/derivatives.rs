@@ -117,7 +117,14 @@ impl<A: Absorber> Adapter<A> {
     /// [`PERTURB`]·max(|u|, 1). The trial steps start from the same state
     /// and solver sub-step as the real next step would. `bounds` are the
     /// declared [min, max] of each known.
-    pub fn step_jacobian(&self, unknowns: &[u32], knowns: &[u32], bounds: &[(f64, f64)], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
+    pub fn step_jacobian(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        bounds: &[(f64, f64)],
+        dv: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
         self.check_ready()?;
         if let Some(bad) = dv.iter().find(|x| !x.is_finite()) {
             return Err(format!("dvKnown {bad} is not finite"));

@@ -34,9 +34,7 @@ pub struct StepFailure {
 ///
 /// Serde is required because the FMU state (`fmi2GetFMUstate`,
 /// `fmi2SerializeFMUstate`) is the model struct itself.
-pub trait Absorber:
-    Variables<Spec = ()> + Default + Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static
-{
+pub trait Absorber: Variables<Spec = ()> + Default + Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static {
     /// FMI model identifier (also the name of the shared library in the FMU).
     const IDENTIFIER: &'static str;
     /// Human-readable one-line description.

@@ -60,9 +60,6 @@ pub struct GeneratorSpec {
 impl GeneratorSpec {
     /// The Maxon 218010 of paper 003 Table 1, the generator of the
     /// rack-pinion, ball-screw and cable models.
-    pub const MAXON_218010: GeneratorSpec = GeneratorSpec {
-        defaults: [0.137, 0.137, 6.6, 1.7e-3],
-        sources: ["Maxon 218010, paper 003 Table 1"; 4],
-        names: ["R_i", "L"],
-    };
+    pub const MAXON_218010: GeneratorSpec =
+        GeneratorSpec { defaults: [0.137, 0.137, 6.6, 1.7e-3], sources: ["Maxon 218010, paper 003 Table 1"; 4], names: ["R_i", "L"] };
 }

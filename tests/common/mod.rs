@@ -37,7 +37,9 @@ extern "C" fn record(_env: *mut c_void, _name: fmi2String, status: fmi2Status, c
 pub fn callbacks() -> fmi2CallbackFunctions {
     type Plain = extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String);
     // SAFETY: see `record`.
-    let logger = unsafe { std::mem::transmute::<Plain, unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...)>(record) };
+    let logger = unsafe {
+        std::mem::transmute::<Plain, unsafe extern "C" fn(*mut c_void, fmi2String, fmi2Status, fmi2String, fmi2String, ...)>(record)
+    };
     fmi2CallbackFunctions {
         logger: Some(logger),
         allocateMemory: None,
@@ -103,7 +105,9 @@ unsafe extern "C" fn record_env(env: *mut c_void, _name: *const c_char, status: 
 pub fn env_logger() -> fmi2CallbackLogger {
     type Plain = unsafe extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char);
     // SAFETY: see above; the signatures agree on every fixed argument.
-    Some(unsafe { std::mem::transmute::<Plain, unsafe extern "C" fn(*mut c_void, fmi2String, u32, fmi2String, fmi2String, ...)>(record_env) })
+    Some(unsafe {
+        std::mem::transmute::<Plain, unsafe extern "C" fn(*mut c_void, fmi2String, u32, fmi2String, fmi2String, ...)>(record_env)
+    })
 }
 
 /// One instance with its log.
@@ -134,9 +138,8 @@ impl Host {
         // SAFETY: name and guid are NUL-terminated CStrings that outlive the
         // call; callbacks is boxed and kept in the Host as long as the
         // instance; the resource location may be NULL (the FMU ignores it).
-        let c = unsafe {
-            fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &*callbacks, fmi2False, fmi2True)
-        };
+        let c =
+            unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &*callbacks, fmi2False, fmi2True) };
         assert!(!c.is_null(), "fmi2Instantiate failed for {}", entry.identifier);
         Host { c, log, _callbacks: callbacks, time: 0.0 }
     }
