@@ -1,14 +1,102 @@
-//! One file of physics per published absorber design. None of them knows
+//! One file of physics per published absorber design; none of them knows
 //! about C pointers or the FMI state machine.
 //!
-//! The list below is the registry: each line declares the model's module
-//! and makes it an FMU (`crate::registry`).
+//! The list below is the set of models this library serves: each line
+//! declares the model's module and makes it a variant of the closed
+//! [`Model`] enum and an entry of [`MODELS`] (one FMU each). A new absorber
+//! is its file plus its line there. `crate::registry` finds entries by GUID
+//! and describes them to the FMI layer.
+
+use model_description::Variable;
+
+use crate::model::{Notify, StepFailure};
 
 pub mod electromagnetic;
 #[cfg(feature = "test-models")]
 pub mod faults;
 
-crate::registry::absorbers! {
+/// One absorber type: what the model description and the documentation
+/// say about it, and how to make one.
+pub struct ModelEntry {
+    pub identifier: &'static str,
+    /// Its module in `src/absorber/` (and `docs/models/<module>.md`).
+    pub module: &'static str,
+    pub description: &'static str,
+    /// HTML fragment describing the physics.
+    pub doc: &'static str,
+    /// All variables in value-reference order (built once per type).
+    pub variables: fn() -> &'static [Variable],
+    /// A model at its start values.
+    pub create: fn() -> Model,
+}
+
+/// Writes the [`Model`] enum, its dispatch by `match`, and the entries,
+/// from one line per absorber: `module::Type`. Lines before the `;` are
+/// served (each also declares its module); lines after it are test models
+/// that no list holds (their modules are declared by hand).
+macro_rules! absorbers {
+    ($($(#[$m:meta])* $module:ident::$ty:ident),* $(,)? ; $($(#[$tm:meta])* $tmodule:ident::$tty:ident),* $(,)?) => {
+        $($(#[$m])* pub mod $module;)*
+
+        /// One absorber of any type this library serves.
+        #[derive(Clone)]
+        pub enum Model {
+            $($(#[$m])* $ty($crate::model::Adapter<$module::$ty>),)*
+            $($(#[$tm])* $tty($crate::model::Adapter<$tmodule::$tty>),)*
+        }
+
+        /// The models `build-fmu` packages, in this order.
+        pub static MODELS: &[$crate::absorber::ModelEntry] = &[$($(#[$m])* entry!($module::$ty),)*];
+
+        /// Models for the tests only (they fail on purpose); no GUID reaches them.
+        pub static TEST_MODELS: &[$crate::absorber::ModelEntry] = &[$($(#[$tm])* entry!($tmodule::$tty),)*];
+
+        /// Each call is the same call on the adapter of the model's type.
+        macro_rules! each {
+            ($model:expr, $a:ident => $body:expr) => {
+                match $model {
+                    $($(#[$m])* Model::$ty($a) => $body,)*
+                    $($(#[$tm])* Model::$tty($a) => $body,)*
+                }
+            };
+        }
+
+        impl Model {
+            /// A model of the same type as this one from bytes that
+            /// [`Model::save`] wrote.
+            pub fn load(&self, bytes: &[u8]) -> Result<Model, String> {
+                match self {
+                    $($(#[$m])* Model::$ty(_) => $crate::model::Adapter::<$module::$ty>::load(bytes).map(Model::$ty),)*
+                    $($(#[$tm])* Model::$tty(_) => $crate::model::Adapter::<$tmodule::$tty>::load(bytes).map(Model::$tty),)*
+                }
+            }
+        }
+    };
+}
+
+/// The entry of `module::Type`, with its variable table built once.
+macro_rules! entry {
+    ($module:ident::$ty:ident) => {{
+        fn variables() -> &'static [::model_description::Variable] {
+            static ROWS: ::std::sync::OnceLock<Vec<::model_description::Variable>> = ::std::sync::OnceLock::new();
+            ROWS.get_or_init($crate::model::Adapter::<$module::$ty>::variables)
+        }
+        fn create() -> Model {
+            Model::$ty($crate::model::Adapter::default())
+        }
+        use $crate::model::Absorber as _;
+        $crate::absorber::ModelEntry {
+            identifier: $module::$ty::IDENTIFIER,
+            module: stringify!($module),
+            description: $module::$ty::DESCRIPTION,
+            doc: $module::$ty::DOC,
+            variables,
+            create,
+        }
+    }};
+}
+
+absorbers! {
     rack_pinion::RackPinion,
     hydraulic::Hydraulic,
     pneumatic::Pneumatic,
@@ -18,4 +106,81 @@ crate::registry::absorbers! {
     ;
     #[cfg(feature = "test-models")] faults::HalfWay,
     #[cfg(feature = "test-models")] faults::NanAbove,
+}
+
+/// The adapter's calls, on whichever type the model is.
+impl Model {
+    /// The FMI model identifier of the model's type.
+    pub fn identifier(&self) -> &'static str {
+        each!(self, a => a.identifier())
+    }
+
+    pub fn get_real(&self, vr: u32) -> Option<f64> {
+        each!(self, a => a.get_real(vr))
+    }
+
+    pub fn set_real(&mut self, vr: u32, x: f64) -> bool {
+        each!(self, a => a.set_real(vr, x))
+    }
+
+    pub fn get_boolean(&self, vr: u32) -> Option<bool> {
+        each!(self, a => a.get_boolean(vr))
+    }
+
+    pub fn set_boolean(&mut self, vr: u32, b: bool) -> bool {
+        each!(self, a => a.set_boolean(vr, b))
+    }
+
+    pub fn get_integer(&self, vr: u32) -> Option<i32> {
+        each!(self, a => a.get_integer(vr))
+    }
+
+    pub fn get_string(&self, vr: u32) -> Option<&'static str> {
+        each!(self, a => a.get_string(vr))
+    }
+
+    pub fn reset(&mut self) {
+        each!(self, a => a.reset())
+    }
+
+    pub fn initialize(&mut self) -> Result<(), String> {
+        each!(self, a => a.initialize())
+    }
+
+    pub fn do_step(&mut self, h: f64, notify: &mut dyn Notify) -> Result<(), StepFailure> {
+        each!(self, a => a.do_step(h, notify))
+    }
+
+    /// The model's own step alone (the benchmark's compute floor).
+    pub fn step_physics(&mut self, v: f64, r_load: f64, h: f64, notify: &mut dyn Notify) -> Result<[f64; 2], StepFailure> {
+        each!(self, a => a.step_physics(v, r_load, h, notify))
+    }
+
+    /// Append the complete model state in a pointer-free byte form.
+    pub fn save(&self, out: &mut Vec<u8>) {
+        each!(self, a => a.save(out))
+    }
+
+    pub fn first_non_finite(&self) -> Option<(u32, f64)> {
+        each!(self, a => a.first_non_finite())
+    }
+
+    pub fn input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<bool, String> {
+        each!(self, a => a.input_derivative(vr, order, value))
+    }
+
+    pub fn output_slopes(&self, vrs: &[u32], orders: &[i32], out: &mut [f64]) -> Result<(), String> {
+        each!(self, a => a.output_slopes(vrs, orders, out))
+    }
+
+    pub fn step_jacobian(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        bounds: &[(f64, f64)],
+        dv: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), String> {
+        each!(self, a => a.step_jacobian(unknowns, knowns, bounds, dv, out))
+    }
 }
