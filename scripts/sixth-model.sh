@@ -3,12 +3,14 @@
 # test-only sixth absorber (src/absorber/viscous.rs, feature sixth-model) is
 # registered that way and nowhere else; this builds it as an FMU and shows
 # that build-fmu, the Rust tests, the bench's floor, the Python tests and
-# the examples all pick it up. Called by scripts/test.sh (after the venv).
+# the examples all pick it up. Called by scripts/test.sh (after the venv
+# and `cargo test`, whose compiled dependencies it reuses).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# Its own target folder: the shipped libraries in target/ stay as built.
-export CARGO_TARGET_DIR="$PWD/target/sixth"
-OUT="$CARGO_TARGET_DIR/dist"
+# Its FMUs go to their own folder; dist/ stays as the main build left it.
+# (The library in target/release/ is rebuilt with the feature, as `cargo
+# test` rebuilds it with the test models: dist/ holds its own copies.)
+OUT=target/sixth/dist
 
 echo "-- build-fmu with the sixth model (host platform)"
 cargo run --release -q -p build-fmu --features sixth-model -- --host-only --out "$OUT"

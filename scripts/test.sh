@@ -34,11 +34,11 @@ cargo clippy -q --workspace --all-targets --release -- -D warnings -W clippy::un
 echo "== cargo test"
 cargo test --workspace --release -q
 
-echo "== win64 under wine, aarch64 Linux under qemu (scripts/cross-test.sh)"
-bash scripts/cross-test.sh
-
 echo "== a sixth absorber needs its file and its registry line only (scripts/sixth-model.sh)"
 bash scripts/sixth-model.sh
+
+echo "== win64 under wine, aarch64 Linux under qemu (scripts/cross-test.sh)"
+bash scripts/cross-test.sh
 
 echo "== cross-check references on linux64"
 CROSS_CHECK_TOL=0 bash scripts/cross-check.sh check linux64

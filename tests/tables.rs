@@ -37,6 +37,28 @@ fn every_table_is_well_formed() {
     }
 }
 
+/// Every served model has its reference document, and what the FMU says
+/// of its defaults points into the repository (a paper or docs/models/),
+/// never to notes users do not get.
+#[test]
+fn every_model_has_its_documentation_and_cites_only_what_ships() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for entry in MODELS {
+        let doc = root.join("docs/models").join(format!("{}.md", entry.module));
+        let text = std::fs::read_to_string(&doc).unwrap_or_else(|e| panic!("{}: {}: {e}", entry.identifier, doc.display()));
+        assert!(text.len() > 5000, "{}: {} is a stub", entry.identifier, doc.display());
+        let texts = (entry.variables)().iter().flat_map(|v| [v.source, v.description]).chain([entry.doc, entry.description]);
+        for t in texts.chain([text.as_str()]) {
+            for internal in ["MODELS.md", "TOOLS.md", "shared/"] {
+                assert!(!t.contains(internal), "{}: cites {internal}: {t}", entry.identifier);
+            }
+            for cited in t.split("docs/models/").skip(1).map(|rest| rest.split(".md").next().unwrap_or("")) {
+                assert!(root.join("docs/models").join(format!("{cited}.md")).exists(), "{}: cites docs/models/{cited}.md", entry.identifier);
+            }
+        }
+    }
+}
+
 #[test]
 fn model_description_reads_back_in_value_reference_order() {
     for entry in MODELS {
