@@ -53,7 +53,11 @@ fn every_model_has_its_documentation_and_cites_only_what_ships() {
                 assert!(!t.contains(internal), "{}: cites {internal}: {t}", entry.identifier);
             }
             for cited in t.split("docs/models/").skip(1).map(|rest| rest.split(".md").next().unwrap_or("")) {
-                assert!(root.join("docs/models").join(format!("{cited}.md")).exists(), "{}: cites docs/models/{cited}.md", entry.identifier);
+                assert!(
+                    root.join("docs/models").join(format!("{cited}.md")).exists(),
+                    "{}: cites docs/models/{cited}.md",
+                    entry.identifier
+                );
             }
         }
     }
