@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 # Its FMUs go to their own folder; dist/ stays as the main build left it.
 # (The library in target/release/ is rebuilt with the feature, as `cargo
 # test` rebuilds it with the test models: dist/ holds its own copies.)
-OUT=target/sixth/dist
+OUT="$PWD/target/sixth/dist"
 
 echo "-- build-fmu with the sixth model (host platform)"
 cargo run --release -q -p build-fmu --features sixth-model -- --host-only --out "$OUT"

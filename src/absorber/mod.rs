@@ -184,3 +184,47 @@ impl Model {
         each!(self, a => a.step_jacobian(unknowns, knowns, bounds, dv, out))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use model_description::Kind;
+
+    use super::MODELS;
+
+    /// The generated `match`es route every value reference to its own
+    /// field: a distinct value written through each Real reads back through
+    /// the same reference after all were written (two rows on one field,
+    /// or a row on the wrong one, would read another's value).
+    #[test]
+    fn every_variable_reads_back_what_was_written_through_it() {
+        for entry in MODELS {
+            let mut model = (entry.create)();
+            let variables = (entry.variables)();
+            let value = |vr: usize| 1000.0 + vr as f64 / 8.0;
+            let mut written = 0;
+            for (vr, v) in variables.iter().enumerate() {
+                match v.kind {
+                    Kind::Real { .. } => assert!(model.set_real(vr as u32, value(vr)), "{}: {}", entry.identifier, v.name),
+                    Kind::Boolean { .. } => assert!(model.set_boolean(vr as u32, vr % 2 == 1), "{}: {}", entry.identifier, v.name),
+                    _ => continue,
+                }
+                written += 1;
+            }
+            for (vr, v) in variables.iter().enumerate() {
+                let at = format!("{}: {} (vr {vr})", entry.identifier, v.name);
+                match v.kind {
+                    // The breakaway speeds are stored as the Stribeck speed √2·v: one rounding.
+                    Kind::Real { .. } => {
+                        let x = model.get_real(vr as u32).unwrap_or_else(|| panic!("{at}: not readable"));
+                        assert!((x - value(vr)).abs() <= 1e-15 * value(vr), "{at}: reads {x}");
+                    }
+                    Kind::Boolean { .. } => assert_eq!(model.get_boolean(vr as u32), Some(vr % 2 == 1), "{at}"),
+                    _ => assert!(model.get_real(vr as u32).is_none() && !model.set_real(vr as u32, 0.0), "{at}: not a Real"),
+                }
+            }
+            assert_eq!(written, variables.len() - 2, "{}: all but steps and model_identifier", entry.identifier);
+            let n = variables.len() as u32;
+            assert!(model.get_real(n).is_none() && !model.set_real(n, 0.0) && model.get_boolean(n).is_none());
+        }
+    }
+}
