@@ -30,7 +30,7 @@ impl ModelEntry {
     /// GUID derived from everything the model description declares, so a
     /// changed interface can never be loaded with a stale description.
     pub fn guid(&self) -> String {
-        guid(self.identifier, (self.variables)())
+        guid(self.identifier, &(self.variables)())
     }
 
     pub fn model_info<'a>(&'a self, guid: &'a str) -> ModelInfo<'a> {

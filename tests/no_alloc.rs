@@ -81,8 +81,8 @@ fn inner_loop_does_not_allocate() {
     };
     for entry in MODELS {
         let variables = (entry.variables)();
-        let inputs = [vr(variables, "v"), vr(variables, "R_load")];
-        let outputs = [vr(variables, "F"), vr(variables, "P_elec")];
+        let inputs = [vr(&variables, "v"), vr(&variables, "R_load")];
+        let outputs = [vr(&variables, "F"), vr(&variables, "P_elec")];
         let (name, guid) = (CString::new("no_alloc").unwrap(), CString::new(entry.guid()).unwrap());
         // SAFETY: name and guid are CStrings and callbacks a local (no
         // logger: the FMU logs nothing), all outliving the instance; c is

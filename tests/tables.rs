@@ -47,7 +47,8 @@ fn every_model_has_its_documentation_and_cites_only_what_ships() {
         let doc = root.join("docs/models").join(format!("{}.md", entry.module));
         let text = std::fs::read_to_string(&doc).unwrap_or_else(|e| panic!("{}: {}: {e}", entry.identifier, doc.display()));
         assert!(text.len() > 5000, "{}: {} is a stub", entry.identifier, doc.display());
-        let texts = (entry.variables)().iter().flat_map(|v| [v.source, v.description]).chain([entry.doc, entry.description]);
+        let variables = (entry.variables)();
+        let texts = variables.iter().flat_map(|v| [v.source, v.description]).chain([entry.doc, entry.description]);
         for t in texts.chain([text.as_str()]) {
             for internal in ["MODELS.md", "TOOLS.md", "shared/"] {
                 assert!(!t.contains(internal), "{}: cites {internal}: {t}", entry.identifier);
@@ -68,12 +69,12 @@ fn model_description_reads_back_in_value_reference_order() {
     for entry in MODELS {
         let guid = entry.guid();
         let vars = (entry.variables)();
-        let xml = model_description::write_xml(&entry.model_info(&guid), vars);
+        let xml = model_description::write_xml(&entry.model_info(&guid), &vars);
         let md: Fmi2ModelDescription = fmi_schema::deserialize(&xml).unwrap_or_else(|e| panic!("{}: {e:?}", entry.identifier));
         assert_eq!(md.guid, guid);
         let parsed = &md.model_variables.variables;
         assert_eq!(parsed.len(), vars.len());
-        for (i, (p, v)) in parsed.iter().zip(vars).enumerate() {
+        for (i, (p, v)) in parsed.iter().zip(&vars).enumerate() {
             assert_eq!((p.name.as_str(), p.value_reference), (v.name, i as u32));
             let is_real = matches!(p.elem, ScalarVariableElement::Real(_));
             assert_eq!(is_real, matches!(v.kind, Kind::Real { .. }), "{}", v.name);
@@ -130,5 +131,5 @@ fn a_guid_changes_when_its_table_changes() {
     for (what, variables) in [("a description", changed_description as fn() -> Vec<Variable>), ("a start value", changed_start)] {
         assert_ne!(guid(base.identifier, &variables()), base.guid(), "changing {what} kept the GUID");
     }
-    assert_eq!(guid(base.identifier, (base.variables)()), base.guid(), "the same table gives the same GUID");
+    assert_eq!(guid(base.identifier, &(base.variables)()), base.guid(), "the same table gives the same GUID");
 }

@@ -87,7 +87,7 @@ mod tests {
     fn readme_variable_tables_match_the_model_tables() {
         let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md")).unwrap();
         for entry in ehsa::registry::MODELS {
-            let table = super::markdown_table(entry, (entry.variables)());
+            let table = super::markdown_table(entry, &(entry.variables)());
             assert!(readme.contains(&table), "README lacks the current table of {}:\n{table}", entry.identifier);
         }
     }

@@ -63,7 +63,7 @@ fn parse(args: &[String]) -> Result<Option<Args>, String> {
             "-h" | "--help" => return Ok(None),
             "--variables-md" => {
                 for entry in registry::MODELS {
-                    println!("{}", docs::markdown_table(entry, (entry.variables)()));
+                    println!("{}", docs::markdown_table(entry, &(entry.variables)()));
                 }
                 std::process::exit(0);
             }

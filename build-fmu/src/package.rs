@@ -88,9 +88,9 @@ pub fn sources_sha256(root: &Path) -> Result<String, String> {
 pub fn write_fmu(entry: &ModelEntry, binaries: &[&Binary], root: &Path, out: &Path) -> Result<(PathBuf, Vec<Packaged>), String> {
     let guid = entry.guid();
     let variables = (entry.variables)();
-    let xml = model_description::write_xml(&entry.model_info(&guid), variables);
+    let xml = model_description::write_xml(&entry.model_info(&guid), &variables);
     let model_doc = std::fs::read(root.join("docs/models").join(format!("{}.md", entry.module))).ok();
-    let html = crate::docs::index_html(entry, variables, model_doc.is_some());
+    let html = crate::docs::index_html(entry, &variables, model_doc.is_some());
     let mut files: Vec<(String, Vec<u8>)> =
         vec![("modelDescription.xml".into(), xml.into_bytes()), ("documentation/index.html".into(), html.into_bytes())];
     if let Some(doc) = model_doc {

@@ -24,8 +24,9 @@ pub struct ModelEntry {
     pub description: &'static str,
     /// HTML fragment describing the physics.
     pub doc: &'static str,
-    /// All variables in value-reference order (built once per type).
-    pub variables: fn() -> &'static [Variable],
+    /// All variables in value-reference order. Built on each call: a
+    /// static table would be lost when a host unloads the library.
+    pub variables: fn() -> Vec<Variable>,
     /// A model at its start values.
     pub create: fn() -> Model,
 }
@@ -77,10 +78,6 @@ macro_rules! absorbers {
 /// The entry of `module::Type`, with its variable table built once.
 macro_rules! entry {
     ($module:ident::$ty:ident) => {{
-        fn variables() -> &'static [::model_description::Variable] {
-            static ROWS: ::std::sync::OnceLock<Vec<::model_description::Variable>> = ::std::sync::OnceLock::new();
-            ROWS.get_or_init($crate::model::Adapter::<$module::$ty>::variables)
-        }
         fn create() -> Model {
             Model::$ty($crate::model::Adapter::default())
         }
@@ -90,7 +87,7 @@ macro_rules! entry {
             module: stringify!($module),
             description: $module::$ty::DESCRIPTION,
             doc: $module::$ty::DOC,
-            variables,
+            variables: $crate::model::Adapter::<$module::$ty>::variables,
             create,
         }
     }};

@@ -33,7 +33,7 @@ pub struct Instance {
     pub logger: Logger,
     pub entry: &'static ModelEntry,
     /// The entry's variables, by value reference.
-    variables: &'static [Variable],
+    variables: Vec<Variable>,
     /// The set rule of each variable, by value reference.
     sets: Vec<RealSet>,
     model: Model,
@@ -75,8 +75,8 @@ impl Instance {
             state: State::Instantiated,
             logger,
             entry,
-            variables,
             sets: variables.iter().map(RealSet::of).collect(),
+            variables,
             model: (entry.create)(),
             clock: Clock::default(),
             strings: Vec::new(),
@@ -84,7 +84,7 @@ impl Instance {
         }
     }
 
-    fn variable(&self, vr: u32) -> Option<&'static Variable> {
+    fn variable(&self, vr: u32) -> Option<&Variable> {
         self.variables.get(vr as usize)
     }
 
