@@ -170,15 +170,8 @@ impl Model {
         each!(self, a => a.output_slopes(vrs, orders, out))
     }
 
-    pub fn step_jacobian(
-        &self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        bounds: &[(f64, f64)],
-        dv: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), String> {
-        each!(self, a => a.step_jacobian(unknowns, knowns, bounds, dv, out))
+    pub fn step_jacobian(&self, unknowns: &[u32], knowns: &[(u32, (f64, f64))], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
+        each!(self, a => a.step_jacobian(unknowns, knowns, dv, out))
     }
 }
 

@@ -382,8 +382,8 @@ impl Instance {
         self.refresh()?;
         unknowns.iter().try_for_each(|&vr| self.real_with(func, vr, Causality::Output))?;
         knowns.iter().try_for_each(|&vr| self.real_with(func, vr, Causality::Input))?;
-        let bounds: Vec<(f64, f64)> = knowns.iter().map(|&vr| self.variables[vr as usize].bounds()).collect();
-        self.model.step_jacobian(unknowns, knowns, &bounds, dv, out).map_err(|e| fail(func, e))?;
+        let knowns: Vec<(u32, (f64, f64))> = knowns.iter().map(|&vr| (vr, self.variables[vr as usize].bounds())).collect();
+        self.model.step_jacobian(unknowns, &knowns, dv, out).map_err(|e| fail(func, e))?;
         Ok(Status::Ok)
     }
 

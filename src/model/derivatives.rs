@@ -115,22 +115,15 @@ impl<A: Absorber> Adapter<A> {
     /// Central differences of the step map, one input at a time (one-sided
     /// second order where the input's range ends), perturbation
     /// [`PERTURB`]·max(|u|, 1). The trial steps start from the same state
-    /// and solver sub-step as the real next step would. `bounds` are the
-    /// declared [min, max] of each known.
-    pub fn step_jacobian(
-        &self,
-        unknowns: &[u32],
-        knowns: &[u32],
-        bounds: &[(f64, f64)],
-        dv: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), String> {
+    /// and solver sub-step as the real next step would. Each known comes
+    /// with its declared [min, max].
+    pub fn step_jacobian(&self, unknowns: &[u32], knowns: &[(u32, (f64, f64))], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
         self.check_ready()?;
         if let Some(bad) = dv.iter().find(|x| !x.is_finite()) {
             return Err(format!("dvKnown {bad} is not finite"));
         }
         out.iter_mut().for_each(|x| *x = 0.0);
-        for ((&vr, &d), &bounds) in knowns.iter().zip(dv).zip(bounds).filter(|((_, &d), _)| d != 0.0) {
+        for (&(vr, bounds), &d) in knowns.iter().zip(dv).filter(|(_, &d)| d != 0.0) {
             let column = self.jacobian_column(vr, bounds, unknowns)?;
             out.iter_mut().zip(column).for_each(|(o, j)| *o += j * d);
         }
