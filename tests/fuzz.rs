@@ -228,6 +228,16 @@ impl Mirror {
         self.model_may_fail()
     }
 
+    /// What the derivative calls, which probe a validly initialised model,
+    /// must return if the model may not be one; None if it is.
+    fn unready(&self) -> Option<Expect> {
+        match self.ready {
+            Some(true) => None,
+            Some(false) => Some(Expect::refused("the model has not been initialised successfully")),
+            None => Some(Expect::maybe("the model's initialisation may have failed")),
+        }
+    }
+
     /// Why a model-dependent computation (a trial or probe step, an
     /// overflow) may fail in this instance, if it may.
     fn model_may_fail(&self) -> Option<&'static str> {
@@ -1178,10 +1188,8 @@ impl Fuzz {
                 let null = ((pu.is_null() || po.is_null()) && !u.is_empty()) || ((pk.is_null() || pd.is_null()) && !k.is_empty());
                 let expect = if null {
                     Expect::refused("NULL array")
-                } else if !init && m.ready == Some(false) {
-                    Expect::refused("the model has not been initialised successfully")
-                } else if !init && m.ready.is_none() {
-                    Expect::maybe("the model's initialisation may have failed")
+                } else if let Some(unready) = m.unready().filter(|_| !init) {
+                    unready
                 } else if !u.iter().all(|vr| vars.outputs.contains(vr)) || !k.iter().all(|vr| vars.inputs.contains(vr)) {
                     Expect::refused("an unknown that is not a Real output or a known that is not a Real input")
                 } else if dv.iter().any(|x| !x.is_finite()) {
@@ -1270,10 +1278,8 @@ impl Fuzz {
                 let vars = &self.vars[model];
                 let expect = if (pv.is_null() || po.is_null() || px.is_null()) && !vrs.is_empty() {
                     Expect::refused("NULL array")
-                } else if m.ready == Some(false) {
-                    Expect::refused("the model has not been initialised successfully")
-                } else if m.ready.is_none() {
-                    Expect::maybe("the model's initialisation may have failed")
+                } else if let Some(unready) = m.unready() {
+                    unready
                 } else if !vrs.iter().zip(&order).all(|(vr, &o)| vars.outputs.contains(vr) && o == 1) {
                     Expect::refused("not a Real output, or an order other than 1")
                 } else if let Some(why) = m.probes_may_fail() {

@@ -99,17 +99,18 @@ fn has_arrow(input: ParseStream) -> bool {
 
 /// `V::real(..)` or `V::boolean(..)` at the root of a builder chain.
 fn kind_of(meta: &Expr) -> syn::Result<Kind> {
-    match meta {
-        Expr::MethodCall(m) => kind_of(&m.receiver),
+    let builder = match meta {
+        Expr::MethodCall(m) => return kind_of(&m.receiver),
+        Expr::Paren(p) => return kind_of(&p.expr),
         Expr::Call(call) => match &*call.func {
-            Expr::Path(p) => match p.path.segments.last().map(|s| s.ident.to_string()).as_deref() {
-                Some("real") => Ok(Kind::Real),
-                Some("boolean") => Ok(Kind::Boolean),
-                _ => Err(syn::Error::new_spanned(meta, "a row is built by V::real(..) or V::boolean(..)")),
-            },
-            _ => Err(syn::Error::new_spanned(meta, "a row is built by V::real(..) or V::boolean(..)")),
+            Expr::Path(p) => p.path.segments.last().map(|s| s.ident.to_string()),
+            _ => None,
         },
-        Expr::Paren(p) => kind_of(&p.expr),
+        _ => None,
+    };
+    match builder.as_deref() {
+        Some("real") => Ok(Kind::Real),
+        Some("boolean") => Ok(Kind::Boolean),
         _ => Err(syn::Error::new_spanned(meta, "a row is built by V::real(..) or V::boolean(..)")),
     }
 }

@@ -158,7 +158,7 @@ impl Model {
         each!(self, a => a.save(out))
     }
 
-    pub fn first_non_finite(&self) -> Option<(u32, f64)> {
+    pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
         each!(self, a => a.first_non_finite())
     }
 

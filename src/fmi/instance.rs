@@ -282,14 +282,9 @@ impl Instance {
 
     /// The strings stay valid until the next fmi2GetString on this instance.
     pub fn get_string(&mut self, vrs: &[u32], values: &mut [fmi2String]) -> FmiResult {
-        let texts: Option<Vec<&str>> = vrs.iter().map(|&vr| self.model.get_string(vr)).collect();
-        let texts = match texts {
-            Some(texts) => texts,
-            None => {
-                let bad = vrs.iter().find(|&&vr| self.model.get_string(vr).is_none()).expect("one is not a String");
-                return Err(self.wrong_type(Func::GetString, *bad, "String"));
-            }
-        };
+        let texts: Result<Vec<&str>, _> =
+            vrs.iter().map(|&vr| self.model.get_string(vr).ok_or_else(|| self.wrong_type(Func::GetString, vr, "String"))).collect();
+        let texts = texts?;
         self.strings = texts.iter().map(|t| CString::new(t.replace('\0', "")).expect("NULs removed")).collect();
         for (s, out) in self.strings.iter().zip(values.iter_mut()) {
             *out = s.as_ptr();

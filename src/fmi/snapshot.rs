@@ -129,7 +129,7 @@ impl Snapshot {
             return Err("instance state out of range".into());
         }
         let model = model.load(rest)?;
-        check_finite(entry, &model)?;
+        check_finite(&model)?;
         Ok(Snapshot::new(entry, state, clock, model))
     }
 }
@@ -149,9 +149,9 @@ pub fn checksum(header: &[u8], payload: &[u8]) -> u32 {
 }
 
 /// A decoded state must not smuggle in non-finite values.
-fn check_finite(entry: &ModelEntry, model: &Model) -> Result<(), String> {
+fn check_finite(model: &Model) -> Result<(), String> {
     match model.first_non_finite() {
-        Some((vr, x)) => Err(format!("variable '{}' would be {x}", (entry.variables)()[vr as usize].name)),
+        Some((name, x)) => Err(format!("variable '{name}' would be {x}")),
         None => Ok(()),
     }
 }

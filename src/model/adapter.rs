@@ -189,10 +189,11 @@ impl<A: Absorber> Adapter<A> {
         *self = Self::default();
     }
 
-    /// The value reference and value of the first Real that is NaN or
-    /// infinite: no such value may reach the host.
-    pub fn first_non_finite(&self) -> Option<(u32, f64)> {
-        (0..Io::COUNT + A::COUNT).filter_map(|vr| self.get_real(vr).map(|x| (vr, x))).find(|(_, x)| !x.is_finite())
+    /// The name and value of the first Real that is NaN or infinite: no
+    /// such value may reach the host.
+    pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
+        let (vr, x) = (0..Io::COUNT + A::COUNT).filter_map(|vr| self.get_real(vr).map(|x| (vr, x))).find(|(_, x)| !x.is_finite())?;
+        Some((Self::variables()[vr as usize].name, x))
     }
 
     /// Whether every Real is finite after a step, by a fast test: only what
@@ -209,10 +210,7 @@ impl<A: Absorber> Adapter<A> {
     #[inline(never)]
     fn non_finite_step(&self) -> Result<(), StepFailure> {
         match self.first_non_finite() {
-            Some((vr, x)) => {
-                let name = Self::variables()[vr as usize].name;
-                Err(StepFailure { done: 0.0, reason: format!("the model produced {name} = {x}") })
-            }
+            Some((name, x)) => Err(StepFailure { done: 0.0, reason: format!("the model produced {name} = {x}") }),
             None => Ok(()),
         }
     }
@@ -225,8 +223,7 @@ impl<A: Absorber> Adapter<A> {
         (self.previous, self.last, self.steps, self.ready) = (None, None, 0, false);
         self.model.initialize(&mut self.io)?;
         self.io.p_mech = self.io.f * self.io.v;
-        if let Some((vr, x)) = self.first_non_finite() {
-            let name = Self::variables()[vr as usize].name;
+        if let Some((name, x)) = self.first_non_finite() {
             return Err(format!("{name} = {x} at initialisation: the parameters are out of the model's range"));
         }
         self.ready = true;
