@@ -5,7 +5,7 @@
 use std::ffi::CStr;
 
 use super::guard::{guarded, guarded_static};
-use super::instance::{Failure, FmiResult, Instance};
+use super::instance::{fail, Failure, FmiResult, Instance};
 use super::logger::{Category, Logger};
 use super::snapshot::Snapshot;
 use super::state::Func;
@@ -299,10 +299,10 @@ pub unsafe extern "C" fn fmi2SetString(
 /// As [`Snapshot::from_ptr`] for a non-null `p`.
 unsafe fn snapshot<'a>(func: Func, p: fmi2FMUstate) -> Result<&'a mut Snapshot, Failure> {
     if p.is_null() {
-        return Err(Failure::error(format!("{}: the FMU state is NULL", func.name())));
+        return Err(fail(func, "the FMU state is NULL".into()));
     }
     // SAFETY: non-null, and a state of this library by this function's contract.
-    unsafe { Snapshot::from_ptr(p) }.map_err(|e| Failure::error(format!("{}: {e}", func.name())))
+    unsafe { Snapshot::from_ptr(p) }.map_err(|e| fail(func, e))
 }
 
 /// Store `new` in `*slot`: reuse the state there if any (the standard lets

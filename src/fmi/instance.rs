@@ -177,11 +177,11 @@ impl Instance {
     #[inline(never)]
     fn get_refused(&self, vr: u32) -> Failure {
         let Some(meta) = self.variable(vr) else {
-            return Failure::error(format!("fmi2GetReal: unknown value reference {vr}"));
+            return fail(Func::GetReal, format!("unknown value reference {vr}"));
         };
         match self.model.get_real(vr) {
-            Some(x) => Failure::error(format!("fmi2GetReal: {} = {x}: the model failed (a step returned fmi2Discard)", meta.name)),
-            None => Failure::error(format!("fmi2GetReal: variable '{}' is not of type Real", meta.name)),
+            Some(x) => fail(Func::GetReal, format!("{} = {x}: the model failed (a step returned fmi2Discard)", meta.name)),
+            None => fail(Func::GetReal, format!("variable '{}' is not of type Real", meta.name)),
         }
     }
 
@@ -196,15 +196,15 @@ impl Instance {
     #[cold]
     fn wrong_type(&self, func: Func, vr: u32, expected: &str) -> Failure {
         match self.variable(vr) {
-            Some(meta) => Failure::error(format!("{}: variable '{}' is not of type {expected}", func.name(), meta.name)),
-            None => Failure::error(format!("{}: unknown value reference {vr}", func.name())),
+            Some(meta) => fail(func, format!("variable '{}' is not of type {expected}", meta.name)),
+            None => fail(func, format!("unknown value reference {vr}")),
         }
     }
 
     /// Which variables may be set now (standard §4.2.4, notes on the table).
     fn check_settable(&self, func: Func, vr: u32) -> Result<(), Failure> {
         let Some(meta) = self.variable(vr) else {
-            return Err(Failure::error(format!("{}: unknown value reference {vr}", func.name())));
+            return Err(fail(func, format!("unknown value reference {vr}")));
         };
         if settable(meta, self.running()) {
             Ok(())
@@ -221,7 +221,7 @@ impl Instance {
     fn not_settable_now(&self, func: Func, meta: &Variable) -> Failure {
         let (name, causality, variability) = (meta.name, meta.causality, meta.variability);
         let state = self.state.name();
-        Failure::error(format!("{}: variable '{name}' ({causality:?}, {variability:?}) cannot be set in state '{state}'", func.name()))
+        fail(func, format!("variable '{name}' ({causality:?}, {variability:?}) cannot be set in state '{state}'"))
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
@@ -243,23 +243,23 @@ impl Instance {
     #[inline(never)]
     fn set_refused(&self, vr: u32, x: f64) -> Failure {
         let Some(meta) = self.variable(vr) else {
-            return Failure::error(format!("fmi2SetReal: unknown value reference {vr}"));
+            return fail(Func::SetReal, format!("unknown value reference {vr}"));
         };
         let name = meta.name;
         if !matches!(meta.kind, Kind::Real { .. }) {
-            return Failure::error(format!("fmi2SetReal: variable '{name}' is not of type Real"));
+            return fail(Func::SetReal, format!("variable '{name}' is not of type Real"));
         }
         if !writable(meta) {
-            return Failure::error(format!("fmi2SetReal: variable '{name}' cannot be set"));
+            return fail(Func::SetReal, format!("variable '{name}' cannot be set"));
         }
         if !settable(meta, self.running()) {
             return self.not_settable_now(Func::SetReal, meta);
         }
         if !x.is_finite() {
-            return Failure::error(format!("fmi2SetReal: {name} = {x} is not a finite number"));
+            return fail(Func::SetReal, format!("{name} = {x} is not a finite number"));
         }
         let (min, max) = meta.bounds();
-        Failure::error(format!("fmi2SetReal: {name} = {x} is outside its declared range [{min}, {max}]"))
+        fail(Func::SetReal, format!("{name} = {x} is outside its declared range [{min}, {max}]"))
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
@@ -300,7 +300,7 @@ impl Instance {
         let meta = self.variable(vr).expect("checked");
         let same_type = matches!((meta.kind, type_name), (Kind::Integer { .. }, "Integer") | (Kind::String { .. }, "String"));
         let why = if same_type { "is read-only" } else { "is not of this type" };
-        Err(Failure::error(format!("{}: variable '{}' {why}", func.name(), meta.name)))
+        Err(fail(func, format!("variable '{}' {why}", meta.name)))
     }
 
     pub fn snapshot(&self) -> Snapshot {
@@ -332,9 +332,8 @@ impl Instance {
         let mut ignored = Vec::new();
         for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
             let func = Func::SetRealInputDerivatives;
-            let used = self
-                .real_with(func, vr, Causality::Input)
-                .and_then(|()| self.model.input_derivative(vr, order, x).map_err(|e| fail(func, e)))?;
+            self.real_with(func, vr, Causality::Input)?;
+            let used = self.model.input_derivative(vr, order, x).map_err(|e| fail(func, e))?;
             if !used {
                 ignored.push(format!("{} (order {order})", self.variable(vr).expect("checked").name));
             }
@@ -355,11 +354,11 @@ impl Instance {
     }
 
     /// Derivatives are defined for Real inputs (the knowns) and Real
-    /// outputs (the unknowns) only.
-    fn real_with(&self, func: Func, vr: u32, causality: Causality) -> Result<(), Failure> {
+    /// outputs (the unknowns) only: the variable, if it is one.
+    fn real_with(&self, func: Func, vr: u32, causality: Causality) -> Result<&Variable, Failure> {
         let role = if causality == Causality::Input { "input" } else { "output" };
         match self.variable(vr) {
-            Some(v) if v.causality == causality && matches!(v.kind, Kind::Real { .. }) => Ok(()),
+            Some(v) if v.causality == causality && matches!(v.kind, Kind::Real { .. }) => Ok(v),
             Some(v) => Err(fail(func, format!("variable '{}' (value reference {vr}) is not a Real {role}", v.name))),
             None => Err(fail(func, format!("unknown value reference {vr}"))),
         }
@@ -367,7 +366,7 @@ impl Instance {
 
     pub fn output_derivatives(&self, vrs: &[u32], orders: &[i32], out: &mut [f64]) -> FmiResult {
         let func = Func::GetRealOutputDerivatives;
-        vrs.iter().try_for_each(|&vr| self.real_with(func, vr, Causality::Output))?;
+        vrs.iter().try_for_each(|&vr| self.real_with(func, vr, Causality::Output).map(drop))?;
         self.model.output_slopes(vrs, orders, out).map_err(|e| fail(func, e))?;
         Ok(Status::Ok)
     }
@@ -375,9 +374,9 @@ impl Instance {
     pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], dv: &[f64], out: &mut [f64]) -> FmiResult {
         let func = Func::GetDirectionalDerivative;
         self.refresh()?;
-        unknowns.iter().try_for_each(|&vr| self.real_with(func, vr, Causality::Output))?;
-        knowns.iter().try_for_each(|&vr| self.real_with(func, vr, Causality::Input))?;
-        let knowns: Vec<(u32, (f64, f64))> = knowns.iter().map(|&vr| (vr, self.variables[vr as usize].bounds())).collect();
+        unknowns.iter().try_for_each(|&vr| self.real_with(func, vr, Causality::Output).map(drop))?;
+        let knowns: Vec<(u32, (f64, f64))> =
+            knowns.iter().map(|&vr| self.real_with(func, vr, Causality::Input).map(|v| (vr, v.bounds()))).collect::<Result<_, _>>()?;
         self.model.step_jacobian(unknowns, &knowns, dv, out).map_err(|e| fail(func, e))?;
         Ok(Status::Ok)
     }
@@ -442,7 +441,7 @@ impl Instance {
     }
 }
 
-/// A refusal of `func` for the reason the model gave.
-fn fail(func: Func, reason: String) -> Failure {
+/// A refusal of `func`, for `reason`.
+pub(super) fn fail(func: Func, reason: String) -> Failure {
     Failure::error(format!("{}: {reason}", func.name()))
 }
