@@ -172,9 +172,11 @@ fn expand(input: &DeriveInput) -> syn::Result<Tokens> {
     let name = &input.ident;
     let trait_ = quote!(crate::model::Variables);
 
-    // The first value reference of each item, as local constants: match
-    // patterns must be constants, and a component's size is its own.
-    let starts: Vec<Ident> = (0..=items.len()).map(|k| format_ident!("START_{}", k)).collect();
+    // The first value reference of each item, as associated constants of
+    // the struct (match patterns must be constants, and a component's size
+    // is its own); the last one is the count.
+    let idents: Vec<Ident> = (0..=items.len()).map(|k| format_ident!("__VR_START_{}", k)).collect();
+    let starts: Vec<Tokens> = idents.iter().map(|id| quote!(Self::#id)).collect();
     let sizes: Vec<Tokens> = items
         .iter()
         .map(|item| match item {
@@ -182,15 +184,13 @@ fn expand(input: &DeriveInput) -> syn::Result<Tokens> {
             Item::Flatten { ty, .. } => quote!(<#ty as #trait_>::COUNT),
         })
         .collect();
-    let mut consts = vec![quote!(
-        const START_0: u32 = 0;
-    )];
+    let first = &idents[0];
+    let mut consts = vec![quote!(const #first: u32 = 0;)];
     for (k, size) in sizes.iter().enumerate() {
-        let (start, next) = (&starts[k], &starts[k + 1]);
+        let (start, next) = (&starts[k], &idents[k + 1]);
         consts.push(quote!(const #next: u32 = #start + #size;));
     }
-    let count = starts.last().expect("START_0 at least");
-    let consts = quote!(#(#[allow(dead_code)] #consts)*);
+    let count = starts.last().expect("the first start at least");
 
     let rows = items.iter().map(|item| match item {
         Item::Row { meta, .. } => quote!(out.push(#meta);),
@@ -229,9 +229,15 @@ fn expand(input: &DeriveInput) -> syn::Result<Tokens> {
     let (get_bool, set_bool) = (arms(Kind::Boolean, true), arms(Kind::Boolean, false));
 
     Ok(quote! {
+        #[doc(hidden)]
+        #[allow(dead_code)]
+        impl #name {
+            #(#consts)*
+        }
+
         impl #trait_ for #name {
             type Spec = #spec;
-            const COUNT: u32 = { #consts #count };
+            const COUNT: u32 = #count;
 
             fn rows(spec: &Self::Spec, out: &mut ::std::vec::Vec<::model_description::Variable>) {
                 let _ = spec;
@@ -240,7 +246,6 @@ fn expand(input: &DeriveInput) -> syn::Result<Tokens> {
 
             #[allow(unreachable_patterns)]
             fn get_real(&self, vr: u32) -> ::core::option::Option<f64> {
-                #consts
                 match vr {
                     #(#get_real)*
                     _ => None,
@@ -249,7 +254,6 @@ fn expand(input: &DeriveInput) -> syn::Result<Tokens> {
 
             #[allow(unreachable_patterns, unreachable_code)]
             fn set_real(&mut self, vr: u32, x: f64) -> bool {
-                #consts
                 match vr {
                     #(#set_real)*
                     _ => return false,
@@ -259,7 +263,6 @@ fn expand(input: &DeriveInput) -> syn::Result<Tokens> {
 
             #[allow(unreachable_patterns)]
             fn get_boolean(&self, vr: u32) -> ::core::option::Option<bool> {
-                #consts
                 match vr {
                     #(#get_bool)*
                     _ => None,
@@ -268,7 +271,6 @@ fn expand(input: &DeriveInput) -> syn::Result<Tokens> {
 
             #[allow(unreachable_patterns, unreachable_code, unused_variables)]
             fn set_boolean(&mut self, vr: u32, x: bool) -> bool {
-                #consts
                 match vr {
                     #(#set_bool)*
                     _ => return false,
