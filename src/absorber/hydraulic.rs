@@ -313,6 +313,9 @@ impl Absorber for Hydraulic {
         io.x = x_start;
         result.map_err(|e| StepFailure { done: e.done, reason: e.cause.to_string() })
     }
+    fn reference(&mut self, rtol: f64) {
+        self.ctrl = Control::reference(rtol);
+    }
 }
 
 #[cfg(test)]

@@ -148,6 +148,11 @@ impl Model {
         each!(self, a => a.do_step(h, notify))
     }
 
+    /// See [`crate::model::Absorber::reference`].
+    pub fn reference(&mut self, rtol: f64) {
+        each!(self, a => crate::model::Absorber::reference(&mut a.model, rtol))
+    }
+
     /// The model's own step alone (the benchmark's compute floor).
     pub fn step_physics(&mut self, v: f64, r_load: f64, h: f64, notify: &mut dyn Notify) -> Result<[f64; 2], StepFailure> {
         each!(self, a => a.step_physics(v, r_load, h, notify))

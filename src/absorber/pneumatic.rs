@@ -461,6 +461,9 @@ impl Absorber for Pneumatic {
         self.set_outputs(io);
         result.map_err(|e| StepFailure { done: e.done, reason: e.cause.to_string() })
     }
+    fn reference(&mut self, rtol: f64) {
+        self.ctrl = Control::reference(rtol);
+    }
 }
 
 #[cfg(test)]

@@ -50,4 +50,10 @@ pub trait Absorber: Variables<Spec = ()> + Default + Clone + Send + serde::Seria
     /// return `io` holds the outputs at the end of the step (the adapter
     /// advances `io.x` and `io.p_mech` itself, after this call).
     fn step(&mut self, h: f64, io: &mut Io, notify: &mut dyn Notify) -> Result<(), StepFailure>;
+
+    /// Integrate from now on with the general stiff integrator at relative
+    /// tolerance `rtol` instead of the model's own step: the reference of
+    /// the integration-error checks (tests, `ehsa-bench`). Call it after
+    /// `initialize`. A model whose step is exact ignores it.
+    fn reference(&mut self, _rtol: f64) {}
 }

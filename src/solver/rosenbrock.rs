@@ -40,11 +40,23 @@ pub struct Control {
     pub h_sub: f64,
     /// Upper bound on sub-steps per call before the step is given up.
     pub max_substeps: u32,
+    /// Factor on every absolute tolerance (1; a reference run tightens it
+    /// with `rtol`, see [`Control::reference`]).
+    pub atol_factor: f64,
+}
+
+impl Control {
+    /// The settings of a reference run at relative tolerance `rtol`: the
+    /// absolute tolerances shrink by the same factor as the relative one.
+    pub fn reference(rtol: f64) -> Control {
+        let default = Control::default();
+        Control { rtol, atol_factor: rtol / default.rtol, ..default }
+    }
 }
 
 impl Default for Control {
     fn default() -> Self {
-        Control { rtol: 1e-6, h_sub: 0.0, max_substeps: 200_000 }
+        Control { rtol: 1e-6, h_sub: 0.0, max_substeps: 200_000, atol_factor: 1.0 }
     }
 }
 
@@ -76,7 +88,7 @@ where
         }
         // Stretch the last sub-step instead of leaving a sliver.
         let h_try = if h >= remaining * 0.999 { remaining } else { h };
-        match ros2_step(sys, y, h_try, atol, ctrl.rtol) {
+        match ros2_step(sys, y, h_try, &(atol * ctrl.atol_factor), ctrl.rtol) {
             Some((y_new, err)) if err <= 1.0 => {
                 *y = y_new;
                 t += h_try;
