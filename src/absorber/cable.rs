@@ -12,15 +12,21 @@
 //! stage, eqs. (5), (12)–(14) (see `m_star`); the printed eq. (24)/(26)
 //! differs from it (`m_star_printed`). The paper's x and F_a are positive
 //! in extension: no sign change.
+//!
+//! With friction off (the default) the drive is linear between diode
+//! switches: for the held velocity its step is exact (`solver::Propagator`,
+//! the matrix exponential of [stretch, v₁, i, v], cached per step size and
+//! load). A step in which the current changes sign between two different
+//! loads, friction on, and the reference runs integrate with ROS2.
 
 use model_description::Variable as V;
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 
 use super::electromagnetic::{Alarm, DiodeLoad, Friction, Limits};
 use crate::model::{Absorber, Io, Notify, StepFailure, Variables};
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
 use crate::physics::transmission::Transmission;
-use crate::solver::{integrate, Control, OdeSystem, SolveError};
+use crate::solver::{integrate, Control, OdeSystem, Propagator, SolveError};
 use crate::validate::{non_negative, positive};
 
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize, Variables)]
@@ -103,12 +109,20 @@ pub struct Cable {
     /// Skate-guide friction (translational) and pulley-shaft friction (rotational), eq. (33).
     #[flatten([0.02, 0.03])]
     pub friction: Friction,
+    /// States: cable stretch x − x₁ [m], core velocity v₁ [m/s], current i [A].
+    pub stretch: f64,
     pub v1: f64,
     pub i: f64,
-    ctrl: Control,
+    ctrl: Control<N, 3>,
+    /// Integrate with ROS2 even where the step is exact (a reference run).
+    reference: bool,
+    /// Exact steps of the last step sizes and loads; rebuilt when missing
+    /// (after a restored state too: they follow from the parameters).
+    #[serde(skip)]
+    exact: Propagators,
 }
 
-/// The ODE over one step: y = [x, x₁, v₁, i, E_elec, E_mech].
+/// The ODE over one step: y = [x − x₁, v₁, i, E_elec, E_mech].
 struct Ode<'a> {
     m: &'a Cable,
     circuit: DiodeLoad<'a>,
@@ -117,12 +131,12 @@ struct Ode<'a> {
     f_skate: f64,
 }
 
-const N: usize = 6;
+const N: usize = 5;
 
 impl Cable {
-    /// Force through the cable F_c [N], eqs. (6)–(7), for piston (x, v) and core (x₁, v₁).
-    fn cable_force(&self, x: f64, x1: f64, v: f64, v1: f64) -> f64 {
-        self.k_c * (x - x1) + self.c_c * (v - v1)
+    /// Force through the cable F_c [N], eqs. (6)–(7), at stretch x − x₁ and velocities v, v₁.
+    fn cable_force(&self, stretch: f64, v: f64, v1: f64) -> f64 {
+        self.k_c * stretch + self.c_c * (v - v1)
     }
 
     /// Core acceleration dv₁/dt [m/s²] under cable force f and current i.
@@ -171,28 +185,101 @@ impl Cable {
         positive(&[("m* (all inertias zero)", self.core_mass())])
     }
 
-    /// Outputs at piston state (x, v) with the stored core state.
+    /// Outputs at piston travel `x` [m] with the stored core state.
     fn write(&mut self, io: &mut Io, x: f64) {
-        let f_cable = self.cable_force(x, self.x1, io.v, self.v1);
+        self.x1 = x - self.stretch;
+        let f_cable = self.cable_force(self.stretch, io.v, self.v1);
         self.t_pg = f_cable * self.r_pg;
         io.f = f_cable + self.friction.force(io.v);
         DiodeLoad::new(&self.gen, io).write(io, self.drive.omega(self.v1), self.i);
     }
 }
 
-impl OdeSystem<N> for Ode<'_> {
+impl OdeSystem<N, 3> for Ode<'_> {
     fn rhs(&self, y: &SVector<f64, N>) -> SVector<f64, N> {
-        let (x, x1, v1, i) = (y[0], y[1], y[2], y[3]);
+        let (stretch, v1, i) = (y[0], y[1], y[2]);
         let m = self.m;
-        let f = m.cable_force(x, x1, self.v, v1);
+        let f = m.cable_force(stretch, self.v, v1);
         let (di, p_elec) = self.circuit.rates(m.drive.omega(v1), i);
         let dv1 = m.core_acceleration(f, v1, i);
-        SVector::<f64, N>::from([self.v, v1, dv1, di, p_elec, (f + self.f_skate) * self.v])
+        SVector::<f64, N>::from([self.v - v1, dv1, di, p_elec, (f + self.f_skate) * self.v])
     }
 }
 
-/// Error scales: 0.1 nm of travel is 0.1 mN of cable force; 0.1 µA; 0.1 µJ.
-const ATOL: SVector<f64, N> = SVector::<f64, N>::new(1e-10, 1e-10, 1e-8, 1e-7, 1e-7, 1e-7);
+/// Error scales: 0.1 nm of stretch is 0.1 mN of cable force; 0.1 µA; 0.1 µJ.
+const ATOL: SVector<f64, N> = SVector::<f64, N>::new(1e-10, 1e-8, 1e-7, 1e-7, 1e-7);
+
+/// The linear drive's state for the exact step: [x − x₁, v₁, i, v].
+type Linear = SVector<f64, 4>;
+
+/// Propagators of the last few (h, R) pairs: a ramped step (input
+/// derivatives) uses two step sizes, the diode circuit two loads.
+#[derive(Clone, Debug, Default)]
+struct Propagators {
+    slots: [Option<((f64, f64), Propagator<4>)>; 4],
+    next: usize,
+}
+
+impl Propagators {
+    fn get(&mut self, h: f64, r: f64, build: impl FnOnce() -> Propagator<4>) -> &Propagator<4> {
+        let k = match self.slots.iter().position(|s| s.as_ref().is_some_and(|(key, _)| *key == (h, r))) {
+            Some(k) => k,
+            None => {
+                let k = self.next;
+                self.next = (k + 1) % self.slots.len();
+                self.slots[k] = Some(((h, r), build()));
+                k
+            }
+        };
+        &self.slots[k].as_ref().expect("filled above").1
+    }
+}
+
+impl Cable {
+    /// System matrix of [x − x₁, v₁, i, v] with friction off and load R [Ω]:
+    /// eqs. (6)–(7) for the stretch, the core equation, the generator loop.
+    fn linear_system(&self, r: f64) -> SMatrix<f64, 4, 4> {
+        let (m, g) = (self.m_star, &self.gen);
+        let ratio = self.drive.ratio;
+        #[rustfmt::skip]
+        let system = SMatrix::<f64, 4, 4>::new(
+            0.0, -1.0, 0.0, 1.0,
+            self.k_c / m, -self.c_c / m, -self.drive.force(g.torque(1.0)) / m, self.c_c / m,
+            0.0, g.emf(ratio) / g.l, -(g.r_i + r) / g.l, 0.0,
+            0.0, 0.0, 0.0, 0.0,
+        );
+        system
+    }
+
+    /// The exact step over `h`, or `false` (nothing changed) if the
+    /// current changes sign into a different load inside it.
+    fn exact_step(&mut self, h: f64, io: &mut Io) -> bool {
+        let circuit = DiodeLoad::new(&self.gen, io);
+        let r = circuit.load(self.i);
+        let system = self.linear_system(r);
+        let span = self.exact.get(h, r, || Propagator::new::<8>(&system, h, 2)).span(&Linear::new(self.stretch, self.v1, self.i, io.v));
+        if circuit.load(span.end[2]) != r {
+            return false;
+        }
+        (self.stretch, self.v1, self.i) = (span.end[0], span.end[1], span.end[2]);
+        io.e_elec += r * span.square_integral;
+        // F·v with F = F_c + F_skate linear in the state: v times ∫F dt.
+        let f_integral = self.k_c * span.integral[0] + self.c_c * (io.v * h - span.integral[1]) + self.friction.force(io.v) * h;
+        io.e_mech += f_integral * io.v;
+        true
+    }
+
+    /// The ROS2 step over `h` (friction on, a diode switch, a reference run).
+    fn integrated_step(&mut self, h: f64, io: &mut Io) -> Result<(), SolveError> {
+        let mut y = SVector::<f64, N>::from([self.stretch, self.v1, self.i, io.e_elec, io.e_mech]);
+        let mut ctrl = self.ctrl;
+        let ode = Ode { m: self, circuit: DiodeLoad::new(&self.gen, io), v: io.v, f_skate: self.friction.force(io.v) };
+        let result = integrate(&ode, &mut y, h, &ATOL, &mut ctrl);
+        self.ctrl = ctrl;
+        (self.stretch, self.v1, self.i, io.e_elec, io.e_mech) = (y[0], y[1], y[2], y[3], y[4]);
+        result
+    }
+}
 
 const MAXON: &str = "Maxon 218010, paper 004 Table 1";
 const CABLE_GEN: GeneratorSpec = GeneratorSpec { sources: [MAXON; 4], ..GeneratorSpec::MAXON_218010 };
@@ -215,26 +302,26 @@ impl Absorber for Cable {
         self.m_star = self.core_mass();
         self.m_star_printed = self.core_mass_printed();
         self.m_max = self.no_slip_torque();
-        (self.x1, self.v1, self.i) = (0.0, 0.0, 0.0);
-        self.ctrl = Control::default();
+        (self.stretch, self.v1, self.i) = (0.0, 0.0, 0.0);
+        (self.ctrl, self.reference, self.exact) = (Control::default(), false, Propagators::default());
         self.write(io, io.x);
         Ok(())
     }
 
     fn step(&mut self, h: f64, io: &mut Io, notify: &mut dyn Notify) -> Result<(), StepFailure> {
-        let mut y = SVector::<f64, N>::from([io.x, self.x1, self.v1, self.i, io.e_elec, io.e_mech]);
-        let mut ctrl = self.ctrl;
-        let ode = Ode { m: self, circuit: DiodeLoad::new(&self.gen, io), v: io.v, f_skate: self.friction.force(io.v) };
-        let result = integrate(&ode, &mut y, h, &ATOL, &mut ctrl);
-        self.ctrl = ctrl;
-        (self.x1, self.v1, self.i, io.e_elec, io.e_mech) = (y[1], y[2], y[3], y[4], y[5]);
-        self.write(io, y[0]);
+        let linear = !(self.friction.on || self.reference);
+        let result = if linear && self.exact_step(h, io) { Ok(()) } else { self.integrated_step(h, io) };
+        self.write(io, io.x + io.v * h);
         self.limits.update(io.omega_gen, self.i, notify);
         let (t, t_max) = (self.t_pg, self.m_max);
         self.slip.update(t.abs() > t_max, notify, || {
             format!("cable torque {:.2} N.m exceeds the no-slip limit M_max = {t_max:.2} N.m (eq. 2): the cable would slip (reported once)", t.abs())
         });
         result.map_err(|e: SolveError| StepFailure { done: e.done, reason: e.cause.to_string() })
+    }
+
+    fn reference(&mut self, rtol: f64) {
+        (self.reference, self.ctrl) = (true, Control::reference(rtol));
     }
 }
 
@@ -259,6 +346,38 @@ mod tests {
         let mut ideal = m.clone();
         (ideal.eta_pt1, ideal.eta_pg, ideal.eta_pt2, ideal.eta_mu) = (1.0, 1.0, 1.0, 1.0);
         assert!((ideal.core_mass() - ideal.core_mass_printed()).abs() < 1e-12);
+    }
+
+    /// F, P_elec and the two energies after each of 2000 road-like 1 ms steps.
+    fn road(fmu: &mut crate::model::Adapter<Cable>) -> Vec<[f64; 4]> {
+        let mut quiet = super::super::electromagnetic::Count(0);
+        (0..2000)
+            .map(|k| {
+                let t = k as f64 * 1e-3;
+                let v = 0.2 * libm::sin(2.0 * std::f64::consts::PI * 3.0 * t) + 0.1 * libm::sin(2.0 * std::f64::consts::PI * 11.0 * t + 1.0);
+                let [f, p] = fmu.step_physics(v, 10.0, 1e-3, &mut quiet).unwrap();
+                [f, p, fmu.io.e_elec, fmu.io.e_mech]
+            })
+            .collect()
+    }
+
+    #[test]
+    fn exact_step_matches_the_tight_integration() {
+        // Without the diode circuit every step is exact; with it the steps
+        // in which the current changes sign take the ROS2 path.
+        for r_neg in [0.0, 4.0] {
+            let mut exact = crate::model::Adapter::<Cable>::default();
+            exact.io.r_load_compression = r_neg;
+            exact.initialize().unwrap();
+            let mut reference = exact.clone();
+            reference.model.reference(1e-10);
+            let (a, b) = (road(&mut exact), road(&mut reference));
+            for j in 0..4 {
+                let peak = b.iter().fold(0.0f64, |p, x| p.max(x[j].abs()));
+                let err = a.iter().zip(&b).fold(0.0f64, |e, (x, y)| e.max((x[j] - y[j]).abs()));
+                assert!(err < 1e-7 * peak, "R_load_compression {r_neg}, column {j}: error {err} of peak {peak}");
+            }
+        }
     }
 
     #[test]

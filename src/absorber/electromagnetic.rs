@@ -27,10 +27,15 @@ impl<'a> DiodeLoad<'a> {
         DiodeLoad { gen, r_pos: io.r_load, r_neg: io.r_load_compression }
     }
 
+    /// External load [Ω] seen by current `i` [A].
+    pub fn load(&self, i: f64) -> f64 {
+        load_for(i, self.r_pos, self.r_neg)
+    }
+
     /// di/dt [A/s] and the load power R·i² [W] at rotor speed ω [rad/s]:
     /// the electrical rows of every model's ODE.
     pub fn rates(&self, omega: f64, i: f64) -> (f64, f64) {
-        let r = load_for(i, self.r_pos, self.r_neg);
+        let r = self.load(i);
         (self.gen.di_dt(omega, i, r), r * i * i)
     }
 
@@ -38,7 +43,7 @@ impl<'a> DiodeLoad<'a> {
     /// energy [J] dissipated in the external load: one exact span, or two
     /// if the current crosses zero and the diode circuit switches the load.
     pub fn exact_span(&self, i0: f64, emf: f64, h: f64) -> (Span, f64) {
-        let load = |i: f64| load_for(i, self.r_pos, self.r_neg);
+        let load = |i: f64| self.load(i);
         // At i = 0 the current leaves in the direction of the EMF.
         let first_load = load(if i0 != 0.0 { i0 } else { emf });
         let (r_i, l) = (self.gen.r_i, self.gen.l);
@@ -56,7 +61,7 @@ impl<'a> DiodeLoad<'a> {
 
     /// Write I_gen, U_gen = R·i, P_elec = R·i² and omega_gen.
     pub fn write(&self, io: &mut Io, omega: f64, i: f64) {
-        let r = load_for(i, self.r_pos, self.r_neg);
+        let r = self.load(i);
         io.i_gen = i;
         io.u_gen = r * i;
         io.p_elec = r * i * i;

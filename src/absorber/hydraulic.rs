@@ -124,7 +124,7 @@ pub struct Hydraulic {
     pub i: f64,
     /// Physical limits already reported (once per run each).
     reported: Reported,
-    ctrl: Control,
+    ctrl: Control<6, 4>,
 }
 
 #[derive(Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
@@ -206,7 +206,7 @@ impl Hydraulic {
     }
 }
 
-impl OdeSystem<6> for HydraulicOde<'_> {
+impl OdeSystem<6, 4> for HydraulicOde<'_> {
     fn rhs(&self, y: &SVector<f64, 6>) -> SVector<f64, 6> {
         let m = self.m;
         let (x, p_lin, omega, i) = (y[0], y[1], y[2], y[3]);

@@ -11,7 +11,7 @@
 //! generator current i, piston travel x, and the energy integrals.
 
 use model_description::Variable as V;
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SVector;
 use std::f64::consts::PI;
 
 use crate::model::{Absorber, Io, Notify, StepFailure, Variables};
@@ -167,7 +167,7 @@ pub struct Pneumatic {
     /// State vector at the end of the last step.
     y: [f64; N],
     end_stop_logged: bool,
-    ctrl: Control,
+    ctrl: Control<N, DYNAMIC>,
 }
 
 /// Everything the model reports besides the states.
@@ -330,29 +330,19 @@ impl PneumaticOde<'_> {
 /// is far below a pascal or a millimetre).
 const FD_SCALE: [f64; DYNAMIC] = [1e3, 1e3, 1e3, 1.0, 1e-2, 1e-3];
 
-impl OdeSystem<N> for PneumaticOde<'_> {
+impl OdeSystem<N, DYNAMIC> for PneumaticOde<'_> {
     fn rhs(&self, y: &SVector<f64, N>) -> SVector<f64, N> {
         self.derivatives(&self.circuit(y))
     }
 
-    /// Forward differences over the dynamic states only: the energy and
-    /// mass integrals do not feed back, their columns are zero.
-    fn jacobian(&self, y: &SVector<f64, N>, f0: &SVector<f64, N>) -> SMatrix<f64, N, N> {
-        let mut jac = SMatrix::<f64, N, N>::zeros();
-        let mut yp = *y;
-        for j in 0..DYNAMIC {
-            let delta = 1e-7 * y[j].abs().max(FD_SCALE[j]);
-            yp[j] = y[j] + delta;
-            jac.set_column(j, &((self.rhs(&yp) - f0) / delta));
-            yp[j] = y[j];
-        }
-        jac
+    fn fd_scale(&self, j: usize) -> f64 {
+        FD_SCALE[j]
     }
 }
 
 /// Absolute tolerances: pressures to 1 Pa, speed, current, travel, energy, mass.
 const ATOL: SVector<f64, N> = SVector::<f64, N>::from_array_storage(nalgebra::ArrayStorage([[
-    1.0, 1.0, 1.0, 1e-4, 1e-5, 1e-9, 1e-5, 1e-5, 1e-5, 1e-10,
+    0.1, 0.1, 0.1, 1e-4, 1e-5, 1e-9, 1e-5, 1e-5, 1e-5, 1e-10,
 ]]));
 
 impl Pneumatic {

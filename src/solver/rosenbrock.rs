@@ -1,39 +1,50 @@
-//! ROS2: the two-stage, second-order, L-stable Rosenbrock method of Verwer,
-//! Spee, Blom & Hundsdorfer (SIAM J. Sci. Comput. 20, 1999), with the
-//! linearly implicit Euler solution embedded for the error estimate.
+//! The stiff integrator: ROS34PW2, a four-stage, third-order, L-stable
+//! Rosenbrock-W method with an embedded second-order solution for the error
+//! estimate and adaptive sub-steps.
 //!
 //! Linearly implicit: one LU of `I − γhJ` per sub-step and no Newton
-//! iteration, so the cost per sub-step is fixed and small. All matrices are
-//! stack-allocated (`nalgebra` static sizes): no heap use in the step path.
+//! iteration, so the cost per sub-step is fixed and small. As a W-method it
+//! keeps its order with a Jacobian from an earlier sub-step, so J is
+//! evaluated only at the start of a call and after a rejected sub-step.
+//! All matrices are stack-allocated (`nalgebra` static sizes): no heap use
+//! in the step path.
 
 use nalgebra::{Const, DimMin, SMatrix, SVector};
 
-/// γ = 1 + 1/√2 makes ROS2 L-stable.
-const GAMMA: f64 = 1.0 + std::f64::consts::FRAC_1_SQRT_2;
-
 /// An autonomous ODE `y' = f(y)` with `N` states (inputs are held constant
 /// over a communication step; a model that needs time adds it as a state).
-pub trait OdeSystem<const N: usize> {
+/// The first `D` states are the dynamic ones; the other `N − D` are
+/// integrals of them (energies, masses) that `f` never reads, so they need
+/// no Jacobian column and stay out of the linear solve.
+pub trait OdeSystem<const N: usize, const D: usize> {
     fn rhs(&self, y: &SVector<f64, N>) -> SVector<f64, N>;
 
-    /// Jacobian ∂f/∂y. The default uses forward differences; models with a
-    /// cheap exact Jacobian override it.
-    fn jacobian(&self, y: &SVector<f64, N>, f0: &SVector<f64, N>) -> SMatrix<f64, N, N> {
-        let mut jac = SMatrix::<f64, N, N>::zeros();
-        let mut yp = *y;
-        for j in 0..N {
-            let delta = 1e-7 * y[j].abs().max(1e-5);
-            yp[j] = y[j] + delta;
-            jac.set_column(j, &((self.rhs(&yp) - f0) / delta));
-            yp[j] = y[j];
-        }
-        jac
+    /// Scale of dynamic state `j` below which its finite-difference step
+    /// stops shrinking (the step is 1e-7·max(|y_j|, scale)).
+    fn fd_scale(&self, _j: usize) -> f64 {
+        1e-5
     }
 }
 
-/// Error-control settings and the sub-step carried from one call to the next.
+/// Forward-difference Jacobian ∂f/∂u over the dynamic states u: N rows, D
+/// columns (the integrals' rows are needed, their columns are zero).
+fn jacobian<S: OdeSystem<N, D>, const N: usize, const D: usize>(sys: &S, y: &SVector<f64, N>, f0: &SVector<f64, N>) -> SMatrix<f64, N, D> {
+    let mut jac = SMatrix::<f64, N, D>::zeros();
+    let mut yp = *y;
+    for j in 0..D {
+        let delta = 1e-7 * y[j].abs().max(sys.fd_scale(j));
+        yp[j] = y[j] + delta;
+        jac.set_column(j, &((sys.rhs(&yp) - f0) / delta));
+        yp[j] = y[j];
+    }
+    jac
+}
+
+/// What the integrator carries from one call to the next: its settings,
+/// the last sub-step size and the Jacobian it last evaluated (part of the
+/// model's state, so a restored state steps to the same bits).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Control {
+pub struct Control<const N: usize, const D: usize> {
     /// Relative tolerance.
     pub rtol: f64,
     /// Sub-step [s] that last passed the error test (0: none yet).
@@ -43,20 +54,27 @@ pub struct Control {
     /// Factor on every absolute tolerance (1; a reference run tightens it
     /// with `rtol`, see [`Control::reference`]).
     pub atol_factor: f64,
+    /// ∂f/∂u at an earlier point, if `jac_valid`.
+    jac: SMatrix<f64, N, D>,
+    jac_valid: bool,
+    /// (I − γ·h·J_uu)⁻¹ for that J and the sub-step `w_h` (0: none).
+    w_inv: SMatrix<f64, D, D>,
+    w_h: f64,
 }
 
-impl Control {
+impl<const N: usize, const D: usize> Control<N, D> {
     /// The settings of a reference run at relative tolerance `rtol`: the
     /// absolute tolerances shrink by the same factor as the relative one.
-    pub fn reference(rtol: f64) -> Control {
-        let default = Control::default();
-        Control { rtol, atol_factor: rtol / default.rtol, ..default }
+    pub fn reference(rtol: f64) -> Self {
+        let default = Self::default();
+        Control { rtol, atol_factor: rtol / default.rtol, max_substeps: 100_000_000, ..default }
     }
 }
 
-impl Default for Control {
+impl<const N: usize, const D: usize> Default for Control<N, D> {
     fn default() -> Self {
-        Control { rtol: 1e-6, h_sub: 0.0, max_substeps: 200_000, atol_factor: 1.0 }
+        let (jac, w_inv) = (SMatrix::zeros(), SMatrix::zeros());
+        Control { rtol: 1e-6, h_sub: 0.0, max_substeps: 200_000, atol_factor: 1.0, jac, jac_valid: false, w_inv, w_h: 0.0 }
     }
 }
 
@@ -67,75 +85,163 @@ pub struct SolveError {
     pub cause: &'static str,
 }
 
+/// The point a sub-step starts from: f(y) and a Jacobian, evaluated there
+/// or at an earlier point (the method keeps its order with any matrix),
+/// with the stage matrix's inverse for the last sub-step size.
+struct Linearisation<const N: usize, const D: usize> {
+    f0: SVector<f64, N>,
+    jac: SMatrix<f64, N, D>,
+    /// The Jacobian was evaluated at the current y.
+    fresh: bool,
+    w_inv: SMatrix<f64, D, D>,
+    /// Sub-step `w_inv` belongs to (0: none, as after a new Jacobian).
+    w_h: f64,
+}
+
+impl<const N: usize, const D: usize> Linearisation<N, D> {
+    fn new_jacobian(&mut self, jac: SMatrix<f64, N, D>) {
+        (self.jac, self.fresh, self.w_h) = (jac, true, 0.0);
+    }
+
+    /// (I − γhJ_uu)⁻¹, kept while h and J stay (a whole communication step
+    /// in one sub-step, call after call), or `None` if singular.
+    fn stage_inverse(&mut self, h: f64) -> Option<SMatrix<f64, D, D>>
+    where
+        Const<D>: DimMin<Const<D>, Output = Const<D>>,
+    {
+        if self.w_h != h {
+            self.w_inv = (SMatrix::<f64, D, D>::identity() - self.jac.fixed_rows::<D>(0) * (GAMMA * h)).try_inverse()?;
+            self.w_h = h;
+        }
+        Some(self.w_inv)
+    }
+}
+
 /// Integrate `y` over `span` [s]. `atol` gives each state's absolute
 /// tolerance (its scale). On error `y` holds the last accepted state.
-pub fn integrate<S: OdeSystem<N>, const N: usize>(
+///
+/// The Jacobian is kept from sub-step to sub-step and from call to call
+/// (inputs change between calls: the W-method needs no exact one); a
+/// rejected sub-step with a kept one evaluates it anew at the same point
+/// before the step size shrinks.
+pub fn integrate<S: OdeSystem<N, D>, const N: usize, const D: usize>(
     sys: &S,
     y: &mut SVector<f64, N>,
     span: f64,
     atol: &SVector<f64, N>,
-    ctrl: &mut Control,
+    ctrl: &mut Control<N, D>,
 ) -> Result<(), SolveError>
 where
-    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+    Const<D>: DimMin<Const<D>, Output = Const<D>>,
 {
+    const { assert!(D <= N) };
+    let atol = atol * ctrl.atol_factor;
+    let f0 = sys.rhs(y);
+    let mut at = Linearisation { f0, jac: ctrl.jac, fresh: false, w_inv: ctrl.w_inv, w_h: ctrl.w_h };
+    if !ctrl.jac_valid {
+        at.new_jacobian(jacobian(sys, y, &f0));
+    }
     let mut t = 0.0;
     let mut h = if ctrl.h_sub > 0.0 { ctrl.h_sub.min(span) } else { span };
-    for _ in 0..ctrl.max_substeps {
-        let remaining = span - t;
-        if remaining <= span * 1e-12 {
-            return Ok(());
-        }
-        // Stretch the last sub-step instead of leaving a sliver.
-        let h_try = if h >= remaining * 0.999 { remaining } else { h };
-        match ros2_step(sys, y, h_try, &(atol * ctrl.atol_factor), ctrl.rtol) {
-            Some((y_new, err)) if err <= 1.0 => {
-                *y = y_new;
-                t += h_try;
-                if h_try < remaining {
-                    ctrl.h_sub = h_try;
+    let result = (|| {
+        for _ in 0..ctrl.max_substeps {
+            let remaining = span - t;
+            // Stretch the last sub-step instead of leaving a sliver.
+            let h_try = if h >= remaining * 0.999 { remaining } else { h };
+            match ros_step(sys, y, &mut at, h_try, &atol, ctrl.rtol) {
+                Some((y_new, err)) if err <= 1.0 => {
+                    *y = y_new;
+                    t += h_try;
+                    h = h_try * growth(err);
+                    // The next call starts with the size this step proposes.
+                    ctrl.h_sub = h;
+                    if span - t <= span * 1e-12 {
+                        return Ok(());
+                    }
+                    (at.f0, at.fresh) = (sys.rhs(y), false);
+                    continue;
                 }
-                h = h_try * growth(err);
+                Some((_, err)) if !at.fresh => h = h_try * growth(err).clamp(0.2, 1.0),
+                Some((_, err)) => h = h_try * growth(err).min(0.9),
+                None => h = h_try * 0.25,
             }
-            Some((_, err)) => h = h_try * growth(err).min(0.9),
-            None => h = h_try * 0.25,
+            if !at.fresh {
+                at.new_jacobian(jacobian(sys, y, &at.f0));
+            }
+            if h < span * 1e-12 || h < 1e-15 {
+                return Err(SolveError { done: t, cause: "sub-step size underflow" });
+            }
         }
-        if h < span * 1e-12 || h < 1e-15 {
-            return Err(SolveError { done: t, cause: "sub-step size underflow" });
-        }
-    }
-    Err(SolveError { done: t, cause: "too many sub-steps" })
+        Err(SolveError { done: t, cause: "too many sub-steps" })
+    })();
+    (ctrl.jac, ctrl.jac_valid, ctrl.w_inv, ctrl.w_h) = (at.jac, true, at.w_inv, at.w_h);
+    result
 }
 
-/// Step-size factor from the scaled error (order 2: exponent 1/2).
+/// Step-size factor from the scaled error (embedded order 2: local error
+/// O(h³), exponent 1/3).
 fn growth(err: f64) -> f64 {
     if err <= 1e-10 {
         5.0
     } else {
-        (0.9 / err.sqrt()).clamp(0.2, 5.0)
+        (0.9 / libm::cbrt(err)).clamp(0.2, 5.0)
     }
 }
 
-/// One ROS2 step: the new state and its scaled error norm (max norm), or
-/// `None` if the step produced a non-finite value or a singular matrix.
-fn ros2_step<S: OdeSystem<N>, const N: usize>(
+/// ROS34PW2 (Rang & Angermann, BIT Numer. Math. 45, 2005, Table 4.4): four
+/// stages, order 3 with an embedded order-2 solution, L-stable, stiffly
+/// accurate, and a W-method: it keeps its order with any matrix in place of
+/// the Jacobian. Stage i solves
+/// (I − γhJ)·k_i = h·f(y + Σ_j α_ij·k_j) + hJ·Σ_j γ_ij·k_j, and
+/// y₁ = y + Σ b_i·k_i; the embedded solution uses b̂.
+const GAMMA: f64 = 4.358_665_215_084_590e-1;
+const ALPHA: [[f64; 3]; 4] =
+    [[0.0, 0.0, 0.0], [8.717_330_430_169_180e-1, 0.0, 0.0], [8.445_706_001_536_942e-1, -1.129_906_423_648_419e-1, 0.0], [0.0, 0.0, 1.0]];
+const GAMMA_OFF: [[f64; 3]; 4] = [
+    [0.0, 0.0, 0.0],
+    [-8.717_330_430_169_180e-1, 0.0, 0.0],
+    [-9.033_805_701_304_408e-1, 5.418_067_238_809_533e-2, 0.0],
+    [2.421_238_070_609_535e-1, -1.223_250_583_904_515, 5.452_602_553_351_021e-1],
+];
+const B: [f64; 4] = [2.421_238_070_609_535e-1, -1.223_250_583_904_515, 1.545_260_255_335_102, 4.358_665_215_084_590e-1];
+const B_HAT: [f64; 4] = [3.781_090_314_581_937e-1, -9.604_229_221_242_318e-2, 0.5, 2.179_332_607_542_295e-1];
+
+/// One ROS34PW2 step from `at`: the new state and its scaled error norm
+/// (max norm), or `None` if the step produced a non-finite value or a
+/// singular matrix. With J = [[J_uu, 0], [J_qu, 0]] the solve of
+/// (I − γhJ)·k = r is k_u = (I − γhJ_uu)⁻¹·r_u, k_q = r_q + γh·J_qu·k_u.
+fn ros_step<S: OdeSystem<N, D>, const N: usize, const D: usize>(
     sys: &S,
     y: &SVector<f64, N>,
+    at: &mut Linearisation<N, D>,
     h: f64,
     atol: &SVector<f64, N>,
     rtol: f64,
 ) -> Option<(SVector<f64, N>, f64)>
 where
-    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+    Const<D>: DimMin<Const<D>, Output = Const<D>>,
 {
-    let f0 = sys.rhs(y);
-    let jac = sys.jacobian(y, &f0);
-    let lu = (SMatrix::<f64, N, N>::identity() - jac * (GAMMA * h)).lu();
-    let k1 = lu.solve(&f0)?;
-    let k2 = lu.solve(&(sys.rhs(&(y + k1 * h)) - k1 * 2.0))?;
-    let y_new = y + k1 * (1.5 * h) + k2 * (0.5 * h);
-    // ROS2 minus the embedded linearly implicit Euler solution y + h·k1.
-    let err_vec = (k1 + k2) * (0.5 * h);
+    let gh = GAMMA * h;
+    let w_inv = at.stage_inverse(h)?;
+    let dynamic = |v: &SVector<f64, N>| v.fixed_rows::<D>(0).into_owned();
+    let mut k = [SVector::<f64, N>::zeros(); 4];
+    for i in 0..4 {
+        let (mut stage, mut coupled) = (*y, SVector::<f64, N>::zeros());
+        for j in 0..i {
+            stage += k[j] * ALPHA[i][j];
+            coupled += k[j] * GAMMA_OFF[i][j];
+        }
+        let f = if i == 0 { at.f0 } else { sys.rhs(&stage) };
+        let r = (f + at.jac * dynamic(&coupled)) * h;
+        let k_u = w_inv * dynamic(&r);
+        k[i] = r + at.jac * (k_u * gh);
+        k[i].fixed_rows_mut::<D>(0).copy_from(&k_u);
+    }
+    let (mut y_new, mut err_vec) = (*y, SVector::<f64, N>::zeros());
+    for i in 0..4 {
+        y_new += k[i] * B[i];
+        err_vec += k[i] * (B[i] - B_HAT[i]);
+    }
     let mut err: f64 = 0.0;
     for i in 0..N {
         if !y_new[i].is_finite() {
@@ -152,7 +258,7 @@ mod tests {
     use super::*;
 
     struct Decay(f64);
-    impl OdeSystem<1> for Decay {
+    impl OdeSystem<1, 1> for Decay {
         fn rhs(&self, y: &SVector<f64, 1>) -> SVector<f64, 1> {
             SVector::<f64, 1>::new(-self.0 * y[0])
         }
@@ -161,16 +267,49 @@ mod tests {
     #[test]
     fn matches_exponential_decay() {
         let mut y = SVector::<f64, 1>::new(1.0);
-        let mut c = Control::default();
+        let mut c = Control::<1, 1>::default();
         integrate(&Decay(3.0), &mut y, 1.0, &SVector::<f64, 1>::new(1e-9), &mut c).unwrap();
         assert!((y[0] - libm::exp(-3.0)).abs() < 1e-6, "{}", y[0]);
+    }
+
+    /// y' = [−y₀·y₁, y₀² − y₁] from (1, 0.5): a nonlinear, non-stiff test.
+    struct Coupled;
+    impl OdeSystem<2, 2> for Coupled {
+        fn rhs(&self, y: &SVector<f64, 2>) -> SVector<f64, 2> {
+            SVector::<f64, 2>::new(-y[0] * y[1], y[0] * y[0] - y[1])
+        }
+    }
+
+    /// Local error of one step of size h with matrix `jac` in place of J,
+    /// against the same problem integrated at rtol 1e-13.
+    fn local_error(h: f64, jac: SMatrix<f64, 2, 2>) -> f64 {
+        let y = SVector::<f64, 2>::new(1.0, 0.5);
+        let mut at = Linearisation { f0: Coupled.rhs(&y), jac, fresh: true, w_inv: SMatrix::zeros(), w_h: 0.0 };
+        let atol = SVector::<f64, 2>::repeat(1.0);
+        let (one, _) = ros_step(&Coupled, &y, &mut at, h, &atol, 0.0).unwrap();
+        let mut exact = y;
+        let mut c = Control::<2, 2> { rtol: 1e-13, atol_factor: 1e-13, max_substeps: 10_000_000, ..Control::default() };
+        integrate(&Coupled, &mut exact, h, &atol, &mut c).unwrap();
+        (one - exact).norm()
+    }
+
+    #[test]
+    fn third_order_with_any_matrix_for_the_jacobian() {
+        // Local error O(h⁴): halving h divides it by 16, with the exact
+        // Jacobian and with a wrong one (the W-method property).
+        let y = SVector::<f64, 2>::new(1.0, 0.5);
+        let exact = SMatrix::<f64, 2, 2>::new(-y[1], -y[0], 2.0 * y[0], -1.0);
+        for jac in [exact, SMatrix::zeros(), exact * 3.0] {
+            let ratio = local_error(0.02, jac) / local_error(0.01, jac);
+            assert!((ratio / 16.0 - 1.0).abs() < 0.1, "ratio {ratio} with J = {jac}");
+        }
     }
 
     #[test]
     fn stable_when_very_stiff() {
         // h·λ = 1e6: an explicit scheme would explode; L-stability damps it.
         let mut y = SVector::<f64, 1>::new(1.0);
-        let mut c = Control::default();
+        let mut c = Control::<1, 1>::default();
         integrate(&Decay(1e9), &mut y, 1e-3, &SVector::<f64, 1>::new(1e-9), &mut c).unwrap();
         assert!(y[0].abs() < 1e-9);
     }
