@@ -3,9 +3,10 @@
 # command: it takes a few minutes and its timings depend on the machine):
 #   bash scripts/bench.sh
 # builds the FMUs and the PythonFMU peer, times the inner loop with the
-# ehsa-bench host (bench/results.json), counts instructions under callgrind
-# (bench/instructions.json), times both through fmpy (bench/fmpy_results.json)
-# and prints the README tables.
+# ehsa-bench host and splits the force error into integration and
+# co-simulation parts (bench/results.json), counts instructions under
+# callgrind for the sine and the road input (bench/instructions.json), times
+# both through fmpy (bench/fmpy_results.json) and prints the README tables.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=${PYTHON:-.venv/bin/python}

@@ -5,15 +5,18 @@
 # floor` (every model with a compute floor) under callgrind, counting only
 # inside `measured_steps` (--toggle-collect; the 100 warm-up steps, loading
 # and initialisation are outside it), divides by N and writes
-# bench/instructions.json. Sine input; h = 0.1, 1, 10 ms.
-# KEEP=1 keeps each profile as bench/callgrind.<kind>.<id>.<h>.out (git-ignored)
-# for `callgrind_annotate --inclusive=yes FILE`: where the instructions go.
+# bench/instructions.json: one row per kind (fmu, floor), model, input (sine,
+# iso8608: the ISO 8608 class C road of bench/src/signal.rs) and h = 0.1, 1,
+# 10 ms, each with its "input". The PythonFMU peer runs N_PEER steps.
+# KEEP=1 keeps each profile as bench/callgrind.<kind>.<id>.<input>.<h>.out
+# (git-ignored) for `callgrind_annotate --inclusive=yes FILE`: where the
+# instructions go.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 N=${1:-2000}
 N_PEER=${N_PEER:-200}   # the PythonFMU peer is ~1000x slower under valgrind
 cargo build --release -q -p ehsa-bench
-BIN=target/release/ehsa-bench
+BIN=${CARGO_TARGET_DIR:-target}/release/ehsa-bench
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 
@@ -26,24 +29,27 @@ count() {  # count NAME N ARGS...: instructions per step of one run
   if [ "${KEEP:-0}" = 1 ]; then cp "$file" "bench/callgrind.$name.out"; fi
 }
 
+INPUTS=(sine iso8608)
 rows=()
 while read -r kind what; do
-  for h in 1e-4 1e-3 1e-2; do
-    if [ "$kind" = fmu ]; then
-      id=$(basename "$what" .fmu)
-      n=$N; case "$what" in */peer/*) n=$N_PEER;; esac
-      ir=$(count "fmu.$id.$h" "$n" steps --fmu "$what" --h "$h")
-    else
-      id="$what"; n=$N
-      ir=$(count "floor.$id.$h" "$n" floor --model "$what" --h "$h")
-    fi
-    printf '%-6s %-22s h = %-5s %12s instructions/step\n' "$kind" "$id" "$h" "$ir"
-    rows+=("{\"kind\": \"$kind\", \"identifier\": \"$id\", \"h\": $h, \"steps\": $n, \"instructions_per_step\": $ir}")
+  for input in "${INPUTS[@]}"; do
+    for h in 1e-4 1e-3 1e-2; do
+      if [ "$kind" = fmu ]; then
+        id=$(basename "$what" .fmu)
+        n=$N; case "$what" in */peer/*) n=$N_PEER;; esac
+        ir=$(count "fmu.$id.$input.$h" "$n" steps --fmu "$what" --h "$h" --input "$input")
+      else
+        id="$what"; n=$N
+        ir=$(count "floor.$id.$input.$h" "$n" floor --model "$what" --h "$h" --input "$input")
+      fi
+      printf '%-6s %-22s %-8s h = %-5s %12s instructions/step\n' "$kind" "$id" "$input" "$h" "$ir"
+      rows+=("{\"kind\": \"$kind\", \"identifier\": \"$id\", \"input\": \"$input\", \"h\": $h, \"steps\": $n, \"instructions_per_step\": $ir}")
+    done
   done
 done < <("$BIN" list)
 
 {
-  echo "{\"tool\": \"$(valgrind --version)\", \"input\": \"sine\", \"rows\": ["
+  echo "{\"tool\": \"$(valgrind --version)\", \"inputs\": [\"sine\", \"iso8608\"], \"rows\": ["
   (IFS=$'\n'; echo "${rows[*]}" | sed '$!s/$/,/')
   echo "]}"
 } > bench/instructions.json

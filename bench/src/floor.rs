@@ -17,9 +17,26 @@ use crate::Stepper;
 /// The floor of the model with FMI identifier `identifier`, initialised
 /// at its start values, or `None` for a type the registry does not list.
 pub fn for_model(identifier: &str) -> Option<Result<Box<dyn Stepper>, String>> {
+    make(identifier, None)
+}
+
+/// The same, switched to reference mode after `initialize`
+/// ([`Model::reference`]: the general stiff integrator at relative
+/// tolerance `rtol`; a model whose step is exact ignores it). The
+/// accuracy table's reference of the integration error.
+pub fn reference_model(identifier: &str, rtol: f64) -> Option<Result<Box<dyn Stepper>, String>> {
+    make(identifier, Some(rtol))
+}
+
+fn make(identifier: &str, rtol: Option<f64>) -> Option<Result<Box<dyn Stepper>, String>> {
     let entry = registry::by_identifier(identifier)?;
     let mut model = (entry.create)();
-    Some(model.initialize().map(|()| Box::new(Floor { model, identifier: entry.identifier }) as Box<dyn Stepper>))
+    Some(model.initialize().map(|()| {
+        if let Some(rtol) = rtol {
+            model.reference(rtol);
+        }
+        Box::new(Floor { model, identifier: entry.identifier }) as Box<dyn Stepper>
+    }))
 }
 
 struct Quiet;

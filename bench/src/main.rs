@@ -1,7 +1,8 @@
 //! `cargo run --release -p ehsa-bench [-- OPTIONS]`: the per-step cost of
 //! every FMU in dist/ (and the PythonFMU peer in dist/peer/) driven like a
 //! host drives it, the compute floor of every model, and the force error vs
-//! the communication step. Writes bench/results.json. See bench/README.md.
+//! the communication step (integration and co-simulation errors apart).
+//! Writes bench/results.json. See bench/README.md.
 // Host-side code: std's math is fine here (clippy.toml's rule is for the FMU
 // code in src/, which must give the same bits on every platform).
 #![allow(clippy::disallowed_methods)]
@@ -37,12 +38,14 @@ const HELP: &str = "\
 ehsa-bench: cost per step of the EHSA FMUs as a host sees it
 
 USAGE:
-    cargo run --release -p ehsa-bench [-- [--dist DIR] [--seconds T] [--runs N] [--out FILE]]
+    cargo run --release -p ehsa-bench [-- [--dist DIR] [--seconds T] [--runs N] [--accuracy-seconds A] [--out FILE]]
         time SetReal(v, R_load) + DoStep(h) + GetReal(F, P_elec) for every .fmu in DIR
         (default dist/) and DIR/peer/, h = 0.1, 1, 10 ms, sine and ISO 8608 inputs, T
         simulated seconds per run (default 2, at least 2000 steps), median of N runs
-        (default 5); the compute floor of every model; force error vs h.
-        Writes FILE (default bench/results.json).
+        (default 5); the compute floor of every model; force error vs h over A
+        simulated seconds (default 1): integration error (vs reference mode, same h),
+        co-simulation error (reference mode vs reference mode at 1 us), FMU vs itself
+        at 1 us. Writes FILE (default bench/results.json).
     ehsa-bench steps --fmu PATH --h H --n N [--input sine|iso8608]
     ehsa-bench floor --model ID --h H --n N [--input sine|iso8608]
         N steps of the inner loop (FMU) or of the model's own step (floor) inside

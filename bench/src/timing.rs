@@ -96,6 +96,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         "seconds_per_run": plan.seconds,
         "fmus": fmu_rows,
         "floors": floor_rows,
+        "accuracy_reference": {"rtol": accuracy::RTOL_REF, "h_fine_s": accuracy::H_FINE, "settle_s": accuracy::SETTLE},
         "accuracy": accuracy_rows,
     });
     let text = serde_json::to_string_pretty(&results).expect("json");
