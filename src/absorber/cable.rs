@@ -17,7 +17,7 @@
 //! switches: for the held velocity its step is exact (`solver::Propagator`,
 //! the matrix exponential of [stretch, v₁, i, v], cached per step size and
 //! load). A step in which the current changes sign between two different
-//! loads, friction on, and the reference runs integrate with ROS2.
+//! loads, friction on, and the reference runs integrate with the shared stiff integrator (ROS34PW2).
 
 use model_description::Variable as V;
 use nalgebra::{SMatrix, SVector};
@@ -114,7 +114,7 @@ pub struct Cable {
     pub v1: f64,
     pub i: f64,
     ctrl: Control<N, 3>,
-    /// Integrate with ROS2 even where the step is exact (a reference run).
+    /// Integrate with ROS34PW2 even where the step is exact (a reference run).
     reference: bool,
     /// Exact steps of the last step sizes and loads; rebuilt when missing
     /// (after a restored state too: they follow from the parameters).
@@ -269,7 +269,7 @@ impl Cable {
         true
     }
 
-    /// The ROS2 step over `h` (friction on, a diode switch, a reference run).
+    /// The ROS34PW2 step over `h` (friction on, a diode switch, a reference run).
     fn integrated_step(&mut self, h: f64, io: &mut Io) -> Result<(), SolveError> {
         let mut y = SVector::<f64, N>::from([self.stretch, self.v1, self.i, io.e_elec, io.e_mech]);
         let mut ctrl = self.ctrl;
@@ -321,7 +321,7 @@ impl Absorber for Cable {
     }
 
     fn reference(&mut self, rtol: f64) {
-        (self.reference, self.ctrl) = (true, Control::reference(rtol));
+        (self.reference, self.ctrl) = (true, Control::default().reference(rtol));
     }
 }
 
@@ -364,7 +364,7 @@ mod tests {
     #[test]
     fn exact_step_matches_the_tight_integration() {
         // Without the diode circuit every step is exact; with it the steps
-        // in which the current changes sign take the ROS2 path.
+        // in which the current changes sign take the ROS34PW2 path.
         for r_neg in [0.0, 4.0] {
             let mut exact = crate::model::Adapter::<Cable>::default();
             exact.io.r_load_compression = r_neg;

@@ -222,10 +222,14 @@ impl OdeSystem<6, 4> for HydraulicOde<'_> {
     }
 }
 
-/// Absolute tolerances: 10 nm; 1 kPa (2 N on the piston face, ~0.03 % of the
-/// peak force; tighter only resolves the oil column's ringing after each
-/// input step, at 4× the cost); 10 mrad/s; 0.1 mA; 1 mJ; 1 mJ.
-const ATOL: SVector<f64, 6> = SVector::<f64, 6>::new(1e-8, 1e3, 1e-2, 1e-4, 1e-3, 1e-3);
+/// Tolerances per sub-step: 1e-5 relative; 0.1 µm; 10 kPa (20 N on the
+/// piston face); 0.1 rad/s; 1 mA; 10 mJ; 10 mJ. With the third-order method
+/// they give an integration error of F of 1.7e-4 relative RMS on the
+/// bench's road at 1 ms against a 1e-10 reference run (docs/models/hydraulic.md,
+/// section "Integration"); tighter only resolves the 130 Hz oil-column
+/// ringing after each input step further, at about twice the cost.
+const RTOL: f64 = 1e-5;
+const ATOL: SVector<f64, 6> = SVector::<f64, 6>::new(1e-7, 1e4, 1e-1, 1e-3, 1e-2, 1e-2);
 
 impl Hydraulic {
     fn set_outputs(&mut self, io: &mut Io) {
@@ -293,7 +297,7 @@ impl Absorber for Hydraulic {
         self.k_pi = laminar_line(self.rho, self.nu, self.l_pi, self.d_pi);
         // At rest every chamber is at the accumulator pressure.
         (self.p_lin, self.omega, self.i) = (self.p0, 0.0, 0.0);
-        (self.reported, self.ctrl) = (Reported::default(), Control::default());
+        (self.reported, self.ctrl) = (Reported::default(), Control::with_rtol(RTOL));
         self.set_outputs(io);
         Ok(())
     }
@@ -314,7 +318,7 @@ impl Absorber for Hydraulic {
         result.map_err(|e| StepFailure { done: e.done, reason: e.cause.to_string() })
     }
     fn reference(&mut self, rtol: f64) {
-        self.ctrl = Control::reference(rtol);
+        self.ctrl = Control::with_rtol(RTOL).reference(rtol);
     }
 }
 

@@ -20,7 +20,7 @@ use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
 use crate::validate::{non_negative, positive};
 use crate::physics::diode::load_for;
 use crate::physics::friction::Stribeck;
-use crate::physics::pneumatic::{opening, Iso6358, Polytrope, Regulator};
+use crate::physics::pneumatic::{opening, Air, Iso6358, Polytrope, Regulator};
 use crate::solver::{integrate, Control, OdeSystem};
 
 /// Number of states: [p₁, p₂, p_r, ω, i, x, E_mech, E_elec, E_loss, m_del].
@@ -222,7 +222,8 @@ impl Pneumatic {
 /// The circuit at one state: pressures, flows, torques and forces, from
 /// which the derivatives, losses and reportables follow.
 struct AirPoint {
-    p: [f64; 3],
+    /// Chambers 1, 2 and the receiver.
+    air: [Air; 3],
     /// Flow exergy h [J/kg] of chambers, receiver and motor inlet.
     h: [f64; 4],
     volumes: (f64, f64),
@@ -253,16 +254,18 @@ impl PneumaticOde<'_> {
         let (x_p, v_p) = m.piston(y[5], self.v);
         // Check valves: intake from the atmosphere, delivery to the receiver.
         let intake = (m.intake.mass_flow(p_a, p1, m.t_a), m.intake.mass_flow(p_a, p2, m.t_a));
-        let delivery = (m.delivery.mass_flow_from(&gas, p1, pr), m.delivery.mass_flow_from(&gas, p2, pr));
+        let (air1, air2, air_r) = (gas.at(p1), gas.at(p2), rgas.at(pr));
+        let delivery = (m.delivery.mass_flow(p1, pr, air1.t), m.delivery.mass_flow(p2, pr, air2.t));
         let relief_open = opening(pr - m.p_relief, m.dp_relief);
-        let relief = if relief_open > 0.0 { relief_open * m.relief.mass_flow_from(&rgas, pr, p_a) } else { 0.0 };
+        let relief = if relief_open > 0.0 { relief_open * m.relief.mass_flow(pr, p_a, air_r.t) } else { 0.0 };
         // Regulator and motor: throttling keeps the receiver's polytrope.
         let p_in = m.regulator.outlet(pr);
+        let air_in = rgas.at(p_in);
         let f_gas = m.a2 * (p2 - p_a) - m.a1 * (p1 - p_a);
         let f_seal = m.seal.force(v_p);
         AirPoint {
-            p: [p1, p2, pr],
-            h: [gas.enthalpy(p1), gas.enthalpy(p2), rgas.enthalpy(pr), rgas.enthalpy(p_in)],
+            air: [air1, air2, air_r],
+            h: [air1.h, air2.h, air_r.h, air_in.h],
             volumes: m.volumes(x_p),
             dv: (m.a1 * v_p, -m.a2 * v_p),
             v_p,
@@ -270,7 +273,7 @@ impl PneumaticOde<'_> {
             delivery,
             relief,
             p_in,
-            mdot_motor: m.motor.mass_flow(rgas.density(p_in), omega, p_in - p_a),
+            mdot_motor: m.motor.mass_flow(air_in.rho, omega, p_in - p_a),
             torque: m.motor.torque(p_in - p_a),
             t_fric: m.motor_friction.force(omega),
             omega,
@@ -300,12 +303,12 @@ impl PneumaticOde<'_> {
     fn derivatives(&self, c: &AirPoint) -> SVector<f64, N> {
         let m = self.m;
         let (gas, rgas) = (m.chamber_gas(), m.receiver_gas());
-        let [p1, p2, pr] = c.p;
+        let [air1, air2, air_r] = &c.air;
         let delivered = c.delivery.0 + c.delivery.1;
         SVector::<f64, N>::from([
-            gas.dp_dt(p1, c.volumes.0, c.dv.0, c.intake.0 - c.delivery.0),
-            gas.dp_dt(p2, c.volumes.1, c.dv.1, c.intake.1 - c.delivery.1),
-            rgas.dp_dt(pr, m.v_r, 0.0, delivered - c.mdot_motor - c.relief),
+            gas.dp_dt(air1, c.volumes.0, c.dv.0, c.intake.0 - c.delivery.0),
+            gas.dp_dt(air2, c.volumes.1, c.dv.1, c.intake.1 - c.delivery.1),
+            rgas.dp_dt(air_r, m.v_r, 0.0, delivered - c.mdot_motor - c.relief),
             (c.torque - c.t_fric - m.gen.torque(c.i)) / m.j,
             m.gen.di_dt(c.omega, c.i, c.r),
             self.v,
@@ -320,7 +323,7 @@ impl PneumaticOde<'_> {
     fn stored(&self, c: &AirPoint) -> f64 {
         let m = self.m;
         let (gas, rgas) = (m.chamber_gas(), m.receiver_gas());
-        gas.energy(c.p[0], c.volumes.0) + gas.energy(c.p[1], c.volumes.1) + rgas.energy(c.p[2], m.v_r)
+        gas.energy(c.air[0].p, c.volumes.0) + gas.energy(c.air[1].p, c.volumes.1) + rgas.energy(c.air[2].p, m.v_r)
             + 0.5 * m.j * c.omega * c.omega
             + 0.5 * m.gen.l * c.i * c.i
     }
@@ -452,7 +455,7 @@ impl Absorber for Pneumatic {
         result.map_err(|e| StepFailure { done: e.done, reason: e.cause.to_string() })
     }
     fn reference(&mut self, rtol: f64) {
-        self.ctrl = Control::reference(rtol);
+        self.ctrl = Control::default().reference(rtol);
     }
 }
 

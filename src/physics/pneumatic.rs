@@ -36,23 +36,20 @@ impl Polytrope {
         self.p_a / (R_AIR * self.t_a)
     }
 
-    /// Density ρ(p) = ρ_a·(p/p_a)^(1/n) [kg/m³].
-    pub fn density(&self, p: f64) -> f64 {
-        self.rho_a() * libm::pow(p / self.p_a, 1.0 / self.n)
-    }
-
-    /// Temperature T(p) = T_a·(p/p_a)^((n−1)/n) [K].
-    pub fn temperature(&self, p: f64) -> f64 {
-        p / (R_AIR * self.density(p))
-    }
-
-    /// Flow exergy h(p) = ∫_{p_a}^{p} dp/ρ = R·T_a·((p/p_a)^k − 1)/k,
-    /// k = (n−1)/n [J/kg]; R·T_a·ln(p/p_a) at n = 1.
-    pub fn enthalpy(&self, p: f64) -> f64 {
+    /// The air at pressure p [Pa]: one logarithm and one `expm1` give
+    /// T(p) = T_a·(p/p_a)^k, ρ(p) = p/(R·T) = ρ_a·(p/p_a)^(1/n) and the flow
+    /// exergy h(p) = ∫_{p_a}^{p} dp/ρ = R·T_a·((p/p_a)^k − 1)/k, k = (n−1)/n
+    /// (R·T_a·ln(p/p_a) at n = 1).
+    pub fn at(&self, p: f64) -> Air {
         let k = (self.n - 1.0) / self.n;
         let ln_r = libm::log(p / self.p_a);
-        let g = if k.abs() < 1e-12 { ln_r } else { libm::expm1(k * ln_r) / k };
-        R_AIR * self.t_a * g
+        let (g, t) = if k.abs() < 1e-12 {
+            (ln_r, self.t_a)
+        } else {
+            let e = libm::expm1(k * ln_r);
+            (e / k, self.t_a * (1.0 + e))
+        };
+        Air { p, rho: p / (R_AIR * t), h: R_AIR * self.t_a * g, t }
     }
 
     /// Available energy of a volume V [m³] at p: E = V·(ρ·h − (p − p_a)) [J],
@@ -60,14 +57,28 @@ impl Polytrope {
     /// work of pushing back the atmosphere; ≥ 0, zero at p = p_a. Along the
     /// chamber equation `dE/dt = h·ṁ − (p − p_a)·dV/dt`.
     pub fn energy(&self, p: f64, v: f64) -> f64 {
-        v * (self.density(p) * self.enthalpy(p) - (p - self.p_a))
+        let air = self.at(p);
+        v * (air.rho * air.h - (p - self.p_a))
     }
 
     /// Polytropic chamber equation dp/dt = n·p/V·(ṁ/ρ − dV/dt) [Pa/s] for a
     /// volume V [m³] changing at dV/dt [m³/s] with net inflow ṁ [kg/s].
-    pub fn dp_dt(&self, p: f64, v: f64, dv_dt: f64, mdot: f64) -> f64 {
-        self.n * p / v * (mdot / self.density(p) - dv_dt)
+    pub fn dp_dt(&self, air: &Air, v: f64, dv_dt: f64, mdot: f64) -> f64 {
+        self.n * air.p / v * (mdot / air.rho - dv_dt)
     }
+}
+
+/// Air at one pressure on its polytrope ([`Polytrope::at`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Air {
+    /// Pressure p [Pa]
+    pub p: f64,
+    /// Density ρ [kg/m³]
+    pub rho: f64,
+    /// Flow exergy h [J/kg]
+    pub h: f64,
+    /// Temperature T [K]
+    pub t: f64,
 }
 
 /// ISO 6358 valve: sonic conductance C and critical pressure ratio b.
@@ -106,16 +117,6 @@ impl Iso6358 {
             return 0.0;
         }
         self.c * p_u * RHO_ANR * (T_ANR / t_u).sqrt() * self.flow_function(p_d / p_u)
-    }
-
-    /// [`Self::mass_flow`] from a volume of `gas` at p_u, at the temperature
-    /// of its polytrope, T(p_u) — worked out only when the valve passes air
-    /// (it costs a `pow`, which the optimiser cannot be relied on to skip).
-    pub fn mass_flow_from(&self, gas: &Polytrope, p_u: f64, p_d: f64) -> f64 {
-        if !Self::passes(p_u, p_d) {
-            return 0.0;
-        }
-        self.mass_flow(p_u, p_d, gas.temperature(p_u))
     }
 
     /// Whether air flows from p_u to p_d (not for p_u ≤ 0 or p_d ≥ p_u).
@@ -170,8 +171,8 @@ mod tests {
         for gas in [AIR, Polytrope { n: 1.0, ..AIR }] {
             let (p, steps) = (5.2e5, 100_000);
             let dp = (p - gas.p_a) / steps as f64;
-            let integral: f64 = (0..steps).map(|k| dp / gas.density(gas.p_a + (k as f64 + 0.5) * dp)).sum();
-            assert!((gas.enthalpy(p) / integral - 1.0).abs() < 1e-8);
+            let integral: f64 = (0..steps).map(|k| dp / gas.at(gas.p_a + (k as f64 + 0.5) * dp).rho).sum();
+            assert!((gas.at(p).h / integral - 1.0).abs() < 1e-8);
         }
     }
 
@@ -185,9 +186,9 @@ mod tests {
     fn energy_rate_follows_the_chamber_equation() {
         // dE/dt = h·ṁ − (p − p_a)·dV/dt along dp/dt of the same volume.
         let (p, v, dv, mdot, dt) = (3e5, 2e-4, -1e-4, 2e-3, 1e-7);
-        let dp = AIR.dp_dt(p, v, dv, mdot);
+        let dp = AIR.dp_dt(&AIR.at(p), v, dv, mdot);
         let de = (AIR.energy(p + dp * dt, v + dv * dt) - AIR.energy(p - dp * dt, v - dv * dt)) / (2.0 * dt);
-        let expected = AIR.enthalpy(p) * mdot - (p - AIR.p_a) * dv;
+        let expected = AIR.at(p).h * mdot - (p - AIR.p_a) * dv;
         assert!((de / expected - 1.0).abs() < 1e-6, "{de} vs {expected}");
     }
 

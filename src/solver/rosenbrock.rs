@@ -63,11 +63,15 @@ pub struct Control<const N: usize, const D: usize> {
 }
 
 impl<const N: usize, const D: usize> Control<N, D> {
+    /// The defaults with relative tolerance `rtol`.
+    pub fn with_rtol(rtol: f64) -> Self {
+        Control { rtol, ..Self::default() }
+    }
+
     /// The settings of a reference run at relative tolerance `rtol`: the
     /// absolute tolerances shrink by the same factor as the relative one.
-    pub fn reference(rtol: f64) -> Self {
-        let default = Self::default();
-        Control { rtol, atol_factor: rtol / default.rtol, max_substeps: 100_000_000, ..default }
+    pub fn reference(&self, rtol: f64) -> Self {
+        Control { rtol, atol_factor: rtol / self.rtol, max_substeps: 100_000_000, ..Self::default() }
     }
 }
 
