@@ -40,6 +40,10 @@ macro_rules! absorbers {
         $($(#[$m])* pub mod $module;)*
 
         /// One absorber of any type this library serves.
+        // One Model per instance, inside the instance's own allocation:
+        // boxing the large variants would save nothing and add a pointer
+        // to follow on every call.
+        #[allow(clippy::large_enum_variant)]
         #[derive(Clone)]
         pub enum Model {
             $($(#[$m])* $ty($crate::model::Adapter<$module::$ty>),)*
