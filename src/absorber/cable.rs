@@ -348,14 +348,14 @@ mod tests {
         assert!((ideal.core_mass() - ideal.core_mass_printed()).abs() < 1e-12);
     }
 
-    /// F, P_elec and the two energies after each of 2000 road-like 1 ms steps.
-    fn road(fmu: &mut crate::model::Adapter<Cable>) -> Vec<[f64; 4]> {
+    /// F, P_elec and the two energies after each step of `h` over 1 s of a road-like input.
+    fn road(fmu: &mut crate::model::Adapter<Cable>, r_load: f64, h: f64) -> Vec<[f64; 4]> {
         let mut quiet = super::super::electromagnetic::Count(0);
-        (0..2000)
+        (0..(1.0 / h).round() as usize)
             .map(|k| {
-                let t = k as f64 * 1e-3;
+                let t = k as f64 * h;
                 let v = 0.2 * libm::sin(2.0 * std::f64::consts::PI * 3.0 * t) + 0.1 * libm::sin(2.0 * std::f64::consts::PI * 11.0 * t + 1.0);
-                let [f, p] = fmu.step_physics(v, 10.0, 1e-3, &mut quiet).unwrap();
+                let [f, p] = fmu.step_physics(v, r_load, h, &mut quiet).unwrap();
                 [f, p, fmu.io.e_elec, fmu.io.e_mech]
             })
             .collect()
@@ -364,18 +364,19 @@ mod tests {
     #[test]
     fn exact_step_matches_the_tight_integration() {
         // Without the diode circuit every step is exact; with it the steps
-        // in which the current changes sign take the ROS34PW2 path.
-        for r_neg in [0.0, 4.0] {
+        // in which the current changes sign take the ROS34PW2 path. The
+        // electrical time constant is 16-46 µs: λh up to 600 at 10 ms.
+        for (r_neg, r_load, h) in [(0.0, 10.0, 1e-3), (4.0, 10.0, 1e-3), (0.0, 30.0, 2e-3), (0.0, 100.0, 1e-2)] {
             let mut exact = crate::model::Adapter::<Cable>::default();
             exact.io.r_load_compression = r_neg;
             exact.initialize().unwrap();
             let mut reference = exact.clone();
             reference.model.reference(1e-10);
-            let (a, b) = (road(&mut exact), road(&mut reference));
+            let (a, b) = (road(&mut exact, r_load, h), road(&mut reference, r_load, h));
             for j in 0..4 {
                 let peak = b.iter().fold(0.0f64, |p, x| p.max(x[j].abs()));
                 let err = a.iter().zip(&b).fold(0.0f64, |e, (x, y)| e.max((x[j] - y[j]).abs()));
-                assert!(err < 1e-7 * peak, "R_load_compression {r_neg}, column {j}: error {err} of peak {peak}");
+                assert!(err < 1e-7 * peak, "R_load {r_load}, R_load_compression {r_neg}, h {h}, column {j}: error {err} of peak {peak}");
             }
         }
     }

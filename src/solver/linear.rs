@@ -4,12 +4,15 @@
 //! A held input is a state with a zero row in M.
 //!
 //! All three come from matrix exponentials of block matrices (Van Loan,
-//! IEEE Trans. Autom. Control 23(3), 1978): with E = exp([[M, I], [0, 0]]·h),
-//! e^{Mh} and ∫₀ʰ e^{Mt} dt are its two top blocks; with
-//! G = exp([[−Mᵀ, W], [0, M]]·h) and W = e_k·e_kᵀ,
-//! ∫₀ʰ e^{Mᵀt}·W·e^{Mt} dt = (e^{Mh})ᵀ·G₁₂. The exponentials (nalgebra's
-//! scaling and squaring) cost ~10⁵ instructions, once per (h, M): a step
-//! then costs three small matrix products.
+//! IEEE Trans. Autom. Control 23(3), 1978): with E = exp([[M, I], [0, 0]]·τ),
+//! e^{Mτ} and ∫₀^τ e^{Mt} dt are its two top blocks; with
+//! G = exp([[−Mᵀ, W], [0, M]]·τ) and W = e_k·e_kᵀ,
+//! ∫₀^τ e^{Mᵀt}·W·e^{Mt} dt = (e^{Mτ})ᵀ·G₁₂. The block −Mᵀ grows like
+//! e^{+λτ}, so for a stiff M the product cancels catastrophically: the
+//! exponentials are taken over τ = h/2^s with Σ|M_ij|·τ ≤ 1/2, and the span is
+//! doubled s times (Φ ← Φ², Ψ ← Ψ + Φ·Ψ, Q ← Q + Φᵀ·Q·Φ), every step of
+//! which only contracts. That costs ~10⁵ instructions, once per (h, M): a
+//! step then costs three small matrix products.
 
 use nalgebra::{Const, DimMin, SMatrix, SVector};
 
@@ -38,22 +41,40 @@ impl<const N: usize> Propagator<N> {
     where
         Const<N2>: DimMin<Const<N2>, Output = Const<N2>>,
     {
+        let (mut tau, mut doublings) = (h, 0);
+        let size = m.abs().sum();
+        while size * tau > 0.5 && doublings < 64 {
+            (tau, doublings) = (tau * 0.5, doublings + 1);
+        }
+        let mut p = Self::short::<N2>(m, tau, k);
+        for _ in 0..doublings {
+            let Propagator { phi, psi, q } = p;
+            p = Propagator { phi: phi * phi, psi: psi + phi * psi, q: q + phi.transpose() * q * phi };
+        }
+        // Symmetric by construction; make it so to the bit.
+        p.q = (p.q + p.q.transpose()) * 0.5;
+        p
+    }
+
+    /// The three over a span τ with Σ|M_ij|·τ ≤ 1/2, from the block exponentials.
+    fn short<const N2: usize>(m: &SMatrix<f64, N, N>, tau: f64, k: usize) -> Self
+    where
+        Const<N2>: DimMin<Const<N2>, Output = Const<N2>>,
+    {
         const { assert!(N2 == 2 * N) };
         let mut block = SMatrix::<f64, N2, N2>::zeros();
-        block.fixed_view_mut::<N, N>(0, 0).copy_from(&(m * h));
+        block.fixed_view_mut::<N, N>(0, 0).copy_from(&(m * tau));
         block.fixed_view_mut::<N, N>(0, N).fill_with_identity();
-        block.fixed_view_mut::<N, N>(0, N).scale_mut(h);
+        block.fixed_view_mut::<N, N>(0, N).scale_mut(tau);
         let e = block.exp();
         let phi = e.fixed_view::<N, N>(0, 0).into_owned();
         let psi = e.fixed_view::<N, N>(0, N).into_owned();
         let mut van_loan = SMatrix::<f64, N2, N2>::zeros();
-        van_loan.fixed_view_mut::<N, N>(0, 0).copy_from(&(-m.transpose() * h));
-        van_loan[(k, N + k)] = h;
-        van_loan.fixed_view_mut::<N, N>(N, N).copy_from(&(m * h));
+        van_loan.fixed_view_mut::<N, N>(0, 0).copy_from(&(-m.transpose() * tau));
+        van_loan[(k, N + k)] = tau;
+        van_loan.fixed_view_mut::<N, N>(N, N).copy_from(&(m * tau));
         let g = van_loan.exp();
         let q = phi.transpose() * g.fixed_view::<N, N>(0, N);
-        // Symmetric by construction; make it so to the bit.
-        let q = (q + q.transpose()) * 0.5;
         Propagator { phi, psi, q }
     }
 
@@ -67,21 +88,26 @@ mod tests {
     use super::*;
 
     #[test]
-    fn decay_with_a_held_input() {
-        // y' = −λ·y + u, u held: y(h) = y₀·e^{−λh} + u·(1 − e^{−λh})/λ.
-        let (lambda, h, y0, u) = (3.0, 0.7, 2.0, 1.5);
-        let m = SMatrix::<f64, 2, 2>::new(-lambda, 1.0, 0.0, 0.0);
-        let p = Propagator::<2>::new::<4>(&m, h, 0);
-        let s = p.span(&SVector::<f64, 2>::new(y0, u));
-        let q = libm::exp(-lambda * h);
-        let (yinf, c) = (u / lambda, y0 - u / lambda);
-        assert!((s.end[0] - (y0 * q + yinf * (1.0 - q))).abs() < 1e-14);
-        assert_eq!(s.end[1], u);
-        let integral = yinf * h + c * (1.0 - q) / lambda;
-        assert!((s.integral[0] - integral).abs() < 1e-14, "{} vs {integral}", s.integral[0]);
-        // ∫(yinf + c·e^{−λt})² dt
-        let square = yinf * yinf * h + 2.0 * yinf * c * (1.0 - q) / lambda + c * c * (1.0 - q * q) / (2.0 * lambda);
-        assert!((s.square_integral - square).abs() < 1e-13, "{} vs {square}", s.square_integral);
+    fn decay_with_a_held_input_mild_and_stiff() {
+        // y' = −λ·y + u, u held: y(h) = y₀·e^{−λh} + u·(1 − e^{−λh})/λ;
+        // λh from 2 to 10⁴ (a generator loop of 16 µs over a 20 ms step
+        // is λh = 1250: Van Loan's blocks alone lose every digit there).
+        for (lambda, h) in [(3.0, 0.7), (5e4, 2e-3), (1e6, 1e-2)] {
+            let (y0, u) = (2.0, 1.5 * lambda);
+            let m = SMatrix::<f64, 2, 2>::new(-lambda, 1.0, 0.0, 0.0);
+            let p = Propagator::<2>::new::<4>(&m, h, 0);
+            let s = p.span(&SVector::<f64, 2>::new(y0, u));
+            let q = libm::exp(-lambda * h);
+            let (yinf, c) = (u / lambda, y0 - u / lambda);
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-300);
+            assert!(close(s.end[0], y0 * q + yinf * (1.0 - q)), "λh = {}: {} ", lambda * h, s.end[0]);
+            assert_eq!(s.end[1], u);
+            let integral = yinf * h + c * (1.0 - q) / lambda;
+            assert!(close(s.integral[0], integral), "λh = {}: {} vs {integral}", lambda * h, s.integral[0]);
+            // ∫(yinf + c·e^{−λt})² dt
+            let square = yinf * yinf * h + 2.0 * yinf * c * (1.0 - q) / lambda + c * c * (1.0 - q * q) / (2.0 * lambda);
+            assert!(close(s.square_integral, square), "λh = {}: {} vs {square}", lambda * h, s.square_integral);
+        }
     }
 
     #[test]

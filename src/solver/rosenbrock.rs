@@ -125,9 +125,9 @@ impl<const N: usize, const D: usize> Linearisation<N, D> {
 /// tolerance (its scale). On error `y` holds the last accepted state.
 ///
 /// The Jacobian is kept from sub-step to sub-step and from call to call
-/// (inputs change between calls: the W-method needs no exact one); a
-/// rejected sub-step with a kept one evaluates it anew at the same point
-/// before the step size shrinks.
+/// (inputs change between calls: the W-method needs no exact one). A
+/// rejected sub-step evaluates it anew at the same point if it is not yet
+/// this call's, or if the sub-step before was rejected too.
 pub fn integrate<S: OdeSystem<N, D>, const N: usize, const D: usize>(
     sys: &S,
     y: &mut SVector<f64, N>,
@@ -145,6 +145,8 @@ where
     if !ctrl.jac_valid {
         at.new_jacobian(jacobian(sys, y, &f0));
     }
+    // A Jacobian evaluated in this call, and whether the last attempt failed.
+    let (mut evaluated, mut again) = (!ctrl.jac_valid, false);
     let mut t = 0.0;
     let mut h = if ctrl.h_sub > 0.0 { ctrl.h_sub.min(span) } else { span };
     let result = (|| {
@@ -162,16 +164,20 @@ where
                     if span - t <= span * 1e-12 {
                         return Ok(());
                     }
-                    (at.f0, at.fresh) = (sys.rhs(y), false);
+                    (at.f0, at.fresh, again) = (sys.rhs(y), false, false);
                     continue;
                 }
                 Some((_, err)) if !at.fresh => h = h_try * growth(err).clamp(0.2, 1.0),
                 Some((_, err)) => h = h_try * growth(err).min(0.9),
                 None => h = h_try * 0.25,
             }
-            if !at.fresh {
+            // Inputs are held within a call: once the Jacobian is this call's,
+            // a rejection is the step size's, unless it repeats.
+            if !at.fresh && (!evaluated || again) {
                 at.new_jacobian(jacobian(sys, y, &at.f0));
+                evaluated = true;
             }
+            again = true;
             if h < span * 1e-12 || h < 1e-15 {
                 return Err(SolveError { done: t, cause: "sub-step size underflow" });
             }
