@@ -156,10 +156,24 @@ struct HydraulicPoint {
     force: f64,
 }
 
+/// What the rectifier does at one piston velocity v (held over a step, so
+/// worked out once per step, not per evaluation of the right-hand side).
+struct Rectifier {
+    v: f64,
+    /// Share of the extension path, 0.5·(1 + tanh(v/v_ε)): the blend that
+    /// keeps the force smooth through v = 0.
+    extension: f64,
+    /// Pressure drops over check valves 2 and 1 at the flow A_g·v [Pa], eq. (24).
+    dp_valve2: f64,
+    dp_valve1: f64,
+    /// Oil displaced into the rod-end volume [m³/s].
+    displaced: f64,
+}
+
 /// The ODE over one communication step: y = [x, p_lin, ω, i, E_elec, E_mech].
 struct HydraulicOde<'a> {
     m: &'a Hydraulic,
-    v: f64,
+    rectifier: Rectifier,
     r_pos: f64,
     r_neg: f64,
 }
@@ -179,7 +193,22 @@ impl Hydraulic {
         if v >= 0.0 { a.c * v } else { -a.r * v }
     }
 
-    fn circuit(&self, x: f64, p_lin: f64, omega: f64, v: f64) -> HydraulicPoint {
+    /// Cap end: fed through valve 2 from the accumulator node in extension
+    /// (eq. 37), or feeding valve 1 into the rod end in compression
+    /// (eq. 39); both valves pass A_g·|v| (eqs. 3, 4).
+    fn rectifier(&self, v: f64) -> Rectifier {
+        let a = self.areas();
+        let factor = CheckValve::flow_factor(a.g * v, a.g * self.v_eps);
+        Rectifier {
+            v,
+            extension: 0.5 * (1.0 + smooth_sign(v, self.v_eps)),
+            dp_valve2: self.valve2.pressure_drop_with(a.g * v, factor),
+            dp_valve1: self.valve1.pressure_drop_with(a.g * v, factor),
+            displaced: self.displaced(v),
+        }
+    }
+
+    fn circuit(&self, x: f64, p_lin: f64, omega: f64, rect: &Rectifier) -> HydraulicPoint {
         let a = self.areas();
         // Accumulator, eqs. (25)–(27): it gives oil in extension (eq. 26),
         // less what the compliant volume has stored beyond its start (mass
@@ -188,16 +217,8 @@ impl Hydraulic {
         let v_gas = smooth_max(v_raw, GAS_MIN * self.v0, GAS_WIDTH * self.v0);
         let p_acc = polytropic_pressure(self.p0, self.v0, v_gas, self.n_poly);
         let p_rod = smooth_max(p_lin, 0.0, CAVITATION_WIDTH);
-        // Cap end: fed through valve 2 from the accumulator node in extension
-        // (eq. 37), or feeding valve 1 into the rod end in compression
-        // (eq. 39); both valves pass A_g·|v| (eqs. 3, 4). The rectifier is
-        // blended over v_ε so the force is smooth through v = 0.
-        let q_eps = a.g * self.v_eps;
-        let extension = 0.5 * (1.0 + smooth_sign(v, self.v_eps));
-        let factor = CheckValve::flow_factor(a.g * v, q_eps);
-        let p_ext = p_acc - self.valve2.pressure_drop_with(a.g * v, factor);
-        let p_comp = p_rod - self.valve1.pressure_drop_with(a.g * v, factor);
-        let p_cap_raw = extension * p_ext + (1.0 - extension) * p_comp;
+        let (p_ext, p_comp) = (p_acc - rect.dp_valve2, p_rod - rect.dp_valve1);
+        let p_cap_raw = rect.extension * p_ext + (1.0 - rect.extension) * p_comp;
         let p_cap = smooth_max(p_cap_raw, 0.0, CAVITATION_WIDTH);
         // F = A_c·P_down − A_g·P_up in gauge pressure (eq. 40's first line),
         // which is tension-positive; atmosphere acts on the rod's end.
@@ -210,30 +231,30 @@ impl OdeSystem<6, 4> for HydraulicOde<'_> {
     fn rhs(&self, y: &SVector<f64, 6>) -> SVector<f64, 6> {
         let m = self.m;
         let (x, p_lin, omega, i) = (y[0], y[1], y[2], y[3]);
-        let c = m.circuit(x, p_lin, omega, self.v);
+        let c = m.circuit(x, p_lin, omega, &self.rectifier);
         // Line and motor in series from the rod-end volume to the
         // accumulator node A: P_down = P_t + ΔP_pi + ΔP_pu (eqs. 36, 38).
         let dp_motor = c.p_rod - c.p_acc - m.k_pi * c.q_motor;
         let domega = (m.motor.torque(dp_motor, omega) - m.gen.torque(i)) / m.j_g;
         let r = load_for(i, self.r_pos, self.r_neg);
         let di = m.gen.di_dt(omega, i, r);
-        let dp_lin = m.beta / m.v_h * (m.displaced(self.v) - c.q_motor);
-        SVector::<f64, 6>::from([self.v, dp_lin, domega, di, r * i * i, c.force * self.v])
+        let dp_lin = m.beta / m.v_h * (self.rectifier.displaced - c.q_motor);
+        SVector::<f64, 6>::from([self.rectifier.v, dp_lin, domega, di, r * i * i, c.force * self.rectifier.v])
     }
 }
 
-/// Tolerances per sub-step: 1e-5 relative; 0.1 µm; 10 kPa (20 N on the
-/// piston face); 0.1 rad/s; 1 mA; 10 mJ; 10 mJ. With the third-order method
-/// they give an integration error of F of 1.7e-4 relative RMS on the
-/// bench's road at 1 ms against a 1e-10 reference run (docs/models/hydraulic.md,
-/// section "Integration"); tighter only resolves the 130 Hz oil-column
-/// ringing after each input step further, at about twice the cost.
+/// Tolerances per sub-step: 1e-5 relative; 0.1 µm; 1 kPa (2 N on the
+/// piston face, ~0.03 % of the peak force); 0.1 rad/s; 0.1 mA (the 30 µs
+/// loop after each input step: 1 mA steps over it and lets F deviate by
+/// 0.035 % of its peak between h and h/20); 10 mJ; 10 mJ. The integration
+/// error of F is 3.2e-5 relative RMS on the bench's road at 1 ms against a
+/// 1e-10 reference run (docs/models/hydraulic.md, "Integration").
 const RTOL: f64 = 1e-5;
-const ATOL: SVector<f64, 6> = SVector::<f64, 6>::new(1e-7, 1e4, 1e-1, 1e-3, 1e-2, 1e-2);
+const ATOL: SVector<f64, 6> = SVector::<f64, 6>::new(1e-7, 1e3, 1e-1, 1e-4, 1e-2, 1e-2);
 
 impl Hydraulic {
     fn set_outputs(&mut self, io: &mut Io) {
-        let c = self.circuit(io.x, self.p_lin, self.omega, io.v);
+        let c = self.circuit(io.x, self.p_lin, self.omega, &self.rectifier(io.v));
         (self.p_acc, self.p_rod, self.p_cap, self.q_motor, self.v_gas) = (c.p_acc, c.p_rod, c.p_cap, c.q_motor, c.v_gas);
         let r = load_for(self.i, io.r_load, io.r_load_compression);
         io.f = c.force;
@@ -245,7 +266,7 @@ impl Hydraulic {
 
     /// Report each physical limit the first time it is reached.
     fn report_limits(&mut self, io: &Io, notify: &mut dyn Notify) {
-        let c = self.circuit(io.x, self.p_lin, self.omega, io.v);
+        let c = self.circuit(io.x, self.p_lin, self.omega, &self.rectifier(io.v));
         let checks = [
             (&mut self.reported.gas_limit, c.v_raw < GAS_MIN * self.v0,
              "accumulator gas volume reached its limit stop (5 % of V0): piston pushed too far into compression; further occurrences not reported"),
@@ -305,7 +326,7 @@ impl Absorber for Hydraulic {
     fn step(&mut self, h: f64, io: &mut Io, notify: &mut dyn Notify) -> Result<(), StepFailure> {
         let mut y = SVector::<f64, 6>::from([io.x, self.p_lin, self.omega, self.i, io.e_elec, io.e_mech]);
         let mut ctrl = self.ctrl;
-        let s = HydraulicOde { m: self, v: io.v, r_pos: io.r_load, r_neg: io.r_load_compression };
+        let s = HydraulicOde { m: self, rectifier: self.rectifier(io.v), r_pos: io.r_load, r_neg: io.r_load_compression };
         let result = integrate(&s, &mut y, h, &ATOL, &mut ctrl);
         self.ctrl = ctrl;
         (self.p_lin, self.omega, self.i, io.e_elec, io.e_mech) = (y[1], y[2], y[3], y[4], y[5]);
