@@ -127,7 +127,8 @@ impl<const N: usize, const D: usize> Linearisation<N, D> {
 /// The Jacobian is kept from sub-step to sub-step and from call to call
 /// (inputs change between calls: the W-method needs no exact one). A
 /// rejected sub-step evaluates it anew at the same point if it is not yet
-/// this call's, or if the sub-step before was rejected too.
+/// this call's, if it is older than `REFRESH_AFTER` accepted sub-steps, or
+/// if the sub-step before was rejected too.
 pub fn integrate<S: OdeSystem<N, D>, const N: usize, const D: usize>(
     sys: &S,
     y: &mut SVector<f64, N>,
@@ -145,8 +146,9 @@ where
     if !ctrl.jac_valid {
         at.new_jacobian(jacobian(sys, y, &f0));
     }
-    // A Jacobian evaluated in this call, and whether the last attempt failed.
-    let (mut evaluated, mut again) = (!ctrl.jac_valid, false);
+    // A Jacobian evaluated in this call, sub-steps accepted since, and
+    // whether the last attempt failed.
+    let (mut evaluated, mut since, mut again) = (!ctrl.jac_valid, 0u32, false);
     let mut t = 0.0;
     let mut h = if ctrl.h_sub > 0.0 { ctrl.h_sub.min(span) } else { span };
     let result = (|| {
@@ -164,18 +166,18 @@ where
                     if span - t <= span * 1e-12 {
                         return Ok(());
                     }
-                    (at.f0, at.fresh, again) = (sys.rhs(y), false, false);
+                    (at.f0, at.fresh, again, since) = (sys.rhs(y), false, false, since + 1);
                     continue;
                 }
                 Some((_, err)) if !at.fresh => h = h_try * growth(err).clamp(0.2, 1.0),
                 Some((_, err)) => h = h_try * growth(err).min(0.9),
                 None => h = h_try * 0.25,
             }
-            // Inputs are held within a call: once the Jacobian is this call's,
-            // a rejection is the step size's, unless it repeats.
-            if !at.fresh && (!evaluated || again) {
+            // Inputs are held within a call: once the Jacobian is this call's
+            // and recent, a rejection is the step size's, unless it repeats.
+            if !at.fresh && (!evaluated || again || since >= REFRESH_AFTER) {
                 at.new_jacobian(jacobian(sys, y, &at.f0));
-                evaluated = true;
+                (evaluated, since) = (true, 0);
             }
             again = true;
             if h < span * 1e-12 || h < 1e-15 {
@@ -187,6 +189,10 @@ where
     (ctrl.jac, ctrl.jac_valid, ctrl.w_inv, ctrl.w_h) = (at.jac, true, at.w_inv, at.w_h);
     result
 }
+
+/// Accepted sub-steps after which a rejection evaluates the Jacobian anew
+/// even if this call evaluated it (a long call drifts away from it).
+const REFRESH_AFTER: u32 = 8;
 
 /// Step-size factor from the scaled error (embedded order 2: local error
 /// O(h³), exponent 1/3).
