@@ -11,7 +11,7 @@
 //! e^{+λτ}, so for a stiff M the product cancels catastrophically: the
 //! exponentials are taken over τ = h/2^s with Σ|M_ij|·τ ≤ 1/2, and the span is
 //! doubled s times (Φ ← Φ², Ψ ← Ψ + Φ·Ψ, Q ← Q + Φᵀ·Q·Φ), every step of
-//! which only contracts. That costs ~10⁵ instructions, once per (h, M): a
+//! which only contracts. That costs ~3·10⁴ instructions (4 states, 1 ms), once per (h, M): a
 //! step then costs three small matrix products.
 
 use nalgebra::{Const, DimMin, SMatrix, SVector};
