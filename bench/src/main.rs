@@ -49,7 +49,7 @@ USAGE:
     ehsa-bench steps --fmu PATH --h H --n N [--input sine|iso8608]
     ehsa-bench floor --model ID --h H --n N [--input sine|iso8608]
         N steps of the inner loop (FMU) or of the model's own step (floor) inside
-        `measured_steps`, after 100 warm-up steps: for scripts/callgrind.sh.
+        `measured_steps`, after 0.1 s of warm-up steps: for scripts/callgrind.sh.
     ehsa-bench list
         the FMUs found and the models with a floor, one per line";
 
@@ -124,11 +124,14 @@ fn fixed_steps(args: &[String], floor: bool) -> Result<(), String> {
     let h: f64 = number(args, "--h", 1e-3)?;
     let n: usize = number(args, "--n", 2000)?;
     let input = Input::parse(option(args, "--input").unwrap_or("sine")).ok_or("--input: sine or iso8608")?;
-    let velocity = input.samples(h, n + 100);
+    // The same simulated warm-up at every h, so that runs of n·h seconds
+    // at different h measure the same stretch of input.
+    let warm_up = ((WARM_UP_SECONDS / h).round() as usize).max(1);
+    let velocity = input.samples(h, n + warm_up);
     let mut out = [0.0; 2];
     let run = |s: &mut dyn Stepper, out: &mut [f64; 2]| -> Result<(), String> {
-        s.steps(&velocity[..100], R_LOAD, h, out)?;
-        measured_steps(s, &velocity[100..], h, out)
+        s.steps(&velocity[..warm_up], R_LOAD, h, out)?;
+        measured_steps(s, &velocity[warm_up..], h, out)
     };
     if floor {
         let id = option(args, "--model").ok_or("--model ID needed")?;
@@ -141,6 +144,9 @@ fn fixed_steps(args: &[String], floor: bool) -> Result<(), String> {
     println!("{n} steps, h = {h} s, last F = {} N, P_elec = {} W", out[0], out[1]);
     Ok(())
 }
+
+/// Simulated time [s] stepped before `measured_steps` starts.
+const WARM_UP_SECONDS: f64 = 0.1;
 
 /// The steps whose instructions callgrind counts (`--toggle-collect`).
 #[inline(never)]
