@@ -2,12 +2,12 @@
 //! Rosenbrock-W method with an embedded second-order solution for the error
 //! estimate and adaptive sub-steps.
 //!
-//! Linearly implicit: one LU of `I − γhJ` per sub-step and no Newton
+//! Linearly implicit: one solve with `I − γhJ` per stage and no Newton
 //! iteration, so the cost per sub-step is fixed and small. As a W-method it
-//! keeps its order with a Jacobian from an earlier sub-step, so J is
-//! evaluated only at the start of a call and after a rejected sub-step.
-//! All matrices are stack-allocated (`nalgebra` static sizes): no heap use
-//! in the step path.
+//! keeps its order with a Jacobian from an earlier point, so J and the
+//! inverse of `I − γhJ` are kept across sub-steps and calls and evaluated
+//! anew only after rejected sub-steps (see [`integrate`]). All matrices are
+//! stack-allocated (`nalgebra` static sizes): no heap use in the step path.
 
 use nalgebra::{Const, DimMin, SMatrix, SVector};
 
@@ -54,12 +54,36 @@ pub struct Control<const N: usize, const D: usize> {
     /// Factor on every absolute tolerance (1; a reference run tightens it
     /// with `rtol`, see [`Control::reference`]).
     pub atol_factor: f64,
-    /// ∂f/∂u at an earlier point, if `jac_valid`.
+    /// The Jacobian last evaluated, with its stage inverse (none yet: None).
+    lin: Option<Linearised<N, D>>,
+}
+
+/// ∂f/∂u at an earlier point and (I − γ·h·J_uu)⁻¹ for the sub-step `w_h`
+/// (0: not yet worked out).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+struct Linearised<const N: usize, const D: usize> {
     jac: SMatrix<f64, N, D>,
-    jac_valid: bool,
-    /// (I − γ·h·J_uu)⁻¹ for that J and the sub-step `w_h` (0: none).
     w_inv: SMatrix<f64, D, D>,
     w_h: f64,
+}
+
+impl<const N: usize, const D: usize> Linearised<N, D> {
+    fn new(jac: SMatrix<f64, N, D>) -> Self {
+        Linearised { jac, w_inv: SMatrix::zeros(), w_h: 0.0 }
+    }
+
+    /// (I − γhJ_uu)⁻¹, kept while h and J stay (a whole communication step
+    /// in one sub-step, call after call), or `None` if singular.
+    fn stage_inverse(&mut self, h: f64) -> Option<SMatrix<f64, D, D>>
+    where
+        Const<D>: DimMin<Const<D>, Output = Const<D>>,
+    {
+        if self.w_h != h {
+            self.w_inv = (SMatrix::<f64, D, D>::identity() - self.jac.fixed_rows::<D>(0) * (GAMMA * h)).try_inverse()?;
+            self.w_h = h;
+        }
+        Some(self.w_inv)
+    }
 }
 
 impl<const N: usize, const D: usize> Control<N, D> {
@@ -77,8 +101,7 @@ impl<const N: usize, const D: usize> Control<N, D> {
 
 impl<const N: usize, const D: usize> Default for Control<N, D> {
     fn default() -> Self {
-        let (jac, w_inv) = (SMatrix::zeros(), SMatrix::zeros());
-        Control { rtol: 1e-6, h_sub: 0.0, max_substeps: 200_000, atol_factor: 1.0, jac, jac_valid: false, w_inv, w_h: 0.0 }
+        Control { rtol: 1e-6, h_sub: 0.0, max_substeps: 200_000, atol_factor: 1.0, lin: None }
     }
 }
 
@@ -87,38 +110,6 @@ impl<const N: usize, const D: usize> Default for Control<N, D> {
 pub struct SolveError {
     pub done: f64,
     pub cause: &'static str,
-}
-
-/// The point a sub-step starts from: f(y) and a Jacobian, evaluated there
-/// or at an earlier point (the method keeps its order with any matrix),
-/// with the stage matrix's inverse for the last sub-step size.
-struct Linearisation<const N: usize, const D: usize> {
-    f0: SVector<f64, N>,
-    jac: SMatrix<f64, N, D>,
-    /// The Jacobian was evaluated at the current y.
-    fresh: bool,
-    w_inv: SMatrix<f64, D, D>,
-    /// Sub-step `w_inv` belongs to (0: none, as after a new Jacobian).
-    w_h: f64,
-}
-
-impl<const N: usize, const D: usize> Linearisation<N, D> {
-    fn new_jacobian(&mut self, jac: SMatrix<f64, N, D>) {
-        (self.jac, self.fresh, self.w_h) = (jac, true, 0.0);
-    }
-
-    /// (I − γhJ_uu)⁻¹, kept while h and J stay (a whole communication step
-    /// in one sub-step, call after call), or `None` if singular.
-    fn stage_inverse(&mut self, h: f64) -> Option<SMatrix<f64, D, D>>
-    where
-        Const<D>: DimMin<Const<D>, Output = Const<D>>,
-    {
-        if self.w_h != h {
-            self.w_inv = (SMatrix::<f64, D, D>::identity() - self.jac.fixed_rows::<D>(0) * (GAMMA * h)).try_inverse()?;
-            self.w_h = h;
-        }
-        Some(self.w_inv)
-    }
 }
 
 /// Integrate `y` over `span` [s]. `atol` gives each state's absolute
@@ -141,53 +132,47 @@ where
 {
     const { assert!(D <= N) };
     let atol = atol * ctrl.atol_factor;
-    let f0 = sys.rhs(y);
-    let mut at = Linearisation { f0, jac: ctrl.jac, fresh: false, w_inv: ctrl.w_inv, w_h: ctrl.w_h };
-    if !ctrl.jac_valid {
-        at.new_jacobian(jacobian(sys, y, &f0));
-    }
-    // A Jacobian evaluated in this call, sub-steps accepted since, and
-    // whether the last attempt failed.
-    let (mut evaluated, mut since, mut again) = (!ctrl.jac_valid, 0u32, false);
+    let mut f0 = sys.rhs(y);
+    // The Jacobian was evaluated at the current y; one was evaluated in this
+    // call; sub-steps accepted since; the last attempt failed.
+    let mut fresh = ctrl.lin.is_none();
+    let (mut evaluated, mut since, mut again) = (fresh, 0u32, false);
+    let lin = ctrl.lin.get_or_insert_with(|| Linearised::new(jacobian(sys, y, &f0)));
     let mut t = 0.0;
     let mut h = if ctrl.h_sub > 0.0 { ctrl.h_sub.min(span) } else { span };
-    let result = (|| {
-        for _ in 0..ctrl.max_substeps {
-            let remaining = span - t;
-            // Stretch the last sub-step instead of leaving a sliver.
-            let h_try = if h >= remaining * 0.999 { remaining } else { h };
-            match ros_step(sys, y, &mut at, h_try, &atol, ctrl.rtol) {
-                Some((y_new, err)) if err <= 1.0 => {
-                    *y = y_new;
-                    t += h_try;
-                    h = h_try * growth(err);
-                    // The next call starts with the size this step proposes.
-                    ctrl.h_sub = h;
-                    if span - t <= span * 1e-12 {
-                        return Ok(());
-                    }
-                    (at.f0, at.fresh, again, since) = (sys.rhs(y), false, false, since + 1);
-                    continue;
+    for _ in 0..ctrl.max_substeps {
+        let remaining = span - t;
+        // Stretch the last sub-step instead of leaving a sliver.
+        let h_try = if h >= remaining * 0.999 { remaining } else { h };
+        match ros_step(sys, y, &f0, lin, h_try, &atol, ctrl.rtol) {
+            Some((y_new, err)) if err <= 1.0 => {
+                *y = y_new;
+                t += h_try;
+                h = h_try * growth(err);
+                // The next call starts with the size this step proposes.
+                ctrl.h_sub = h;
+                if span - t <= span * 1e-12 {
+                    return Ok(());
                 }
-                Some((_, err)) if !at.fresh => h = h_try * growth(err).clamp(0.2, 1.0),
-                Some((_, err)) => h = h_try * growth(err).min(0.9),
-                None => h = h_try * 0.25,
+                (f0, fresh, again, since) = (sys.rhs(y), false, false, since + 1);
+                continue;
             }
-            // Inputs are held within a call: once the Jacobian is this call's
-            // and recent, a rejection is the step size's, unless it repeats.
-            if !at.fresh && (!evaluated || again || since >= REFRESH_AFTER) {
-                at.new_jacobian(jacobian(sys, y, &at.f0));
-                (evaluated, since) = (true, 0);
-            }
-            again = true;
-            if h < span * 1e-12 || h < 1e-15 {
-                return Err(SolveError { done: t, cause: "sub-step size underflow" });
-            }
+            Some((_, err)) if !fresh => h = h_try * growth(err).clamp(0.2, 1.0),
+            Some((_, err)) => h = h_try * growth(err).min(0.9),
+            None => h = h_try * 0.25,
         }
-        Err(SolveError { done: t, cause: "too many sub-steps" })
-    })();
-    (ctrl.jac, ctrl.jac_valid, ctrl.w_inv, ctrl.w_h) = (at.jac, true, at.w_inv, at.w_h);
-    result
+        // Inputs are held within a call: once the Jacobian is this call's
+        // and recent, a rejection is the step size's, unless it repeats.
+        if !fresh && (!evaluated || again || since >= REFRESH_AFTER) {
+            *lin = Linearised::new(jacobian(sys, y, &f0));
+            (fresh, evaluated, since) = (true, true, 0);
+        }
+        again = true;
+        if h < span * 1e-12 || h < 1e-15 {
+            return Err(SolveError { done: t, cause: "sub-step size underflow" });
+        }
+    }
+    Err(SolveError { done: t, cause: "too many sub-steps" })
 }
 
 /// Accepted sub-steps after which a rejection evaluates the Jacobian anew
@@ -222,14 +207,15 @@ const GAMMA_OFF: [[f64; 3]; 4] = [
 const B: [f64; 4] = [0.24212380706095346, -1.2232505839045147, 1.545260255335102, GAMMA];
 const B_HAT: [f64; 4] = [0.3781090314581937, -0.09604229221242318, 0.5, 0.2179332607542295];
 
-/// One ROS34PW2 step from `at`: the new state and its scaled error norm
+/// One ROS34PW2 step from y, where f(y) = `f0`: the new state and its scaled error norm
 /// (max norm), or `None` if the step produced a non-finite value or a
 /// singular matrix. With J = [[J_uu, 0], [J_qu, 0]] the solve of
 /// (I − γhJ)·k = r is k_u = (I − γhJ_uu)⁻¹·r_u, k_q = r_q + γh·J_qu·k_u.
 fn ros_step<S: OdeSystem<N, D>, const N: usize, const D: usize>(
     sys: &S,
     y: &SVector<f64, N>,
-    at: &mut Linearisation<N, D>,
+    f0: &SVector<f64, N>,
+    lin: &mut Linearised<N, D>,
     h: f64,
     atol: &SVector<f64, N>,
     rtol: f64,
@@ -238,7 +224,7 @@ where
     Const<D>: DimMin<Const<D>, Output = Const<D>>,
 {
     let gh = GAMMA * h;
-    let w_inv = at.stage_inverse(h)?;
+    let w_inv = lin.stage_inverse(h)?;
     let dynamic = |v: &SVector<f64, N>| v.fixed_rows::<D>(0).into_owned();
     let mut k = [SVector::<f64, N>::zeros(); 4];
     for i in 0..4 {
@@ -247,10 +233,10 @@ where
             stage += k[j] * ALPHA[i][j];
             coupled += k[j] * GAMMA_OFF[i][j];
         }
-        let f = if i == 0 { at.f0 } else { sys.rhs(&stage) };
-        let r = (f + at.jac * dynamic(&coupled)) * h;
+        let f = if i == 0 { *f0 } else { sys.rhs(&stage) };
+        let r = (f + lin.jac * dynamic(&coupled)) * h;
         let k_u = w_inv * dynamic(&r);
-        k[i] = r + at.jac * (k_u * gh);
+        k[i] = r + lin.jac * (k_u * gh);
         k[i].fixed_rows_mut::<D>(0).copy_from(&k_u);
     }
     let (mut y_new, mut err_vec) = (*y, SVector::<f64, N>::zeros());
@@ -300,9 +286,8 @@ mod tests {
     /// against the same problem integrated at rtol 1e-13.
     fn local_error(h: f64, jac: SMatrix<f64, 2, 2>) -> f64 {
         let y = SVector::<f64, 2>::new(1.0, 0.5);
-        let mut at = Linearisation { f0: Coupled.rhs(&y), jac, fresh: true, w_inv: SMatrix::zeros(), w_h: 0.0 };
         let atol = SVector::<f64, 2>::repeat(1.0);
-        let (one, _) = ros_step(&Coupled, &y, &mut at, h, &atol, 0.0).unwrap();
+        let (one, _) = ros_step(&Coupled, &y, &Coupled.rhs(&y), &mut Linearised::new(jac), h, &atol, 0.0).unwrap();
         let mut exact = y;
         let mut c = Control::<2, 2> { rtol: 1e-13, atol_factor: 1e-13, max_substeps: 10_000_000, ..Control::default() };
         integrate(&Coupled, &mut exact, h, &atol, &mut c).unwrap();
