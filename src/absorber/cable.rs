@@ -221,17 +221,15 @@ struct Propagators {
 }
 
 impl Propagators {
-    fn get(&mut self, h: f64, r: f64, build: impl FnOnce() -> Propagator<4>) -> &Propagator<4> {
-        let k = match self.slots.iter().position(|s| s.as_ref().is_some_and(|(key, _)| *key == (h, r))) {
-            Some(k) => k,
-            None => {
-                let k = self.next;
-                self.next = (k + 1) % self.slots.len();
-                self.slots[k] = Some(((h, r), build()));
-                k
-            }
-        };
-        &self.slots[k].as_ref().expect("filled above").1
+    fn find(&self, h: f64, r: f64) -> Option<&Propagator<4>> {
+        self.slots.iter().flatten().find(|(key, _)| *key == (h, r)).map(|(_, p)| p)
+    }
+
+    /// Keep `p` for (h, r) in place of the oldest.
+    fn insert(&mut self, h: f64, r: f64, p: Propagator<4>) -> &Propagator<4> {
+        let k = self.next;
+        self.next = (k + 1) % self.slots.len();
+        &self.slots[k].insert(((h, r), p)).1
     }
 }
 
@@ -256,8 +254,15 @@ impl Cable {
     fn exact_step(&mut self, h: f64, io: &mut Io) -> bool {
         let circuit = DiodeLoad::new(&self.gen, io);
         let r = circuit.load(self.i);
-        let system = self.linear_system(r);
-        let span = self.exact.get(h, r, || Propagator::new::<8>(&system, h, 2)).span(&Linear::new(self.stretch, self.v1, self.i, io.v));
+        let y = Linear::new(self.stretch, self.v1, self.i, io.v);
+        let span = match self.exact.find(h, r) {
+            Some(p) => p.span(&y),
+            // The system matrix is needed only to build a propagator.
+            None => {
+                let p = Propagator::new::<8>(&self.linear_system(r), h, 2);
+                self.exact.insert(h, r, p).span(&y)
+            }
+        };
         if circuit.load(span.end[2]) != r {
             return false;
         }

@@ -173,7 +173,7 @@ struct Rectifier {
 /// The ODE over one communication step: y = [x, p_lin, ω, i, E_elec, E_mech].
 struct HydraulicOde<'a> {
     m: &'a Hydraulic,
-    rectifier: Rectifier,
+    rectifier: &'a Rectifier,
     r_pos: f64,
     r_neg: f64,
 }
@@ -231,7 +231,7 @@ impl OdeSystem<6, 4> for HydraulicOde<'_> {
     fn rhs(&self, y: &SVector<f64, 6>) -> SVector<f64, 6> {
         let m = self.m;
         let (x, p_lin, omega, i) = (y[0], y[1], y[2], y[3]);
-        let c = m.circuit(x, p_lin, omega, &self.rectifier);
+        let c = m.circuit(x, p_lin, omega, self.rectifier);
         // Line and motor in series from the rod-end volume to the
         // accumulator node A: P_down = P_t + ΔP_pi + ΔP_pu (eqs. 36, 38).
         let dp_motor = c.p_rod - c.p_acc - m.k_pi * c.q_motor;
@@ -253,8 +253,10 @@ const RTOL: f64 = 1e-5;
 const ATOL: SVector<f64, 6> = SVector::<f64, 6>::new(1e-7, 1e3, 1e-1, 1e-4, 1e-2, 1e-2);
 
 impl Hydraulic {
-    fn set_outputs(&mut self, io: &mut Io) {
-        let c = self.circuit(io.x, self.p_lin, self.omega, &self.rectifier(io.v));
+    /// Write the outputs at the stored state and piston travel `io.x`; the
+    /// circuit there, for the limit checks.
+    fn set_outputs(&mut self, io: &mut Io, rect: &Rectifier) -> HydraulicPoint {
+        let c = self.circuit(io.x, self.p_lin, self.omega, rect);
         (self.p_acc, self.p_rod, self.p_cap, self.q_motor, self.v_gas) = (c.p_acc, c.p_rod, c.p_cap, c.q_motor, c.v_gas);
         let r = load_for(self.i, io.r_load, io.r_load_compression);
         io.f = c.force;
@@ -262,11 +264,11 @@ impl Hydraulic {
         io.u_gen = r * self.i;
         io.p_elec = r * self.i * self.i;
         io.omega_gen = self.omega;
+        c
     }
 
-    /// Report each physical limit the first time it is reached.
-    fn report_limits(&mut self, io: &Io, notify: &mut dyn Notify) {
-        let c = self.circuit(io.x, self.p_lin, self.omega, &self.rectifier(io.v));
+    /// Report each physical limit the first time it is reached in `c`.
+    fn report_limits(&mut self, c: &HydraulicPoint, notify: &mut dyn Notify) {
         let checks = [
             (&mut self.reported.gas_limit, c.v_raw < GAS_MIN * self.v0,
              "accumulator gas volume reached its limit stop (5 % of V0): piston pushed too far into compression; further occurrences not reported"),
@@ -319,22 +321,23 @@ impl Absorber for Hydraulic {
         // At rest every chamber is at the accumulator pressure.
         (self.p_lin, self.omega, self.i) = (self.p0, 0.0, 0.0);
         (self.reported, self.ctrl) = (Reported::default(), Control::with_rtol(RTOL));
-        self.set_outputs(io);
+        self.set_outputs(io, &self.rectifier(io.v));
         Ok(())
     }
 
     fn step(&mut self, h: f64, io: &mut Io, notify: &mut dyn Notify) -> Result<(), StepFailure> {
         let mut y = SVector::<f64, 6>::from([io.x, self.p_lin, self.omega, self.i, io.e_elec, io.e_mech]);
         let mut ctrl = self.ctrl;
-        let s = HydraulicOde { m: self, rectifier: self.rectifier(io.v), r_pos: io.r_load, r_neg: io.r_load_compression };
+        let rectifier = self.rectifier(io.v);
+        let s = HydraulicOde { m: self, rectifier: &rectifier, r_pos: io.r_load, r_neg: io.r_load_compression };
         let result = integrate(&s, &mut y, h, &ATOL, &mut ctrl);
         self.ctrl = ctrl;
         (self.p_lin, self.omega, self.i, io.e_elec, io.e_mech) = (y[1], y[2], y[3], y[4], y[5]);
         // Outputs at the end of the step: the adapter advances io.x afterwards.
         let x_start = io.x;
         io.x = y[0];
-        self.set_outputs(io);
-        self.report_limits(io, notify);
+        let c = self.set_outputs(io, &rectifier);
+        self.report_limits(&c, notify);
         io.x = x_start;
         result.map_err(|e| StepFailure { done: e.done, reason: e.cause.to_string() })
     }

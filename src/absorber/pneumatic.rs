@@ -222,10 +222,8 @@ impl Pneumatic {
 /// The circuit at one state: pressures, flows, torques and forces, from
 /// which the derivatives, losses and reportables follow.
 struct AirPoint {
-    /// Chambers 1, 2 and the receiver.
-    air: [Air; 3],
-    /// Flow exergy h [J/kg] of chambers, receiver and motor inlet.
-    h: [f64; 4],
+    /// Chambers 1, 2, the receiver and the motor inlet.
+    air: [Air; 4],
     volumes: (f64, f64),
     dv: (f64, f64),
     v_p: f64,
@@ -233,7 +231,6 @@ struct AirPoint {
     intake: (f64, f64),
     delivery: (f64, f64),
     relief: f64,
-    p_in: f64,
     mdot_motor: f64,
     torque: f64,
     t_fric: f64,
@@ -264,15 +261,13 @@ impl PneumaticOde<'_> {
         let f_gas = m.a2 * (p2 - p_a) - m.a1 * (p1 - p_a);
         let f_seal = m.seal.force(v_p);
         AirPoint {
-            air: [air1, air2, air_r],
-            h: [air1.h, air2.h, air_r.h, air_in.h],
+            air: [air1, air2, air_r, air_in],
             volumes: m.volumes(x_p),
             dv: (m.a1 * v_p, -m.a2 * v_p),
             v_p,
             intake,
             delivery,
             relief,
-            p_in,
             mdot_motor: m.motor.mass_flow(air_in.rho, omega, p_in - p_a),
             torque: m.motor.torque(p_in - p_a),
             t_fric: m.motor_friction.force(omega),
@@ -290,7 +285,7 @@ impl PneumaticOde<'_> {
     /// cannot follow) and a generator with ke ≠ kt.
     fn losses(&self, c: &AirPoint) -> f64 {
         let (m, v) = (self.m, self.v);
-        let [h1, h2, hr, h_in] = c.h;
+        let [h1, h2, hr, h_in] = c.air.map(|a| a.h);
         let valves = -c.intake.0 * h1 - c.intake.1 * h2 + c.delivery.0 * (h1 - hr) + c.delivery.1 * (h2 - hr)
             + c.relief * hr
             + c.mdot_motor * (hr - h_in);
@@ -303,7 +298,7 @@ impl PneumaticOde<'_> {
     fn derivatives(&self, c: &AirPoint) -> SVector<f64, N> {
         let m = self.m;
         let (gas, rgas) = (m.chamber_gas(), m.receiver_gas());
-        let [air1, air2, air_r] = &c.air;
+        let [air1, air2, air_r, _] = &c.air;
         let delivered = c.delivery.0 + c.delivery.1;
         SVector::<f64, N>::from([
             gas.dp_dt(air1, c.volumes.0, c.dv.0, c.intake.0 - c.delivery.0),
@@ -323,7 +318,7 @@ impl PneumaticOde<'_> {
     fn stored(&self, c: &AirPoint) -> f64 {
         let m = self.m;
         let (gas, rgas) = (m.chamber_gas(), m.receiver_gas());
-        gas.energy(c.air[0].p, c.volumes.0) + gas.energy(c.air[1].p, c.volumes.1) + rgas.energy(c.air[2].p, m.v_r)
+        gas.energy(&c.air[0], c.volumes.0) + gas.energy(&c.air[1], c.volumes.1) + rgas.energy(&c.air[2], m.v_r)
             + 0.5 * m.j * c.omega * c.omega
             + 0.5 * m.gen.l * c.i * c.i
     }
@@ -362,7 +357,7 @@ impl Pneumatic {
             p1: y[0],
             p2: y[1],
             p_r: y[2],
-            p_motor: c.p_in,
+            p_motor: c.air[3].p,
             omega: y[3],
             mdot_delivered: delivered,
             q_free: delivered / self.chamber_gas().rho_a(),

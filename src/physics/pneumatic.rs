@@ -52,13 +52,12 @@ impl Polytrope {
         Air { p, rho: p / (R_AIR * t), h: R_AIR * self.t_a * g, t }
     }
 
-    /// Available energy of a volume V [m³] at p: E = V·(ρ·h − (p − p_a)) [J],
+    /// Available energy of a volume V [m³] of `air`: E = V·(ρ·h − (p − p_a)) [J],
     /// the work it gives expanding to ambient along its polytrope less the
     /// work of pushing back the atmosphere; ≥ 0, zero at p = p_a. Along the
     /// chamber equation `dE/dt = h·ṁ − (p − p_a)·dV/dt`.
-    pub fn energy(&self, p: f64, v: f64) -> f64 {
-        let air = self.at(p);
-        v * (air.rho * air.h - (p - self.p_a))
+    pub fn energy(&self, air: &Air, v: f64) -> f64 {
+        v * (air.rho * air.h - (air.p - self.p_a))
     }
 
     /// Polytropic chamber equation dp/dt = n·p/V·(ṁ/ρ − dV/dt) [Pa/s] for a
@@ -178,8 +177,8 @@ mod tests {
 
     #[test]
     fn energy_is_zero_at_ambient_and_positive_elsewhere() {
-        assert!(AIR.energy(AIR.p_a, 1e-3).abs() < 1e-12);
-        assert!(AIR.energy(0.5e5, 1e-3) > 0.0 && AIR.energy(5e5, 1e-3) > 0.0);
+        assert!(AIR.energy(&AIR.at(AIR.p_a), 1e-3).abs() < 1e-12);
+        assert!(AIR.energy(&AIR.at(0.5e5), 1e-3) > 0.0 && AIR.energy(&AIR.at(5e5), 1e-3) > 0.0);
     }
 
     #[test]
@@ -187,7 +186,7 @@ mod tests {
         // dE/dt = h·ṁ − (p − p_a)·dV/dt along dp/dt of the same volume.
         let (p, v, dv, mdot, dt) = (3e5, 2e-4, -1e-4, 2e-3, 1e-7);
         let dp = AIR.dp_dt(&AIR.at(p), v, dv, mdot);
-        let de = (AIR.energy(p + dp * dt, v + dv * dt) - AIR.energy(p - dp * dt, v - dv * dt)) / (2.0 * dt);
+        let de = (AIR.energy(&AIR.at(p + dp * dt), v + dv * dt) - AIR.energy(&AIR.at(p - dp * dt), v - dv * dt)) / (2.0 * dt);
         let expected = AIR.at(p).h * mdot - (p - AIR.p_a) * dv;
         assert!((de / expected - 1.0).abs() < 1e-6, "{de} vs {expected}");
     }
