@@ -12,6 +12,7 @@ pub const CAPABILITIES: Capabilities = Capabilities {
     can_get_and_set_fmu_state: true,
     can_serialize_fmu_state: true,
     provides_directional_derivative: true,
+    provides_adjoint_derivatives: true,
     can_interpolate_inputs: true,
     max_output_derivative_order: 1,
 };

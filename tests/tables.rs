@@ -89,11 +89,11 @@ fn model_description_reads_back_in_value_reference_order() {
 /// fails, the change must be deliberate, and then these literals are
 /// updated with it (an FMU of the old GUID no longer loads this binary).
 const PINNED_GUIDS: [(&str, &str); 5] = [
-    ("RackPinionEHSA", "{c094848d-09d8-b2cd-9147-b1ab90cd4982}"),
-    ("HydraulicEHSA", "{96068aec-51bb-bb27-712d-8d96642f86c0}"),
-    ("PneumaticEHSA", "{0e1600cd-b2ed-a55d-ddd8-c3bea6c59204}"),
-    ("BallScrewEHSA", "{d1168776-7290-8c35-6486-466479d96ec0}"),
-    ("CableEHSA", "{c4564819-d2f6-72c7-7ae2-a8f313db28a6}"),
+    ("RackPinionEHSA", "{c1a4c8ed-0e8f-5d4c-714e-89e0d4f0b2c7}"),
+    ("HydraulicEHSA", "{df06ac89-f529-f310-6e08-fdd0f6d92b2f}"),
+    ("PneumaticEHSA", "{18eb0694-8a12-d744-8cdb-9d0f81450ae5}"),
+    ("BallScrewEHSA", "{ac149b70-f1fd-ff3c-64c0-aa64811d77d1}"),
+    ("CableEHSA", "{6b1917a6-d0fc-1822-121f-93efdf5c1883}"),
 ];
 
 #[test]

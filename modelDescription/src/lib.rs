@@ -21,6 +21,9 @@ pub struct Capabilities {
     pub can_get_and_set_fmu_state: bool,
     pub can_serialize_fmu_state: bool,
     pub provides_directional_derivative: bool,
+    /// FMI 3.0 only (`fmi3GetAdjointDerivative`); FMI 2.0 has no such function.
+    pub provides_adjoint_derivatives: bool,
+    /// FMI 2.0 only: FMI 3.0 has no attribute for it.
     pub can_interpolate_inputs: bool,
     pub max_output_derivative_order: u32,
 }
