@@ -2,9 +2,9 @@
 //! reads back (through fmi-schema, an independent parser) with the same
 //! variables, in value-reference order.
 
-use ehsa::registry::{guid, MODELS};
+use ehsa::registry::{guid, CAPABILITIES, MODELS};
 use fmi_schema::fmi2::{Fmi2ModelDescription, ScalarVariableElement};
-use model_description::{unit, Causality, Kind, Variable};
+use model_description::{unit, Causality, FmiVersion, Kind, Variable};
 
 #[test]
 fn every_table_is_well_formed() {
@@ -69,7 +69,7 @@ fn model_description_reads_back_in_value_reference_order() {
     for entry in MODELS {
         let guid = entry.guid();
         let vars = (entry.variables)();
-        let xml = model_description::write_xml(&entry.model_info(&guid), &vars);
+        let xml = model_description::write_xml(&entry.model_info(&guid), &vars, FmiVersion::V2);
         let md: Fmi2ModelDescription = fmi_schema::deserialize(&xml).unwrap_or_else(|e| panic!("{}: {e:?}", entry.identifier));
         assert_eq!(md.guid, guid);
         let parsed = &md.model_variables.variables;
@@ -81,6 +81,43 @@ fn model_description_reads_back_in_value_reference_order() {
         }
         let outputs = md.model_structure.outputs.unknowns.len();
         assert_eq!(outputs, vars.iter().filter(|v| v.causality == Causality::Output).count());
+    }
+}
+
+/// The FMI 3.0 description of every model names each variable by the FMI
+/// 2.0 value reference (its table index), as a Float64 for each Real, and
+/// its ModelStructure names outputs by value reference. fmi-schema 0.8 cannot
+/// read it back (its FMI 3.0 Float64 has no `unit` attribute and its
+/// BaseUnit spells `A`, `K` as `a`, `k`), so this reads the lines; the
+/// XML against the standard's schema is checked by hand (xmlschema, fmpy).
+#[test]
+fn fmi3_model_description_keeps_the_value_references() {
+    for entry in MODELS {
+        let guid = entry.guid();
+        let vars = (entry.variables)();
+        let xml = model_description::write_xml(&entry.model_info(&guid), &vars, FmiVersion::V3);
+        assert!(xml.contains(&format!(r#"fmiVersion="3.0" modelName="{}" instantiationToken="{guid}""#, entry.identifier)));
+        let adjoint = format!(r#"providesAdjointDerivatives="{}""#, CAPABILITIES.provides_adjoint_derivatives);
+        assert!(xml.contains(&adjoint), "{}", entry.identifier);
+        for (vr, v) in vars.iter().enumerate() {
+            let tag = match v.kind {
+                Kind::Real { .. } => "Float64",
+                Kind::Integer { .. } => "Int32",
+                Kind::Boolean { .. } => "Boolean",
+                Kind::String { .. } => "String",
+            };
+            let element = format!(r#"<{tag} name="{}" valueReference="{vr}" "#, v.name);
+            assert!(xml.contains(&element), "{}: no {element}", entry.identifier);
+        }
+        let outputs: Vec<String> = vars
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.causality == Causality::Output)
+            .map(|(vr, _)| format!(r#"<Output valueReference="{vr}" "#))
+            .collect();
+        let written: Vec<&str> = xml.lines().map(str::trim_start).filter(|l| l.starts_with("<Output ")).collect();
+        assert_eq!(written.len(), outputs.len(), "{}", entry.identifier);
+        assert!(written.iter().zip(&outputs).all(|(w, o)| w.starts_with(o.as_str())), "{}: {written:?}", entry.identifier);
     }
 }
 

@@ -6,6 +6,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use ehsa::registry::ModelEntry;
+use model_description::FmiVersion;
 use sha2::{Digest, Sha256};
 use zip::write::SimpleFileOptions;
 
@@ -88,7 +89,7 @@ pub fn sources_sha256(root: &Path) -> Result<String, String> {
 pub fn write_fmu(entry: &ModelEntry, binaries: &[&Binary], root: &Path, out: &Path) -> Result<(PathBuf, Vec<Packaged>), String> {
     let guid = entry.guid();
     let variables = (entry.variables)();
-    let xml = model_description::write_xml(&entry.model_info(&guid), &variables);
+    let xml = model_description::write_xml(&entry.model_info(&guid), &variables, FmiVersion::V2);
     let model_doc = std::fs::read(root.join("docs/models").join(format!("{}.md", entry.module))).ok();
     let html = crate::docs::index_html(entry, &variables, model_doc.is_some());
     let mut files: Vec<(String, Vec<u8>)> =

@@ -1,4 +1,4 @@
-//! FMI 2.0 model description from a variable table.
+//! FMI 2.0 and 3.0 model description from a variable table.
 //!
 //! A model declares each variable once as a [`Variable`]; the FMU library
 //! derives value references and get/set dispatch from the same table, and
@@ -12,7 +12,7 @@ mod xml;
 pub use units::P_ATM;
 pub use units::{unit, DisplayUnit, Unit, UNITS};
 pub use variable::{Causality, Initial, Kind, Variability, Variable};
-pub use xml::write_xml;
+pub use xml::{write_xml, FmiVersion};
 
 /// Co-simulation capability flags: each must be true exactly where the
 /// feature works.

@@ -1,4 +1,9 @@
-//! `modelDescription.xml` writer (FMI 2.0, co-simulation only).
+//! `modelDescription.xml` writer (FMI 2.0 or 3.0, co-simulation only).
+//!
+//! Both versions are written from the same table by the same functions:
+//! only what the standards spell differently (root and `CoSimulation`
+//! attributes, the variable element, how `ModelStructure` refers to a
+//! variable) depends on [`FmiVersion`].
 
 use std::io;
 
@@ -10,38 +15,53 @@ use crate::{unit, ModelInfo, Unit};
 
 type W = Writer<Vec<u8>>;
 
+/// Which standard's `modelDescription.xml` to write.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FmiVersion {
+    V2,
+    V3,
+}
+
 /// The whole model description. Value reference of each variable = its index
-/// in `variables`, so the ABI's dispatch and this file cannot disagree.
+/// in `variables`, in both versions, so the ABI's dispatch and this file
+/// cannot disagree.
 ///
 /// Panics if a variable names a unit or display unit that [`crate::UNITS`]
 /// does not define: a programming error caught by the unit tests.
-pub fn write_xml(info: &ModelInfo, variables: &[Variable]) -> String {
+pub fn write_xml(info: &ModelInfo, variables: &[Variable], version: FmiVersion) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    root(&mut w, info, variables).expect("writing to a Vec cannot fail");
+    root(&mut w, info, variables, version).expect("writing to a Vec cannot fail");
     String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8")
 }
 
-fn root(w: &mut W, info: &ModelInfo, vars: &[Variable]) -> io::Result<()> {
+fn root(w: &mut W, info: &ModelInfo, vars: &[Variable], version: FmiVersion) -> io::Result<()> {
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
-    w.create_element("fmiModelDescription")
-        .with_attributes([
-            ("fmiVersion", "2.0"),
-            ("modelName", info.model_name),
-            ("guid", info.guid),
-            ("description", info.description),
-            ("version", info.version),
-            ("generationTool", info.generation_tool),
-            ("variableNamingConvention", "flat"),
-            ("numberOfEventIndicators", "0"),
-        ])
-        .write_inner_content(|w| {
-            co_simulation(w, info)?;
-            unit_definitions(w, vars)?;
-            log_categories(w, info)?;
-            default_experiment(w, info)?;
-            model_variables(w, vars)?;
-            model_structure(w, vars)
-        })?;
+    // FMI 3.0 renamed the GUID to instantiationToken and dropped
+    // numberOfEventIndicators (event indicators are listed in ModelStructure).
+    let (fmi_version, token) = match version {
+        FmiVersion::V2 => ("2.0", "guid"),
+        FmiVersion::V3 => ("3.0", "instantiationToken"),
+    };
+    let mut attrs = vec![
+        ("fmiVersion", fmi_version),
+        ("modelName", info.model_name),
+        (token, info.guid),
+        ("description", info.description),
+        ("version", info.version),
+        ("generationTool", info.generation_tool),
+        ("variableNamingConvention", "flat"),
+    ];
+    if version == FmiVersion::V2 {
+        attrs.push(("numberOfEventIndicators", "0"));
+    }
+    w.create_element("fmiModelDescription").with_attributes(attrs).write_inner_content(|w| {
+        co_simulation(w, info, version)?;
+        unit_definitions(w, vars)?;
+        log_categories(w, info)?;
+        default_experiment(w, info)?;
+        model_variables(w, vars, version)?;
+        model_structure(w, vars, version)
+    })?;
     Ok(())
 }
 
@@ -58,24 +78,47 @@ fn num(x: f64) -> String {
     format!("{x:?}")
 }
 
-fn co_simulation(w: &mut W, info: &ModelInfo) -> io::Result<()> {
+/// The capability flags in each standard's spelling and schema order. FMI
+/// 3.0 has no canInterpolateInputs (intermediate input smoothness replaced
+/// it) and FMI 2.0 no adjoint derivatives, so each version leaves out the
+/// flag it cannot express.
+fn co_simulation(w: &mut W, info: &ModelInfo, version: FmiVersion) -> io::Result<()> {
     let c = &info.capabilities;
     let order = c.max_output_derivative_order.to_string();
-    w.create_element("CoSimulation")
-        .with_attributes([
+    let order = order.as_str();
+    let attrs = match version {
+        FmiVersion::V2 => vec![
             ("modelIdentifier", info.model_identifier),
             ("needsExecutionTool", "false"),
             ("canHandleVariableCommunicationStepSize", "true"),
             ("canInterpolateInputs", flag(c.can_interpolate_inputs)),
-            ("maxOutputDerivativeOrder", order.as_str()),
+            ("maxOutputDerivativeOrder", order),
             ("canRunAsynchronuously", "false"),
             ("canBeInstantiatedOnlyOncePerProcess", "false"),
             ("canNotUseMemoryManagementFunctions", "true"),
             ("canGetAndSetFMUstate", flag(c.can_get_and_set_fmu_state)),
             ("canSerializeFMUstate", flag(c.can_serialize_fmu_state)),
             ("providesDirectionalDerivative", flag(c.provides_directional_derivative)),
-        ])
-        .write_empty()?;
+        ],
+        FmiVersion::V3 => vec![
+            ("modelIdentifier", info.model_identifier),
+            ("needsExecutionTool", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canGetAndSetFMUState", flag(c.can_get_and_set_fmu_state)),
+            ("canSerializeFMUState", flag(c.can_serialize_fmu_state)),
+            ("providesDirectionalDerivatives", flag(c.provides_directional_derivative)),
+            ("providesAdjointDerivatives", flag(c.provides_adjoint_derivatives)),
+            ("providesPerElementDependencies", "false"),
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("maxOutputDerivativeOrder", order),
+            ("providesIntermediateUpdate", "false"),
+            ("mightReturnEarlyFromDoStep", "false"),
+            ("canReturnEarlyAfterIntermediateUpdate", "false"),
+            ("hasEventMode", "false"),
+            ("providesEvaluateDiscreteStates", "false"),
+        ],
+    };
+    w.create_element("CoSimulation").with_attributes(attrs).write_empty()?;
     Ok(())
 }
 
@@ -166,35 +209,87 @@ fn initial(i: Initial) -> &'static str {
     }
 }
 
-fn model_variables(w: &mut W, vars: &[Variable]) -> io::Result<()> {
+fn model_variables(w: &mut W, vars: &[Variable], version: FmiVersion) -> io::Result<()> {
     w.create_element("ModelVariables").write_inner_content(|w| {
         for (vr, v) in vars.iter().enumerate() {
-            scalar_variable(w, vr, v)?;
+            match version {
+                FmiVersion::V2 => scalar_variable(w, vr, v)?,
+                FmiVersion::V3 => typed_variable(w, vr, v)?,
+            }
         }
         Ok(())
     })?;
     Ok(())
 }
 
+/// The attributes every variable has, whatever its type.
+fn common_attributes(vr: &str, v: &Variable) -> Vec<(&'static str, String)> {
+    let mut attrs = vec![
+        ("name", v.name.to_string()),
+        ("valueReference", vr.to_string()),
+        ("description", v.description.to_string()),
+        ("causality", causality(v.causality).to_string()),
+        ("variability", variability(v.variability).to_string()),
+    ];
+    attrs.extend(v.initial.map(|i| ("initial", initial(i).to_string())));
+    attrs
+}
+
+/// quick-xml wants borrowed pairs; the attribute lists own their values.
+fn as_str<'a>(attrs: &'a [(&'static str, String)]) -> impl Iterator<Item = (&'a str, &'a str)> {
+    attrs.iter().map(|(n, v)| (*n, v.as_str()))
+}
+
+/// FMI 2.0: `<ScalarVariable …><Real …/></ScalarVariable>`.
 fn scalar_variable(w: &mut W, vr: usize, v: &Variable) -> io::Result<()> {
-    let vr = vr.to_string();
-    let mut e = w.create_element("ScalarVariable").with_attributes([
-        ("name", v.name),
-        ("valueReference", vr.as_str()),
-        ("description", v.description),
-        ("causality", causality(v.causality)),
-        ("variability", variability(v.variability)),
-    ]);
-    if let Some(i) = v.initial {
-        e = e.with_attribute(("initial", initial(i)));
-    }
-    e.write_inner_content(|w| type_element(w, &v.kind))?;
+    let common = common_attributes(&vr.to_string(), v);
+    w.create_element("ScalarVariable").with_attributes(as_str(&common)).write_inner_content(|w| {
+        let typed = type_attributes(&v.kind);
+        w.create_element(type_name(&v.kind, FmiVersion::V2)).with_attributes(as_str(&typed)).write_empty()?;
+        Ok(())
+    })?;
     Ok(())
 }
 
-fn type_element(w: &mut W, kind: &Kind) -> io::Result<()> {
-    let mut attrs: Vec<(&str, String)> = Vec::new();
-    let tag = match *kind {
+/// FMI 3.0: one element per variable, named after its type and carrying the
+/// type's attributes itself; a String has none but its start, which is a
+/// child `<Start value="…"/>` (a String may be an array of several starts).
+fn typed_variable(w: &mut W, vr: usize, v: &Variable) -> io::Result<()> {
+    let mut attrs = common_attributes(&vr.to_string(), v);
+    let string_start = match v.kind {
+        Kind::String { start } => start,
+        _ => {
+            attrs.extend(type_attributes(&v.kind));
+            None
+        }
+    };
+    let e = w.create_element(type_name(&v.kind, FmiVersion::V3)).with_attributes(as_str(&attrs));
+    match string_start {
+        None => e.write_empty()?,
+        Some(value) => e.write_inner_content(|w| {
+            w.create_element("Start").with_attribute(("value", value)).write_empty()?;
+            Ok(())
+        })?,
+    };
+    Ok(())
+}
+
+fn type_name(kind: &Kind, version: FmiVersion) -> &'static str {
+    match (kind, version) {
+        (Kind::Real { .. }, FmiVersion::V2) => "Real",
+        (Kind::Real { .. }, FmiVersion::V3) => "Float64",
+        (Kind::Integer { .. }, FmiVersion::V2) => "Integer",
+        (Kind::Integer { .. }, FmiVersion::V3) => "Int32",
+        (Kind::Boolean { .. }, _) => "Boolean",
+        (Kind::String { .. }, _) => "String",
+    }
+}
+
+/// The type-specific attributes, in schema order (unit, displayUnit, min,
+/// max, start), the same in both versions.
+fn type_attributes(kind: &Kind) -> Vec<(&'static str, String)> {
+    let mut attrs: Vec<(&'static str, String)> = Vec::new();
+    match *kind {
         Kind::Real { unit, display_unit, start, min, max } => {
             attrs.push(("unit", unit.to_string()));
             if let Some(d) = display_unit {
@@ -207,73 +302,84 @@ fn type_element(w: &mut W, kind: &Kind) -> io::Result<()> {
             attrs.extend(min.map(|x| ("min", num(x))));
             attrs.extend(max.map(|x| ("max", num(x))));
             attrs.extend(start.map(|x| ("start", num(x))));
-            "Real"
         }
         Kind::Integer { start, min, max } => {
             attrs.extend(min.map(|x| ("min", x.to_string())));
             attrs.extend(max.map(|x| ("max", x.to_string())));
             attrs.extend(start.map(|x| ("start", x.to_string())));
-            "Integer"
         }
-        Kind::Boolean { start } => {
-            attrs.extend(start.map(|x| ("start", flag(x).to_string())));
-            "Boolean"
-        }
-        Kind::String { start } => {
-            attrs.extend(start.map(|x| ("start", x.to_string())));
-            "String"
-        }
-    };
-    w.create_element(tag).with_attributes(attrs.iter().map(|(n, v)| (*n, v.as_str()))).write_empty()?;
-    Ok(())
+        Kind::Boolean { start } => attrs.extend(start.map(|x| ("start", flag(x).to_string()))),
+        Kind::String { start } => attrs.extend(start.map(|x| ("start", x.to_string()))),
+    }
+    attrs
 }
 
-/// Outputs are computed by `fmi2DoStep` from the inputs held over the step:
+/// One entry of `ModelStructure`: the variable's position in the table and
+/// the positions it depends on (`None`: attribute left out, which the
+/// standards read as "depends on all knowns").
+struct Unknown {
+    var: usize,
+    dependencies: Option<Vec<usize>>,
+}
+
+/// Outputs are computed by `doStep` from the inputs held over the step:
 /// a Real output at the end of a step depends on every input held over it,
-/// and that step map is what `fmi2GetDirectionalDerivative` differentiates,
+/// and that step map is what the directional derivative differentiates,
 /// so each Real output lists every input. Other outputs (counters) depend on
-/// none. Initial unknowns depend on the start values and the inputs; their
-/// dependency list is left out, which the standard reads as "depends on all
-/// knowns".
-fn model_structure(w: &mut W, vars: &[Variable]) -> io::Result<()> {
-    let index = |pred: fn(&Variable) -> bool| -> Vec<String> {
-        vars.iter().enumerate().filter(|(_, v)| pred(v)).map(|(i, _)| (i + 1).to_string()).collect()
-    };
-    let outputs = index(|v| v.causality == Causality::Output);
-    let inputs = index(|v| v.causality == Causality::Input).join(" ");
-    let initial_unknowns = index(|v| {
+/// none.
+fn outputs(vars: &[Variable]) -> Vec<Unknown> {
+    let inputs: Vec<usize> = positions(vars, |v| v.causality == Causality::Input).collect();
+    let depends = |i: usize| if matches!(vars[i].kind, Kind::Real { .. }) { inputs.clone() } else { Vec::new() };
+    positions(vars, |v| v.causality == Causality::Output).map(|var| Unknown { var, dependencies: Some(depends(var)) }).collect()
+}
+
+/// Initial unknowns (outputs and calculated parameters computed at
+/// initialisation; the same rule in FMI 2.0 §2.2.8 and 3.0 §2.4.8) depend on
+/// the start values and the inputs; their dependency list is left out.
+fn initial_unknowns(vars: &[Variable]) -> Vec<Unknown> {
+    positions(vars, |v| {
         matches!(v.causality, Causality::Output | Causality::CalculatedParameter)
             && matches!(v.initial, Some(Initial::Approx | Initial::Calculated))
-    });
-    let dependencies = |i: &str| -> &str {
-        let v = &vars[i.parse::<usize>().expect("own index") - 1];
-        if matches!(v.kind, Kind::Real { .. }) {
-            inputs.as_str()
-        } else {
-            ""
-        }
-    };
+    })
+    .map(|var| Unknown { var, dependencies: None })
+    .collect()
+}
+
+fn positions(vars: &[Variable], pred: fn(&Variable) -> bool) -> impl Iterator<Item = usize> + '_ {
+    vars.iter().enumerate().filter(move |(_, v)| pred(v)).map(|(i, _)| i)
+}
+
+/// FMI 2.0 wraps each list (`<Outputs><Unknown index="…"/>`) and refers to a
+/// variable by its 1-based position in ModelVariables; FMI 3.0 names each
+/// entry (`<Output valueReference="…"/>`) and refers by value reference.
+fn model_structure(w: &mut W, vars: &[Variable], version: FmiVersion) -> io::Result<()> {
+    let lists = [("Outputs", "Output", outputs(vars)), ("InitialUnknowns", "InitialUnknown", initial_unknowns(vars))];
     w.create_element("ModelStructure").write_inner_content(|w| {
-        if !outputs.is_empty() {
-            w.create_element("Outputs").write_inner_content(|w| {
-                for i in &outputs {
-                    w.create_element("Unknown")
-                        .with_attributes([("index", i.as_str()), ("dependencies", dependencies(i))])
-                        .write_empty()?;
+        for (list, entry, unknowns) in &lists {
+            match version {
+                FmiVersion::V2 if !unknowns.is_empty() => {
+                    w.create_element(*list).write_inner_content(|w| unknowns.iter().try_for_each(|u| unknown(w, "Unknown", u, version)))?;
                 }
-                Ok(())
-            })?;
-        }
-        if !initial_unknowns.is_empty() {
-            w.create_element("InitialUnknowns").write_inner_content(|w| {
-                for i in &initial_unknowns {
-                    w.create_element("Unknown").with_attribute(("index", i.as_str())).write_empty()?;
-                }
-                Ok(())
-            })?;
+                FmiVersion::V2 => {}
+                FmiVersion::V3 => unknowns.iter().try_for_each(|u| unknown(w, entry, u, version))?,
+            }
         }
         Ok(())
     })?;
+    Ok(())
+}
+
+fn unknown(w: &mut W, tag: &str, u: &Unknown, version: FmiVersion) -> io::Result<()> {
+    let (attribute, reference): (&str, fn(usize) -> String) = match version {
+        FmiVersion::V2 => ("index", |i| (i + 1).to_string()),
+        FmiVersion::V3 => ("valueReference", |i| i.to_string()),
+    };
+    let mut e = w.create_element(tag).with_attribute((attribute, reference(u.var).as_str()));
+    if let Some(deps) = &u.dependencies {
+        let deps: Vec<String> = deps.iter().map(|&i| reference(i)).collect();
+        e = e.with_attribute(("dependencies", deps.join(" ").as_str()));
+    }
+    e.write_empty()?;
     Ok(())
 }
 
@@ -281,27 +387,80 @@ fn model_structure(w: &mut W, vars: &[Variable]) -> io::Result<()> {
 mod tests {
     use super::*;
 
-    #[test]
-    fn real_outputs_depend_on_every_input_and_counters_on_none() {
-        let vars = [
+    /// Two inputs, a Real output and an Integer output (a counter).
+    fn table() -> [Variable; 4] {
+        [
             Variable::real("v", "m/s", "").input(0.0),
             Variable::real("R", "Ohm", "").input(1.0),
             Variable::real("F", "N", "").output(),
             Variable::integer("n", "").output(),
-        ];
-        let info = ModelInfo {
+        ]
+    }
+
+    fn info(capabilities: crate::Capabilities) -> ModelInfo<'static> {
+        ModelInfo {
             model_name: "M",
             model_identifier: "M",
             guid: "{0}",
             description: "",
             version: "0",
             generation_tool: "t",
-            capabilities: Default::default(),
+            capabilities,
             log_categories: &[],
             default_experiment: (0.0, 1.0, 1e-3),
-        };
-        let xml = write_xml(&info, &vars);
+        }
+    }
+
+    #[test]
+    fn real_outputs_depend_on_every_input_and_counters_on_none() {
+        let xml = write_xml(&info(Default::default()), &table(), FmiVersion::V2);
         assert!(xml.contains(r#"<Unknown index="3" dependencies="1 2"/>"#), "{xml}");
         assert!(xml.contains(r#"<Unknown index="4" dependencies=""/>"#), "{xml}");
+    }
+
+    /// FMI 3.0 refers by value reference (0-based, the table index), not by
+    /// 1-based position, both to the unknown and to its dependencies.
+    #[test]
+    fn fmi3_model_structure_uses_value_references() {
+        let xml = write_xml(&info(Default::default()), &table(), FmiVersion::V3);
+        assert!(xml.contains(r#"<Output valueReference="2" dependencies="0 1"/>"#), "{xml}");
+        assert!(xml.contains(r#"<Output valueReference="3" dependencies=""/>"#), "{xml}");
+        assert!(xml.contains(r#"<InitialUnknown valueReference="2"/>"#), "{xml}");
+        assert!(!xml.contains("index=") && !xml.contains("<Outputs>"), "{xml}");
+    }
+
+    #[test]
+    fn fmi3_variables_carry_their_type_attributes() {
+        let vars = [Variable::real("x", "m", "d").display("mm").range(-1.0, 1.0).parameter(0.5, "")];
+        let xml = write_xml(&info(Default::default()), &vars, FmiVersion::V3);
+        let expected = r#"<Float64 name="x" valueReference="0" description="d" causality="parameter" variability="fixed" initial="exact" unit="m" displayUnit="mm" min="-1.0" max="1.0" start="0.5"/>"#;
+        assert!(xml.contains(expected), "{xml}");
+        assert!(!xml.contains("ScalarVariable"), "{xml}");
+    }
+
+    #[test]
+    fn fmi3_string_start_is_a_child_element() {
+        let mut s = Variable::string("s", "").causality(Causality::Parameter);
+        s.kind = Kind::String { start: Some("a&b") };
+        let xml = write_xml(&info(Default::default()), &[s], FmiVersion::V3);
+        let expected = "<String name=\"s\" valueReference=\"0\" description=\"\" causality=\"parameter\" variability=\"fixed\">\n      <Start value=\"a&amp;b\"/>\n    </String>";
+        assert!(xml.contains(expected), "{xml}");
+    }
+
+    #[test]
+    fn fmi3_root_has_an_instantiation_token_and_no_guid() {
+        let xml = write_xml(&info(Default::default()), &table(), FmiVersion::V3);
+        assert!(xml.contains(r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{0}""#), "{xml}");
+        assert!(!xml.contains("guid=") && !xml.contains("numberOfEventIndicators"), "{xml}");
+    }
+
+    /// canInterpolateInputs is an FMI 2.0 flag; adjoint derivatives exist only in FMI 3.0.
+    #[test]
+    fn each_version_writes_only_its_own_capability_flags() {
+        let all = crate::Capabilities { can_interpolate_inputs: true, provides_adjoint_derivatives: true, ..Default::default() };
+        let v2 = write_xml(&info(all), &table(), FmiVersion::V2);
+        let v3 = write_xml(&info(all), &table(), FmiVersion::V3);
+        assert!(v2.contains(r#"canInterpolateInputs="true""#) && !v2.contains("providesAdjointDerivatives"), "{v2}");
+        assert!(v3.contains(r#"providesAdjointDerivatives="true""#) && !v3.contains("canInterpolateInputs"), "{v3}");
     }
 }
