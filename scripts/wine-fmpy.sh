@@ -2,7 +2,9 @@
 # fmpy as a Windows user runs it (scripts/cross-test.sh, win64 step): fmpy on a *Windows*
 # CPython under wine simulates every dist/*.fmu from binaries/win64, fmpy on
 # Linux simulates it from binaries/linux64, over the same fixed input
-# (tests/wine/fmpy_run.py), and the two results must be the same bits.
+# (tests/wine/fmpy_run.py), and the two results must be the same bits; then
+# the same for the FMI 3.0 archives dist/fmi3/*.fmu (binaries/x86_64-windows
+# against binaries/x86_64-linux).
 #   bash scripts/wine-fmpy.sh
 # Set up once, cached in target/wine-python of this checkout (EHSA_WINE_PYTHON),
 # through pip only: the official embeddable CPython 3.13 for Windows (amd64)
@@ -11,7 +13,7 @@
 # prefix is scripts/wine-env.sh's (with its ProcessPrng stand-in).
 # The Linux side is .venv/bin/python (made by scripts/test.sh), or
 # EHSA_FMPY_PYTHON: any python with FMPy==0.3.32. FMUs from EHSA_DIST
-# (default dist). Results in target/wine-fmpy/{linux64,win64}/<id>.txt.
+# (default dist). Results in target/wine-fmpy/{linux64,win64}[-fmi3]/<id>.txt.
 # Set-up about 20 s (plus about 10 s if the Wine prefix is new), then about
 # 5 s a run for the five FMUs.
 set -euo pipefail
@@ -57,17 +59,29 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
 fi
 
 rm -rf "$OUT"
-echo "== wine-fmpy: Linux fmpy ($PY) over binaries/linux64"
-"$PY" "$RUN" run --platform linux64 "$OUT/linux64" "${fmus[@]}"
+# Both sides, for the archives of one standard: $1 names the run, then the FMUs.
+both_sides() {
+  local name=$1 fmu
+  shift
+  echo "== wine-fmpy ($name): Linux fmpy ($PY)"
+  "$PY" "$RUN" run --platform linux64 "$OUT/linux64$name" "$@"
 
-echo "== wine-fmpy: Windows fmpy (${WINE[0]##*/} $WINPY/python/python.exe) over binaries/win64"
-winfmus=()
-for fmu in "${fmus[@]}"; do winfmus+=("$(to_winpath "$fmu")"); done
-mkdir -p "$OUT/win64"
-# wine wants a standard input of its own, and its output piped (redirected
-# straight to a file, the Windows python's writes fail).
-"${WINE[@]}" "$(to_winpath "$WINPY/python/python.exe")" "$(to_winpath "$RUN")" run --platform win64 \
-  "$(to_winpath "$OUT/win64")" "${winfmus[@]}" </dev/null 2>&1 | cat
+  echo "== wine-fmpy ($name): Windows fmpy (${WINE[0]##*/} $WINPY/python/python.exe)"
+  local winfmus=()
+  for fmu in "$@"; do winfmus+=("$(to_winpath "$fmu")"); done
+  mkdir -p "$OUT/win64$name"
+  # wine wants a standard input of its own, and its output piped (redirected
+  # straight to a file, the Windows python's writes fail).
+  "${WINE[@]}" "$(to_winpath "$WINPY/python/python.exe")" "$(to_winpath "$RUN")" run --platform win64 \
+    "$(to_winpath "$OUT/win64$name")" "${winfmus[@]}" </dev/null 2>&1 | cat
 
-echo "== wine-fmpy: win64 against linux64"
-"$PY" "$RUN" compare "$OUT/linux64" "$OUT/win64" "${models[@]}"
+  echo "== wine-fmpy ($name): win64 against linux64"
+  "$PY" "$RUN" compare "$OUT/linux64$name" "$OUT/win64$name" "${models[@]}"
+}
+
+# FMI 2.0: binaries/linux64 against binaries/win64; FMI 3.0 (dist/fmi3):
+# binaries/x86_64-linux against binaries/x86_64-windows.
+both_sides "" "${fmus[@]}"
+fmus3=()
+for model in "${models[@]}"; do fmus3+=("$DIST/fmi3/$model.fmu"); done
+both_sides "-fmi3" "${fmus3[@]}"

@@ -95,3 +95,106 @@ fn constants_match_the_header() {
     // SAFETY: as above.
     assert_eq!(unsafe { std::ffi::CStr::from_ptr(fmi2GetTypesPlatform()) }.to_bytes_with_nul(), sys::fmi2TypesPlatform);
 }
+
+/// Every exported `fmi3*` function coerces to the header's `fmi3…TYPE`
+/// (fmi-sys binds the FMI 3.0 typedefs as function-pointer options).
+#[test]
+fn exported_fmi3_functions_have_the_header_signatures() {
+    use ehsa::fmi::exports3::*;
+    use fmi_sys::fmi3 as sys3;
+    let _: sys3::fmi3GetVersionTYPE = Some(fmi3GetVersion);
+    let _: sys3::fmi3SetDebugLoggingTYPE = Some(fmi3SetDebugLogging);
+    let _: sys3::fmi3InstantiateModelExchangeTYPE = Some(fmi3InstantiateModelExchange);
+    let _: sys3::fmi3InstantiateCoSimulationTYPE = Some(fmi3InstantiateCoSimulation);
+    let _: sys3::fmi3InstantiateScheduledExecutionTYPE = Some(fmi3InstantiateScheduledExecution);
+    let _: sys3::fmi3FreeInstanceTYPE = Some(fmi3FreeInstance);
+    let _: sys3::fmi3EnterInitializationModeTYPE = Some(fmi3EnterInitializationMode);
+    let _: sys3::fmi3ExitInitializationModeTYPE = Some(fmi3ExitInitializationMode);
+    let _: sys3::fmi3EnterEventModeTYPE = Some(fmi3EnterEventMode);
+    let _: sys3::fmi3TerminateTYPE = Some(fmi3Terminate);
+    let _: sys3::fmi3ResetTYPE = Some(fmi3Reset);
+    let _: sys3::fmi3GetFloat32TYPE = Some(fmi3GetFloat32);
+    let _: sys3::fmi3GetFloat64TYPE = Some(fmi3GetFloat64);
+    let _: sys3::fmi3GetInt8TYPE = Some(fmi3GetInt8);
+    let _: sys3::fmi3GetUInt8TYPE = Some(fmi3GetUInt8);
+    let _: sys3::fmi3GetInt16TYPE = Some(fmi3GetInt16);
+    let _: sys3::fmi3GetUInt16TYPE = Some(fmi3GetUInt16);
+    let _: sys3::fmi3GetInt32TYPE = Some(fmi3GetInt32);
+    let _: sys3::fmi3GetUInt32TYPE = Some(fmi3GetUInt32);
+    let _: sys3::fmi3GetInt64TYPE = Some(fmi3GetInt64);
+    let _: sys3::fmi3GetUInt64TYPE = Some(fmi3GetUInt64);
+    let _: sys3::fmi3GetBooleanTYPE = Some(fmi3GetBoolean);
+    let _: sys3::fmi3GetStringTYPE = Some(fmi3GetString);
+    let _: sys3::fmi3GetBinaryTYPE = Some(fmi3GetBinary);
+    let _: sys3::fmi3GetClockTYPE = Some(fmi3GetClock);
+    let _: sys3::fmi3SetFloat32TYPE = Some(fmi3SetFloat32);
+    let _: sys3::fmi3SetFloat64TYPE = Some(fmi3SetFloat64);
+    let _: sys3::fmi3SetInt8TYPE = Some(fmi3SetInt8);
+    let _: sys3::fmi3SetUInt8TYPE = Some(fmi3SetUInt8);
+    let _: sys3::fmi3SetInt16TYPE = Some(fmi3SetInt16);
+    let _: sys3::fmi3SetUInt16TYPE = Some(fmi3SetUInt16);
+    let _: sys3::fmi3SetInt32TYPE = Some(fmi3SetInt32);
+    let _: sys3::fmi3SetUInt32TYPE = Some(fmi3SetUInt32);
+    let _: sys3::fmi3SetInt64TYPE = Some(fmi3SetInt64);
+    let _: sys3::fmi3SetUInt64TYPE = Some(fmi3SetUInt64);
+    let _: sys3::fmi3SetBooleanTYPE = Some(fmi3SetBoolean);
+    let _: sys3::fmi3SetStringTYPE = Some(fmi3SetString);
+    let _: sys3::fmi3SetBinaryTYPE = Some(fmi3SetBinary);
+    let _: sys3::fmi3SetClockTYPE = Some(fmi3SetClock);
+    let _: sys3::fmi3GetNumberOfVariableDependenciesTYPE = Some(fmi3GetNumberOfVariableDependencies);
+    let _: sys3::fmi3GetVariableDependenciesTYPE = Some(fmi3GetVariableDependencies);
+    let _: sys3::fmi3GetFMUStateTYPE = Some(fmi3GetFMUState);
+    let _: sys3::fmi3SetFMUStateTYPE = Some(fmi3SetFMUState);
+    let _: sys3::fmi3FreeFMUStateTYPE = Some(fmi3FreeFMUState);
+    let _: sys3::fmi3SerializedFMUStateSizeTYPE = Some(fmi3SerializedFMUStateSize);
+    let _: sys3::fmi3SerializeFMUStateTYPE = Some(fmi3SerializeFMUState);
+    let _: sys3::fmi3DeserializeFMUStateTYPE = Some(fmi3DeserializeFMUState);
+    let _: sys3::fmi3GetDirectionalDerivativeTYPE = Some(fmi3GetDirectionalDerivative);
+    let _: sys3::fmi3GetAdjointDerivativeTYPE = Some(fmi3GetAdjointDerivative);
+    let _: sys3::fmi3EnterConfigurationModeTYPE = Some(fmi3EnterConfigurationMode);
+    let _: sys3::fmi3ExitConfigurationModeTYPE = Some(fmi3ExitConfigurationMode);
+    let _: sys3::fmi3GetIntervalDecimalTYPE = Some(fmi3GetIntervalDecimal);
+    let _: sys3::fmi3GetIntervalFractionTYPE = Some(fmi3GetIntervalFraction);
+    let _: sys3::fmi3GetShiftDecimalTYPE = Some(fmi3GetShiftDecimal);
+    let _: sys3::fmi3GetShiftFractionTYPE = Some(fmi3GetShiftFraction);
+    let _: sys3::fmi3SetIntervalDecimalTYPE = Some(fmi3SetIntervalDecimal);
+    let _: sys3::fmi3SetIntervalFractionTYPE = Some(fmi3SetIntervalFraction);
+    let _: sys3::fmi3SetShiftDecimalTYPE = Some(fmi3SetShiftDecimal);
+    let _: sys3::fmi3SetShiftFractionTYPE = Some(fmi3SetShiftFraction);
+    let _: sys3::fmi3EvaluateDiscreteStatesTYPE = Some(fmi3EvaluateDiscreteStates);
+    let _: sys3::fmi3UpdateDiscreteStatesTYPE = Some(fmi3UpdateDiscreteStates);
+    let _: sys3::fmi3EnterContinuousTimeModeTYPE = Some(fmi3EnterContinuousTimeMode);
+    let _: sys3::fmi3CompletedIntegratorStepTYPE = Some(fmi3CompletedIntegratorStep);
+    let _: sys3::fmi3SetTimeTYPE = Some(fmi3SetTime);
+    let _: sys3::fmi3SetContinuousStatesTYPE = Some(fmi3SetContinuousStates);
+    let _: sys3::fmi3GetContinuousStateDerivativesTYPE = Some(fmi3GetContinuousStateDerivatives);
+    let _: sys3::fmi3GetEventIndicatorsTYPE = Some(fmi3GetEventIndicators);
+    let _: sys3::fmi3GetContinuousStatesTYPE = Some(fmi3GetContinuousStates);
+    let _: sys3::fmi3GetNominalsOfContinuousStatesTYPE = Some(fmi3GetNominalsOfContinuousStates);
+    let _: sys3::fmi3GetNumberOfEventIndicatorsTYPE = Some(fmi3GetNumberOfEventIndicators);
+    let _: sys3::fmi3GetNumberOfContinuousStatesTYPE = Some(fmi3GetNumberOfContinuousStates);
+    let _: sys3::fmi3EnterStepModeTYPE = Some(fmi3EnterStepMode);
+    let _: sys3::fmi3GetOutputDerivativesTYPE = Some(fmi3GetOutputDerivatives);
+    let _: sys3::fmi3DoStepTYPE = Some(fmi3DoStep);
+    let _: sys3::fmi3ActivateModelPartitionTYPE = Some(fmi3ActivateModelPartition);
+}
+
+#[test]
+fn fmi3_types_and_constants_match_the_header() {
+    use ehsa::fmi::types3 as ours3;
+    use fmi_sys::fmi3 as sys3;
+    use ours::Status;
+    assert_eq!(Status::Ok as u32, sys3::fmi3Status_fmi3OK);
+    assert_eq!(Status::Warning as u32, sys3::fmi3Status_fmi3Warning);
+    assert_eq!(Status::Discard as u32, sys3::fmi3Status_fmi3Discard);
+    assert_eq!(Status::Error as u32, sys3::fmi3Status_fmi3Error);
+    assert_eq!(Status::Fatal as u32, sys3::fmi3Status_fmi3Fatal);
+    // The callback types are the header's exactly: no conversion needed.
+    let log: ours3::fmi3LogMessageCallback = None;
+    let _: sys3::fmi3LogMessageCallback = log;
+    let update: ours3::fmi3IntermediateUpdateCallback = None;
+    let _: sys3::fmi3IntermediateUpdateCallback = update;
+    // SAFETY: a pointer to a static NUL-terminated string (a C string literal).
+    let version = unsafe { std::ffi::CStr::from_ptr(ehsa::fmi::exports3::fmi3GetVersion()) };
+    assert_eq!(version.to_bytes_with_nul(), sys3::fmi3Version);
+}

@@ -1,6 +1,8 @@
-//! Every binary inside every built FMU (dist/*.fmu and the separate
-//! aarch64 archives) exports exactly the 34 FMI 2.0 functions and imports
-//! only system libraries. Each format is read with its own tool: `readelf`
+//! Every binary inside every built FMU (dist/*.fmu, the separate aarch64
+//! archives and the FMI 3.0 archives in dist/fmi3) exports exactly the 34
+//! FMI 2.0 and the 75 FMI 3.0 functions (one library serves both
+//! standards, whose function names differ) and imports only system
+//! libraries. Each format is read with its own tool: `readelf`
 //! for ELF, the mingw `objdump -p` for PE, `llvm-nm` for Mach-O. Needs the
 //! FMUs (`cargo run --release -p build-fmu`), which the test command builds
 //! first. A macOS binary (`-- --macos`) is checked too: both slices, and
@@ -49,6 +51,85 @@ const FMI2_FUNCTIONS: [&str; 34] = [
     "fmi2GetIntegerStatus",
     "fmi2GetBooleanStatus",
     "fmi2GetStringStatus",
+];
+
+/// The 75 functions of fmi3Functions.h.
+const FMI3_FUNCTIONS: [&str; 75] = [
+    "fmi3GetVersion",
+    "fmi3SetDebugLogging",
+    "fmi3InstantiateModelExchange",
+    "fmi3InstantiateCoSimulation",
+    "fmi3InstantiateScheduledExecution",
+    "fmi3FreeInstance",
+    "fmi3EnterInitializationMode",
+    "fmi3ExitInitializationMode",
+    "fmi3EnterEventMode",
+    "fmi3Terminate",
+    "fmi3Reset",
+    "fmi3GetFloat32",
+    "fmi3GetFloat64",
+    "fmi3GetInt8",
+    "fmi3GetUInt8",
+    "fmi3GetInt16",
+    "fmi3GetUInt16",
+    "fmi3GetInt32",
+    "fmi3GetUInt32",
+    "fmi3GetInt64",
+    "fmi3GetUInt64",
+    "fmi3GetBoolean",
+    "fmi3GetString",
+    "fmi3GetBinary",
+    "fmi3GetClock",
+    "fmi3SetFloat32",
+    "fmi3SetFloat64",
+    "fmi3SetInt8",
+    "fmi3SetUInt8",
+    "fmi3SetInt16",
+    "fmi3SetUInt16",
+    "fmi3SetInt32",
+    "fmi3SetUInt32",
+    "fmi3SetInt64",
+    "fmi3SetUInt64",
+    "fmi3SetBoolean",
+    "fmi3SetString",
+    "fmi3SetBinary",
+    "fmi3SetClock",
+    "fmi3GetNumberOfVariableDependencies",
+    "fmi3GetVariableDependencies",
+    "fmi3GetFMUState",
+    "fmi3SetFMUState",
+    "fmi3FreeFMUState",
+    "fmi3SerializedFMUStateSize",
+    "fmi3SerializeFMUState",
+    "fmi3DeserializeFMUState",
+    "fmi3GetDirectionalDerivative",
+    "fmi3GetAdjointDerivative",
+    "fmi3EnterConfigurationMode",
+    "fmi3ExitConfigurationMode",
+    "fmi3GetIntervalDecimal",
+    "fmi3GetIntervalFraction",
+    "fmi3GetShiftDecimal",
+    "fmi3GetShiftFraction",
+    "fmi3SetIntervalDecimal",
+    "fmi3SetIntervalFraction",
+    "fmi3SetShiftDecimal",
+    "fmi3SetShiftFraction",
+    "fmi3EvaluateDiscreteStates",
+    "fmi3UpdateDiscreteStates",
+    "fmi3EnterContinuousTimeMode",
+    "fmi3CompletedIntegratorStep",
+    "fmi3SetTime",
+    "fmi3SetContinuousStates",
+    "fmi3GetContinuousStateDerivatives",
+    "fmi3GetEventIndicators",
+    "fmi3GetContinuousStates",
+    "fmi3GetNominalsOfContinuousStates",
+    "fmi3GetNumberOfEventIndicators",
+    "fmi3GetNumberOfContinuousStates",
+    "fmi3EnterStepMode",
+    "fmi3GetOutputDerivatives",
+    "fmi3DoStep",
+    "fmi3ActivateModelPartition",
 ];
 
 /// Shared libraries an ELF binary may need: the C runtime only.
@@ -111,18 +192,23 @@ fn format_of(path: &Path) -> Format {
     }
 }
 
-/// (exported fmi2 functions, other exported functions, imported libraries).
+/// Whether an exported name is an FMI function of either standard.
+fn is_fmi(name: &str) -> bool {
+    name.starts_with("fmi2") || name.starts_with("fmi3")
+}
+
+/// (exported FMI functions, other exported functions, imported libraries).
 type Interface = (Vec<String>, Vec<String>, Vec<String>);
 
 fn elf_interface(path: &str) -> Interface {
-    let (mut fmi2, mut other) = (Vec::new(), Vec::new());
+    let (mut fmi, mut other) = (Vec::new(), Vec::new());
     // readelf reads any architecture's ELF; columns: Num Value Size Type Bind Vis Ndx Name.
     for l in run("readelf", &["-W", "--dyn-syms", path]).lines() {
         let f: Vec<&str> = l.split_whitespace().collect();
         if f.len() >= 8 && f[3] == "FUNC" && f[4] == "GLOBAL" && f[6] != "UND" {
             let name = f[7].split('@').next().unwrap().to_string();
-            if name.starts_with("fmi2") {
-                fmi2.push(name)
+            if is_fmi(&name) {
+                fmi.push(name)
             } else {
                 other.push(name)
             }
@@ -133,12 +219,12 @@ fn elf_interface(path: &str) -> Interface {
         .filter(|l| l.contains("(NEEDED)"))
         .filter_map(|l| Some(l.split('[').nth(1)?.trim_end_matches(']').to_string()))
         .collect();
-    (fmi2, other, needed)
+    (fmi, other, needed)
 }
 
 fn pe_interface(path: &str) -> Interface {
     let dump = run("x86_64-w64-mingw32-objdump", &["-p", path]);
-    let (mut fmi2, mut other, mut imports) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut fmi, mut other, mut imports) = (Vec::new(), Vec::new(), Vec::new());
     let mut in_exports = false;
     for l in dump.lines() {
         if l.starts_with("[Ordinal/Name Pointer] Table") {
@@ -148,8 +234,8 @@ fn pe_interface(path: &str) -> Interface {
             match l.trim().split_once(']') {
                 Some((_, name)) => {
                     let name = name.trim().to_string();
-                    if name.starts_with("fmi2") {
-                        fmi2.push(name)
+                    if is_fmi(&name) {
+                        fmi.push(name)
                     } else {
                         other.push(name)
                     }
@@ -161,7 +247,7 @@ fn pe_interface(path: &str) -> Interface {
             imports.push(dll.to_ascii_lowercase());
         }
     }
-    (fmi2, other, imports)
+    (fmi, other, imports)
 }
 
 /// Symbols zig's linker defines in every dylib it makes (the Mach-O header
@@ -180,14 +266,14 @@ fn macho_interface(path: &str) -> Interface {
     };
     let (x86, arm) = (exports("x86_64"), exports("arm64"));
     assert_eq!(x86, arm, "{path}: the two slices export different symbols");
-    let (fmi2, other) = x86.into_iter().partition(|n| n.starts_with("fmi2"));
+    let (fmi, other) = x86.into_iter().partition(|n| is_fmi(n));
     let libs = run("llvm-objdump-14", &["--macho", "--dylibs-used", "--arch", "x86_64", path])
         .lines()
         .skip(1)
         .filter_map(|l| l.split_whitespace().next().map(String::from))
         .filter(|l| l != "@rpath/libehsa.dylib") // its own install name
         .collect();
-    (fmi2, other, libs)
+    (fmi, other, libs)
 }
 
 /// The minimum macOS version of each slice (LC_BUILD_VERSION `minos`).
@@ -196,18 +282,33 @@ fn macho_min_os(path: &str) -> Vec<String> {
     dump.lines().filter_map(|l| l.trim().strip_prefix("minos ").map(|v| v.trim().to_string())).collect()
 }
 
+/// The FMI 3.0 platform tuple of a platform name (macOS: its x86_64 slice's).
+fn fmi3_tuple(platform: &str) -> &'static str {
+    match platform {
+        "linux64" => "x86_64-linux",
+        "win64" => "x86_64-windows",
+        "aarch64-linux" => "aarch64-linux",
+        "darwin64" => "x86_64-darwin",
+        other => panic!("EHSA_PLATFORMS: unknown platform {other}"),
+    }
+}
+
 /// Every binary of every archive: (archive, entry in it, file on disk).
 fn every_binary(dir: &Path) -> Vec<(PathBuf, String, PathBuf)> {
     let mut archives = Vec::new();
     for entry in MODELS {
         archives.push(dist().join(format!("{}.fmu", entry.identifier)));
         archives.push(dist().join("aarch64-linux").join(format!("{}.fmu", entry.identifier)));
+        archives.push(dist().join("fmi3").join(format!("{}.fmu", entry.identifier)));
     }
     let required = required_platforms();
     let mut out = Vec::new();
     for fmu in archives {
         let aarch64 = fmu.parent().unwrap().ends_with("aarch64-linux");
-        let wanted: Vec<&str> = if aarch64 {
+        let fmi3 = fmu.parent().unwrap().ends_with("fmi3");
+        let wanted: Vec<&str> = if fmi3 {
+            required.iter().map(|p| fmi3_tuple(p)).collect()
+        } else if aarch64 {
             if required.iter().any(|p| p == "aarch64-linux") {
                 vec!["linux64"]
             } else {
@@ -220,7 +321,13 @@ fn every_binary(dir: &Path) -> Vec<(PathBuf, String, PathBuf)> {
             continue;
         }
         assert!(fmu.exists(), "{} missing: run `cargo run --release -p build-fmu`", fmu.display());
-        let sub = dir.join(if aarch64 { "aarch64" } else { "main" });
+        let sub = dir.join(if fmi3 {
+            "fmi3"
+        } else if aarch64 {
+            "aarch64"
+        } else {
+            "main"
+        });
         std::fs::create_dir_all(&sub).unwrap();
         let found = binaries(&fmu, &sub);
         for folder in wanted {
@@ -232,23 +339,23 @@ fn every_binary(dir: &Path) -> Vec<(PathBuf, String, PathBuf)> {
 }
 
 #[test]
-fn every_binary_exports_exactly_the_34_fmi2_functions_and_imports_only_system_libraries() {
+fn every_binary_exports_exactly_the_fmi2_and_fmi3_functions_and_imports_only_system_libraries() {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("exports");
     let _ = std::fs::remove_dir_all(&dir);
-    let mut expected: Vec<String> = FMI2_FUNCTIONS.iter().map(|s| s.to_string()).collect();
+    let mut expected: Vec<String> = FMI2_FUNCTIONS.iter().chain(&FMI3_FUNCTIONS).map(|s| s.to_string()).collect();
     expected.sort_unstable();
     let found = every_binary(&dir);
     assert!(!found.is_empty());
     for (fmu, name, path) in found {
         let file = path.to_str().unwrap();
-        let (mut fmi2, other, imports) = match format_of(&path) {
+        let (mut fmi, other, imports) = match format_of(&path) {
             Format::Elf => elf_interface(file),
             Format::Pe => pe_interface(file),
             Format::MachO => macho_interface(file),
         };
         let at = format!("{} {name}", fmu.display());
-        fmi2.sort_unstable();
-        assert_eq!(fmi2, expected, "{at}: fmi2 exports");
+        fmi.sort_unstable();
+        assert_eq!(fmi, expected, "{at}: FMI exports");
         assert!(other.is_empty(), "{at}: exports beyond FMI: {other:?}");
         let allowed: &[&str] = match format_of(&path) {
             Format::Elf => &ELF_SYSTEM_LIBS,

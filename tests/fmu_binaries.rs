@@ -3,8 +3,8 @@
 //!
 //! `build-fmu` writes `dist/build-manifest.txt`: for every binary it packaged,
 //! the SHA-256 of the library it read, the platform, the archive and member
-//! it went to, and the library's path. Over `dist/*.fmu` and
-//! `dist/aarch64-linux/*.fmu`:
+//! it went to, and the library's path. Over `dist/*.fmu`,
+//! `dist/aarch64-linux/*.fmu` and the FMI 3.0 `dist/fmi3/*.fmu`:
 //! - the archives present are exactly those of the manifest (no archive of
 //!   an earlier run, no orphan of an old model);
 //! - each archive's `binaries/` members are exactly the manifest's, and each
@@ -30,8 +30,9 @@ use std::path::{Path, PathBuf};
 use sha2::{Digest, Sha256};
 
 const MANIFEST: &str = "build-manifest.txt";
-/// The folder build-fmu writes the separate aarch64 archives to.
-const SEPARATE: &str = "aarch64-linux";
+/// The folders build-fmu writes the separate aarch64 archives and the
+/// FMI 3.0 archives to.
+const SUBFOLDERS: [&str; 2] = ["aarch64-linux", "fmi3"];
 
 fn dist() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("dist")
@@ -63,10 +64,11 @@ fn manifest() -> BTreeMap<String, BTreeMap<String, Row>> {
     out
 }
 
-/// Every `.fmu` in dist and dist/aarch64-linux, relative to dist.
+/// Every `.fmu` in dist and its subfolders, relative to dist.
 fn archives_present() -> BTreeSet<String> {
     let mut found = BTreeSet::new();
-    for (dir, prefix) in [(dist(), String::new()), (dist().join(SEPARATE), format!("{SEPARATE}/"))] {
+    let subfolders = SUBFOLDERS.iter().map(|s| (dist().join(s), format!("{s}/")));
+    for (dir, prefix) in std::iter::once((dist(), String::new())).chain(subfolders) {
         let Ok(entries) = std::fs::read_dir(&dir) else { continue };
         for entry in entries {
             let path = entry.unwrap().path();

@@ -8,7 +8,7 @@ mod common;
 use common::{velocity, vr, Host};
 use ehsa::fmi::exports::*;
 use ehsa::fmi::snapshot::{checksum, Clock, Snapshot, FORMAT_VERSION};
-use ehsa::fmi::state::State;
+use ehsa::fmi::state::{State, Version};
 use ehsa::fmi::types::*;
 use ehsa::registry::{ModelEntry, MODELS};
 
@@ -132,8 +132,8 @@ struct Layout {
 }
 
 fn layout(bytes: &[u8]) -> Layout {
-    let n = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
-    Layout { guid: 16..16 + n, crc: 24 + n, payload: 28 + n }
+    let n = u32::from_le_bytes(bytes[16..20].try_into().unwrap()) as usize;
+    Layout { guid: 20..20 + n, crc: 28 + n, payload: 32 + n }
 }
 
 /// Recompute the CRC so that only the field under test is wrong.
@@ -166,6 +166,10 @@ fn corrupted_buffers_are_refused() {
         let mut b = good.clone();
         b[8..12].copy_from_slice(&(FORMAT_VERSION + 1).to_le_bytes());
         assert_refused(entry, &reseal(b), "format version");
+
+        let mut b = good.clone();
+        b[12..16].copy_from_slice(&3u32.to_le_bytes());
+        assert_refused(entry, &reseal(b), "taken through FMI 3; this instance is FMI 2.0");
 
         let mut b = good.clone();
         b[l.guid.start + 1] = if b[l.guid.start + 1] == b'0' { b'1' } else { b'0' };
@@ -227,7 +231,7 @@ fn a_state_whose_model_is_not_of_its_entry_is_refused() {
     // that type, so SetFMUstate refuses a state whose model is another's.
     let [a, b, ..] = MODELS else { panic!("{} model(s) registered: this test needs two", MODELS.len()) };
     let host = Host::started(a, "a");
-    let forged = Snapshot::new(a, State::StepComplete, Clock::default(), (b.create)());
+    let forged = Snapshot::new(a, Version::Fmi2, State::StepComplete, Clock::default(), (b.create)());
     let mut s = Box::into_raw(Box::new(forged)) as fmi2FMUstate;
     // SAFETY: host.c is a live instance; s is a boxed Snapshot, exactly what
     // fmi2GetFMUstate hands out (only its model is of the wrong type, which

@@ -6,7 +6,7 @@ mod common;
 
 use ehsa::fmi::exports::*;
 use ehsa::fmi::instance::Instance;
-use ehsa::fmi::logger::Logger;
+use ehsa::fmi::logger::{Logger, Sink};
 use ehsa::fmi::types::*;
 use ehsa::registry::{ModelEntry, TEST_MODELS};
 
@@ -106,7 +106,7 @@ fn types_platform_and_version_are_the_standard_strings() {
 
 #[test]
 fn derivatives_of_a_model_that_was_never_initialised_are_refused() {
-    let inst = Instance::new(half_way(), Logger::new(None, std::ptr::null_mut(), "t", true));
+    let inst = Instance::new(half_way(), Logger::new(Sink::Fmi2(None), std::ptr::null_mut(), "t", true));
     let c = Box::into_raw(Box::new(inst)) as fmi2Component;
     let (f, v) = (3u32, 0u32);
     let mut out = 0.0;
@@ -119,5 +119,57 @@ fn derivatives_of_a_model_that_was_never_initialised_are_refused() {
         assert_eq!(fmi2GetRealOutputDerivatives(c, &f, 1, &1, &mut out), 3);
         assert_eq!(fmi2GetDirectionalDerivative(c, &f, 1, &v, 1, &1.0, &mut out), 3);
         fmi2FreeInstance(c);
+    }
+}
+
+/// An FMI 3.0 instance of the half-way model, initialised at t = 1 s.
+fn started3() -> ehsa::fmi::types3::fmi3Instance {
+    use ehsa::fmi::exports3::*;
+    let inst = Instance::new(half_way(), Logger::new(Sink::Fmi3(None), std::ptr::null_mut(), "t", true));
+    let c = Box::into_raw(Box::new(inst)) as ehsa::fmi::types3::fmi3Instance;
+    // SAFETY: c is a boxed Instance, as fmi3InstantiateCoSimulation would
+    // return it; these calls take no other pointer.
+    unsafe {
+        assert_eq!(fmi3EnterInitializationMode(c, false, 0.0, 1.0, false, 0.0), 0);
+        assert_eq!(fmi3ExitInitializationMode(c), 0);
+    }
+    c
+}
+
+#[test]
+fn fmi3_a_partial_step_is_discarded_asks_to_terminate_and_gives_its_last_successful_time() {
+    use ehsa::fmi::exports3::*;
+    let c = started3();
+    let (v, f) = (0u32, 3u32);
+    let (mut event, mut terminate, mut early, mut last) = (true, true, true, 0.0);
+    // SAFETY: c is a live instance from started3, freed once, at the end;
+    // every pointer is to a local or a constant (one element each, matching
+    // the counts of 1) that outlives its call; before is NULL for
+    // fmi3GetFMUState, then the live state it made until it is freed.
+    unsafe {
+        assert_eq!(fmi3SetFloat64(c, &v, 1, &0.5, 1), 0);
+        assert_eq!(fmi3DoStep(c, 1.0, 0.1, false, &mut event, &mut terminate, &mut early, &mut last), 0);
+        assert_eq!((event, terminate, early), (false, false, false));
+        assert!((last - 1.1).abs() < 1e-12, "{last}");
+        let mut before: ehsa::fmi::types3::fmi3FMUState = std::ptr::null_mut();
+        assert_eq!(fmi3GetFMUState(c, &mut before), 0);
+
+        assert_eq!(fmi3SetFloat64(c, &v, 1, &2.0, 1), 0);
+        assert_eq!(fmi3DoStep(c, 1.1, 0.1, false, &mut event, &mut terminate, &mut early, &mut last), 2, "fmi3Discard");
+        assert_eq!((event, terminate, early), (false, true, false), "a discarded step cannot be continued: terminate");
+        assert!((last - 1.15).abs() < 1e-12, "last successful time {last}");
+        let mut out = 0.0;
+        assert_eq!(fmi3GetFloat64(c, &f, 1, &mut out, 1), 0, "outputs stay readable after a discard");
+        assert_eq!(fmi3DoStep(c, 1.15, 0.1, false, &mut event, &mut terminate, &mut early, &mut last), 3, "no further step");
+
+        // A master recovers: restore the state before the step, shorter steps.
+        assert_eq!(fmi3SetFMUState(c, before), 0);
+        assert_eq!(fmi3SetFloat64(c, &v, 1, &0.9, 1), 0);
+        assert_eq!(fmi3DoStep(c, 1.1, 0.05, false, &mut event, &mut terminate, &mut early, &mut last), 0);
+        assert_eq!(fmi3GetFloat64(c, &f, 1, &mut out, 1), 0);
+        assert!((out - 0.15).abs() < 1e-12, "state after recovery {out}");
+        assert_eq!(fmi3FreeFMUState(c, &mut before), 0);
+        assert_eq!(fmi3Terminate(c), 0);
+        fmi3FreeInstance(c);
     }
 }

@@ -1,10 +1,12 @@
-//! The `fmi` crate (an independent Rust FMI 2.0 importer) loads every built
+//! The `fmi` crate (an independent Rust FMI importer) loads every built
 //! .fmu from dist/, instantiates, steps the reference drive, saves and
 //! restores the FMU state, and must get bit for bit the results of the
 //! library run in-process (so the packaged binary is this code). The run is
 //! written to target/tmp/importer-runs/<model>.txt (or EHSA_IMPORTER_RUNS)
 //! for the Python test that compares fmpy and libcosim with it, and for the
-//! cross-platform comparison with linux64.
+//! cross-platform comparison with linux64. Its FMI 3.0 importer does the
+//! same with dist/fmi3/<model>.fmu, loading the binary of this platform's
+//! tuple (`<model>-fmi3.txt`; the crate has no FMU-state calls for FMI 3.0).
 
 mod common;
 
@@ -84,6 +86,90 @@ fn in_process_run(entry: &ModelEntry) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// A copy of the FMI 3.0 archive at `path` that fmi-schema 0.8 (the fmi
+/// crate's parser) can read. It departs from the FMI 3.0 schema twice and
+/// refuses what the schema allows: it spells the `BaseUnit` attributes `A`
+/// (ampere) and `K` (kelvin) `a` and `k`, and its `Float64` element has no
+/// `unit` or `displayUnit` attribute. The copy spells the first its way and
+/// leaves out the second (metadata the run does not read); everything else,
+/// the binaries above all, is the archive's own bytes.
+fn readable_by_fmi_schema(path: &std::path::Path, out: &std::path::Path) -> PathBuf {
+    use std::io::{Read, Write};
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
+    let copy = out.join(path.file_name().unwrap());
+    let mut writer = zip::ZipWriter::new(std::fs::File::create(&copy).unwrap());
+    for k in 0..zip.len() {
+        let mut member = zip.by_index(k).unwrap();
+        let name = member.name().to_string();
+        let mut bytes = Vec::new();
+        member.read_to_end(&mut bytes).unwrap();
+        if name == "modelDescription.xml" {
+            let xml = String::from_utf8(bytes).unwrap();
+            let fixed: Vec<String> = xml.split('\n').map(as_fmi_schema_reads_it).collect();
+            bytes = fixed.join("\n").into_bytes();
+        }
+        writer.start_file(name, zip::write::SimpleFileOptions::default()).unwrap();
+        writer.write_all(&bytes).unwrap();
+    }
+    writer.finish().unwrap();
+    copy
+}
+
+/// One line of an FMI 3.0 model description as fmi-schema 0.8 reads it
+/// (see [`readable_by_fmi_schema`]).
+fn as_fmi_schema_reads_it(line: &str) -> String {
+    let element = line.trim_start();
+    if element.starts_with("<BaseUnit") {
+        line.replace(" A=\"", " a=\"").replace(" K=\"", " k=\"")
+    } else if element.starts_with("<Float64") {
+        ["unit", "displayUnit"].iter().fold(line.to_string(), |l, attr| without_attribute(&l, attr))
+    } else {
+        line.to_string()
+    }
+}
+
+/// `line` without its ` name="…"` attribute, if it has one.
+fn without_attribute(line: &str, name: &str) -> String {
+    let key = format!(" {name}=\"");
+    let Some(start) = line.find(&key) else { return line.to_string() };
+    let end = start + key.len() + line[start + key.len()..].find('"').expect("attribute closed");
+    format!("{}{}", &line[..start], &line[end + 1..])
+}
+
+/// (F, P_elec) after each step, through the fmi crate's FMI 3.0 importer.
+fn imported_run3(entry: &ModelEntry) -> Vec<(f64, f64)> {
+    use fmi::fmi3::import::Fmi3Import;
+    use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet};
+    let path = dist().join("fmi3").join(format!("{}.fmu", entry.identifier));
+    assert!(path.exists(), "{} missing: build the FMUs first (cargo run --release -p build-fmu)", path.display());
+    let work = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("fmi3-import-{}", std::process::id()));
+    std::fs::create_dir_all(&work).unwrap();
+    let import: Fmi3Import = fmi::import::from_path(&readable_by_fmi_schema(&path, &work)).expect("the fmi crate reads the FMI 3.0 FMU");
+    let md = import.model_description();
+    assert_eq!(md.instantiation_token, entry.guid(), "dist/fmi3 holds an FMU of another build");
+    for name in ["v", "F", "P_elec"] {
+        let declared = md.model_variables.find_by_name(name).expect("declared").value_reference();
+        assert_eq!(declared, vr(entry, name), "{name}: the FMI 3.0 value reference is the FMI 2.0 one");
+    }
+    let (v, f, p) = (vr(entry, "v"), vr(entry, "F"), vr(entry, "P_elec"));
+    let mut inst = import.instantiate_cs("rust3", false, true, false, false, &[]).expect("instantiate");
+    inst.enter_initialization_mode(None, 0.0, None).expect("enter init");
+    inst.exit_initialization_mode().expect("exit init");
+    let (mut event, mut terminate, mut early, mut last) = (true, true, true, 0.0);
+    let mut out = Vec::with_capacity(STEPS);
+    for k in 0..STEPS {
+        let t = k as f64 * H;
+        inst.set_float64(&[v], &[velocity(t)]).expect("set v");
+        inst.do_step(t, H, true, &mut event, &mut terminate, &mut early, &mut last).expect("step");
+        assert!(!event && !terminate && !early && last == t + H, "step {k}: {event} {terminate} {early} {last}");
+        let mut y = [0.0; 2];
+        inst.get_float64(&[f, p], &mut y).expect("get");
+        out.push((y[0], y[1]));
+    }
+    inst.terminate().expect("terminate");
+    out
+}
+
 #[test]
 fn the_fmi_crate_importer_runs_every_built_fmu_like_the_library() {
     // EHSA_IMPORTER_RUNS keeps another platform's runs apart (the cross tests).
@@ -91,14 +177,17 @@ fn the_fmi_crate_importer_runs_every_built_fmu_like_the_library() {
         .map_or_else(|| PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("importer-runs"), PathBuf::from);
     std::fs::create_dir_all(&runs).unwrap();
     for entry in MODELS {
-        let imported = imported_run(entry);
         let expected = in_process_run(entry);
-        assert_eq!(imported.len(), STEPS);
-        for (k, (a, b)) in imported.iter().zip(&expected).enumerate() {
-            assert_eq!((a.0.to_bits(), a.1.to_bits()), (b.0.to_bits(), b.1.to_bits()), "{} step {k}", entry.identifier);
+        for (imported, file) in
+            [(imported_run(entry), format!("{}.txt", entry.identifier)), (imported_run3(entry), format!("{}-fmi3.txt", entry.identifier))]
+        {
+            assert_eq!(imported.len(), STEPS);
+            for (k, (a, b)) in imported.iter().zip(&expected).enumerate() {
+                assert_eq!((a.0.to_bits(), a.1.to_bits()), (b.0.to_bits(), b.1.to_bits()), "{} {file} step {k}", entry.identifier);
+            }
+            let text: String = imported.iter().map(|(f, p)| format!("{f:.17e} {p:.17e}\n")).collect();
+            std::fs::write(runs.join(file), text).unwrap();
         }
-        let text: String = imported.iter().map(|(f, p)| format!("{f:.17e} {p:.17e}\n")).collect();
-        std::fs::write(runs.join(format!("{}.txt", entry.identifier)), text).unwrap();
     }
 }
 

@@ -1,6 +1,6 @@
 //! `cargo run --release -p build-fmu [-- OPTIONS] [TYPE…]`: builds the EHSA
 //! library for every platform this machine has a toolchain for and writes
-//! one FMI 2.0 co-simulation FMU per absorber type.
+//! one FMI 2.0 and one FMI 3.0 co-simulation FMU per absorber type.
 
 mod docs;
 mod macos;
@@ -11,12 +11,13 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use ehsa::registry::{self, ModelEntry};
+use model_description::FmiVersion;
 use package::Binary;
 use platform::{Archive, Platform, Toolchain, PLATFORMS};
 
 const HELP: &str = "\
 build-fmu: build the EHSA shared library for every platform it can and
-package FMI 2.0 Co-Simulation FMUs
+package FMI 2.0 and FMI 3.0 Co-Simulation FMUs
 
 USAGE:
     cargo run --release -p build-fmu [-- [OPTIONS] [TYPE...]]
@@ -26,8 +27,11 @@ OUTPUT:
                                   [+ darwin64 with --macos]
     dist/aarch64-linux/<id>.fmu   aarch64 Linux binary under binaries/linux64
                                   (FMI 2.0 has no aarch64 folder)
+    dist/fmi3/<id>.fmu            FMI 3.0: every platform built, one archive
+                                  (x86_64-linux, x86_64-windows, aarch64-linux
+                                  [+ x86_64-darwin, aarch64-darwin])
 
-Every other .fmu in these two folders is removed (one line each says so),
+Every other .fmu in these three folders is removed (one line each says so),
 so they hold only this run's archives. dist/build-manifest.txt lists the
 SHA-256 of every binary packaged (tests/fmu_binaries.rs checks it).
 
@@ -135,17 +139,21 @@ fn build_all(args: &Args) -> Result<Vec<(&'static Platform, Binary)>, String> {
         };
         let library = build(p, &tc)?;
         println!("build-fmu: built {} ({}, {})", p.name, p.triple, tc.describe());
-        built.push((p, Binary { platform: p.name, folder: p.fmi2_folder(), suffix: p.suffix(), library }));
+        built.push((p, Binary { platform: p.name, folder: p.fmi2_folder(), tuples: p.fmi3_tuples(), suffix: p.suffix(), library }));
     }
     Ok(built)
 }
 
-/// A platform as an archive holds it: its name, and its folder where that differs.
-fn describe(p: &Platform) -> String {
-    if p.name == p.fmi2_folder() {
+/// A platform as an archive holds it: its name, and its folders where they differ.
+fn describe(p: &Platform, version: FmiVersion) -> String {
+    let folders = match version {
+        FmiVersion::V2 => vec![p.fmi2_folder()],
+        FmiVersion::V3 => p.fmi3_tuples().to_vec(),
+    };
+    if folders == [p.name] {
         p.name.to_string()
     } else {
-        format!("{} in binaries/{}", p.name, p.fmi2_folder())
+        format!("{} in binaries/{}", p.name, folders.join(" and binaries/"))
     }
 }
 
@@ -154,6 +162,20 @@ fn archive_dir(out: &Path, archive: Archive) -> PathBuf {
         Archive::Main => out.to_path_buf(),
         Archive::Separate(folder) => out.join(folder),
     }
+}
+
+/// Folder of the FMI 3.0 archives under the output folder.
+const FMI3_DIR: &str = "fmi3";
+
+/// Every archive folder of a run, its standard and the platforms it
+/// holds: the FMI 2.0 ones (one main, one per platform FMI 2.0 cannot tell
+/// apart), then the FMI 3.0 one, whose platform tuples hold every platform.
+fn archives(out: &Path, built: &[(&'static Platform, Binary)]) -> Vec<(PathBuf, FmiVersion, Vec<&'static Platform>)> {
+    let fmi2 = [Archive::Main].into_iter().chain(PLATFORMS.iter().map(|p| p.archive).filter(|a| *a != Archive::Main));
+    let on = |archive: Archive| built.iter().map(|(p, _)| *p).filter(|p| p.archive == archive).collect();
+    let mut all: Vec<_> = fmi2.map(|a| (archive_dir(out, a), FmiVersion::V2, on(a))).collect();
+    all.push((out.join(FMI3_DIR), FmiVersion::V3, built.iter().map(|(p, _)| *p).collect()));
+    all
 }
 
 fn run(args: Args) -> Result<(), String> {
@@ -167,16 +189,13 @@ fn run(args: Args) -> Result<(), String> {
         std::fs::remove_file(&manifest).map_err(|e| format!("cannot remove {}: {e}", manifest.display()))?;
     }
     let mut packaged = Vec::new();
-    let archives = [Archive::Main].into_iter().chain(PLATFORMS.iter().map(|p| p.archive).filter(|a| *a != Archive::Main));
-    for archive in archives {
-        let (platforms, binaries): (Vec<&Platform>, Vec<&Binary>) =
-            built.iter().filter(|(p, _)| p.archive == archive).map(|(p, b)| (*p, b)).unzip();
-        let dir = archive_dir(&args.out, archive);
+    for (dir, version, platforms) in archives(&args.out, &built) {
+        let binaries: Vec<&Binary> = built.iter().filter(|(p, _)| platforms.iter().any(|q| std::ptr::eq(*q, *p))).map(|(_, b)| b).collect();
         let mut written = Vec::new();
         if !binaries.is_empty() {
             for entry in &args.types {
-                let (path, members) = package::write_fmu(entry, &binaries, &workspace_root(), &dir)?;
-                let held: Vec<_> = platforms.iter().map(|p| describe(p)).collect();
+                let (path, members) = package::write_fmu(entry, version, &binaries, &workspace_root(), &dir)?;
+                let held: Vec<_> = platforms.iter().map(|p| describe(p, version)).collect();
                 println!("wrote {} ({})", path.display(), held.join(" + "));
                 written.push(entry.identifier);
                 packaged.extend(members);

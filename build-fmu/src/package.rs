@@ -20,6 +20,9 @@ pub struct Binary {
     pub platform: &'static str,
     /// FMI 2.0 platform folder under `binaries/`.
     pub folder: &'static str,
+    /// FMI 3.0 platform tuples under `binaries/` (two for a universal
+    /// macOS binary, which serves both architectures).
+    pub tuples: &'static [&'static str],
     /// File suffix of the binary (`.so`, `.dll`, `.dylib`).
     pub suffix: &'static str,
     pub library: PathBuf,
@@ -82,14 +85,21 @@ pub fn sources_sha256(root: &Path) -> Result<String, String> {
     Ok(hash.finalize().iter().map(|b| format!("{b:02x}")).collect())
 }
 
-/// Write `<out>/<id>.fmu` holding every binary of `binaries` and the
+/// Write `<out>/<id>.fmu`, an FMU of standard `version`, holding every
+/// binary of `binaries` in that standard's platform folders and the
 /// model's documentation (`docs/models/<module>.md` under `root`, as
 /// `documentation/model.md`, if the model has one); returns its path and
 /// what it packaged.
-pub fn write_fmu(entry: &ModelEntry, binaries: &[&Binary], root: &Path, out: &Path) -> Result<(PathBuf, Vec<Packaged>), String> {
+pub fn write_fmu(
+    entry: &ModelEntry,
+    version: FmiVersion,
+    binaries: &[&Binary],
+    root: &Path,
+    out: &Path,
+) -> Result<(PathBuf, Vec<Packaged>), String> {
     let guid = entry.guid();
     let variables = (entry.variables)();
-    let xml = model_description::write_xml(&entry.model_info(&guid), &variables, FmiVersion::V2);
+    let xml = model_description::write_xml(&entry.model_info(&guid), &variables, version);
     let model_doc = std::fs::read(root.join("docs/models").join(format!("{}.md", entry.module))).ok();
     let html = crate::docs::index_html(entry, &variables, model_doc.is_some());
     let mut files: Vec<(String, Vec<u8>)> =
@@ -101,15 +111,21 @@ pub fn write_fmu(entry: &ModelEntry, binaries: &[&Binary], root: &Path, out: &Pa
     let mut packaged = Vec::new();
     for b in binaries {
         let bytes = std::fs::read(&b.library).map_err(|e| format!("cannot read {}: {e}", b.library.display()))?;
-        let member = format!("binaries/{}/{}{}", b.folder, entry.identifier, b.suffix);
-        packaged.push(Packaged {
-            platform: b.platform,
-            archive: path.clone(),
-            member: member.clone(),
-            sha256: sha256_hex(&bytes),
-            library: b.library.clone(),
-        });
-        files.push((member, bytes));
+        let folders = match version {
+            FmiVersion::V2 => std::slice::from_ref(&b.folder),
+            FmiVersion::V3 => b.tuples,
+        };
+        for folder in folders {
+            let member = format!("binaries/{folder}/{}{}", entry.identifier, b.suffix);
+            packaged.push(Packaged {
+                platform: b.platform,
+                archive: path.clone(),
+                member: member.clone(),
+                sha256: sha256_hex(&bytes),
+                library: b.library.clone(),
+            });
+            files.push((member, bytes.clone()));
+        }
     }
 
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;

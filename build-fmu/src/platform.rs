@@ -70,6 +70,18 @@ impl Platform {
         }
     }
 
+    /// FMI 3.0 platform tuples (`<arch>-<os>`) of this target's binary: a
+    /// universal macOS binary serves both Mac architectures.
+    pub fn fmi3_tuples(&self) -> &'static [&'static str] {
+        match self.triple {
+            "x86_64-unknown-linux-gnu" => &["x86_64-linux"],
+            "aarch64-unknown-linux-gnu" => &["aarch64-linux"],
+            "x86_64-pc-windows-gnu" => &["x86_64-windows"],
+            "universal2-apple-darwin" => &["x86_64-darwin", "aarch64-darwin"],
+            other => panic!("no FMI 3.0 platform tuple known for target {other}"),
+        }
+    }
+
     /// File name of the library cargo writes for this target.
     pub fn artifact(&self) -> &'static str {
         if self.is_windows() {
@@ -238,6 +250,13 @@ mod tests {
             let p = by_name(name);
             assert_eq!((p.fmi2_folder(), p.artifact(), p.suffix()), (folder, artifact, suffix), "{name}");
         }
+    }
+
+    #[test]
+    fn every_platform_has_its_fmi3_tuples() {
+        let tuples: Vec<_> = PLATFORMS.iter().map(|p| p.fmi3_tuples()).collect();
+        let expected: [&[&str]; 4] = [&["x86_64-linux"], &["x86_64-windows"], &["aarch64-linux"], &["x86_64-darwin", "aarch64-darwin"]];
+        assert_eq!(tuples, expected);
     }
 
     #[test]

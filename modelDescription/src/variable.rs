@@ -7,6 +7,8 @@ pub enum Causality {
     Input,
     Output,
     Local,
+    /// The independent variable, time: FMI 3.0 requires exactly one.
+    Independent,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -89,6 +91,12 @@ impl Variable {
     /// Continuous input with a start value.
     pub const fn input(self, start: f64) -> Self {
         self.causality(Causality::Input).start(start)
+    }
+
+    /// The independent variable (no start value, no initial: the
+    /// importer's clock gives it).
+    pub const fn independent(self) -> Self {
+        self.causality(Causality::Independent)
     }
 
     /// Continuous output computed by the model.

@@ -4,68 +4,18 @@
 
 use std::ffi::CStr;
 
+use model_description::Kind;
+
+use super::ffi::{free_state, put, serialize_into, slice, slice_mut, snapshot, text};
 use super::guard::{guarded, guarded_static};
-use super::instance::{fail, Failure, FmiResult, Instance};
-use super::logger::{Category, Logger};
-use super::snapshot::Snapshot;
+use super::instance::{FmiResult, Instance};
+use super::logger::{Category, Logger, Sink};
 use super::state::Func;
 use super::types::*;
-use crate::registry;
+use crate::registry::{self, ModelEntry};
 
 const VERSION: &CStr = c"2.0";
 const TYPES_PLATFORM: &CStr = c"default";
-
-/// `n` elements at `p`, or a failure naming the argument if `p` is NULL.
-///
-/// # Safety
-/// A non-null `p` points to `n` initialised elements, valid and not
-/// written elsewhere for `'a` (the host's side of every FMI call).
-#[inline(always)]
-unsafe fn slice<'a, T>(p: *const T, n: usize, arg: &'static str) -> Result<&'a [T], Failure> {
-    if n == 0 {
-        Ok(&[])
-    } else if p.is_null() {
-        Err(null_argument(arg))
-    } else {
-        // SAFETY: non-null, and `n` elements by this function's contract.
-        Ok(unsafe { std::slice::from_raw_parts(p, n) })
-    }
-}
-
-/// As [`slice`], for an output array.
-///
-/// # Safety
-/// As [`slice`], and no other reference to the elements exists for `'a`.
-#[inline(always)]
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, arg: &'static str) -> Result<&'a mut [T], Failure> {
-    if n == 0 {
-        Ok(&mut [])
-    } else if p.is_null() {
-        Err(null_argument(arg))
-    } else {
-        // SAFETY: non-null, `n` elements, unaliased by this function's contract.
-        Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-    }
-}
-
-#[cold]
-#[inline(never)]
-fn null_argument(arg: &str) -> Failure {
-    Failure::error(format!("argument {arg} is NULL"))
-}
-
-/// The C string at `p` as UTF-8, `None` if NULL or not UTF-8.
-///
-/// # Safety
-/// A non-null `p` is a NUL-terminated string valid for `'a`.
-unsafe fn text<'a>(p: fmi2String) -> Option<&'a str> {
-    if p.is_null() {
-        None
-    } else {
-        // SAFETY: non-null and NUL-terminated by this function's contract.
-        unsafe { CStr::from_ptr(p) }.to_str().ok()
-    }
-}
 
 #[no_mangle]
 pub extern "C" fn fmi2GetTypesPlatform() -> *const fmi2Char {
@@ -93,50 +43,60 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         // SAFETY: the host passes its callbacks, checked non-null above, and
         // NUL-terminated strings or NULL (FMI 2.0 §2.1.5).
-        let (cb, name, guid) = unsafe { (*functions, text(instanceName).unwrap_or("?"), guid(fmuGUID)) };
-        let logger = Logger::new(cb.logger, cb.componentEnvironment, name, loggingOn != fmi2False);
-        match instantiate(name, fmuType, guid, logger) {
-            Ok(instance) => Box::into_raw(Box::new(instance)) as fmi2Component,
-            Err((logger, message)) => {
-                logger.log(Status::Error, Category::StatusError, &format!("fmi2Instantiate: {message}"));
-                std::ptr::null_mut()
-            }
-        }
+        let (cb, name, guid) = unsafe { (*functions, text(instanceName).unwrap_or("?"), guid(fmuGUID, "fmuGUID")) };
+        let logger = Logger::new(Sink::Fmi2(cb.logger), cb.componentEnvironment, name, loggingOn != fmi2False);
+        let fmu_type = (fmuType == fmi2CoSimulation)
+            .then_some(())
+            .ok_or_else(|| format!("fmuType {fmuType} is not supported: this FMU is co-simulation only"));
+        new_instance("fmi2Instantiate", fmu_type.and_then(|()| entry(name, guid)), logger)
     })
 }
 
-/// The GUID argument as text, or why it is not usable.
-///
-/// # Safety
-/// As [`text`].
-unsafe fn guid<'a>(p: fmi2String) -> Result<&'a str, &'static str> {
-    if p.is_null() {
-        Err("fmuGUID is NULL")
-    } else {
-        // SAFETY: non-null and NUL-terminated by this function's contract.
-        unsafe { CStr::from_ptr(p) }.to_str().map_err(|_| "fmuGUID is not UTF-8 (a GUID is ASCII)")
+/// The boxed instance of `entry`, or NULL with the reason logged under `func`.
+pub(super) fn new_instance(func: &str, entry: Result<&'static ModelEntry, String>, logger: Logger) -> *mut std::ffi::c_void {
+    match entry {
+        Ok(entry) => Box::into_raw(Box::new(Instance::new(entry, logger))) as *mut std::ffi::c_void,
+        Err(message) => {
+            logger.log(Status::Error, Category::StatusError, &format!("{func}: {message}"));
+            std::ptr::null_mut()
+        }
     }
 }
 
-fn instantiate(name: &str, fmu_type: fmi2Type, guid: Result<&str, &str>, logger: Logger) -> Result<Instance, (Logger, String)> {
+/// The GUID (FMI 2.0) or instantiation token (FMI 3.0) argument, named
+/// `arg`, as text, or why it is not usable.
+///
+/// # Safety
+/// As [`text`].
+pub(super) unsafe fn guid<'a>(p: fmi2String, arg: &str) -> Result<&'a str, String> {
+    if p.is_null() {
+        Err(format!("{arg} is NULL"))
+    } else {
+        // SAFETY: non-null and NUL-terminated by this function's contract.
+        unsafe { CStr::from_ptr(p) }.to_str().map_err(|_| format!("{arg} is not UTF-8 (a GUID is ASCII)"))
+    }
+}
+
+/// The model an instance named `name` is asked for by its GUID.
+pub(super) fn entry(name: &str, guid: Result<&str, String>) -> Result<&'static ModelEntry, String> {
     if name.is_empty() || name == "?" {
-        return Err((logger, "instanceName is NULL, empty or not UTF-8".into()));
+        return Err("instanceName is NULL, empty or not UTF-8".into());
     }
-    if fmu_type != fmi2CoSimulation {
-        return Err((logger, format!("fmuType {fmu_type} is not supported: this FMU is co-simulation only")));
-    }
-    let guid = match guid {
-        Ok(guid) => guid,
-        Err(why) => return Err((logger, why.into())),
-    };
-    match registry::by_guid(guid) {
-        Some(entry) => Ok(Instance::new(entry, logger)),
-        None => Err((logger, format!("unknown GUID {guid}: the modelDescription.xml does not belong to this binary"))),
-    }
+    let guid = guid?;
+    registry::by_guid(guid).ok_or_else(|| format!("unknown GUID {guid}: the modelDescription.xml does not belong to this binary"))
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    // SAFETY: an instance of this library or NULL (the standard's contract).
+    unsafe { free_instance(c) }
+}
+
+/// fmi2FreeInstance and fmi3FreeInstance.
+///
+/// # Safety
+/// `c` is NULL or an instance of this library not freed yet.
+pub(super) unsafe fn free_instance(c: fmi2Component) {
     let mut allowed = false;
     guarded(c, Func::FreeInstance, |_| {
         allowed = true;
@@ -156,17 +116,26 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     nCategories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    // SAFETY: each pointer argument is NULL (refused) or points to as many
-    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
+    // SAFETY: the host's arguments, as FMI 2.0 gives them.
+    unsafe { set_debug_logging(c, loggingOn != fmi2False, nCategories, categories) }
+}
+
+/// fmi2SetDebugLogging and fmi3SetDebugLogging.
+///
+/// # Safety
+/// `categories` is NULL or points to `n` strings, each NULL or
+/// NUL-terminated, valid for the call (FMI 2.0 §2.1.2, FMI 3.0 §2.2.4).
+pub(super) unsafe fn set_debug_logging(c: fmi2Component, on: bool, n: usize, categories: *const fmi2String) -> fmi2Status {
+    // SAFETY: by this function's contract.
     guarded(c, Func::SetDebugLogging, |inst| unsafe {
-        let ptrs = slice(categories, nCategories, "categories[]")?;
+        let ptrs = slice(categories, n, "categories[]")?;
         let names: Option<Vec<&str>> = ptrs.iter().map(|&p| text(p)).collect();
-        let names = names.ok_or_else(|| Failure::error("fmi2SetDebugLogging: a category is NULL or not UTF-8"))?;
-        let unknown = inst.logger.configure(loggingOn != fmi2False, &names);
+        let names = names.ok_or_else(|| inst.fail(Func::SetDebugLogging, "a category is NULL or not UTF-8"))?;
+        let unknown = inst.logger.configure(on, &names);
         if unknown.is_empty() {
             return Ok(Status::Ok);
         }
-        let message = format!("fmi2SetDebugLogging: unknown log categories {unknown:?} ignored");
+        let message = format!("{}: unknown log categories {unknown:?} ignored", inst.name(Func::SetDebugLogging));
         inst.logger.log(Status::Warning, Category::StatusWarning, &message);
         Ok(Status::Warning)
     })
@@ -262,7 +231,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::SetInteger, |inst| unsafe {
         slice(value, nvr, "value[]")?;
-        inst.set_read_only(Func::SetInteger, slice(vr, nvr, "vr[]")?, "Integer")
+        inst.set_read_only(Func::SetInteger, slice(vr, nvr, "vr[]")?, |k| matches!(k, Kind::Integer { .. }))
     })
 }
 
@@ -289,76 +258,38 @@ pub unsafe extern "C" fn fmi2SetString(
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::SetString, |inst| unsafe {
         slice(value, nvr, "value[]")?;
-        inst.set_read_only(Func::SetString, slice(vr, nvr, "vr[]")?, "String")
+        inst.set_read_only(Func::SetString, slice(vr, nvr, "vr[]")?, |k| matches!(k, Kind::String { .. }))
     })
-}
-
-/// The snapshot behind a state pointer, or a failure naming the call.
-///
-/// # Safety
-/// As [`Snapshot::from_ptr`] for a non-null `p`.
-unsafe fn snapshot<'a>(func: Func, p: fmi2FMUstate) -> Result<&'a mut Snapshot, Failure> {
-    if p.is_null() {
-        return Err(fail(func, "the FMU state is NULL".into()));
-    }
-    // SAFETY: non-null, and a state of this library by this function's contract.
-    unsafe { Snapshot::from_ptr(p) }.map_err(|e| fail(func, e))
-}
-
-/// Store `new` in `*slot`: reuse the state there if any (the standard lets
-/// the master hand back a state to overwrite), else allocate one.
-///
-/// # Safety
-/// `slot` is NULL or points to a state pointer that is NULL or one of this
-/// library's live states.
-unsafe fn put(func: Func, slot: *mut fmi2FMUstate, new: Snapshot) -> FmiResult {
-    // SAFETY: one element at `slot` by this function's contract.
-    let slot = &mut unsafe { slice_mut(slot, 1, "FMUstate") }?[0];
-    if slot.is_null() {
-        *slot = Box::into_raw(Box::new(new)) as fmi2FMUstate;
-    } else {
-        // SAFETY: a live state of this library by this function's contract.
-        *unsafe { snapshot(func, *slot) }? = new;
-    }
-    Ok(Status::Ok)
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
-    guarded(c, Func::GetFMUstate, |inst| unsafe { put(Func::GetFMUstate, state, inst.snapshot()) })
+    guarded(c, Func::GetFMUstate, |inst| unsafe { put(inst, Func::GetFMUstate, state, inst.snapshot()) })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
-    guarded(c, Func::SetFMUstate, |inst| unsafe { inst.restore(snapshot(Func::SetFMUstate, state)?) })
+    guarded(c, Func::SetFMUstate, |inst| unsafe { inst.restore(snapshot(inst, Func::SetFMUstate, state)?) })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
-    guarded(c, Func::FreeFMUstate, |_| unsafe {
-        let slot = &mut slice_mut(state, 1, "FMUstate")?[0];
-        if !slot.is_null() {
-            snapshot(Func::FreeFMUstate, *slot)?;
-            drop(Box::from_raw(*slot as *mut Snapshot));
-            *slot = std::ptr::null_mut();
-        }
-        Ok(Status::Ok)
-    })
+    guarded(c, Func::FreeFMUstate, |inst| unsafe { free_state(inst, Func::FreeFMUstate, state) })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
-    guarded(c, Func::SerializedFMUstateSize, |_| unsafe {
+    guarded(c, Func::SerializedFMUstateSize, |inst| unsafe {
         let out = slice_mut(size, 1, "size")?;
-        out[0] = snapshot(Func::SerializedFMUstateSize, state)?.serialize().len();
+        out[0] = snapshot(inst, Func::SerializedFMUstateSize, state)?.serialize().len();
         Ok(Status::Ok)
     })
 }
@@ -367,18 +298,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi
 pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
-    guarded(c, Func::SerializeFMUstate, |_| unsafe {
-        let data = snapshot(Func::SerializeFMUstate, state)?.serialize();
-        if size != data.len() {
-            return Err(Failure::error(format!(
-                "fmi2SerializeFMUstate: size is {size} bytes, fmi2SerializedFMUstateSize gives {}",
-                data.len()
-            )));
-        }
-        let out = slice_mut(bytes as *mut u8, size, "serializedState")?;
-        out.copy_from_slice(&data);
-        Ok(Status::Ok)
-    })
+    guarded(c, Func::SerializeFMUstate, |inst| unsafe { serialize_into(inst, Func::SerializeFMUstate, state, bytes as *mut u8, size) })
 }
 
 #[no_mangle]
@@ -393,7 +313,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     guarded(c, Func::DeSerializeFMUstate, |inst| unsafe {
         let data = slice(bytes as *const u8, size, "serializedState")?;
         let new = inst.deserialize(data)?;
-        put(Func::DeSerializeFMUstate, state, new)
+        put(inst, Func::DeSerializeFMUstate, state, new)
     })
 }
 

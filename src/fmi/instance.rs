@@ -8,7 +8,7 @@ use model_description::{Causality, Kind, Variable};
 use super::logger::{Category, Logger};
 use super::settable::{settable, writable, RealSet};
 use super::snapshot::{Clock, Snapshot};
-use super::state::{Func, State};
+use super::state::{Func, State, Version};
 use super::types::{fmi2String, Status};
 use crate::model::{Notify, StepFailure};
 use crate::registry::{Model, ModelEntry};
@@ -43,6 +43,9 @@ pub struct Instance {
     /// In initialization mode: values were set since the model last
     /// initialised, so the initial unknowns must be worked out again.
     stale: bool,
+    /// Value reference of the independent variable (time), which the
+    /// clock answers rather than the model.
+    time_vr: Option<u32>,
 }
 
 /// Relative tolerance on communication points: masters accumulate t += h.
@@ -71,7 +74,9 @@ impl Notify for Warnings<'_> {
 impl Instance {
     pub fn new(entry: &'static ModelEntry, logger: Logger) -> Self {
         let variables = (entry.variables)();
+        let time_vr = (0..).zip(&variables).find(|(_, v)| v.causality == Causality::Independent).map(|(vr, _)| vr);
         Instance {
+            time_vr,
             state: State::Instantiated,
             logger,
             entry,
@@ -100,15 +105,31 @@ impl Instance {
 
     #[cold]
     fn not_allowed(&self, func: Func) -> Failure {
-        Failure::error(format!("{} is not allowed in state '{}'", func.name(), self.state.name()))
+        let version = self.version();
+        Failure::error(format!("{} is not allowed in state '{}'", func.name_in(version), self.state.name_in(version)))
+    }
+
+    /// The standard the host called through.
+    pub fn version(&self) -> Version {
+        self.logger.version()
+    }
+
+    /// `func`'s name in that standard.
+    pub fn name(&self, func: Func) -> &'static str {
+        func.name_in(self.version())
+    }
+
+    /// A refusal of `func`, for `reason`.
+    pub fn fail(&self, func: Func, reason: impl std::fmt::Display) -> Failure {
+        Failure::error(format!("{}: {reason}", self.name(func)))
     }
 
     pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> FmiResult {
         if !start.is_finite() || stop.is_some_and(|s| !(s.is_finite() && s >= start)) {
-            return Err(Failure::error(format!("fmi2SetupExperiment: invalid start {start} / stop {stop:?}")));
+            return Err(self.fail(Func::SetupExperiment, format!("invalid start {start} / stop {stop:?}")));
         }
         if let Some(tol) = tolerance.filter(|t| !(t.is_finite() && *t > 0.0)) {
-            return Err(Failure::error(format!("fmi2SetupExperiment: invalid tolerance {tol}")));
+            return Err(self.fail(Func::SetupExperiment, format!("invalid tolerance {tol}")));
         }
         self.clock = Clock { rtol: tolerance, start_time: start, stop_time: stop, ..self.clock };
         Ok(Status::Ok)
@@ -167,6 +188,7 @@ impl Instance {
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
             match self.model.get_real(vr) {
                 Some(x) if x.is_finite() => *out = x,
+                _ if Some(vr) == self.time_vr => *out = self.clock.time,
                 _ => return Err(self.get_refused(vr)),
             }
         }
@@ -177,17 +199,18 @@ impl Instance {
     #[inline(never)]
     fn get_refused(&self, vr: u32) -> Failure {
         let Some(meta) = self.variable(vr) else {
-            return fail(Func::GetReal, format!("unknown value reference {vr}"));
+            return self.fail(Func::GetReal, format!("unknown value reference {vr}"));
         };
         match self.model.get_real(vr) {
-            Some(x) => fail(Func::GetReal, format!("{} = {x}: the model failed (a step returned fmi2Discard)", meta.name)),
-            None => fail(Func::GetReal, format!("variable '{}' is not of type Real", meta.name)),
+            Some(x) => self.fail(Func::GetReal, format!("{} = {x}: the model failed (a step was discarded)", meta.name)),
+            None => self.fail(Func::GetReal, format!("variable '{}' is not of type Real", meta.name)),
         }
     }
 
-    pub fn get_boolean(&mut self, vrs: &[u32], values: &mut [i32]) -> FmiResult {
+    /// Into `fmi2Boolean` (int) or `fmi3Boolean` (bool) values.
+    pub fn get_boolean<T: From<bool>>(&mut self, vrs: &[u32], values: &mut [T]) -> FmiResult {
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            *out = self.model.get_boolean(vr).ok_or_else(|| self.wrong_type(Func::GetBoolean, vr, "Boolean"))? as i32;
+            *out = self.model.get_boolean(vr).ok_or_else(|| self.wrong_type(Func::GetBoolean, vr, "Boolean"))?.into();
         }
         Ok(Status::Ok)
     }
@@ -195,16 +218,20 @@ impl Instance {
     /// Why a get of type `expected` was refused for `vr`.
     #[cold]
     fn wrong_type(&self, func: Func, vr: u32, expected: &str) -> Failure {
+        self.fail(func, self.not_of_type(vr, expected))
+    }
+
+    fn not_of_type(&self, vr: u32, expected: &str) -> String {
         match self.variable(vr) {
-            Some(meta) => fail(func, format!("variable '{}' is not of type {expected}", meta.name)),
-            None => fail(func, format!("unknown value reference {vr}")),
+            Some(meta) => format!("variable '{}' is not of type {expected}", meta.name),
+            None => format!("unknown value reference {vr}"),
         }
     }
 
     /// Which variables may be set now (standard §4.2.4, notes on the table).
     fn check_settable(&self, func: Func, vr: u32) -> Result<(), Failure> {
         let Some(meta) = self.variable(vr) else {
-            return Err(fail(func, format!("unknown value reference {vr}")));
+            return Err(self.fail(func, format!("unknown value reference {vr}")));
         };
         if settable(meta, self.running()) {
             Ok(())
@@ -220,8 +247,8 @@ impl Instance {
 
     fn not_settable_now(&self, func: Func, meta: &Variable) -> Failure {
         let (name, causality, variability) = (meta.name, meta.causality, meta.variability);
-        let state = self.state.name();
-        fail(func, format!("variable '{name}' ({causality:?}, {variability:?}) cannot be set in state '{state}'"))
+        let state = self.state.name_in(self.version());
+        self.fail(func, format!("variable '{name}' ({causality:?}, {variability:?}) cannot be set in state '{state}'"))
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
@@ -243,29 +270,30 @@ impl Instance {
     #[inline(never)]
     fn set_refused(&self, vr: u32, x: f64) -> Failure {
         let Some(meta) = self.variable(vr) else {
-            return fail(Func::SetReal, format!("unknown value reference {vr}"));
+            return self.fail(Func::SetReal, format!("unknown value reference {vr}"));
         };
         let name = meta.name;
         if !matches!(meta.kind, Kind::Real { .. }) {
-            return fail(Func::SetReal, format!("variable '{name}' is not of type Real"));
+            return self.fail(Func::SetReal, format!("variable '{name}' is not of type Real"));
         }
         if !writable(meta) {
-            return fail(Func::SetReal, format!("variable '{name}' cannot be set"));
+            return self.fail(Func::SetReal, format!("variable '{name}' cannot be set"));
         }
         if !settable(meta, self.running()) {
             return self.not_settable_now(Func::SetReal, meta);
         }
         if !x.is_finite() {
-            return fail(Func::SetReal, format!("{name} = {x} is not a finite number"));
+            return self.fail(Func::SetReal, format!("{name} = {x} is not a finite number"));
         }
         let (min, max) = meta.bounds();
-        fail(Func::SetReal, format!("{name} = {x} is outside its declared range [{min}, {max}]"))
+        self.fail(Func::SetReal, format!("{name} = {x} is outside its declared range [{min}, {max}]"))
     }
 
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
+    /// From `fmi2Boolean` (int) or FMI 3.0 bytes: anything but 0 is true.
+    pub fn set_boolean<T: Copy + Default + PartialEq>(&mut self, vrs: &[u32], values: &[T]) -> FmiResult {
         for (&vr, &b) in vrs.iter().zip(values) {
             self.check_settable(Func::SetBoolean, vr)?;
-            if !self.model.set_boolean(vr, b != 0) {
+            if !self.model.set_boolean(vr, b != T::default()) {
                 return Err(self.wrong_type(Func::SetBoolean, vr, "Boolean"));
             }
             self.changed();
@@ -294,29 +322,43 @@ impl Instance {
 
     /// Integer and String variables are all computed (read-only): a set is
     /// refused with the reason the state table or the variable gives.
-    pub fn set_read_only(&self, func: Func, vrs: &[u32], type_name: &str) -> FmiResult {
+    /// `of_type` tells whether a variable is of the call's type.
+    pub fn set_read_only(&self, func: Func, vrs: &[u32], of_type: fn(&Kind) -> bool) -> FmiResult {
         let Some(&vr) = vrs.first() else { return Ok(Status::Ok) };
         self.check_settable(func, vr)?;
         let meta = self.variable(vr).expect("checked");
-        let same_type = matches!((meta.kind, type_name), (Kind::Integer { .. }, "Integer") | (Kind::String { .. }, "String"));
-        let why = if same_type { "is read-only" } else { "is not of this type" };
-        Err(fail(func, format!("variable '{}' {why}", meta.name)))
+        let why = if of_type(&meta.kind) { "is read-only" } else { "is not of this type" };
+        Err(self.fail(func, format!("variable '{}' {why}", meta.name)))
+    }
+
+    /// A get or set of an FMI 3.0 type no variable here has (Float32,
+    /// Int8, Binary, Clock, ...): fine for no value reference, else refused
+    /// for the first one.
+    pub fn no_variable_of_type(&self, name: &str, vrs: &[u32], type_name: &str) -> FmiResult {
+        match vrs.first() {
+            None => Ok(Status::Ok),
+            Some(&vr) => Err(Failure::error(format!("{name}: {}", self.not_of_type(vr, type_name)))),
+        }
     }
 
     pub fn snapshot(&self) -> Snapshot {
-        Snapshot::new(self.entry, self.state, self.clock, self.model.clone())
+        Snapshot::new(self.entry, self.version(), self.state, self.clock, self.model.clone())
     }
 
-    /// fmi2SetFMUstate: the snapshot must be of this model.
+    /// fmi2SetFMUstate: the snapshot must be of this model, taken through
+    /// the same standard (its state-machine state is that standard's).
     pub fn restore(&mut self, s: &Snapshot) -> FmiResult {
+        let func = Func::SetFMUstate;
         if !std::ptr::eq(s.entry, self.entry) {
-            return Err(Failure::error(format!(
-                "fmi2SetFMUstate: the FMU state is of model {}, this instance is {}",
-                s.entry.identifier, self.entry.identifier
-            )));
+            let why = format!("the FMU state is of model {}, this instance is {}", s.entry.identifier, self.entry.identifier);
+            return Err(self.fail(func, why));
+        }
+        if s.version != self.version() {
+            let why = format!("the FMU state was taken through {}, this instance is {}", s.version.text(), self.version().text());
+            return Err(self.fail(func, why));
         }
         if s.model.identifier() != self.entry.identifier {
-            return Err(Failure::error("fmi2SetFMUstate: internal error: the FMU state holds a model of another type"));
+            return Err(self.fail(func, "internal error: the FMU state holds a model of another type"));
         }
         (self.state, self.clock, self.model) = (s.state, s.clock, s.model.clone());
         self.changed();
@@ -324,7 +366,8 @@ impl Instance {
     }
 
     pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot, Failure> {
-        Snapshot::deserialize(bytes, self.entry, &self.model).map_err(|e| Failure::error(format!("fmi2DeSerializeFMUstate: refused: {e}")))
+        Snapshot::deserialize(bytes, self.entry, self.version(), &self.model)
+            .map_err(|e| self.fail(Func::DeSerializeFMUstate, format!("refused: {e}")))
     }
 
     pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> FmiResult {
@@ -333,7 +376,7 @@ impl Instance {
         for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
             let func = Func::SetRealInputDerivatives;
             self.real_with(func, vr, Causality::Input)?;
-            let used = self.model.input_derivative(vr, order, x).map_err(|e| fail(func, e))?;
+            let used = self.model.input_derivative(vr, order, x).map_err(|e| self.fail(func, e))?;
             if !used {
                 ignored.push(format!("{} (order {order})", self.variable(vr).expect("checked").name));
             }
@@ -359,25 +402,41 @@ impl Instance {
         let role = if causality == Causality::Input { "input" } else { "output" };
         match self.variable(vr) {
             Some(v) if v.causality == causality && matches!(v.kind, Kind::Real { .. }) => Ok(v),
-            Some(v) => Err(fail(func, format!("variable '{}' (value reference {vr}) is not a Real {role}", v.name))),
-            None => Err(fail(func, format!("unknown value reference {vr}"))),
+            Some(v) => Err(self.fail(func, format!("variable '{}' (value reference {vr}) is not a Real {role}", v.name))),
+            None => Err(self.fail(func, format!("unknown value reference {vr}"))),
         }
     }
 
     pub fn output_derivatives(&self, vrs: &[u32], orders: &[i32], out: &mut [f64]) -> FmiResult {
         let func = Func::GetRealOutputDerivatives;
         vrs.iter().try_for_each(|&vr| self.real_with(func, vr, Causality::Output).map(drop))?;
-        self.model.output_slopes(vrs, orders, out).map_err(|e| fail(func, e))?;
+        self.model.output_slopes(vrs, orders, out).map_err(|e| self.fail(func, e))?;
         Ok(Status::Ok)
     }
 
     pub fn directional_derivative(&mut self, unknowns: &[u32], knowns: &[u32], dv: &[f64], out: &mut [f64]) -> FmiResult {
-        let func = Func::GetDirectionalDerivative;
+        self.derivative(Func::GetDirectionalDerivative, unknowns, knowns, dv, out)
+    }
+
+    /// J·dv for the call `func`, J the step map's Jacobian of the Real
+    /// outputs `unknowns` to the Real inputs `knowns`.
+    fn derivative(&mut self, func: Func, unknowns: &[u32], knowns: &[u32], dv: &[f64], out: &mut [f64]) -> FmiResult {
         self.refresh()?;
         unknowns.iter().try_for_each(|&vr| self.real_with(func, vr, Causality::Output).map(drop))?;
         let knowns: Vec<(u32, (f64, f64))> =
             knowns.iter().map(|&vr| self.real_with(func, vr, Causality::Input).map(|v| (vr, v.bounds()))).collect::<Result<_, _>>()?;
-        self.model.step_jacobian(unknowns, &knowns, dv, out).map_err(|e| fail(func, e))?;
+        self.model.step_jacobian(unknowns, &knowns, dv, out).map_err(|e| self.fail(func, e))?;
+        Ok(Status::Ok)
+    }
+
+    /// The adjoint product seedᵀ·J (FMI 3.0): one directional derivative
+    /// per known, each a column of J, dotted with the seed.
+    pub fn adjoint_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> FmiResult {
+        let mut column = vec![0.0; unknowns.len()];
+        for (&known, sensitivity) in knowns.iter().zip(out.iter_mut()) {
+            self.derivative(Func::GetAdjointDerivative, unknowns, &[known], &[1.0], &mut column)?;
+            *sensitivity = column.iter().zip(seed).map(|(j, s)| j * s).sum();
+        }
         Ok(Status::Ok)
     }
 
@@ -401,8 +460,10 @@ impl Instance {
         self.clock.last_successful_time = t + failure.done;
         self.state = State::StepFailed;
         let message = format!(
-            "fmi2DoStep: step from t = {t} s with h = {h} s done only up to t = {} s: {}",
-            self.clock.last_successful_time, failure.reason
+            "{}: step from t = {t} s with h = {h} s done only up to t = {} s: {}",
+            self.name(Func::DoStep),
+            self.clock.last_successful_time,
+            failure.reason
         );
         self.logger.log(Status::Discard, Category::StatusDiscard, &message);
         Status::Discard
@@ -426,22 +487,20 @@ impl Instance {
     #[inline(never)]
     fn bad_step(&self, t: f64, h: f64, h_valid: bool, on_time: bool) -> Failure {
         let time = self.clock.time;
-        Failure::error(if !h_valid {
-            format!("fmi2DoStep: communicationStepSize = {h} must be > 0 and finite")
-        } else if !on_time {
-            format!("fmi2DoStep: currentCommunicationPoint = {t} s, expected {time} s (the end of the previous step)")
-        } else {
-            let stop = self.clock.stop_time.unwrap_or(f64::INFINITY);
-            format!("fmi2DoStep: step to {} s passes the stop time {stop} s", t + h)
-        })
+        self.fail(
+            Func::DoStep,
+            if !h_valid {
+                format!("communicationStepSize = {h} must be > 0 and finite")
+            } else if !on_time {
+                format!("currentCommunicationPoint = {t} s, expected {time} s (the end of the previous step)")
+            } else {
+                let stop = self.clock.stop_time.unwrap_or(f64::INFINITY);
+                format!("step to {} s passes the stop time {stop} s", t + h)
+            },
+        )
     }
 
     pub fn last_successful_time(&self) -> f64 {
         self.clock.last_successful_time
     }
-}
-
-/// A refusal of `func`, for `reason`.
-pub(super) fn fail(func: Func, reason: String) -> Failure {
-    Failure::error(format!("{}: {reason}", func.name()))
 }

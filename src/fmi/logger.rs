@@ -1,13 +1,23 @@
 //! Messages to the host's logger callback.
 //!
-//! Every message is formatted in Rust and handed over as the format string
-//! with each `%` doubled, so a host that prints it through printf shows the
-//! text and a host that ignores varargs shows it too.
+//! Every message is formatted in Rust. FMI 2.0's callback is printf-like:
+//! the text goes as the format string with each `%` doubled, so a host that
+//! prints it through printf shows the text and a host that ignores varargs
+//! shows it too. FMI 3.0's callback takes the text as it is.
 
-use std::ffi::CString;
+use std::ffi::{c_void, CString};
 
-use super::types::{fmi2CallbackLogger, fmi2ComponentEnvironment, Status};
+use super::state::Version;
+use super::types::{fmi2CallbackLogger, Status};
+use super::types3::fmi3LogMessageCallback;
 use crate::registry::LOG_CATEGORIES;
+
+/// The host's callback, of the standard the instance was made through.
+#[derive(Clone, Copy)]
+pub enum Sink {
+    Fmi2(fmi2CallbackLogger),
+    Fmi3(fmi3LogMessageCallback),
+}
 
 /// The categories this FMU logs under (names from [`LOG_CATEGORIES`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -38,36 +48,53 @@ const N_CATEGORIES: usize = 5;
 const LOG_ALL: &str = "logAll";
 
 pub struct Logger {
-    callback: fmi2CallbackLogger,
-    environment: fmi2ComponentEnvironment,
+    sink: Sink,
+    /// The host's `componentEnvironment` (2.0) or `instanceEnvironment` (3.0).
+    environment: *mut c_void,
     instance_name: CString,
     enabled: [bool; N_CATEGORIES],
 }
 
-/// Text → C string: `%` doubled, interior NULs dropped.
+/// Text → C string, interior NULs dropped.
 fn c_text(text: &str) -> CString {
-    CString::new(text.replace('%', "%%").replace('\0', "")).expect("NULs removed")
+    CString::new(text.replace('\0', "")).expect("NULs removed")
 }
 
 impl Logger {
-    pub fn new(callback: fmi2CallbackLogger, environment: fmi2ComponentEnvironment, name: &str, on: bool) -> Self {
-        let instance_name = CString::new(name.replace('\0', "")).expect("NULs removed");
-        Logger { callback, environment, instance_name, enabled: [on; N_CATEGORIES] }
+    pub fn new(sink: Sink, environment: *mut c_void, name: &str, on: bool) -> Self {
+        Logger { sink, environment, instance_name: c_text(name), enabled: [on; N_CATEGORIES] }
+    }
+
+    /// The standard the host called through.
+    pub fn version(&self) -> Version {
+        match self.sink {
+            Sink::Fmi2(_) => Version::Fmi2,
+            Sink::Fmi3(_) => Version::Fmi3,
+        }
     }
 
     /// Error and fatal messages always reach the host (it needs them to act);
     /// the others obey `fmi2SetDebugLogging`.
     pub fn log(&self, status: Status, category: Category, message: &str) {
         let always = matches!(category, Category::StatusError | Category::StatusFatal);
-        let Some(callback) = self.callback else { return };
         if !(always || self.enabled[category as usize]) {
             return;
         }
         let category = c_text(category.name());
-        let message = c_text(message);
-        // SAFETY: the host gave us this callback and environment for this purpose;
-        // all strings are NUL-terminated and live across the call.
-        unsafe { callback(self.environment, self.instance_name.as_ptr(), status as u32, category.as_ptr(), message.as_ptr()) }
+        match self.sink {
+            Sink::Fmi2(Some(callback)) => {
+                let format = c_text(&message.replace('%', "%%"));
+                // SAFETY: the host gave us this callback and environment for this
+                // purpose; all strings are NUL-terminated and live across the call.
+                unsafe { callback(self.environment, self.instance_name.as_ptr(), status as u32, category.as_ptr(), format.as_ptr()) }
+            }
+            Sink::Fmi3(Some(callback)) => {
+                let message = c_text(message);
+                // SAFETY: as above, for the FMI 3.0 callback.
+                unsafe { callback(self.environment, status as u32, category.as_ptr(), message.as_ptr()) }
+            }
+            Sink::Fmi2(None) | Sink::Fmi3(None) => {}
+        }
     }
 
     /// `fmi2SetDebugLogging`: no categories → all set to `on`; otherwise

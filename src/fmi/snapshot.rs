@@ -9,6 +9,7 @@
 //! |---|---|
 //! | 8 | magic `EHSAstat` |
 //! | 4 | format version (u32 LE) |
+//! | 4 | FMI version of the interface that took it: 2 or 3 (u32 LE) |
 //! | 4 | GUID length n (u32 LE) |
 //! | n | model GUID (UTF-8) |
 //! | 8 | payload length (u64 LE) |
@@ -17,15 +18,16 @@
 //!
 //! Every field is checked before the payload is decoded; the GUID changes
 //! with the model's interface and the crate version, so a state of another
-//! model or another build is refused.
+//! model or another build is refused, and so is a state taken through the
+//! other FMI version (its instance states are that standard's).
 
 use serde::{Deserialize, Serialize};
 
-use super::state::{Func, State};
+use super::state::{Func, State, Version};
 use crate::registry::{Model, ModelEntry};
 
 pub const MAGIC: [u8; 8] = *b"EHSAstat";
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 /// Marks memory as a live [`Snapshot`] of this library.
 const TAG: u64 = 0x4548_5341_5354_4154;
 
@@ -52,14 +54,15 @@ impl Clock {
 pub struct Snapshot {
     tag: u64,
     pub entry: &'static ModelEntry,
+    pub version: Version,
     pub state: State,
     pub clock: Clock,
     pub model: Model,
 }
 
 impl Snapshot {
-    pub fn new(entry: &'static ModelEntry, state: State, clock: Clock, model: Model) -> Self {
-        Snapshot { tag: TAG, entry, state, clock, model }
+    pub fn new(entry: &'static ModelEntry, version: Version, state: State, clock: Clock, model: Model) -> Self {
+        Snapshot { tag: TAG, entry, version, state, clock, model }
     }
 
     /// The snapshot behind a non-null state pointer.
@@ -82,9 +85,10 @@ impl Snapshot {
         let mut payload = postcard::to_stdvec(&(self.state, self.clock)).expect("serializing to a Vec cannot fail");
         self.model.save(&mut payload);
         let guid = self.entry.guid();
-        let mut out = Vec::with_capacity(28 + guid.len() + payload.len());
+        let mut out = Vec::with_capacity(32 + guid.len() + payload.len());
         out.extend_from_slice(&MAGIC);
         out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        out.extend_from_slice(&fmi_number(self.version).to_le_bytes());
         out.extend_from_slice(&(guid.len() as u32).to_le_bytes());
         out.extend_from_slice(guid.as_bytes());
         out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
@@ -95,15 +99,20 @@ impl Snapshot {
     }
 
     /// Decode bytes that [`Snapshot::serialize`] wrote for the model of
-    /// `entry`; `model` is an instance of that model (it knows the type).
-    pub fn deserialize(bytes: &[u8], entry: &'static ModelEntry, model: &Model) -> Result<Snapshot, String> {
+    /// `entry` through FMI `version`; `model` is an instance of that model
+    /// (it knows the type).
+    pub fn deserialize(bytes: &[u8], entry: &'static ModelEntry, version: Version, model: &Model) -> Result<Snapshot, String> {
         let mut r = Reader { bytes, at: 0 };
         if r.take(8)? != MAGIC {
             return Err("not a serialized FMU state of this library (wrong magic)".into());
         }
-        let version = r.u32()?;
-        if version != FORMAT_VERSION {
-            return Err(format!("serialized-state format version {version}; this FMU reads version {FORMAT_VERSION}"));
+        let format = r.u32()?;
+        if format != FORMAT_VERSION {
+            return Err(format!("serialized-state format version {format}; this FMU reads version {FORMAT_VERSION}"));
+        }
+        let fmi = r.u32()?;
+        if fmi != fmi_number(version) {
+            return Err(format!("the state was taken through FMI {fmi}; this instance is {}", version.text()));
         }
         let guid_len = r.u32()? as usize;
         let guid = r.take(guid_len)?;
@@ -130,13 +139,21 @@ impl Snapshot {
         }
         let model = model.load(rest)?;
         check_finite(&model)?;
-        Ok(Snapshot::new(entry, state, clock, model))
+        Ok(Snapshot::new(entry, version, state, clock, model))
     }
 }
 
 impl Drop for Snapshot {
     fn drop(&mut self) {
         self.tag = 0; // a stale pointer to freed memory no longer looks live
+    }
+}
+
+/// The version field of the header.
+fn fmi_number(version: Version) -> u32 {
+    match version {
+        Version::Fmi2 => 2,
+        Version::Fmi3 => 3,
     }
 }
 

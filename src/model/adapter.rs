@@ -42,7 +42,8 @@ impl LastStep {
 }
 
 /// Value references: the common rows of [`Io`], then the model's own, then
-/// these two the adapter adds.
+/// these three the adapter adds (the third, the independent variable time,
+/// is declared here with the others; the FMI layer's clock answers it).
 const STEPS: u32 = 0;
 const IDENTIFIER: u32 = 1;
 
@@ -109,6 +110,7 @@ impl<A: Absorber> Adapter<A> {
         A::rows(&(), &mut rows);
         rows.push(Variable::integer("steps", "Communication steps completed since initialisation").output());
         rows.push(Variable::string("model_identifier", "FMI model identifier of this absorber type").calculated());
+        rows.push(Variable::real("time", "s", "Simulation time, the independent variable").independent());
         rows
     }
 

@@ -13,7 +13,7 @@ use std::sync::Mutex;
 
 use ehsa::fmi::exports::*;
 use ehsa::fmi::instance::Instance;
-use ehsa::fmi::logger::Logger;
+use ehsa::fmi::logger::{Logger, Sink};
 use ehsa::fmi::types::*;
 use ehsa::registry::ModelEntry;
 
@@ -231,7 +231,7 @@ pub fn velocity(t: f64) -> f64 {
 /// An instance of a test model (an entry no GUID reaches), without a
 /// logger, set up at `start` and initialised: ready for fmi2DoStep.
 pub fn started_test_model(entry: &'static ModelEntry, start: f64) -> fmi2Component {
-    let inst = Instance::new(entry, Logger::new(None, std::ptr::null_mut(), "t", true));
+    let inst = Instance::new(entry, Logger::new(Sink::Fmi2(None), std::ptr::null_mut(), "t", true));
     let c = Box::into_raw(Box::new(inst)) as fmi2Component;
     // SAFETY: c is a boxed Instance, as fmi2Instantiate would return it;
     // these calls take no other pointer.

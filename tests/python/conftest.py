@@ -40,3 +40,14 @@ def pytest_terminal_summary(terminalreporter):
         terminalreporter.section("skipped, but expected to run (EHSA_NO_SKIPS=1)", red=True)
         for nodeid, reason in _skipped:
             terminalreporter.line(f"{nodeid}: {reason}")
+
+
+@pytest.fixture(params=[2, 3], ids=["fmi2", "fmi3"])
+def fmi_version(request):
+    """Run the test through the FMI 2.0 and the FMI 3.0 archive of each
+    model: every `Sim` it makes uses that standard."""
+    from support import Sim
+
+    Sim.fmi = request.param
+    yield request.param
+    Sim.fmi = 2

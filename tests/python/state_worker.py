@@ -4,6 +4,7 @@
         state to STATE_FILE, then print the next 200 (F, P_elec) as hex floats
     python state_worker.py load ID STATE_FILE   fresh instance (never
         initialised), deserialize + set the state, print the next 200
+A fourth argument 3 uses the model's FMI 3.0 archive (default 2).
 """
 import json
 import sys
@@ -23,7 +24,8 @@ def steps(sim, k0, n):
     return out
 
 
-def main(mode, identifier, state_file):
+def main(mode, identifier, state_file, fmi="2"):
+    Sim.fmi = int(fmi)
     if mode == "save":
         sim = Sim(identifier)
         steps(sim, 0, 300)

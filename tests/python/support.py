@@ -1,11 +1,16 @@
 """Drive a built FMU through fmpy, as a user would.
 
-`Sim` wraps fmpy's FMU2Slave with a logger that records every message, so
-tests can assert both results and what the FMU told the user.
+`Sim` wraps fmpy's FMU2Slave (or FMU3Slave, for the FMI 3.0 archive of the
+same model) with a logger that records every message, so tests can assert
+both results and what the FMU told the user. The FMI 3.0 slave answers to
+the FMI 2.0 names the tests use (`setReal`, `getFMUstate`, ...), so a test
+runs through either standard: `Sim(..., fmi=3)`, or the `fmi_version`
+fixture (conftest.py), which sets `Sim.fmi` for one test.
 """
 from __future__ import annotations
 
 import ctypes
+import functools
 import os
 import re
 import shutil
@@ -17,23 +22,23 @@ from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2CoSimulation, fmi2True
 from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
+from fmpy.fmi3 import FMU3Slave
 
 ROOT = Path(__file__).resolve().parents[2]
 DIST = Path(os.environ.get("EHSA_DIST", ROOT / "dist"))
 
 
-def fmu_path(identifier: str) -> Path:
-    path = DIST / f"{identifier}.fmu"
+def fmu_path(identifier: str, fmi: int = 2) -> Path:
+    path = DIST / f"{identifier}.fmu" if fmi == 2 else DIST / "fmi3" / f"{identifier}.fmu"
     if not path.exists():
         raise FileNotFoundError(f"{path} missing: run the README's build command first")
     return path
 
 
-class FMU2StatusSlave(FMU2Slave):
-    """fmpy's FMU2Slave that also hands the status of each FMI call to
-    `status_of` (fmpy raises FMICallException above fmi2Warning and returns
-    nothing from its own methods, so a warning would look like fmi2OK).
-    The name must start with "FMU2": fmpy picks the fmi2 functions by it."""
+class StatusRecording:
+    """Hands the status of each FMI call to `status_of` (fmpy raises
+    FMICallException above a warning and returns nothing from its own
+    methods, so a warning would look like OK)."""
 
     recording: list[list[int]] = []
 
@@ -41,31 +46,82 @@ class FMU2StatusSlave(FMU2Slave):
         try:
             res = super()._call(fname, *args)
         except FMICallException as e:
-            for statuses in FMU2StatusSlave.recording:
+            for statuses in StatusRecording.recording:
                 statuses.append(e.status)
             raise
         if self._functions[fname].restype == ctypes.c_int:
-            for statuses in FMU2StatusSlave.recording:
+            for statuses in StatusRecording.recording:
                 statuses.append(res)
         return res
+
+
+class FMU2StatusSlave(StatusRecording, FMU2Slave):
+    """fmpy's FMU2Slave with statuses recorded. The name must start with
+    "FMU2": fmpy picks the fmi2 functions by it."""
+
+
+class FMU3StatusSlave(StatusRecording, FMU3Slave):
+    """fmpy's FMU3Slave with statuses recorded, answering to the FMI 2.0
+    names the tests use. FMI 3.0 has no fmi3SetupExperiment: its arguments
+    are kept for fmi3EnterInitializationMode."""
+
+    _experiment = (None, 0.0, None)
+
+    def setupExperiment(self, tolerance=None, startTime=0.0, stopTime=None):
+        self._experiment = (tolerance, startTime, stopTime)
+
+    def enterInitializationMode(self, *args, **kwargs):
+        super().enterInitializationMode(*(args or self._experiment), **kwargs)
+
+    def setReal(self, vr, values):
+        self.setFloat64(vr, values)
+
+    def getReal(self, vr):
+        return self.getFloat64(vr)
+
+    def getInteger(self, vr):
+        return self.getInt32(vr)
+
+    def getFMUstate(self):
+        return self.getFMUState()
+
+    def setFMUstate(self, state):
+        self.setFMUState(state)
+
+    def freeFMUstate(self, state):
+        self.freeFMUState(state)
+
+    def serializeFMUstate(self, state):
+        return self.serializeFMUState(state)
+
+    def deSerializeFMUstate(self, data):
+        return self.deserializeFMUState(data)
 
 
 class Sim:
     """One FMU instance, started and initialised, with recorded log messages."""
 
-    _extracted: dict[str, tuple[str, object]] = {}
+    _extracted: dict[tuple[str, int], tuple[str, object]] = {}
+    # The standard a Sim uses unless told: 2, or 3 inside a test that asks
+    # for the `fmi_version` fixture.
+    fmi = 2
 
     def __init__(self, identifier: str, start_values: dict | None = None, start_time: float = 0.0,
                  instance_name: str = "test", logging_on: bool = True, initialize: bool = True,
-                 environment: int | None = None):
-        self.unzipdir, self.md = unpacked(identifier)
+                 environment: int | None = None, fmi: int | None = None):
+        self.fmi = Sim.fmi if fmi is None else fmi
+        self.unzipdir, self.md = unpacked(identifier, self.fmi)
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.var = {v.name: v for v in self.md.modelVariables}
         self.recorder = Recorder(environment)
         self.messages = self.recorder.messages
-        self.slave = FMU2StatusSlave(guid=self.md.guid, unzipDirectory=self.unzipdir,
-                                     modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=instance_name)
-        self.slave.instantiate(loggingOn=logging_on, callbacks=self.recorder.callbacks)
+        slave = FMU2StatusSlave if self.fmi == 2 else FMU3StatusSlave
+        self.slave = slave(guid=self.md.guid, unzipDirectory=self.unzipdir,
+                           modelIdentifier=self.md.coSimulation.modelIdentifier, instanceName=instance_name)
+        if self.fmi == 2:
+            self.slave.instantiate(loggingOn=logging_on, callbacks=self.recorder.callbacks)
+        else:
+            self.slave.instantiate(loggingOn=logging_on, logMessage=self.recorder.log3)
         self.time = start_time
         if initialize:
             self.set(**(start_values or {}))
@@ -115,6 +171,20 @@ class Sim:
         self.slave.freeInstance()
 
 
+def cached(fn):
+    """`functools.cache` for a helper that makes `Sim`s: keyed also on the
+    standard in use (`Sim.fmi`), so a test run through FMI 3.0 never reads
+    a result its FMI 2.0 run cached."""
+    @functools.lru_cache(maxsize=None)
+    def by_standard(fmi, *args, **kwargs):
+        return fn(*args, **kwargs)
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        return by_standard(Sim.fmi, *args, **kwargs)
+    return wrapper
+
+
 def sinusoid(amplitude: float, freq: float):
     """x = A sin(ωt) from mid stroke: returns (v(t), x(t), a(t))."""
     w = 2 * np.pi * freq
@@ -141,12 +211,14 @@ def fit_cycle(t, force, amplitude, freq, cycles_to_skip=2):
 FMI2_STATUS = ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal", "fmi2Pending")
 
 
-def unpacked(identifier: str):
-    """(unzip directory, model description) of a built FMU, extracted once."""
-    if identifier not in Sim._extracted:
-        path = fmu_path(identifier)
-        Sim._extracted[identifier] = (extract(str(path), tempfile.mkdtemp(prefix="ehsa_")), read_model_description(str(path)))
-    return Sim._extracted[identifier]
+def unpacked(identifier: str, fmi: int = 2):
+    """(unzip directory, model description) of a built FMU of standard
+    `fmi`, extracted once."""
+    key = (identifier, fmi)
+    if key not in Sim._extracted:
+        path = fmu_path(identifier, fmi)
+        Sim._extracted[key] = (extract(str(path), tempfile.mkdtemp(prefix="ehsa_")), read_model_description(str(path)))
+    return Sim._extracted[key]
 
 
 class Recorder:
@@ -172,6 +244,12 @@ class Recorder:
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(lambda p: None)
         cb.componentEnvironment = environment
         self.callbacks = cb
+
+    def log3(self, env, status, category, message):
+        """The FMI 3.0 logMessage callback (no instance name, no printf format)."""
+        self.environments.append(env)
+        self.raw_messages.append(message)
+        self.messages.append((status, category.decode(), message.decode()))
 
 
 class Library:
@@ -213,14 +291,14 @@ def status_of(call) -> int:
     itself raises only above fmi2Warning and drops the status of a call that
     returns."""
     statuses: list[int] = []
-    FMU2StatusSlave.recording.append(statuses)
+    StatusRecording.recording.append(statuses)
     try:
         call()
     except FMICallException as e:
         return e.status
     finally:
-        FMU2StatusSlave.recording.pop()  # nested calls: last in, first out
-    assert statuses, "status_of: the call made no FMI call through an FMU2StatusSlave"
+        StatusRecording.recording.pop()  # nested calls: last in, first out
+    assert statuses, "status_of: the call made no FMI call through a status-recording slave"
     return max(statuses)
 
 

@@ -22,7 +22,7 @@ def closed(R, f, tau=lead(5.0), **gen):
     return c, k - (2 * math.pi * f) ** 2 * G * G * J / ETA
 
 
-def test_check_values_of_eqs_5_and_6():
+def test_check_values_of_eqs_5_and_6(fmi_version):
     # Eqs. (5)–(6) with paper 003 Tables 1–2 (η_bs = 0.9 assumed), evaluated
     # by hand: m_eq = 52.81 kg; c_eq = 1524.6 N·s/m at 15 Ω, 284.88 at 109 Ω.
     sim = Sim(ID, {"R_load": 15.0})

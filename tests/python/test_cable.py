@@ -76,7 +76,7 @@ def test_fit_matches_series_closed_form(f, R):
 
 
 @pytest.mark.parametrize("R, c_paper", [(2.0, 2720.0), (10.0, 1405.0), (25.0, 738.0), (100.0, 220.0)])
-def test_paper_004_table_2(R, c_paper):
+def test_paper_004_table_2(R, c_paper, fmi_version):
     c, _ = fitted(ID, {"R_load": R}, 0.5)
     assert c == pytest.approx(c_paper, rel=0.02)
 

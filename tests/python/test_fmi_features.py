@@ -248,7 +248,7 @@ def test_output_derivatives_follow_a_sinusoidal_drive(identifier):
 
 
 @pytest.mark.parametrize("identifier", IDS)
-def test_directional_derivative_is_the_sensitivity_of_the_next_step(identifier):
+def test_directional_derivative_is_the_sensitivity_of_the_next_step(identifier, fmi_version):
     sim = Sim(identifier)
     drive(sim, 0, 200)
     unknowns = [sim.vr["F"], sim.vr["P_elec"]]

@@ -8,12 +8,11 @@ Tests named test_deviation_* assert the principled part where the paper
 cannot be met: the direction of the deviation and bounds computed from the
 parameters (reasons in hydraulic.html, "Known deviations"). Tests named
 test_regression_* (marker `regression`) pin the model's own numbers."""
-import functools
 
 import numpy as np
 import pytest
 
-from support import Sim, sinusoid
+from support import cached, Sim, sinusoid
 
 ID = "HydraulicEHSA"
 A = 0.05  # stroke amplitude of every paper figure [m]
@@ -41,13 +40,13 @@ def cycle(freq, r_load, h=1e-3, cycles=3, start=None, amplitude=A):
     return t[sel], {k: o[sel] for k, o in out.items()}, msgs
 
 
-@functools.lru_cache(maxsize=None)
+@cached
 def peaks(freq, r_load, **kw):
     _, o, _ = cycle(freq, r_load, **kw)
     return o["F"].max(), -o["F"].min(), o["P_elec"].max()
 
 
-@functools.lru_cache(maxsize=None)
+@cached
 def efficiency(freq, r_load):
     """Eq. (41): peak extension power over peak extension force times peak speed."""
     f_ext, _, p_peak = peaks(freq, r_load)
@@ -60,7 +59,7 @@ def close(value, target, rel):
 
 # --- published figures (item 2), within 3 % -------------------------------
 
-def test_target_characteristic_1655hz_53ohm():
+def test_target_characteristic_1655hz_53ohm(fmi_version):
     f_ext, f_comp, p_peak = peaks(1.655, 53.0)
     print(f"1.655 Hz 53 Ohm: {f_ext:.1f} N ext, {f_comp:.1f} N comp, {p_peak:.2f} W")
     assert close(f_ext, 6972.0, 0.03), f_ext

@@ -4,12 +4,11 @@ force, charging from empty, energy balance, step-size robustness, passivity.
 Validation tests compare with an independent figure (a paper figure, the
 motor law, mass conservation, A·p); tests named test_regression_* (marker
 `regression`) pin the model's own numbers."""
-import functools
 
 import numpy as np
 import pytest
 
-from support import Sim, sinusoid
+from support import cached, Sim, sinusoid
 
 ID = "PneumaticEHSA"
 P_ATM = 101_325.0
@@ -53,13 +52,13 @@ def stroke(mean_speed, t_end, h=1e-3, charged=True, **reals):
     return f, e0, t, out, sim
 
 
-@functools.lru_cache(maxsize=None)
+@cached
 def cached_stroke(mean_speed, t_end, h=1e-3):
     """`stroke` from a charged receiver, run once per argument set."""
     return stroke(mean_speed, t_end, h)
 
 
-@functools.lru_cache(maxsize=None)
+@cached
 def params():
     """Default parameters of the FMU the motor law and the geometry need."""
     sim = Sim(ID)
@@ -109,7 +108,7 @@ def operating_point():
     return cached_stroke(0.45, 20.0)
 
 
-def test_swept_flow_at_0_4_m_s_is_paper_1_25_l_s():
+def test_swept_flow_at_0_4_m_s_is_paper_1_25_l_s(fmi_version):
     sim = start()
     sim.step(1e-3, v=-0.4)  # compression: the full bore sweeps, paper 002 §III
     q_full, = sim.get("Q_swept")

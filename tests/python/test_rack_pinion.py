@@ -6,13 +6,12 @@ diode circuit. Everything is driven through fmpy as a user would.
 Fits: at one frequency F = m·a + c·v + k·x cannot separate m and k
 (a = −ω²x), so the least squares over whole cycles identify c and
 K = k − ω²m; with k = 0 (no spring in the absorber) m_eq = −K/ω²."""
-import functools
 import math
 
 import numpy as np
 import pytest
 
-from support import Sim, fit_cycle, sinusoid
+from support import cached, Sim, fit_cycle, sinusoid
 
 ID = "RackPinionEHSA"
 A, FREQ = 0.030, 0.5          # paper 001 bench: 30 mm amplitude, 0.5 Hz
@@ -20,7 +19,7 @@ H_FIT = 1e-4                  # step of the figure runs [s]
 CYCLES = 3                    # one settling cycle, two fitted
 
 
-@functools.lru_cache(maxsize=None)
+@cached
 def sine_run(r_load, freq=FREQ, h=H_FIT, r_compression=0.0, cycles=CYCLES):
     """x = A sin(ωt) from mid stroke; returns (t, outputs, the v held over
     each step: v(t − h), sampled as `Sim.run` samples it)."""
@@ -39,7 +38,7 @@ def fit(r_load, freq=FREQ, h=H_FIT):
     return c, K
 
 
-@functools.lru_cache(maxsize=None)
+@cached
 def params():
     sim = Sim(ID)
     names = ("G", "eta_g", "ke", "kt", "R_i", "k_v", "m_eq")
@@ -68,7 +67,7 @@ def whole_cycles(t, freq, skip=1):
 # --- the four bench figures (Figs. 13 and 14) ------------------------------
 
 @pytest.mark.parametrize("r_load, paper", [(30.0, 5000.0), (94.0, 1800.0)])
-def test_equivalent_damping_matches_fig13(r_load, paper):
+def test_equivalent_damping_matches_fig13(r_load, paper, fmi_version):
     c, K = fit(r_load)
     print(f"R_load = {r_load} Ohm: c_eq = {c:.1f} N.s/m (paper {paper}, {100 * (c / paper - 1):+.2f} %), "
           f"closed form {c_closed_form(r_load):.1f}, K = {K:.1f} N/m")
