@@ -14,9 +14,10 @@
 //! - a call the table forbids is refused: fmi2Error with a message naming
 //!   the call and the state;
 //! - an allowed call returns fmi2OK, or the status documented for it
-//!   (fmi2Warning for ignored log categories and input derivatives and for
-//!   model events in a step, fmi2Discard for a step done only partly and for
-//!   status kinds that are not available), or fmi2Error for a reason the
+//!   (fmi2Warning for ignored log categories and input derivatives,
+//!   fmi2Discard for a step done only partly and for status kinds that are
+//!   not available; a step that reaches a physical limit is fmi2OK and its
+//!   event message is logged with fmi2OK), or fmi2Error for a reason the
 //!   generator states (an invalid argument it knows it produced, or a model
 //!   it drove out of its range); any other status fails the test;
 //! - fmi2Fatal never happens; a bad fmi2Instantiate returns NULL, a good one
@@ -1022,13 +1023,15 @@ impl Fuzz {
                 } else if m.stop.is_some_and(|s| t + h > s + scale(s)) {
                     Expect::refused("the step passes the stop time")
                 } else if t != m.time || m.stop.is_some_and(|s| t + h > s) {
-                    Expect::maybe("within rounding of the expected time or the stop time").or(WARNING).or(DISCARD)
+                    Expect::maybe("within rounding of the expected time or the stop time").or(DISCARD)
                 } else {
-                    // Model events are warnings; a step the model can do
-                    // only partly is a Discard (documented), expected only
-                    // where the model was driven out of its range, and for
-                    // the wild long steps.
-                    let e = Expect::ok().or(WARNING);
+                    // A physical limit is no warning: the step is OK (its
+                    // event is logged with OK, which `checked` holds to the
+                    // status). A step the model can do only partly is a
+                    // Discard (documented), expected only where the model
+                    // was driven out of its range, and for the wild long
+                    // steps.
+                    let e = Expect::ok();
                     if m.model_may_fail().is_some() || h > 1e-2 {
                         e.or(DISCARD)
                     } else {
@@ -1039,7 +1042,7 @@ impl Fuzz {
                 let s = self.checked(i, "DoStep", expect, EVENTS, || unsafe { fmi2DoStep(c, t, h, fmi2False) });
                 let m = &mut self.slots[i].m;
                 match s {
-                    OK | WARNING => {
+                    OK => {
                         (m.time, m.last_h) = (t + h, h);
                         m.stepped(h);
                         self.stepped += 1;

@@ -104,10 +104,10 @@ fn inner_loop_does_not_allocate() {
             };
             // Warm up over one period of the load pattern: the generator-limit
             // alarms of the electromagnetic models log (and format) their one
-            // warning there, and fmi2Warning is their honest status.
+            // event there; reaching a limit is physics, so the step is fmi2OK.
             (0..200).for_each(&mut step);
             let count = allocations_in(|| (200..2200).for_each(&mut step));
-            assert!(statuses <= 1, "{}: a call of the loop returned {statuses} (worse than fmi2Warning)", entry.identifier);
+            assert_eq!(statuses, 0, "{}: a call of the loop returned {statuses}, not fmi2OK", entry.identifier);
             assert!(out.iter().all(|x| x.is_finite()) && out[0] != 0.0, "{}: outputs {out:?}", entry.identifier);
             assert_eq!(count, 0, "{}: {count} heap allocations in 2000 steps of SetReal/DoStep/GetReal", entry.identifier);
             fmi2FreeInstance(c);

@@ -90,8 +90,8 @@ fn model_description_reads_back_in_value_reference_order() {
 /// updated with it (an FMU of the old GUID no longer loads this binary).
 const PINNED_GUIDS: [(&str, &str); 5] = [
     ("RackPinionEHSA", "{c094848d-09d8-b2cd-9147-b1ab90cd4982}"),
-    ("HydraulicEHSA", "{96068aec-51bb-bb27-712d-8d96642f86c0}"),
-    ("PneumaticEHSA", "{0e1600cd-b2ed-a55d-ddd8-c3bea6c59204}"),
+    ("HydraulicEHSA", "{7add9299-5fc3-bf18-232c-6a1a01e8bcb3}"),
+    ("PneumaticEHSA", "{4d92ce8d-5a96-6f6b-2f6f-1ae4ddba2d24}"),
     ("BallScrewEHSA", "{d1168776-7290-8c35-6486-466479d96ec0}"),
     ("CableEHSA", "{c4564819-d2f6-72c7-7ae2-a8f313db28a6}"),
 ];

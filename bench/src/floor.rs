@@ -42,7 +42,7 @@ fn make(identifier: &str, rtol: Option<f64>) -> Option<Result<Box<dyn Stepper>, 
 struct Quiet;
 
 impl Notify for Quiet {
-    fn warning(&mut self, _message: &str) {}
+    fn event(&mut self, _message: &str) {}
 }
 
 struct Floor {

@@ -98,8 +98,7 @@ impl Absorber for BallScrew {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::absorber::electromagnetic::Count as Quiet;
-    use crate::model::Adapter;
+    use crate::model::{Adapter, Heard};
 
     #[test]
     fn closed_form_mass_and_steady_damping() {
@@ -109,25 +108,25 @@ mod tests {
         fmu.initialize().unwrap();
         // Check values of docs/models/ball_screw.md, section 6: m_eq = 52.81 kg; c_eq(15 Ω) = 1524.6 N·s/m.
         assert!((fmu.model.m_eq - 52.81).abs() < 0.01, "{}", fmu.model.m_eq);
-        let mut q = Quiet(0);
+        let mut q = Heard::default();
         for _ in 0..100 {
             fmu.do_step(1e-3, &mut q).unwrap();
         }
         assert!((fmu.io.f / 0.1 - 1524.6).abs() < 0.1, "{}", fmu.io.f / 0.1);
-        assert_eq!(q.0, 0);
+        assert!(q.0.is_empty(), "{:?}", q.0);
     }
 
     #[test]
-    fn over_speed_warns_once_and_flags() {
+    fn over_speed_is_told_once_and_flags() {
         let mut fmu = Adapter::<BallScrew>::default();
         fmu.io.v = 1.1; // 1.1 m/s · 1257 rad/m = 1382 rad/s > 12 000 rpm
         fmu.initialize().unwrap();
-        let mut q = Quiet(0);
+        let mut q = Heard::default();
         for _ in 0..5 {
             fmu.do_step(1e-3, &mut q).unwrap();
         }
         assert!(fmu.model.limits.over_speed.on);
-        assert_eq!(q.0, 2, "speed and current each once");
+        assert_eq!(q.0.len(), 2, "speed and current each once: {:?}", q.0);
         fmu.io.v = 0.01;
         fmu.do_step(1e-3, &mut q).unwrap();
         assert!(!fmu.model.limits.over_speed.on);

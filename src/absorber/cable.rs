@@ -22,8 +22,8 @@
 use model_description::Variable as V;
 use nalgebra::{SMatrix, SVector};
 
-use super::electromagnetic::{Alarm, DiodeLoad, Friction, Limits};
-use crate::model::{Absorber, Io, Notify, StepFailure, Variables};
+use super::electromagnetic::{DiodeLoad, Friction, Limits};
+use crate::model::{Absorber, Alarm, Io, Notify, StepFailure, Variables};
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
 use crate::physics::transmission::Transmission;
 use crate::solver::{integrate, Control, OdeSystem, Propagator, SolveError};
@@ -320,7 +320,7 @@ impl Absorber for Cable {
         self.limits.update(io.omega_gen, self.i, notify);
         let (t, t_max) = (self.t_pg, self.m_max);
         self.slip.update(t.abs() > t_max, notify, || {
-            format!("cable torque {:.2} N.m exceeds the no-slip limit M_max = {t_max:.2} N.m (eq. 2): the cable would slip (reported once)", t.abs())
+            format!("cable torque {:.2} N.m exceeds the no-slip limit M_max = {t_max:.2} N.m (eq. 2): the cable would slip (reported once; flag cable_slip)", t.abs())
         });
         result.map_err(|e: SolveError| StepFailure { done: e.done, reason: e.cause.to_string() })
     }
@@ -355,7 +355,7 @@ mod tests {
 
     /// F, P_elec and the two energies after each step of `h` over 1 s of a road-like input.
     fn road(fmu: &mut crate::model::Adapter<Cable>, r_load: f64, h: f64) -> Vec<[f64; 4]> {
-        let mut quiet = super::super::electromagnetic::Count(0);
+        let mut quiet = crate::model::Heard::default();
         (0..(1.0 / h).round() as usize)
             .map(|k| {
                 let t = k as f64 * h;

@@ -5,7 +5,7 @@
 use model_description::Variable as V;
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Io, Notify, Variables};
+use crate::model::{Alarm, Io, Notify, Variables};
 use crate::physics::dc_generator::DcGenerator;
 use crate::physics::diode::load_for;
 use crate::physics::friction::Stribeck;
@@ -107,27 +107,8 @@ impl Rigid {
     }
 }
 
-/// A condition the user must hear about: a flag output that follows it and
-/// one logged warning per instance, the first time it holds.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Alarm {
-    /// Holds at the end of the last step.
-    pub on: bool,
-    warned: bool,
-}
-
-impl Alarm {
-    pub fn update(&mut self, on: bool, notify: &mut dyn Notify, message: impl FnOnce() -> String) {
-        self.on = on;
-        if on && !self.warned {
-            self.warned = true;
-            notify.warning(&message());
-        }
-    }
-}
-
 /// Rated limits of the generator (paper 003 Tables 1 and 6) and their
-/// alarms. The spec is the source of the defaults.
+/// alarms (flag and one event each). The spec is the source of the defaults.
 #[derive(Clone, Copy, Debug, Default, Serialize, Deserialize, Variables)]
 #[variables(spec = &'static str)]
 pub struct Limits {
@@ -155,10 +136,14 @@ impl Limits {
         let (w_max, i_max) = (self.omega_max, self.i_max);
         let rpm = 60.0 / (2.0 * std::f64::consts::PI);
         self.over_speed.update(omega.abs() > w_max, notify, || {
-            format!("generator speed {:.0} rpm exceeds its maximum {:.0} rpm (reported once)", omega.abs() * rpm, w_max * rpm)
+            format!(
+                "generator speed {:.0} rpm exceeds its maximum {:.0} rpm (reported once; flag over_speed)",
+                omega.abs() * rpm,
+                w_max * rpm
+            )
         });
         self.over_current.update(i.abs() > i_max, notify, || {
-            format!("generator current {:.3} A exceeds its rated {:.3} A (reported once)", i.abs(), i_max)
+            format!("generator current {:.3} A exceeds its rated {:.3} A (reported once; flag over_current)", i.abs(), i_max)
         });
     }
 }
@@ -221,30 +206,9 @@ impl Friction {
     }
 }
 
-/// A notify sink that counts warnings, for the models' unit tests.
-#[cfg(test)]
-pub struct Count(pub u32);
-
-#[cfg(test)]
-impl Notify for Count {
-    fn warning(&mut self, _: &str) {
-        self.0 += 1;
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn alarm_follows_the_condition_and_warns_once() {
-        let (mut alarm, mut n) = (Alarm::default(), Count(0));
-        for on in [false, true, true, false, true] {
-            alarm.update(on, &mut n, || "x".into());
-            assert_eq!(alarm.on, on);
-        }
-        assert_eq!(n.0, 1);
-    }
 
     #[test]
     fn diode_circuit_routes_each_polarity_to_its_load() {

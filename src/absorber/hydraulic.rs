@@ -16,7 +16,7 @@
 use model_description::{Variable as V, P_ATM};
 use nalgebra::SVector;
 
-use crate::model::{Absorber, Io, Notify, StepFailure, Variables};
+use crate::model::{Absorber, Alarm, Io, Notify, StepFailure, Variables};
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
 use crate::validate::{non_negative, positive};
 use crate::physics::diode::load_for;
@@ -117,21 +117,21 @@ pub struct Hydraulic {
     pub q_motor: f64,
     #[var(V::real("V_gas", "m3", "Accumulator gas volume (eq. 26)").output().display("l"))]
     pub v_gas: f64,
+    /// Physical limits at the end of the last step, each told once.
+    #[var(on => V::boolean("gas_limit", "Accumulator gas volume at its limit stop (5 % of V0) at the end of the step").output())]
+    pub gas_limit: Alarm,
+    #[var(on => V::boolean("cavitation_rod", "Rod-end pressure held at the cavitation floor (0 Pa absolute) at the end of the step")
+        .output())]
+    pub cavitation_rod: Alarm,
+    #[var(on => V::boolean("cavitation_cap", "Cap-end pressure held at the cavitation floor (0 Pa absolute) at the end of the step")
+        .output())]
+    pub cavitation_cap: Alarm,
     /// States: rod-volume pressure before the cavitation floor [Pa absolute],
     /// rotor speed ω [rad/s], generator current i [A].
     pub p_lin: f64,
     pub omega: f64,
     pub i: f64,
-    /// Physical limits already reported (once per run each).
-    reported: Reported,
     ctrl: Control<6, 4>,
-}
-
-#[derive(Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
-struct Reported {
-    gas_limit: bool,
-    cavitation_rod: bool,
-    cavitation_cap: bool,
 }
 
 /// Piston areas [m²]: full face A_g, rod A_r, annulus A_c = A_g − A_r.
@@ -267,22 +267,18 @@ impl Hydraulic {
         c
     }
 
-    /// Report each physical limit the first time it is reached in `c`.
+    /// Follow each physical limit at the end-of-step circuit `c` (before
+    /// the smooth floors): the flags, and one event each the first time.
     fn report_limits(&mut self, c: &HydraulicPoint, notify: &mut dyn Notify) {
-        let checks = [
-            (&mut self.reported.gas_limit, c.v_raw < GAS_MIN * self.v0,
-             "accumulator gas volume reached its limit stop (5 % of V0): piston pushed too far into compression; further occurrences not reported"),
-            (&mut self.reported.cavitation_rod, self.p_lin < 0.0,
-             "cavitation at the rod end: pressure held at 0 Pa absolute while the rotor overruns the oil flow; further occurrences not reported"),
-            (&mut self.reported.cavitation_cap, c.p_cap_raw < 0.0,
-             "cavitation at the cap end: check valve 2 cannot refill it, pressure held at 0 Pa absolute; further occurrences not reported"),
-        ];
-        for (reported, hit, message) in checks {
-            if hit && !*reported {
-                *reported = true;
-                notify.warning(message);
-            }
-        }
+        self.gas_limit.update(c.v_raw < GAS_MIN * self.v0, notify, || {
+            "accumulator gas volume reached its limit stop (5 % of V0): piston pushed too far into compression (reported once; flag gas_limit)".into()
+        });
+        self.cavitation_rod.update(self.p_lin < 0.0, notify, || {
+            "cavitation at the rod end: pressure held at 0 Pa absolute while the rotor overruns the oil flow (reported once; flag cavitation_rod)".into()
+        });
+        self.cavitation_cap.update(c.p_cap_raw < 0.0, notify, || {
+            "cavitation at the cap end: check valve 2 cannot refill it, pressure held at 0 Pa absolute (reported once; flag cavitation_cap)".into()
+        });
     }
 
     fn check(&self) -> Result<(), String> {
@@ -320,7 +316,8 @@ impl Absorber for Hydraulic {
         self.k_pi = laminar_line(self.rho, self.nu, self.l_pi, self.d_pi);
         // At rest every chamber is at the accumulator pressure.
         (self.p_lin, self.omega, self.i) = (self.p0, 0.0, 0.0);
-        (self.reported, self.ctrl) = (Reported::default(), Control::with_rtol(RTOL));
+        (self.gas_limit, self.cavitation_rod, self.cavitation_cap) = Default::default();
+        self.ctrl = Control::with_rtol(RTOL);
         self.set_outputs(io, &self.rectifier(io.v));
         Ok(())
     }
@@ -349,15 +346,7 @@ impl Absorber for Hydraulic {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Adapter;
-
-    #[derive(Default)]
-    struct Log(Vec<String>);
-    impl Notify for Log {
-        fn warning(&mut self, message: &str) {
-            self.0.push(message.to_string());
-        }
-    }
+    use crate::model::{Adapter, Heard};
 
     fn started(r_load: f64) -> Adapter<Hydraulic> {
         let mut fmu = Adapter::<Hydraulic>::default();
@@ -369,7 +358,7 @@ mod tests {
     /// Force samples at the end of each step for v(t) held over `hold`.
     fn run(fmu: &mut Adapter<Hydraulic>, v: impl Fn(f64) -> f64, t_end: f64, h: f64, hold: f64) -> Vec<f64> {
         let n = (t_end / h).round() as usize;
-        let mut log = Log::default();
+        let mut log = Heard::default();
         (0..n)
             .map(|k| {
                 let t = k as f64 * h;
@@ -432,16 +421,23 @@ mod tests {
     }
 
     #[test]
-    fn limits_are_reported_once() {
+    fn limits_flag_and_are_reported_once() {
         let mut fmu = started(30.0);
-        let mut log = Log::default();
+        let mut log = Heard::default();
         fmu.io.v = -0.5;
         for _ in 0..2000 {
             fmu.do_step(1e-3, &mut log).unwrap();
         }
-        assert!(fmu.model.v_gas > 0.0 && fmu.io.f.is_finite());
+        let m = &fmu.model;
+        assert!(m.v_gas > 0.0 && fmu.io.f.is_finite());
+        assert!(m.gas_limit.on && !m.cavitation_rod.on && !m.cavitation_cap.on);
         assert_eq!(log.0.len(), 1, "{:?}", log.0);
         assert!(log.0[0].contains("limit stop"));
+        fmu.io.v = 0.5; // back to x = -0.7 m: the stop is near -0.8 m (-0.76 m plus the oil's compliance)
+        for _ in 0..600 {
+            fmu.do_step(1e-3, &mut log).unwrap();
+        }
+        assert!(!fmu.model.gas_limit.on, "the flag follows the limit");
     }
 
     #[test]

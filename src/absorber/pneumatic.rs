@@ -14,7 +14,7 @@ use model_description::Variable as V;
 use nalgebra::SVector;
 use std::f64::consts::PI;
 
-use crate::model::{Absorber, Io, Notify, StepFailure, Variables};
+use crate::model::{Absorber, Alarm, Io, Notify, StepFailure, Variables};
 use crate::physics::air_motor::VaneMotor;
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
 use crate::validate::{non_negative, positive};
@@ -161,12 +161,14 @@ pub struct Pneumatic {
     #[var(e_loss => V::real("E_loss", "J", "Energy lost since start (valves, regulator, motor, friction, windings, relief, damper, end stop)")
         .output())]
     pub out: Report,
+    /// The piston rests on an end stop at the end of the last step (told once).
+    #[var(on => V::boolean("end_stop", "Piston on an end stop (travel x at or beyond +-stroke/2) at the end of the step").output())]
+    pub end_stop: Alarm,
     /// Piston areas A₁ (cap end) and A₂ (rod end) [m²], from D and d.
     pub a1: f64,
     pub a2: f64,
     /// State vector at the end of the last step.
     y: [f64; N],
-    end_stop_logged: bool,
     ctrl: Control<N, DYNAMIC>,
 }
 
@@ -208,8 +210,13 @@ impl Pneumatic {
     /// stroke the piston rests on the end stop.
     fn piston(&self, x: f64, v: f64) -> (f64, f64) {
         let half = 0.5 * self.stroke;
-        let inside = x > -half && x < half;
-        (x.clamp(-half, half), if inside { v } else { 0.0 })
+        (x.clamp(-half, half), if self.on_end_stop(x) { 0.0 } else { v })
+    }
+
+    /// Whether the piston rests on an end stop at imposed travel x [m].
+    fn on_end_stop(&self, x: f64) -> bool {
+        let half = 0.5 * self.stroke;
+        !(x > -half && x < half)
     }
 
     /// Chamber volumes V₁, V₂ [m³] at piston position x_p.
@@ -396,17 +403,16 @@ impl Pneumatic {
         self.gen.check()
     }
 
-    /// Warn once when the imposed travel leaves the stroke (x is linear in
-    /// a step, so its end points are its extremes).
-    fn watch_end_stop(&mut self, x0: f64, x1: f64, notify: &mut dyn Notify) {
+    /// Follow the end stop at the step's end travel `x1` [m]: x is linear
+    /// in a step, so a step touches a stop only where it ends or where the
+    /// step before ended.
+    fn watch_end_stop(&mut self, x1: f64, notify: &mut dyn Notify) {
         let half = 0.5 * self.stroke;
-        if !self.end_stop_logged && (x0.abs().max(x1.abs()) > half) {
-            self.end_stop_logged = true;
-            notify.warning(&format!(
-                "PneumaticEHSA: piston travel x = {:.4} m is beyond the stroke (+-{half} m): the piston rests on its end stop, the extra travel does no work on the air (logged once)",
-                if x1.abs() > x0.abs() { x1 } else { x0 }
-            ));
-        }
+        self.end_stop.update(self.on_end_stop(x1), notify, || {
+            format!(
+                "PneumaticEHSA: piston travel x = {x1:.4} m reached the end of the stroke (+-{half} m): the piston rests on its end stop, the extra travel does no work on the air (reported once; flag end_stop)"
+            )
+        });
     }
 }
 
@@ -430,7 +436,7 @@ impl Absorber for Pneumatic {
         self.a2 = 0.25 * PI * (self.bore * self.bore - self.rod * self.rod);
         let p_r = if self.start_charged { self.regulator.p_set } else { self.p_a };
         self.y = [self.p_a, self.p_a, p_r, 0.0, 0.0, io.x, 0.0, 0.0, 0.0, 0.0];
-        self.end_stop_logged = false;
+        self.end_stop = Alarm::default();
         self.ctrl = Control::default();
         self.set_outputs(io);
         Ok(())
@@ -442,10 +448,9 @@ impl Absorber for Pneumatic {
         let mut ctrl = self.ctrl;
         let result = integrate(&self.step_system(io), &mut y, h, &ATOL, &mut ctrl);
         self.ctrl = ctrl;
-        let x0 = io.x;
         (io.e_mech, io.e_elec) = (y[6], y[7]);
         self.y = y.into();
-        self.watch_end_stop(x0, y[5], notify);
+        self.watch_end_stop(y[5], notify);
         self.set_outputs(io);
         result.map_err(|e| StepFailure { done: e.done, reason: e.cause.to_string() })
     }
@@ -457,14 +462,7 @@ impl Absorber for Pneumatic {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Adapter;
-
-    struct Silent(u32);
-    impl Notify for Silent {
-        fn warning(&mut self, _: &str) {
-            self.0 += 1;
-        }
-    }
+    use crate::model::{Adapter, Heard};
 
     fn model() -> Adapter<Pneumatic> {
         let mut fmu = Adapter::<Pneumatic>::default();
@@ -474,7 +472,7 @@ mod tests {
     }
 
     /// Sinusoid x = X sin(2πft) with mean |v| = 4Xf, stepped at h.
-    fn run(fmu: &mut Adapter<Pneumatic>, amp: f64, f: f64, t_end: f64, h: f64, sink: &mut Silent) {
+    fn run(fmu: &mut Adapter<Pneumatic>, amp: f64, f: f64, t_end: f64, h: f64, sink: &mut Heard) {
         let w = 2.0 * PI * f;
         let steps = (t_end / h).round() as usize;
         for k in 0..steps {
@@ -499,21 +497,31 @@ mod tests {
         fmu.model.c_p = 100.0;
         fmu.initialize().unwrap();
         let e0 = fmu.model.out.e_stored;
-        let mut sink = Silent(0);
+        let mut sink = Heard::default();
         run(&mut fmu, 0.045, 0.4 / (4.0 * 0.045), 1.0, 1e-3, &mut sink);
         let (io, out) = (fmu.io, fmu.model.out);
         let residual = io.e_mech - io.e_elec - (out.e_stored - e0) - out.e_loss;
         assert!(residual.abs() < 1e-3 * io.e_mech, "residual {residual} of {}", io.e_mech);
         assert!(out.p1 > 0.0 && out.p2 > 0.0 && out.p_r > fmu.model.p_a);
-        assert_eq!(sink.0, 0);
+        assert!(sink.0.is_empty(), "{:?}", sink.0);
     }
 
     #[test]
-    fn end_stop_is_logged_once_not_fatal() {
+    fn end_stop_flags_and_is_told_once_not_fatal() {
+        // x = 0.08 sin(2πt) leaves the ±50 mm stroke twice a period.
         let mut fmu = model();
-        let mut sink = Silent(0);
-        run(&mut fmu, 0.08, 1.0, 2.0, 1e-3, &mut sink);
-        assert_eq!(sink.0, 1);
+        let (mut sink, w, h) = (Heard::default(), 2.0 * PI, 1e-3);
+        let mut seen = [false; 2];
+        for k in 0..2000 {
+            fmu.io.v = 0.08 * w * libm::cos(w * k as f64 * h);
+            fmu.do_step(h, &mut sink).unwrap();
+            let (on, x) = (fmu.model.end_stop.on, fmu.io.x.abs());
+            assert!(if on { x > 0.0499 } else { x < 0.0501 }, "end_stop {on} at |x| = {x}");
+            seen[on as usize] = true;
+        }
+        assert_eq!(seen, [true; 2]);
+        assert_eq!(sink.0.len(), 1, "{:?}", sink.0);
+        assert!(sink.0[0].contains("end stop"));
         assert!(fmu.io.f.is_finite() && fmu.model.out.p1 > 0.0);
     }
 

@@ -111,12 +111,7 @@ impl Absorber for RackPinion {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Adapter;
-
-    struct Quiet;
-    impl Notify for Quiet {
-        fn warning(&mut self, _: &str) {}
-    }
+    use crate::model::{Adapter, Heard};
 
     fn model(r_i: f64, r_load: f64, r_compression: f64) -> Adapter<RackPinion> {
         let mut fmu = Adapter::<RackPinion>::default();
@@ -138,7 +133,7 @@ mod tests {
         for k in 0..3000 {
             let i_before = fmu.model.i;
             fmu.io.v = 0.2 * libm::sin(k as f64 * 0.013) + 0.05 * libm::sin(k as f64 * 0.21);
-            fmu.do_step(1e-3, &mut Quiet).unwrap();
+            fmu.do_step(1e-3, &mut Heard::default()).unwrap();
             crossings += (i_before * fmu.model.i < 0.0) as usize;
         }
         let m = &fmu.model;
@@ -153,7 +148,7 @@ mod tests {
             let mut fmu = model(6.6, r, rc);
             for sign in [1.0, -1.0, 1.0] {
                 fmu.io.v = sign * v;
-                fmu.do_step(h, &mut Quiet).unwrap();
+                fmu.do_step(h, &mut Heard::default()).unwrap();
                 let io = fmu.io;
                 assert!([io.f, io.p_elec, io.u_gen, io.i_gen, io.e_elec, io.e_mech].iter().all(|x| x.is_finite()), "{io:?}");
             }
@@ -168,7 +163,7 @@ mod tests {
         let (mut m, mut io) = (fmu.model.clone(), fmu.io);
         m.initialize(&mut io).unwrap();
         for _ in 0..100 {
-            m.step(1e-3, &mut io, &mut Quiet).unwrap();
+            m.step(1e-3, &mut io, &mut Heard::default()).unwrap();
         }
         let c_eq = 2753.0 * 2753.0 * 0.137 * 0.137 / (0.781 * (6.6 + 30.0));
         assert!((io.f / 0.1 - c_eq).abs() < 1e-6 * c_eq, "{} vs {c_eq}", io.f / 0.1);

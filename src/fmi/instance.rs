@@ -55,16 +55,16 @@ fn time_slack(t: f64, h: f64) -> f64 {
     TIME_RTOL * if t.abs() > h { t.abs() } else { h }
 }
 
-/// Collects model warnings during a step for the logger.
-struct Warnings<'a> {
+/// Passes the model's events during a step to the logger: information
+/// (fmi2OK, category logEvents), since reaching a physical limit is not a
+/// numerical problem and the step still succeeds.
+struct Events<'a> {
     logger: &'a Logger,
-    any: bool,
 }
 
-impl Notify for Warnings<'_> {
-    fn warning(&mut self, message: &str) {
-        self.any = true;
-        self.logger.log(Status::Warning, Category::Events, message);
+impl Notify for Events<'_> {
+    fn event(&mut self, message: &str) {
+        self.logger.log(Status::Ok, Category::Events, message);
     }
 }
 
@@ -383,13 +383,11 @@ impl Instance {
 
     pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult {
         self.check_step(t, h)?;
-        let mut warnings = Warnings { logger: &self.logger, any: false };
-        match self.model.do_step(h, &mut warnings) {
+        match self.model.do_step(h, &mut Events { logger: &self.logger }) {
             Ok(()) => {
-                let status = if warnings.any { Status::Warning } else { Status::Ok };
                 self.clock.time = t + h;
                 self.clock.last_successful_time = self.clock.time;
-                Ok(status)
+                Ok(Status::Ok)
             }
             Err(failure) => Ok(self.partly_done(t, h, failure)),
         }

@@ -22,11 +22,12 @@ const PERTURB: f64 = 1e-4;
 /// Value reference of `v` (the first row of [`super::Io`]).
 const V_REF: u32 = 0;
 
-/// Model warnings during a probe are not the user's business.
+/// Model events during a probe are not the user's business: the probe
+/// steps a clone, the user hears of a limit when a real step reaches it.
 struct Silent;
 
 impl Notify for Silent {
-    fn warning(&mut self, _message: &str) {}
+    fn event(&mut self, _message: &str) {}
 }
 
 /// The value references handed to these functions are the caller's to

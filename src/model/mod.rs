@@ -4,11 +4,15 @@
 //! every model shares.
 
 mod adapter;
+mod alarm;
 mod common;
 mod derivatives;
 mod variables;
 
 pub use adapter::{Adapter, LastStep};
+pub use alarm::Alarm;
+#[cfg(test)]
+pub use alarm::Heard;
 pub use common::{Io, V_MAX};
 pub use derivatives::A_MAX;
 pub use ehsa_derive::Variables;
@@ -16,8 +20,11 @@ pub use variables::Variables;
 
 /// Sink for what a model wants the user to know during a step.
 pub trait Notify {
-    /// Something physically questionable happened (limit exceeded, clamp).
-    fn warning(&mut self, message: &str);
+    /// The model reached a physical limit (an end stop, a rated speed or
+    /// current, cavitation): information for the user, not a failure; the
+    /// step still succeeds. Models call it through [`Alarm`], once per
+    /// instance and limit.
+    fn event(&mut self, message: &str);
 }
 
 /// A step that could be done only partly.

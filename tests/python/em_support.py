@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from support import Sim, fit_cycle, sinusoid
+from support import Sim, fit_cycle, sinusoid, status_of
 
 A = 0.01      # m: 10 mm amplitude of the acceptance runs
 SETTLE = 2.0  # s: start transients (current, cable mode) die out before fitting
@@ -127,11 +127,13 @@ def assert_passive_with_consistent_energies(identifier: str, start: dict):
 
 
 def run_flags(identifier: str, start: dict, velocity, t_end: float, h: float, flags):
-    """Step with v = velocity(t); returns the Boolean outputs per step and the logger messages."""
+    """Step with v = velocity(t); returns the Boolean outputs per step and
+    the logger messages. Every step is fmi2OK: a limit is no warning."""
     sim = Sim(identifier, start)
     seen = []
     for k in range(int(round(t_end / h))):
-        sim.step(h, v=velocity(k * h))
+        status = status_of(lambda: sim.step(h, v=velocity(k * h)))
+        assert status == 0, f"step {k}: status {status}, expected fmi2OK; {sim.messages}"
         seen.append(sim.get_bool(*flags))
     sim.free()
     return np.array(seen), sim.messages

@@ -51,11 +51,12 @@ class FMU2StatusSlave(FMU2Slave):
 
 
 class Sim:
-    """One FMU instance, started and initialised, with recorded log messages."""
+    """One FMU instance, started and initialised, with recorded log messages.
+    `identifier`: a model identifier (its FMU in DIST) or the path of an FMU."""
 
     _extracted: dict[str, tuple[str, object]] = {}
 
-    def __init__(self, identifier: str, start_values: dict | None = None, start_time: float = 0.0,
+    def __init__(self, identifier: str | Path, start_values: dict | None = None, start_time: float = 0.0,
                  instance_name: str = "test", logging_on: bool = True, initialize: bool = True,
                  environment: int | None = None):
         self.unzipdir, self.md = unpacked(identifier)
@@ -141,12 +142,14 @@ def fit_cycle(t, force, amplitude, freq, cycles_to_skip=2):
 FMI2_STATUS = ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal", "fmi2Pending")
 
 
-def unpacked(identifier: str):
-    """(unzip directory, model description) of a built FMU, extracted once."""
-    if identifier not in Sim._extracted:
-        path = fmu_path(identifier)
-        Sim._extracted[identifier] = (extract(str(path), tempfile.mkdtemp(prefix="ehsa_")), read_model_description(str(path)))
-    return Sim._extracted[identifier]
+def unpacked(identifier: str | Path):
+    """(unzip directory, model description) of a built FMU, by model
+    identifier (in DIST) or path, extracted once."""
+    path = identifier if isinstance(identifier, Path) else fmu_path(identifier)
+    key = str(path)
+    if key not in Sim._extracted:
+        Sim._extracted[key] = (extract(key, tempfile.mkdtemp(prefix="ehsa_")), read_model_description(key))
+    return Sim._extracted[key]
 
 
 class Recorder:

@@ -78,7 +78,7 @@ def test_friction_switch_adds_eq_33_nut_and_shaft_friction():
     assert on_n - off_n == pytest.approx(-(on - off), rel=1e-6)
 
 
-def test_speed_and_current_limits_flag_and_warn_once():
+def test_speed_and_current_limits_flag_and_are_told_once():
     fast = lambda t: 1.1 if (t % 0.02) < 0.01 else 0.01  # 1.1 m/s · 1257 rad/m = 13 200 rpm
     flags, messages = run_flags(ID, {"R_load": 30.0}, fast, 0.1, 1e-3, ("over_speed", "over_current"))
     assert flags[:, 0].any() and not flags[:, 0].all()
@@ -86,7 +86,7 @@ def test_speed_and_current_limits_flag_and_warn_once():
     speed = [m for m in messages if "speed" in m[2]]
     current = [m for m in messages if "current" in m[2]]
     assert len(speed) == 1 and len(current) == 1, messages
-    assert speed[0][0] == 1  # fmi2Warning
+    assert speed[0][:2] == current[0][:2] == (0, "logEvents")  # fmi2OK: information, not a warning
 
 
 def test_no_alarm_at_road_speeds():

@@ -192,7 +192,7 @@ def test_friction_switch_adds_eq_33_skate_and_pulley_friction():
     assert on - off == pytest.approx(5.0 + 0.02 / (ETA1 * 0.01), rel=1e-3)
 
 
-def test_no_slip_limit_flags_and_warns_once():
+def test_no_slip_limit_flags_and_is_told_once():
     sim = Sim(ID, {"T_p": 50.0})
     m_max = sim.get("M_max")[0]
     sim.free()
@@ -201,7 +201,7 @@ def test_no_slip_limit_flags_and_warns_once():
     flags, messages = run_flags(ID, {"T_p": 50.0, "R_load": 2.0}, sinusoid(A, 2.0)[0], 1.0, 1e-3, ("cable_slip",))
     assert flags.any() and not flags.all()
     slip = [m for m in messages if "slip" in m[2]]
-    assert len(slip) == 1 and slip[0][0] == 1, messages
+    assert len(slip) == 1 and slip[0][:2] == (0, "logEvents"), messages  # fmi2OK: information
 
 
 def test_no_slip_or_limit_alarm_with_defaults_on_the_bench():
@@ -211,7 +211,7 @@ def test_no_slip_or_limit_alarm_with_defaults_on_the_bench():
     assert not flags.any() and not messages
 
 
-def test_speed_limit_flags_and_warns_once():
+def test_speed_limit_flags_and_is_told_once():
     fast = lambda t: 1.4 if (t % 0.1) < 0.05 else 0.0  # 1.4 m/s · 1000 rad/m = 13 400 rpm
     flags, messages = run_flags(ID, {"R_load": 1000.0}, fast, 0.3, 1e-3, ("over_speed", "over_current"))
     assert flags[:, 0].any() and not flags[:, 0].all()

@@ -352,13 +352,11 @@ def test_extreme_allowed_inputs_stay_finite(fmu, v_name):
         assert status == OK
         before = len(sim.messages)
         status = raw(sim, "fmi2DoStep", sim.time, h, 1)
-        # Legal inputs: the step is done. A warning (an end stop, say) is
-        # allowed only with the message that explains it; fmi2Discard is not.
+        # Legal inputs: the step is done, fmi2OK even where a physical limit
+        # is reached (an end stop, say: its event is logged with fmi2OK).
         new = sim.messages[before:]
-        if status == WARNING:
-            assert any(s == WARNING for s, _, _ in new), new
-        else:
-            assert status == OK, (h, FMI2_STATUS[status], new)
+        assert status == OK, (h, FMI2_STATUS[status], new)
+        assert all(s == OK for s, _, _ in new), new
         assert_outputs_finite(sim)
         sim.time += h
     check_messages(sim.recorder, sim.md)

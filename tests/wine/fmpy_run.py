@@ -24,7 +24,7 @@ STOP, DT = 1.0, 1e-3
 N = 1000  # communication steps, t_k = k / N
 R_STEP = (0.5, 30.0, 10.0)  # at 0.5 s, 30 -> 10 Ohm
 # BallScrewEHSA and CableEHSA exceed their generator's rated current above
-# about 0.1 m/s at 10 Ohm (a logged fmi2Warning): a smaller stroke for them.
+# about 0.1 m/s at 10 Ohm (a logged event): a smaller stroke for them.
 AMPLITUDE = {"BallScrewEHSA": 0.08, "CableEHSA": 0.08}
 AMPLITUDE_DEFAULT = 0.3
 FREQ = 3  # Hz: 3 full periods in 1 s
