@@ -126,11 +126,11 @@ fn fmi3_model_description_keeps_the_value_references() {
 /// fails, the change must be deliberate, and then these literals are
 /// updated with it (an FMU of the old GUID no longer loads this binary).
 const PINNED_GUIDS: [(&str, &str); 5] = [
-    ("RackPinionEHSA", "{c1a4c8ed-0e8f-5d4c-714e-89e0d4f0b2c7}"),
-    ("HydraulicEHSA", "{df06ac89-f529-f310-6e08-fdd0f6d92b2f}"),
-    ("PneumaticEHSA", "{18eb0694-8a12-d744-8cdb-9d0f81450ae5}"),
-    ("BallScrewEHSA", "{ac149b70-f1fd-ff3c-64c0-aa64811d77d1}"),
-    ("CableEHSA", "{6b1917a6-d0fc-1822-121f-93efdf5c1883}"),
+    ("RackPinionEHSA", "{73a9abdc-c8ac-ad18-77df-08c2988f6c23}"),
+    ("HydraulicEHSA", "{e3504c9a-4653-d027-ae9c-7d0a10ff28c4}"),
+    ("PneumaticEHSA", "{579acb29-89a5-5a10-e8a2-69c4fb497977}"),
+    ("BallScrewEHSA", "{68aec5e2-147e-e068-e27f-e77805a10321}"),
+    ("CableEHSA", "{354f5c4d-2b16-fcca-0e64-d1d3dbd92987}"),
 ];
 
 #[test]

@@ -99,14 +99,15 @@ class FMU3StatusSlave(StatusRecording, FMU3Slave):
 
 
 class Sim:
-    """One FMU instance, started and initialised, with recorded log messages."""
+    """One FMU instance, started and initialised, with recorded log messages.
+    `identifier`: a model identifier (its FMU in DIST) or the path of an FMU."""
 
-    _extracted: dict[tuple[str, int], tuple[str, object]] = {}
+    _extracted: dict[str, tuple[str, object]] = {}
     # The standard a Sim uses unless told: 2, or 3 inside a test that asks
     # for the `fmi_version` fixture.
     fmi = 2
 
-    def __init__(self, identifier: str, start_values: dict | None = None, start_time: float = 0.0,
+    def __init__(self, identifier: str | Path, start_values: dict | None = None, start_time: float = 0.0,
                  instance_name: str = "test", logging_on: bool = True, initialize: bool = True,
                  environment: int | None = None, fmi: int | None = None):
         self.fmi = Sim.fmi if fmi is None else fmi
@@ -211,13 +212,13 @@ def fit_cycle(t, force, amplitude, freq, cycles_to_skip=2):
 FMI2_STATUS = ("fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal", "fmi2Pending")
 
 
-def unpacked(identifier: str, fmi: int = 2):
-    """(unzip directory, model description) of a built FMU of standard
-    `fmi`, extracted once."""
-    key = (identifier, fmi)
+def unpacked(identifier: str | Path, fmi: int = 2):
+    """(unzip directory, model description) of a built FMU, by model
+    identifier (its FMU of standard `fmi` in DIST) or path, extracted once."""
+    path = identifier if isinstance(identifier, Path) else fmu_path(identifier, fmi)
+    key = str(path)
     if key not in Sim._extracted:
-        path = fmu_path(identifier, fmi)
-        Sim._extracted[key] = (extract(str(path), tempfile.mkdtemp(prefix="ehsa_")), read_model_description(str(path)))
+        Sim._extracted[key] = (extract(key, tempfile.mkdtemp(prefix="ehsa_")), read_model_description(key))
     return Sim._extracted[key]
 
 
