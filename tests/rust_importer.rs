@@ -144,7 +144,7 @@ fn imported_run3(entry: &ModelEntry) -> Vec<(f64, f64)> {
     assert!(path.exists(), "{} missing: build the FMUs first (cargo run --release -p build-fmu)", path.display());
     let work = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("fmi3-import-{}", std::process::id()));
     std::fs::create_dir_all(&work).unwrap();
-    let import: Fmi3Import = fmi::import::from_path(&readable_by_fmi_schema(&path, &work)).expect("the fmi crate reads the FMI 3.0 FMU");
+    let import: Fmi3Import = fmi::import::from_path(readable_by_fmi_schema(&path, &work)).expect("the fmi crate reads the FMI 3.0 FMU");
     let md = import.model_description();
     assert_eq!(md.instantiation_token, entry.guid(), "dist/fmi3 holds an FMU of another build");
     for name in ["v", "F", "P_elec"] {

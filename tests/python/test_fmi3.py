@@ -92,6 +92,26 @@ def test_fmi3_and_fmi2_give_bit_identical_outputs(identifier):
 
 
 @pytest.mark.parametrize("identifier", IDS)
+def test_instances_in_one_process_are_independent(identifier):
+    """Two FMI 3.0 instances of one library, stepped in turn with different
+    loads, each give what it gives alone."""
+    def alone(r_load):
+        sim, out = Sim(identifier, fmi=3, start_values={"R_load": r_load}), []
+        for k in range(300):
+            sim.step(H, v=V(k * H))
+            out.append(sim.get("F", "P_elec"))
+        return out
+    a, b = Sim(identifier, fmi=3, start_values={"R_load": 20.0}), Sim(identifier, fmi=3, start_values={"R_load": 60.0})
+    together = [[], []]
+    for k in range(300):
+        for sim, out in zip((a, b), together):
+            sim.step(H, v=V(k * H))
+            out.append(sim.get("F", "P_elec"))
+    assert together[0] == alone(20.0) and together[1] == alone(60.0)
+    assert together[0] != together[1]
+
+
+@pytest.mark.parametrize("identifier", IDS)
 def test_get_and_set_state_replays_bit_identically(identifier):
     sim = Sim(identifier, fmi=3)
     drive(sim, 0, 300, ["F"])

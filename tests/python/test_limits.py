@@ -1,15 +1,14 @@
 """Reaching a physical limit (an end stop, the generator's rated speed or
 current, cable slip, the accumulator's limit stop, cavitation) is physics,
-not a numerical problem: every fmi2DoStep returns fmi2OK (OMSimulator stops
-at the first step that returns anything else), the limit's Boolean output
-holds exactly while the limit does, and one logEvents message with status
-fmi2OK tells the user, once per instance and kind of limit.
+not a numerical problem: every fmi2DoStep and fmi3DoStep returns OK
+(OMSimulator stops at the first step that returns anything else), the
+limit's Boolean output holds exactly while the limit does, and one logEvents
+message with status OK tells the user, once per instance and kind of limit.
 
 Each drive takes one FMU with its default parameters through its inputs
 only, into the limit and out again. `assert_limits(path, drive, run)`
 checks a drive on the FMU file `path` with the runner `run` of its FMI
-version; the test is parametrised over VERSIONS, which holds FMI 2.0 only
-(a later version adds its FMU path and runner there)."""
+version; the test is parametrised over VERSIONS, FMI 2.0 and FMI 3.0."""
 from __future__ import annotations
 
 import math
@@ -56,15 +55,15 @@ class Drive:
 @dataclass
 class Run:
     parameters: dict
-    statuses: list[int]  # of each step's calls (fmi2SetReal, fmi2DoStep), the worst
+    statuses: list[int]  # of each step's calls (set v, do step), the worst
     flags: np.ndarray  # step × limit
     outputs: list[dict]  # per step
     messages: list[tuple[int, str, str]]  # (status, category, text)
 
 
-def run_fmi2(path: Path, drive: Drive) -> Run:
-    """The drive through fmpy's FMI 2.0 co-simulation interface."""
-    sim = Sim(path, drive.start)
+def run_fmi(fmi: int, path: Path, drive: Drive) -> Run:
+    """The drive through fmpy's FMI 2.0 or 3.0 co-simulation interface."""
+    sim = Sim(path, drive.start, fmi=fmi)
     parameters = dict(zip(drive.parameters, sim.get(*drive.parameters)))
     statuses, flags, outputs = [], [], []
     for _ in range(int(round(drive.t_end / drive.h))):
@@ -76,7 +75,11 @@ def run_fmi2(path: Path, drive: Drive) -> Run:
     return Run(parameters, statuses, np.array(flags), outputs, sim.messages)
 
 
-VERSIONS = {"2.0": (fmu_path, run_fmi2)}  # FMI version: (FMU path of an identifier, runner)
+# FMI version: (FMU path of an identifier, runner)
+VERSIONS = {
+    "2.0": (fmu_path, lambda path, drive: run_fmi(2, path, drive)),
+    "3.0": (lambda identifier: fmu_path(identifier, 3), lambda path, drive: run_fmi(3, path, drive)),
+}
 
 
 def pulses(high: float, low: float, period: float) -> Callable[[float], float]:
@@ -127,7 +130,7 @@ DRIVES = [
 def assert_limits(path: Path, drive: Drive, run: Callable[[Path, Drive], Run]):
     r = run(path, drive)
     not_ok = [(k, s) for k, s in enumerate(r.statuses) if s != OK]
-    assert not not_ok, f"(step, status) not fmi2OK: {not_ok[:5]}; {r.messages}"
+    assert not not_ok, f"(step, status) not OK: {not_ok[:5]}; {r.messages}"
     for j, limit in enumerate(drive.limits):
         flag = r.flags[:, j]
         assert flag.any() and not flag.all(), f"{limit.flag}: the drive must reach the limit and leave it"
@@ -146,7 +149,7 @@ def assert_limits(path: Path, drive: Drive, run: Callable[[Path, Drive], Run]):
 
 
 @pytest.mark.parametrize("drive", DRIVES, ids=lambda d: d.name)
-@pytest.mark.parametrize("fmi_version", VERSIONS)
-def test_a_physical_limit_steps_ok_flags_and_is_told_once(fmi_version, drive):
-    path_of, run = VERSIONS[fmi_version]
+@pytest.mark.parametrize("standard", VERSIONS)
+def test_a_physical_limit_steps_ok_flags_and_is_told_once(standard, drive):
+    path_of, run = VERSIONS[standard]
     assert_limits(path_of(drive.identifier), drive, run)
