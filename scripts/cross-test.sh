@@ -3,12 +3,12 @@
 # Linux under qemu-aarch64. Per platform:
 #  1. the Rust integration tests that load the library (FMU state, guard and
 #     panics, concurrency, fuzz, partial steps, and the fmi-crate importer,
-#     which loads that platform's binary out of the FMU), built for the target
-#     and run under its emulator;
+#     which loads that platform's binary out of the FMI 2.0 and the FMI 3.0
+#     FMU), built for the target and run under its emulator;
 #  2. the importer's runs compared with linux64's (written by the native
 #     `cargo test` before this);
-#  3. the C host tests/c/cycle.c, built with the platform's C compiler, over
-#     every FMU's binary of that platform;
+#  3. the C hosts tests/c/cycle.c and cycle3.c, built with the platform's C
+#     compiler, over every FMU's binary of that platform, FMI 2.0 and 3.0;
 #  4. the cross-check references (cross-check/) reproduced by that binary,
 #     bit for bit;
 #  5. win64 only: fmpy on a Windows Python simulating every FMU from
@@ -23,10 +23,10 @@ TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import js
 TESTS=(--test fmu_state --test guard --test concurrency --test fuzz --test partial_step --test rust_importer)
 
 run_platform() {
-  local name=$1 triple dist cc folder ext run=()
+  local name=$1 triple dist cc folder tuple ext run=()
   case $name in
-    win64) triple=$WIN64 dist=dist cc=x86_64-w64-mingw32-gcc folder=win64 ext=dll; wine_env; run=("${WINE[@]}") ;;
-    aarch64-linux) triple=$AARCH64 dist=dist/aarch64-linux cc=aarch64-linux-gnu-gcc folder=linux64 ext=so
+    win64) triple=$WIN64 dist=dist cc=x86_64-w64-mingw32-gcc folder=win64 tuple=x86_64-windows ext=dll; wine_env; run=("${WINE[@]}") ;;
+    aarch64-linux) triple=$AARCH64 dist=dist/aarch64-linux cc=aarch64-linux-gnu-gcc folder=linux64 tuple=aarch64-linux ext=so
                    run=("${QEMU_AARCH64[@]}") ;;
     *) echo "unknown platform $name" >&2; return 2 ;;
   esac
@@ -45,11 +45,13 @@ run_platform() {
     echo "   $model: bit-identical"
   done
 
-  echo "== $name: C host tests/c/cycle.c ($cc) over every FMU's $folder binary"
-  local work host="$TARGET_DIR/cross-check/$name/cycle$([ "$name" != win64 ] || echo .exe)" fmu id guid lib
+  echo "== $name: C hosts tests/c/cycle.c and cycle3.c ($cc) over every FMU's $folder and $tuple binaries"
+  local work exe=$([ "$name" != win64 ] || echo .exe) fmu id guid lib token
+  local host="$TARGET_DIR/cross-check/$name/cycle$exe" host3="$TARGET_DIR/cross-check/$name/cycle3$exe"
   work=$(mktemp -d)
   mkdir -p "$(dirname "$host")"
   "$cc" -std=c11 -D_GNU_SOURCE -O1 -Wall -Wextra -Werror -o "$host" tests/c/cycle.c $([ "$name" = win64 ] || echo -ldl -lm)
+  "$cc" -std=c11 -D_GNU_SOURCE -O1 -Wall -Wextra -Werror -o "$host3" tests/c/cycle3.c $([ "$name" = win64 ] || echo -ldl -lm)
   for fmu in "$dist"/*.fmu; do
     id=$(basename "$fmu" .fmu)
     unzip -q -o "$fmu" -d "$work/$id"
@@ -57,7 +59,12 @@ run_platform() {
     lib="$work/$id/binaries/$folder/$id.$ext"
     [ "$name" != win64 ] || lib=$(to_winpath "$lib")
     "${run[@]}" "$host" "$lib" "$guid" 400 </dev/null
-    echo "   $id: full FMI cycle OK"
+    unzip -q -o "dist/fmi3/$id.fmu" -d "$work/fmi3-$id"
+    token=$(sed -n 's/.* instantiationToken="\([^"]*\)".*/\1/p' "$work/fmi3-$id/modelDescription.xml" | head -1)
+    lib="$work/fmi3-$id/binaries/$tuple/$id.$ext"
+    [ "$name" != win64 ] || lib=$(to_winpath "$lib")
+    "${run[@]}" "$host3" "$lib" "$token" 400 </dev/null
+    echo "   $id: full FMI 2.0 and FMI 3.0 cycles OK"
   done
   rm -rf "$work"
 

@@ -73,7 +73,9 @@ fn model_description_reads_back_in_value_reference_order() {
         let md: Fmi2ModelDescription = fmi_schema::deserialize(&xml).unwrap_or_else(|e| panic!("{}: {e:?}", entry.identifier));
         assert_eq!(md.guid, guid);
         let parsed = &md.model_variables.variables;
-        assert_eq!(parsed.len(), vars.len());
+        // Every row but the independent variable, time (the last), which FMI 2.0 leaves implicit.
+        assert_eq!(vars.last().map(|v| v.causality), Some(Causality::Independent), "{}", entry.identifier);
+        assert_eq!(parsed.len(), vars.len() - 1);
         for (i, (p, v)) in parsed.iter().zip(&vars).enumerate() {
             assert_eq!((p.name.as_str(), p.value_reference), (v.name, i as u32));
             let is_real = matches!(p.elem, ScalarVariableElement::Real(_));

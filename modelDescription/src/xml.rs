@@ -30,8 +30,25 @@ pub enum FmiVersion {
 /// does not define: a programming error caught by the unit tests.
 pub fn write_xml(info: &ModelInfo, variables: &[Variable], version: FmiVersion) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    root(&mut w, info, variables, version).expect("writing to a Vec cannot fail");
+    root(&mut w, info, declared(variables, version), version).expect("writing to a Vec cannot fail");
     String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8")
+}
+
+/// The variables a description of `version` declares. FMI 3.0 requires
+/// exactly one independent variable; FMI 2.0 makes a missing one implicit
+/// (time, in s), and FMI Library, libcosim's parser, refuses a declared one
+/// without a start value, which FMI 2.0 forbids it to have. So FMI 2.0
+/// leaves it out. It must be the last row, so that leaving it out moves no
+/// other variable's index or value reference.
+fn declared(variables: &[Variable], version: FmiVersion) -> &[Variable] {
+    let independent = variables.iter().position(|v| v.causality == Causality::Independent);
+    match (version, independent) {
+        (FmiVersion::V2, Some(i)) => {
+            assert_eq!(i + 1, variables.len(), "the independent variable must be the last row");
+            &variables[..i]
+        }
+        _ => variables,
+    }
 }
 
 fn root(w: &mut W, info: &ModelInfo, vars: &[Variable], version: FmiVersion) -> io::Result<()> {
@@ -428,6 +445,22 @@ mod tests {
         assert!(xml.contains(r#"<Output valueReference="3" dependencies=""/>"#), "{xml}");
         assert!(xml.contains(r#"<InitialUnknown valueReference="2"/>"#), "{xml}");
         assert!(!xml.contains("index=") && !xml.contains("<Outputs>"), "{xml}");
+    }
+
+    /// FMI 3.0 declares the independent variable; FMI 2.0 leaves it implicit.
+    #[test]
+    fn only_fmi3_declares_the_independent_variable() {
+        let mut vars = table().to_vec();
+        vars.push(Variable::real("time", "s", "").independent());
+        let v3 = write_xml(&info(Default::default()), &vars, FmiVersion::V3);
+        assert!(
+            v3.contains(
+                r#"<Float64 name="time" valueReference="4" description="" causality="independent" variability="continuous" unit="s"/>"#
+            ),
+            "{v3}"
+        );
+        let v2 = write_xml(&info(Default::default()), &vars, FmiVersion::V2);
+        assert!(!v2.contains("independent") && v2 == write_xml(&info(Default::default()), &table(), FmiVersion::V2), "{v2}");
     }
 
     #[test]

@@ -186,7 +186,7 @@ impl Model {
 
 #[cfg(test)]
 mod tests {
-    use model_description::Kind;
+    use model_description::{Causality, Kind};
 
     use super::MODELS;
 
@@ -201,7 +201,9 @@ mod tests {
             let variables = (entry.variables)();
             let value = |vr: usize| 1000.0 + vr as f64 / 8.0;
             let mut written = 0;
-            for (vr, v) in variables.iter().enumerate() {
+            // The independent variable (time) is the FMI layer's clock, not the model's.
+            let of_model = |v: &&model_description::Variable| v.causality != Causality::Independent;
+            for (vr, v) in variables.iter().enumerate().filter(|(_, v)| of_model(v)) {
                 match v.kind {
                     Kind::Real { .. } => assert!(model.set_real(vr as u32, value(vr)), "{}: {}", entry.identifier, v.name),
                     Kind::Boolean { .. } => assert!(model.set_boolean(vr as u32, vr % 2 == 1), "{}: {}", entry.identifier, v.name),
@@ -209,7 +211,7 @@ mod tests {
                 }
                 written += 1;
             }
-            for (vr, v) in variables.iter().enumerate() {
+            for (vr, v) in variables.iter().enumerate().filter(|(_, v)| of_model(v)) {
                 let at = format!("{}: {} (vr {vr})", entry.identifier, v.name);
                 match v.kind {
                     // The breakaway speeds are stored as the Stribeck speed √2·v: one rounding.
@@ -221,7 +223,9 @@ mod tests {
                     _ => assert!(model.get_real(vr as u32).is_none() && !model.set_real(vr as u32, 0.0), "{at}: not a Real"),
                 }
             }
-            assert_eq!(written, variables.len() - 2, "{}: all but steps and model_identifier", entry.identifier);
+            assert_eq!(written, variables.len() - 3, "{}: all but steps, model_identifier and time", entry.identifier);
+            let time = variables.iter().position(|v| !of_model(&v)).expect("declared") as u32;
+            assert!(model.get_real(time).is_none() && !model.set_real(time, 0.0), "{}: time is not the model's", entry.identifier);
             let n = variables.len() as u32;
             assert!(model.get_real(n).is_none() && !model.set_real(n, 0.0) && model.get_boolean(n).is_none());
         }

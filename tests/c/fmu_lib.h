@@ -5,7 +5,8 @@
  *   fmu_lib_open(path)  -> nonzero on success, else prints why and returns 0
  *   fmu_sym(name)       -> the function; exits with status 2 if it is missing
  *   fmu_lib_close()
- *   fmu_api()           -> every fmi2* function the hosts call (fmi2_api)
+ *   fmu_api()           -> every fmi2* function the FMI 2.0 hosts call (fmi2_api;
+ *                          cycle3.c looks up its fmi3* functions itself)
  * plus the FMI 2.0 types the hosts use, written out from the standard's
  * headers (fmi2TypesPlatform.h, default platform: fmi2Boolean is int,
  * fmi2ValueReference unsigned int), and M_PI, which strict C11 <math.h>
@@ -94,7 +95,7 @@ typedef struct {
     int (*get_out_deriv)(comp, const vref *, size_t, const int *, double *);
 } fmi2_api;
 
-static fmi2_api fmu_api(void) {
+static inline fmi2_api fmu_api(void) {
     fmi2_api f;
     f.instantiate = fmu_sym("fmi2Instantiate");
     f.free_instance = fmu_sym("fmi2FreeInstance");
