@@ -23,7 +23,7 @@ fn the_sixth_model_is_registered_by_its_line_alone() {
     let names: Vec<&str> = (entry.variables)().iter().map(|v| v.name).collect();
     let common = (MODELS[0].variables)().iter().take_while(|v| v.name != "G").count();
     assert_eq!(&names[..common], &(MODELS[0].variables)().iter().map(|v| v.name).collect::<Vec<_>>()[..common]);
-    assert_eq!(&names[common..], ["c", "eta", "steps", "model_identifier"]);
+    assert_eq!(&names[common..], ["c", "eta", "steps", "model_identifier", "time"]);
 }
 
 #[test]

@@ -6,7 +6,7 @@ use std::ffi::CStr;
 
 use model_description::Kind;
 
-use super::ffi::{free_state, put, serialize_into, slice, slice_mut, snapshot, text};
+use super::ffi::{self, slice, slice_mut, text};
 use super::guard::{guarded, guarded_static};
 use super::instance::{FmiResult, Instance};
 use super::logger::{Category, Logger, Sink};
@@ -264,41 +264,32 @@ pub unsafe extern "C" fn fmi2SetString(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    // SAFETY: each pointer argument is NULL (refused) or points to as many
-    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
-    guarded(c, Func::GetFMUstate, |inst| unsafe { put(inst, Func::GetFMUstate, state, inst.snapshot()) })
+    // SAFETY: the host's arguments, as FMI 2.0 §2.1.8 gives them.
+    unsafe { ffi::get_fmu_state(c, state) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    // SAFETY: each pointer argument is NULL (refused) or points to as many
-    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
-    guarded(c, Func::SetFMUstate, |inst| unsafe { inst.restore(snapshot(inst, Func::SetFMUstate, state)?) })
+    // SAFETY: as in fmi2GetFMUstate.
+    unsafe { ffi::set_fmu_state(c, state) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    // SAFETY: each pointer argument is NULL (refused) or points to as many
-    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
-    guarded(c, Func::FreeFMUstate, |inst| unsafe { free_state(inst, Func::FreeFMUstate, state) })
+    // SAFETY: as in fmi2GetFMUstate.
+    unsafe { ffi::free_fmu_state(c, state) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
-    // SAFETY: each pointer argument is NULL (refused) or points to as many
-    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
-    guarded(c, Func::SerializedFMUstateSize, |inst| unsafe {
-        let out = slice_mut(size, 1, "size")?;
-        out[0] = snapshot(inst, Func::SerializedFMUstateSize, state)?.serialize().len();
-        Ok(Status::Ok)
-    })
+    // SAFETY: as in fmi2GetFMUstate.
+    unsafe { ffi::serialized_size(c, state, size) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
-    // SAFETY: each pointer argument is NULL (refused) or points to as many
-    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
-    guarded(c, Func::SerializeFMUstate, |inst| unsafe { serialize_into(inst, Func::SerializeFMUstate, state, bytes as *mut u8, size) })
+    // SAFETY: as in fmi2GetFMUstate; fmi2Byte is a byte.
+    unsafe { ffi::serialize(c, state, bytes as *mut u8, size) }
 }
 
 #[no_mangle]
@@ -308,13 +299,8 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    // SAFETY: each pointer argument is NULL (refused) or points to as many
-    // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
-    guarded(c, Func::DeSerializeFMUstate, |inst| unsafe {
-        let data = slice(bytes as *const u8, size, "serializedState")?;
-        let new = inst.deserialize(data)?;
-        put(inst, Func::DeSerializeFMUstate, state, new)
-    })
+    // SAFETY: as in fmi2GetFMUstate; fmi2Byte is a byte.
+    unsafe { ffi::deserialize(c, bytes as *const u8, size, state) }
 }
 
 #[no_mangle]

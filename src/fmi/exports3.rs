@@ -11,9 +11,9 @@ use std::ffi::CStr;
 use model_description::Kind;
 
 use super::exports::{entry, free_instance, guid, new_instance, set_debug_logging};
-use super::ffi::{free_state, put, serialize_into, slice, slice_mut, snapshot, text};
+use super::ffi::{self, slice, slice_mut, text};
 use super::guard::{guarded, guarded_static};
-use super::instance::{Failure, Instance};
+use super::instance::{Failure, FmiResult, Instance};
 use super::logger::{Logger, Sink};
 use super::state::Func;
 use super::types::Status;
@@ -159,6 +159,53 @@ pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
     guarded(instance, Func::Reset, Instance::reset)
 }
 
+/// A get of scalars: `body` gets the value references and as many values.
+///
+/// # Safety
+/// `refs` and `values` are NULL (refused) or hold as many elements as
+/// their counts say, valid for the call (FMI 3.0 §2.2.6).
+unsafe fn get_values<T>(
+    instance: fmi3Instance,
+    func: Func,
+    refs: (*const fmi3ValueReference, usize),
+    values: (*mut T, usize),
+    body: impl FnOnce(&mut Instance, &[u32], &mut [T]) -> FmiResult,
+) -> fmi3Status {
+    guarded(instance, func, |inst| {
+        same_count(inst, func, refs.1, values.1, "nValues")?;
+        // SAFETY: by this function's contract.
+        let (vrs, out) = unsafe { (slice(refs.0, refs.1, "valueReferences[]")?, slice_mut(values.0, values.1, "values[]")?) };
+        body(inst, vrs, out)
+    })
+}
+
+/// A set of scalars, as [`get_values`].
+///
+/// # Safety
+/// As [`get_values`].
+unsafe fn set_values<T>(
+    instance: fmi3Instance,
+    func: Func,
+    refs: (*const fmi3ValueReference, usize),
+    values: (*const T, usize),
+    body: impl FnOnce(&mut Instance, &[u32], &[T]) -> FmiResult,
+) -> fmi3Status {
+    guarded(instance, func, |inst| {
+        same_count(inst, func, refs.1, values.1, "nValues")?;
+        // SAFETY: by this function's contract.
+        let (vrs, x) = unsafe { (slice(refs.0, refs.1, "valueReferences[]")?, slice(values.0, values.1, "values[]")?) };
+        body(inst, vrs, x)
+    })
+}
+
+fn is_integer(kind: &Kind) -> bool {
+    matches!(kind, Kind::Integer { .. })
+}
+
+fn is_string(kind: &Kind) -> bool {
+    matches!(kind, Kind::String { .. })
+}
+
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetFloat64(
     instance: fmi3Instance,
@@ -167,12 +214,8 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     values: *mut fmi3Float64,
     nValues: usize,
 ) -> fmi3Status {
-    // SAFETY: each pointer argument is NULL (refused) or points to as many
-    // elements as its count argument says, valid for the call (FMI 3.0 §2.2.6).
-    guarded(instance, Func::GetReal, |inst| unsafe {
-        same_count(inst, Func::GetReal, nValueReferences, nValues, "nValues")?;
-        inst.get_real(slice(valueReferences, nValueReferences, "valueReferences[]")?, slice_mut(values, nValues, "values[]")?)
-    })
+    // SAFETY: the host's arrays, as FMI 3.0 §2.2.6 gives them.
+    unsafe { get_values(instance, Func::GetReal, (valueReferences, nValueReferences), (values, nValues), Instance::get_real) }
 }
 
 #[no_mangle]
@@ -183,11 +226,8 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     values: *const fmi3Float64,
     nValues: usize,
 ) -> fmi3Status {
-    // SAFETY: as in fmi3GetFloat64.
-    guarded(instance, Func::SetReal, |inst| unsafe {
-        same_count(inst, Func::SetReal, nValueReferences, nValues, "nValues")?;
-        inst.set_real(slice(valueReferences, nValueReferences, "valueReferences[]")?, slice(values, nValues, "values[]")?)
-    })
+    // SAFETY: the host's arrays, as FMI 3.0 §2.2.6 gives them.
+    unsafe { set_values(instance, Func::SetReal, (valueReferences, nValueReferences), (values, nValues), Instance::set_real) }
 }
 
 #[no_mangle]
@@ -198,11 +238,8 @@ pub unsafe extern "C" fn fmi3GetInt32(
     values: *mut fmi3Int32,
     nValues: usize,
 ) -> fmi3Status {
-    // SAFETY: as in fmi3GetFloat64.
-    guarded(instance, Func::GetInteger, |inst| unsafe {
-        same_count(inst, Func::GetInteger, nValueReferences, nValues, "nValues")?;
-        inst.get_integer(slice(valueReferences, nValueReferences, "valueReferences[]")?, slice_mut(values, nValues, "values[]")?)
-    })
+    // SAFETY: the host's arrays, as FMI 3.0 §2.2.6 gives them.
+    unsafe { get_values(instance, Func::GetInteger, (valueReferences, nValueReferences), (values, nValues), Instance::get_integer) }
 }
 
 #[no_mangle]
@@ -213,14 +250,9 @@ pub unsafe extern "C" fn fmi3SetInt32(
     values: *const fmi3Int32,
     nValues: usize,
 ) -> fmi3Status {
-    // SAFETY: as in fmi3GetFloat64.
-    guarded(instance, Func::SetInteger, |inst| unsafe {
-        same_count(inst, Func::SetInteger, nValueReferences, nValues, "nValues")?;
-        slice(values, nValues, "values[]")?;
-        inst.set_read_only(Func::SetInteger, slice(valueReferences, nValueReferences, "valueReferences[]")?, |k| {
-            matches!(k, Kind::Integer { .. })
-        })
-    })
+    // SAFETY: the host's arrays, as FMI 3.0 §2.2.6 gives them.
+    let read_only = |inst: &mut Instance, vrs: &[u32], _: &[i32]| inst.set_read_only(Func::SetInteger, vrs, is_integer);
+    unsafe { set_values(instance, Func::SetInteger, (valueReferences, nValueReferences), (values, nValues), read_only) }
 }
 
 #[no_mangle]
@@ -232,10 +264,7 @@ pub unsafe extern "C" fn fmi3GetBoolean(
     nValues: usize,
 ) -> fmi3Status {
     // SAFETY: as in fmi3GetFloat64; only `bool` values are written.
-    guarded(instance, Func::GetBoolean, |inst| unsafe {
-        same_count(inst, Func::GetBoolean, nValueReferences, nValues, "nValues")?;
-        inst.get_boolean(slice(valueReferences, nValueReferences, "valueReferences[]")?, slice_mut(values, nValues, "values[]")?)
-    })
+    unsafe { get_values(instance, Func::GetBoolean, (valueReferences, nValueReferences), (values, nValues), Instance::get_boolean::<bool>) }
 }
 
 #[no_mangle]
@@ -248,10 +277,15 @@ pub unsafe extern "C" fn fmi3SetBoolean(
 ) -> fmi3Status {
     // SAFETY: as in fmi3GetFloat64; the values are read as bytes (a host's
     // C bool may hold any byte, a Rust bool only 0 or 1).
-    guarded(instance, Func::SetBoolean, |inst| unsafe {
-        same_count(inst, Func::SetBoolean, nValueReferences, nValues, "nValues")?;
-        inst.set_boolean(slice(valueReferences, nValueReferences, "valueReferences[]")?, slice(values as *const u8, nValues, "values[]")?)
-    })
+    unsafe {
+        set_values(
+            instance,
+            Func::SetBoolean,
+            (valueReferences, nValueReferences),
+            (values as *const u8, nValues),
+            Instance::set_boolean::<u8>,
+        )
+    }
 }
 
 #[no_mangle]
@@ -262,11 +296,8 @@ pub unsafe extern "C" fn fmi3GetString(
     values: *mut fmi3String,
     nValues: usize,
 ) -> fmi3Status {
-    // SAFETY: as in fmi3GetFloat64.
-    guarded(instance, Func::GetString, |inst| unsafe {
-        same_count(inst, Func::GetString, nValueReferences, nValues, "nValues")?;
-        inst.get_string(slice(valueReferences, nValueReferences, "valueReferences[]")?, slice_mut(values, nValues, "values[]")?)
-    })
+    // SAFETY: the host's arrays, as FMI 3.0 §2.2.6 gives them.
+    unsafe { get_values(instance, Func::GetString, (valueReferences, nValueReferences), (values, nValues), Instance::get_string) }
 }
 
 #[no_mangle]
@@ -277,14 +308,9 @@ pub unsafe extern "C" fn fmi3SetString(
     values: *const fmi3String,
     nValues: usize,
 ) -> fmi3Status {
-    // SAFETY: as in fmi3GetFloat64.
-    guarded(instance, Func::SetString, |inst| unsafe {
-        same_count(inst, Func::SetString, nValueReferences, nValues, "nValues")?;
-        slice(values, nValues, "values[]")?;
-        inst.set_read_only(Func::SetString, slice(valueReferences, nValueReferences, "valueReferences[]")?, |k| {
-            matches!(k, Kind::String { .. })
-        })
-    })
+    // SAFETY: the host's arrays, as FMI 3.0 §2.2.6 gives them.
+    let read_only = |inst: &mut Instance, vrs: &[u32], _: &[fmi3String]| inst.set_read_only(Func::SetString, vrs, is_string);
+    unsafe { set_values(instance, Func::SetString, (valueReferences, nValueReferences), (values, nValues), read_only) }
 }
 
 /// A get or set of a type no variable of this FMU has: the arrays are
@@ -402,30 +428,26 @@ pub unsafe extern "C" fn fmi3SetClock(
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetFMUState(instance: fmi3Instance, FMUState: *mut fmi3FMUState) -> fmi3Status {
-    // SAFETY: NULL (refused) or one state slot, NULL or a live state of this library.
-    guarded(instance, Func::GetFMUstate, |inst| unsafe { put(inst, Func::GetFMUstate, FMUState, inst.snapshot()) })
+    // SAFETY: the host's arguments, as FMI 3.0 §2.2.7 gives them.
+    unsafe { ffi::get_fmu_state(instance, FMUState) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetFMUState(instance: fmi3Instance, FMUState: fmi3FMUState) -> fmi3Status {
-    // SAFETY: NULL (refused) or a live state of this library.
-    guarded(instance, Func::SetFMUstate, |inst| unsafe { inst.restore(snapshot(inst, Func::SetFMUstate, FMUState)?) })
+    // SAFETY: as in fmi3GetFMUState.
+    unsafe { ffi::set_fmu_state(instance, FMUState) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeFMUState(instance: fmi3Instance, FMUState: *mut fmi3FMUState) -> fmi3Status {
     // SAFETY: as in fmi3GetFMUState.
-    guarded(instance, Func::FreeFMUstate, |inst| unsafe { free_state(inst, Func::FreeFMUstate, FMUState) })
+    unsafe { ffi::free_fmu_state(instance, FMUState) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SerializedFMUStateSize(instance: fmi3Instance, FMUState: fmi3FMUState, size: *mut usize) -> fmi3Status {
-    // SAFETY: NULL (refused) or a live state of this library; `size` NULL (refused) or one element.
-    guarded(instance, Func::SerializedFMUstateSize, |inst| unsafe {
-        let out = slice_mut(size, 1, "size")?;
-        out[0] = snapshot(inst, Func::SerializedFMUstateSize, FMUState)?.serialize().len();
-        Ok(Status::Ok)
-    })
+    // SAFETY: as in fmi3GetFMUState.
+    unsafe { ffi::serialized_size(instance, FMUState, size) }
 }
 
 #[no_mangle]
@@ -435,10 +457,8 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     serializedState: *mut fmi3Byte,
     size: usize,
 ) -> fmi3Status {
-    // SAFETY: as in fmi3SerializedFMUStateSize; the buffer NULL (refused) or `size` bytes.
-    guarded(instance, Func::SerializeFMUstate, |inst| unsafe {
-        serialize_into(inst, Func::SerializeFMUstate, FMUState, serializedState, size)
-    })
+    // SAFETY: as in fmi3GetFMUState.
+    unsafe { ffi::serialize(instance, FMUState, serializedState, size) }
 }
 
 #[no_mangle]
@@ -448,55 +468,68 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     size: usize,
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
-    // SAFETY: the buffer NULL (refused) or `size` bytes; the slot as in fmi3GetFMUState.
-    guarded(instance, Func::DeSerializeFMUstate, |inst| unsafe {
-        let new = inst.deserialize(slice(serializedState, size, "serializedState")?)?;
-        put(inst, Func::DeSerializeFMUstate, FMUState, new)
+    // SAFETY: as in fmi3GetFMUState.
+    unsafe { ffi::deserialize(instance, serializedState, size, FMUState) }
+}
+
+/// The directional (J·seed) or the adjoint (seedᵀ·J) derivative: the seed
+/// has one element per known or per unknown, the sensitivity one per the
+/// other.
+///
+/// # Safety
+/// Each array NULL (refused) or as many elements as its count, valid for
+/// the call (FMI 3.0 §2.2.10).
+unsafe fn derivative(
+    instance: fmi3Instance,
+    adjoint: bool,
+    (unknowns, n_unknowns): (*const fmi3ValueReference, usize),
+    (knowns, n_knowns): (*const fmi3ValueReference, usize),
+    (seed, n_seed): (*const fmi3Float64, usize),
+    (sensitivity, n_sensitivity): (*mut fmi3Float64, usize),
+) -> fmi3Status {
+    let func = if adjoint { Func::GetAdjointDerivative } else { Func::GetDirectionalDerivative };
+    guarded(instance, func, |inst| {
+        let (per_seed, per_sensitivity) = if adjoint { (n_unknowns, n_knowns) } else { (n_knowns, n_unknowns) };
+        same_count(inst, func, per_seed, n_seed, "nSeed")?;
+        same_count(inst, func, per_sensitivity, n_sensitivity, "nSensitivity")?;
+        // SAFETY: by this function's contract.
+        let (u, k, s, out) = unsafe {
+            let u = slice(unknowns, n_unknowns, "unknowns[]")?;
+            let k = slice(knowns, n_knowns, "knowns[]")?;
+            (u, k, slice(seed, n_seed, "seed[]")?, slice_mut(sensitivity, n_sensitivity, "sensitivity[]")?)
+        };
+        if adjoint {
+            inst.adjoint_derivative(u, k, s, out)
+        } else {
+            inst.directional_derivative(u, k, s, out)
+        }
     })
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
-    instance: fmi3Instance,
-    unknowns: *const fmi3ValueReference,
-    nUnknowns: usize,
-    knowns: *const fmi3ValueReference,
-    nKnowns: usize,
-    seed: *const fmi3Float64,
-    nSeed: usize,
-    sensitivity: *mut fmi3Float64,
-    nSensitivity: usize,
-) -> fmi3Status {
-    let func = Func::GetDirectionalDerivative;
-    // SAFETY: as in fmi3GetFloat64.
-    guarded(instance, func, |inst| unsafe {
-        same_count(inst, func, nKnowns, nSeed, "nSeed")?;
-        same_count(inst, func, nUnknowns, nSensitivity, "nSensitivity")?;
-        let (u, k) = (slice(unknowns, nUnknowns, "unknowns[]")?, slice(knowns, nKnowns, "knowns[]")?);
-        inst.directional_derivative(u, k, slice(seed, nSeed, "seed[]")?, slice_mut(sensitivity, nSensitivity, "sensitivity[]")?)
-    })
+/// The two derivative exports: one signature (the header's), `adjoint` apart.
+macro_rules! derivative_exports {
+    ($($name:ident: $adjoint:literal;)+) => {$(
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(
+            instance: fmi3Instance,
+            unknowns: *const fmi3ValueReference,
+            nUnknowns: usize,
+            knowns: *const fmi3ValueReference,
+            nKnowns: usize,
+            seed: *const fmi3Float64,
+            nSeed: usize,
+            sensitivity: *mut fmi3Float64,
+            nSensitivity: usize,
+        ) -> fmi3Status {
+            // SAFETY: the host's arrays, as FMI 3.0 §2.2.10 gives them.
+            unsafe { derivative(instance, $adjoint, (unknowns, nUnknowns), (knowns, nKnowns), (seed, nSeed), (sensitivity, nSensitivity)) }
+        }
+    )+};
 }
 
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetAdjointDerivative(
-    instance: fmi3Instance,
-    unknowns: *const fmi3ValueReference,
-    nUnknowns: usize,
-    knowns: *const fmi3ValueReference,
-    nKnowns: usize,
-    seed: *const fmi3Float64,
-    nSeed: usize,
-    sensitivity: *mut fmi3Float64,
-    nSensitivity: usize,
-) -> fmi3Status {
-    let func = Func::GetAdjointDerivative;
-    // SAFETY: as in fmi3GetFloat64.
-    guarded(instance, func, |inst| unsafe {
-        same_count(inst, func, nUnknowns, nSeed, "nSeed")?;
-        same_count(inst, func, nKnowns, nSensitivity, "nSensitivity")?;
-        let (u, k) = (slice(unknowns, nUnknowns, "unknowns[]")?, slice(knowns, nKnowns, "knowns[]")?);
-        inst.adjoint_derivative(u, k, slice(seed, nSeed, "seed[]")?, slice_mut(sensitivity, nSensitivity, "sensitivity[]")?)
-    })
+derivative_exports! {
+    fmi3GetDirectionalDerivative: false;
+    fmi3GetAdjointDerivative: true;
 }
 
 #[no_mangle]

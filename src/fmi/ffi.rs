@@ -1,8 +1,10 @@
 //! What both standards' exports share where C pointers come in: arrays,
-//! strings and FMU-state handles, each checked before use.
+//! strings and FMU-state handles, each checked before use, and the six
+//! FMU-state calls, which take the same arguments in FMI 2.0 and 3.0.
 
 use std::ffi::{c_char, c_void, CStr};
 
+use super::guard::guarded;
 use super::instance::{Failure, FmiResult, Instance};
 use super::snapshot::Snapshot;
 use super::state::Func;
@@ -64,7 +66,7 @@ pub unsafe fn text<'a>(p: *const c_char) -> Option<&'a str> {
 ///
 /// # Safety
 /// As [`Snapshot::from_ptr`] for a non-null `p`.
-pub unsafe fn snapshot<'a>(inst: &Instance, func: Func, p: *mut c_void) -> Result<&'a mut Snapshot, Failure> {
+unsafe fn snapshot<'a>(inst: &Instance, func: Func, p: *mut c_void) -> Result<&'a mut Snapshot, Failure> {
     if p.is_null() {
         return Err(inst.fail(func, "the FMU state is NULL"));
     }
@@ -78,7 +80,7 @@ pub unsafe fn snapshot<'a>(inst: &Instance, func: Func, p: *mut c_void) -> Resul
 /// # Safety
 /// `slot` is NULL or points to a state pointer that is NULL or one of this
 /// library's live states.
-pub unsafe fn put(inst: &Instance, func: Func, slot: *mut *mut c_void, new: Snapshot) -> FmiResult {
+unsafe fn put(inst: &Instance, func: Func, slot: *mut *mut c_void, new: Snapshot) -> FmiResult {
     // SAFETY: one element at `slot` by this function's contract.
     let slot = &mut unsafe { slice_mut(slot, 1, "FMUstate") }?[0];
     if slot.is_null() {
@@ -94,7 +96,7 @@ pub unsafe fn put(inst: &Instance, func: Func, slot: *mut *mut c_void, new: Snap
 ///
 /// # Safety
 /// As [`put`].
-pub unsafe fn free_state(inst: &Instance, func: Func, slot: *mut *mut c_void) -> FmiResult {
+unsafe fn free_state(inst: &Instance, func: Func, slot: *mut *mut c_void) -> FmiResult {
     // SAFETY: one element at `slot` by this function's contract.
     let slot = &mut unsafe { slice_mut(slot, 1, "FMUstate") }?[0];
     if !slot.is_null() {
@@ -113,7 +115,7 @@ pub unsafe fn free_state(inst: &Instance, func: Func, slot: *mut *mut c_void) ->
 ///
 /// # Safety
 /// As [`snapshot`] for `state`; `bytes` is NULL or holds `size` writable bytes.
-pub unsafe fn serialize_into(inst: &Instance, func: Func, state: *mut c_void, bytes: *mut u8, size: usize) -> FmiResult {
+unsafe fn serialize_into(inst: &Instance, func: Func, state: *mut c_void, bytes: *mut u8, size: usize) -> FmiResult {
     // SAFETY: by this function's contract.
     let data = unsafe { snapshot(inst, func, state) }?.serialize();
     if size != data.len() {
@@ -124,4 +126,65 @@ pub unsafe fn serialize_into(inst: &Instance, func: Func, state: *mut c_void, by
     let out = unsafe { slice_mut(bytes, size, "serializedState") }?;
     out.copy_from_slice(&data);
     Ok(Status::Ok)
+}
+
+/// `fmi2GetFMUstate`, `fmi3GetFMUState`.
+///
+/// # Safety
+/// `c` is NULL or a live instance; `slot` as in [`put`].
+pub unsafe fn get_fmu_state(c: *mut c_void, slot: *mut *mut c_void) -> u32 {
+    // SAFETY: by this function's contract.
+    guarded(c, Func::GetFMUstate, |inst| unsafe { put(inst, Func::GetFMUstate, slot, inst.snapshot()) })
+}
+
+/// `fmi2SetFMUstate`, `fmi3SetFMUState`.
+///
+/// # Safety
+/// `c` is NULL or a live instance; `state` as in [`snapshot`].
+pub unsafe fn set_fmu_state(c: *mut c_void, state: *mut c_void) -> u32 {
+    // SAFETY: by this function's contract.
+    guarded(c, Func::SetFMUstate, |inst| unsafe { inst.restore(snapshot(inst, Func::SetFMUstate, state)?) })
+}
+
+/// `fmi2FreeFMUstate`, `fmi3FreeFMUState`.
+///
+/// # Safety
+/// `c` is NULL or a live instance; `slot` as in [`put`].
+pub unsafe fn free_fmu_state(c: *mut c_void, slot: *mut *mut c_void) -> u32 {
+    // SAFETY: by this function's contract.
+    guarded(c, Func::FreeFMUstate, |inst| unsafe { free_state(inst, Func::FreeFMUstate, slot) })
+}
+
+/// `fmi2SerializedFMUstateSize`, `fmi3SerializedFMUStateSize`.
+///
+/// # Safety
+/// `c` is NULL or a live instance; `state` as in [`snapshot`]; `size` NULL or one element.
+pub unsafe fn serialized_size(c: *mut c_void, state: *mut c_void, size: *mut usize) -> u32 {
+    // SAFETY: by this function's contract.
+    guarded(c, Func::SerializedFMUstateSize, |inst| unsafe {
+        let out = slice_mut(size, 1, "size")?;
+        out[0] = snapshot(inst, Func::SerializedFMUstateSize, state)?.serialize().len();
+        Ok(Status::Ok)
+    })
+}
+
+/// `fmi2SerializeFMUstate`, `fmi3SerializeFMUState`.
+///
+/// # Safety
+/// As [`serialize_into`], `c` NULL or a live instance.
+pub unsafe fn serialize(c: *mut c_void, state: *mut c_void, bytes: *mut u8, size: usize) -> u32 {
+    // SAFETY: by this function's contract.
+    guarded(c, Func::SerializeFMUstate, |inst| unsafe { serialize_into(inst, Func::SerializeFMUstate, state, bytes, size) })
+}
+
+/// `fmi2DeSerializeFMUstate`, `fmi3DeserializeFMUState`.
+///
+/// # Safety
+/// `c` is NULL or a live instance; `bytes` NULL or `size` bytes; `slot` as in [`put`].
+pub unsafe fn deserialize(c: *mut c_void, bytes: *const u8, size: usize, slot: *mut *mut c_void) -> u32 {
+    // SAFETY: by this function's contract.
+    guarded(c, Func::DeSerializeFMUstate, |inst| unsafe {
+        let new = inst.deserialize(slice(bytes, size, "serializedState")?)?;
+        put(inst, Func::DeSerializeFMUstate, slot, new)
+    })
 }

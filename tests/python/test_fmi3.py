@@ -16,7 +16,6 @@ from xml.etree import ElementTree
 
 import numpy as np
 import pytest
-from fmpy.fmi1 import FMICallException
 from fmpy.fmi3 import FMU3Slave
 
 from support import DIST, Recorder, Sim, sinusoid, status_of, unpacked
@@ -30,15 +29,8 @@ TUPLES = {"x86_64-linux": ".so", "x86_64-windows": ".dll", "aarch64-linux": ".so
 
 
 def test_every_model_has_an_fmi3_archive():
+    # `fmpy validate` and `fmpy simulate` run on each in test_smoke.py.
     assert [p.stem for p in FMUS3] == IDS, f"dist/fmi3 holds {[p.name for p in FMUS3]}, dist holds {IDS}"
-
-
-@pytest.mark.parametrize("fmu", FMUS3, ids=lambda p: p.stem)
-def test_fmpy_validate_reports_no_problem(fmu):
-    fmpy = Path(sys.executable).with_name("fmpy")
-    result = subprocess.run([str(fmpy), "validate", str(fmu)], capture_output=True, text=True)
-    assert result.returncode == 0, result.stdout + result.stderr
-    assert "No problems found" in result.stdout
 
 
 @pytest.mark.parametrize("fmu", FMUS3, ids=lambda p: p.stem)
