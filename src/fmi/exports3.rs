@@ -250,8 +250,8 @@ pub unsafe extern "C" fn fmi3SetInt32(
     values: *const fmi3Int32,
     nValues: usize,
 ) -> fmi3Status {
-    // SAFETY: the host's arrays, as FMI 3.0 §2.2.6 gives them.
     let read_only = |inst: &mut Instance, vrs: &[u32], _: &[i32]| inst.set_read_only(Func::SetInteger, vrs, is_integer);
+    // SAFETY: the host's arrays, as FMI 3.0 §2.2.6 gives them.
     unsafe { set_values(instance, Func::SetInteger, (valueReferences, nValueReferences), (values, nValues), read_only) }
 }
 
@@ -308,8 +308,8 @@ pub unsafe extern "C" fn fmi3SetString(
     values: *const fmi3String,
     nValues: usize,
 ) -> fmi3Status {
-    // SAFETY: the host's arrays, as FMI 3.0 §2.2.6 gives them.
     let read_only = |inst: &mut Instance, vrs: &[u32], _: &[fmi3String]| inst.set_read_only(Func::SetString, vrs, is_string);
+    // SAFETY: the host's arrays, as FMI 3.0 §2.2.6 gives them.
     unsafe { set_values(instance, Func::SetString, (valueReferences, nValueReferences), (values, nValues), read_only) }
 }
 
