@@ -33,7 +33,8 @@ run_platform() {
   local runs="$TARGET_DIR/tmp/importer-runs-$name"
   echo "== $name: Rust integration tests ($triple, under ${run[0]##*/})"
   rm -rf "$runs"
-  EHSA_DIST="$PWD/$dist" EHSA_IMPORTER_RUNS="$runs" cargo_for "$triple" test --release -q -p ehsa "${TESTS[@]}"
+  EHSA_DIST="$PWD/$dist" EHSA_DIST_FMI3="$PWD/dist/fmi3" EHSA_IMPORTER_RUNS="$runs" \
+    cargo_for "$triple" test --release -q -p ehsa "${TESTS[@]}"
 
   echo "== $name: fmi-crate importer runs against linux64's"
   local model

@@ -26,6 +26,13 @@ fn dist() -> PathBuf {
     std::env::var_os("EHSA_DIST").map_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("dist"), PathBuf::from)
 }
 
+/// The FMI 3.0 archives: EHSA_DIST_FMI3, else `fmi3/` of the FMI 2.0 folder
+/// (the aarch64 run points EHSA_DIST at its twin archives, and FMI 3.0 has
+/// one archive for every platform).
+fn dist3() -> PathBuf {
+    std::env::var_os("EHSA_DIST_FMI3").map_or_else(|| dist().join("fmi3"), PathBuf::from)
+}
+
 /// (F, P_elec) after each step, through the fmi crate.
 fn imported_run(entry: &ModelEntry) -> Vec<(f64, f64)> {
     let path = dist().join(format!("{}.fmu", entry.identifier));
@@ -140,7 +147,7 @@ fn without_attribute(line: &str, name: &str) -> String {
 fn imported_run3(entry: &ModelEntry) -> Vec<(f64, f64)> {
     use fmi::fmi3::import::Fmi3Import;
     use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet};
-    let path = dist().join("fmi3").join(format!("{}.fmu", entry.identifier));
+    let path = dist3().join(format!("{}.fmu", entry.identifier));
     assert!(path.exists(), "{} missing: build the FMUs first (cargo run --release -p build-fmu)", path.display());
     let work = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("fmi3-import-{}", std::process::id()));
     std::fs::create_dir_all(&work).unwrap();
