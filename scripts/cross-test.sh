@@ -18,6 +18,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/cross-env.sh
+# The test binaries are built without the FMUs' whole-program LTO (the
+# CARGO_PROFILE_RELEASE_* below): it only makes the packaged libraries'
+# small FMI functions inline, and costs each test binary a single-threaded
+# link (minutes per target). Floating-point results do not depend on it (no
+# fused operations), so the in-process runs stay bit-identical to the
+# packaged binaries'.
 
 TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
 TESTS=(--test fmu_state --test guard --test concurrency --test fuzz --test partial_step --test rust_importer)
@@ -34,6 +40,7 @@ run_platform() {
   echo "== $name: Rust integration tests ($triple, under ${run[0]##*/})"
   rm -rf "$runs"
   EHSA_DIST="$PWD/$dist" EHSA_DIST_FMI3="$PWD/dist/fmi3" EHSA_IMPORTER_RUNS="$runs" \
+    CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 \
     cargo_for "$triple" test --release -q -p ehsa "${TESTS[@]}"
 
   echo "== $name: fmi-crate importer runs against linux64's"

@@ -32,7 +32,9 @@ cargo fmt --all --check
 cargo clippy -q --workspace --all-targets --release -- -D warnings -W clippy::undocumented_unsafe_blocks -W unsafe_op_in_unsafe_fn
 
 echo "== cargo test"
-cargo test --workspace --release -q
+# Without the FMUs' whole-program LTO (see scripts/cross-test.sh): the
+# packaged libraries are build-fmu's, and the results are the same bits.
+CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 cargo test --workspace --release -q
 
 echo "== a sixth absorber needs its file and its registry line only (scripts/sixth-model.sh)"
 bash scripts/sixth-model.sh
