@@ -1,7 +1,7 @@
-//! FMI 2.0 Co-Simulation FMUs of energy-harvesting shock absorbers.
+//! FMI 2.0 and FMI 3.0 Co-Simulation FMUs of energy-harvesting shock absorbers.
 //!
 //! Layers, each knowing only the one below it:
-//! - [`fmi`]: the C ABI (the 34 `fmi2*` symbols), the standard's state
+//! - [`fmi`]: the C ABIs (the 34 `fmi2*` and 75 `fmi3*` symbols), the standards' state
 //!   machine, logging and the panic guard. Knows nothing of absorbers.
 //! - [`model`]: the FMI-agnostic contract of an absorber (variable table,
 //!   step) and the generic adapter the FMI layer drives.
