@@ -24,10 +24,15 @@ const VERSION: &CStr = c"3.0";
 /// FMI 3.0 arrays carry their own length: every variable here is a scalar,
 /// so it must equal the number of value references.
 fn same_count(inst: &Instance, func: Func, n_refs: usize, n_values: usize, what: &str) -> Result<(), Failure> {
+    scalar_count(n_refs, n_values, what).map_err(|why| inst.fail(func, why))
+}
+
+/// Why `n_values` (named `what`) cannot go with `n_refs` value references.
+fn scalar_count(n_refs: usize, n_values: usize, what: &str) -> Result<(), String> {
     if n_refs == n_values {
         Ok(())
     } else {
-        Err(inst.fail(func, format!("{what} = {n_values}, expected {n_refs} (every variable of this FMU is a scalar)")))
+        Err(format!("{what} = {n_values}, expected {n_refs} (every variable of this FMU is a scalar)"))
     }
 }
 
@@ -327,9 +332,7 @@ unsafe fn absent_type<T>(
 ) -> fmi3Status {
     guarded(instance, Func::Unsupported, |inst| {
         let at = |e: Failure| Failure::error(format!("{name}: {}", e.message));
-        if refs.1 != values.1 {
-            return Err(Failure::error(format!("{name}: nValues = {}, expected {} (every variable is a scalar)", values.1, refs.1)));
-        }
+        scalar_count(refs.1, values.1, "nValues").map_err(|why| Failure::error(format!("{name}: {why}")))?;
         // SAFETY: by this function's contract.
         let vrs = unsafe { slice(refs.0, refs.1, "valueReferences[]") }.map_err(at)?;
         // SAFETY: by this function's contract.
