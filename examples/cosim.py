@@ -1,11 +1,14 @@
 """Co-simulation master: linear vehicle models driving absorber FMUs.
 
-The master is a fixed-step Jacobi scheme: at t_k it sends every absorber
-its relative velocity v_k (held over the step) and the load R_load, steps
-the FMUs to t_k + h, and applies their end-of-step forces F_{k+1}, held over
-[t_k, t_k + h], to the vehicle, whose linear equations are advanced by
-their exact zero-order-hold discretisation (no integration error in the
-vehicle; all error sits in the coupling).
+The master is a fixed-step scheme: at t_k it sends every absorber its
+relative velocity v_k (held over the step) and the load R_load, steps the
+FMUs to t_k + h, and applies forces held over [t_k, t_k + h] to the
+vehicle, whose linear equations are advanced by their exact zero-order-hold
+discretisation (no integration error in the vehicle; all error sits in the
+coupling). coupling="gauss-seidel" (the default) applies the absorbers'
+end-of-step forces F_{k+1}; coupling="jacobi" applies F_k, the outputs at
+t_k, as an SSP master that exchanges values once per step does (fmpy's and
+libcosim's; the QuarterCar FMU and the SSP packages are that system).
 
 Absorbers are used only through the common interface (inputs v [m/s],
 R_load [Ω]; outputs F [N, tension > 0], P_elec [W], …), by identifier.
@@ -54,7 +57,17 @@ def registered(dist: Path | str = DIST) -> tuple[str, ...]:
         fields = line.split(" ")
         if len(fields) >= 4 and fields[1] == "linux64" and "/" not in fields[2]:
             ids.append(fields[2].removesuffix(".fmu"))
-    return tuple(dict.fromkeys(ids))
+    return tuple(m for m in dict.fromkeys(ids) if _is_absorber(Path(dist) / f"{m}.fmu"))
+
+
+def _is_absorber(path: Path) -> bool:
+    """An absorber has the common input R_load; a system (the QuarterCar)
+    does not. An archive that is absent counts as an absorber not built."""
+    if not path.exists():
+        return True
+    import zipfile
+    with zipfile.ZipFile(path) as z:
+        return 'name="R_load"' in z.read("modelDescription.xml").decode()
 
 
 #: The absorber models the project builds (from dist/, see `registered`).
@@ -87,12 +100,13 @@ def _unzipped(path: Path):
     return _UNZIPPED[key]
 
 
-class Absorber:
-    """One initialised absorber FMU instance with a lean step call."""
+class Instance:
+    """One initialised FMU instance (start values set before initialisation,
+    Booleans as Booleans) with a lean step call over fixed inputs and
+    outputs: raw ctypes calls, ~3 µs per FMU call."""
 
-    def __init__(self, identifier: str, start_values: dict | None = None, dist=DIST,
-                 name: str = "absorber", extra_outputs=()):
-        self.path = fmu_file(identifier, dist)
+    def __init__(self, path: Path, start_values: dict | None, inputs, outputs, name: str):
+        self.path = path
         unzipdir, md = _unzipped(self.path)
         self.identifier = md.coSimulation.modelIdentifier
         self.variables = {v.name: v for v in md.modelVariables}
@@ -111,14 +125,14 @@ class Absorber:
         self.slave.setupExperiment(startTime=0.0)
         self.slave.enterInitializationMode()
         self.slave.exitInitializationMode()
-        outs = ("F", "P_elec") + tuple(extra_outputs)
-        self.outputs = outs
-        self._in_vr = (fmi2ValueReference * 2)(self.vr("v"), self.vr("R_load"))
-        self._in = (fmi2Real * 2)()
-        self._out_vr = (fmi2ValueReference * len(outs))(*[self.vr(n) for n in outs])
-        self._out = (fmi2Real * len(outs))()
+        self.outputs = tuple(outputs)
+        self._in_vr = (fmi2ValueReference * len(inputs))(*[self.vr(n) for n in inputs])
+        self._in = (fmi2Real * len(inputs))()
+        self._out_vr = (fmi2ValueReference * len(self.outputs))(*[self.vr(n) for n in self.outputs])
+        self._out = (fmi2Real * len(self.outputs))()
         self._set, self._get, self._do = self.slave.fmi2SetReal, self.slave.fmi2GetReal, self.slave.fmi2DoStep
         self._c = self.slave.component
+        self._get(self._c, self._out_vr, len(self.outputs), self._out)
         self.t = 0.0
 
     def vr(self, name: str) -> int:
@@ -133,12 +147,16 @@ class Absorber:
     def get(self, *names):
         return self.slave.getReal([self.vr(n) for n in names])
 
-    def step(self, v: float, r_load: float, h: float):
-        """Hold v and R_load over [t, t+h]; returns the outputs at t+h
-        (a ctypes array: F, P_elec, extra outputs)."""
-        self._in[0] = v
-        self._in[1] = r_load
-        self._set(self._c, self._in_vr, 2, self._in)
+    @property
+    def last(self):
+        """The outputs after the last step (after initialisation before it)."""
+        return self._out
+
+    def _step(self, values, h: float):
+        """Hold the inputs at `values` over [t, t+h]; returns the outputs at
+        t+h (a ctypes array, in the order of `outputs`)."""
+        self._in[:] = values
+        self._set(self._c, self._in_vr, len(self._in), self._in)
         self._do(self._c, self.t, h, 1)
         self.t += h
         self._get(self._c, self._out_vr, len(self.outputs), self._out)
@@ -147,6 +165,21 @@ class Absorber:
     def free(self):
         self.slave.terminate()
         self.slave.freeInstance()
+
+
+class Absorber(Instance):
+    """One initialised absorber FMU instance: inputs v and R_load, outputs
+    F, P_elec and `extra_outputs`."""
+
+    def __init__(self, identifier: str, start_values: dict | None = None, dist=DIST,
+                 name: str = "absorber", extra_outputs=()):
+        super().__init__(fmu_file(identifier, dist), start_values, ("v", "R_load"),
+                         ("F", "P_elec") + tuple(extra_outputs), name)
+
+    def step(self, v: float, r_load: float, h: float):
+        """Hold v and R_load over [t, t+h]; returns the outputs at t+h
+        (a ctypes array: F, P_elec, extra outputs)."""
+        return self._step((v, r_load), h)
 
     def probe_inertia(self, h: float, r_load: float, dv: float = 1e-3) -> float:
         """The absorber's rigid inertia m_c [kg] as the interface shows it:
@@ -287,12 +320,16 @@ class Result:
 
 
 def simulate(vehicle: Vehicle, absorbers: list[Absorber], z_r: np.ndarray, h: float,
-             r_load=None, settle: float = 1.0, compensate_inertia: bool = True) -> Result:
+             r_load=None, settle: float = 1.0, compensate_inertia: bool = True,
+             coupling: str = "gauss-seidel") -> Result:
     """Run the master loop over the road inputs z_r (corners × samples at
     step h; sample k is the road at t = k·h). r_load: None (each FMU's
     R_load start value), a number, a sequence per corner, or a callable
     r_load(t, qd, v) -> number or sequence (a load command from the body
-    state: qd the vehicle velocities at t, v the absorber velocities)."""
+    state: qd the vehicle velocities at t, v the absorber velocities).
+    coupling: see the module doc."""
+    if coupling not in ("gauss-seidel", "jacobi"):
+        raise ValueError(f"unknown coupling {coupling!r} (gauss-seidel, jacobi)")
     nc, n = len(vehicle.corners), vehicle.n
     if len(absorbers) != nc:
         raise ValueError(f"{vehicle.name} has {nc} corners, got {len(absorbers)} absorbers")
@@ -325,9 +362,16 @@ def simulate(vehicle: Vehicle, absorbers: list[Absorber], z_r: np.ndarray, h: fl
             out_P[k, i] = o[1]
             if n_extra[i]:
                 out_extra[i][k] = o[2:]
-        # The FMU estimates a = (v_k − v_{k−1})/h (0 on its first step).
-        a_est = (v - v_prev) / h if k else 0.0 * v
-        F_rest[:] = out_F[k] - m_c * a_est - preload
+        if coupling == "gauss-seidel":
+            # The FMU estimates a = (v_k − v_{k−1})/h (0 on its first step).
+            a_est = (v - v_prev) / h if k else 0.0 * v
+            F_rest[:] = out_F[k] - m_c * a_est - preload
+        elif k == 0:
+            F_rest[:] = 0.0  # at rest: the absorbers' force is their preload
+        else:
+            # F_k came from the step before, whose estimate was (v_{k−1} − v_{k−2})/h.
+            a_est = (out_v[k - 1] - out_v[k - 2]) / h if k >= 2 else 0.0 * v
+            F_rest[:] = out_F[k - 1] - m_c * a_est - preload
         X = Ad @ X + Bf @ F_rest + road[k]
         out_X[k] = X
         out_v[k] = v
@@ -340,6 +384,57 @@ def simulate(vehicle: Vehicle, absorbers: list[Absorber], z_r: np.ndarray, h: fl
              for i, a in enumerate(absorbers) for j, name in enumerate(a.outputs[2:])}
     return Result(t, out_X[:, :n], out_X[:, n:], out_v, out_F, out_P, out_R, z_r[:, 1:].T,
                   vehicle, extra, m_c, settle, preload)
+
+
+class Car(Instance):
+    """One initialised QuarterCar FMU (dist/QuarterCar.fmu): the quarter car
+    the SSP packages connect an absorber to; input F_absorber."""
+
+    OUTPUTS = ("v_piston", "z_body", "z_wheel", "v_body", "v_wheel", "z_r")
+
+    def __init__(self, start_values: dict, dist=DIST, name: str = "car"):
+        path = Path(dist) / "QuarterCar.fmu"
+        if not path.exists():
+            raise FileNotFoundError(f"{path} missing: run `cargo run --release -p build-fmu` first")
+        super().__init__(path, start_values, ("F_absorber",), self.OUTPUTS, name)
+
+    def step(self, f_absorber: float, h: float):
+        """Hold F_absorber over [t, t+h]; returns the outputs at t+h (OUTPUTS)."""
+        return self._step((f_absorber,), h)
+
+
+def simulate_car(vehicle: Vehicle, absorber: Absorber, road: dict, steps: int, h: float,
+                 r_load=None, settle: float = 1.0) -> Result:
+    """A quarter car (vehicles.quarter_car) run as the QuarterCar FMU with the
+    absorber FMU, exchanging values once per step (Jacobi) exactly as the SSP
+    masters do, so that dist/ssp/<absorber>QuarterCar.ssp gives the same
+    numbers in any SSP tool. road: QuarterCar parameters G_q [m³], speed
+    [m/s], road_seed. The absorber's inertia and rest force are measured as
+    in `simulate` and handed to the car (m_absorber, F_static)."""
+    loads = _load_fn(r_load, [absorber])
+    m_c = absorber.probe_inertia(h, loads(0.0, np.zeros(2), np.zeros(1))[0])
+    preload = absorber.get("F")[0]
+    info = vehicle.info
+    car = Car({**{k: info[k] for k in ("m_s", "m_u", "k_s", "k_t", "c_t", "c_p")}, **road,
+               "m_absorber": m_c, "F_static": preload})
+    out = {name: np.empty(steps) for name in ("v", "F", "P", "R", *Car.OUTPUTS)}
+    f = preload  # the absorber's output at t = 0 (the car takes it at rest)
+    try:
+        for k in range(steps):
+            v, qd = car.last[0], np.array([car.last[3], car.last[4]])
+            r = loads(k * h, qd, np.array([v]))[0]
+            o = absorber.step(v, r, h)
+            y = car.step(f, h)
+            f = o[0]
+            out["v"][k], out["F"][k], out["P"][k], out["R"][k] = v, o[0], o[1], r
+            for name, x in zip(Car.OUTPUTS, y):
+                out[name][k] = x
+    finally:
+        car.free()
+    t = h * np.arange(1, steps + 1)
+    col = lambda *names: np.column_stack([out[n] for n in names])  # noqa: E731
+    return Result(t, col("z_body", "z_wheel"), col("v_body", "v_wheel"), col("v"), col("F"), col("P"), col("R"),
+                  col("z_r"), vehicle, {}, np.array([m_c]), settle, np.array([preload]))
 
 
 def _load_fn(r_load, absorbers):

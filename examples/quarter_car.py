@@ -29,17 +29,41 @@ import vehicles
 ROAD_START = {"PneumaticEHSA": {"start_charged": False}}
 
 
+def ssp_file(absorber: str, dist=cosim.DIST) -> Path:
+    """The SSP package build-fmu writes for an absorber."""
+    return Path(dist) / "ssp" / f"{Path(absorber).stem.removesuffix('EHSA')}QuarterCar.ssp"
+
+
+def coupling_step(absorber: str, dist=cosim.DIST) -> float:
+    """The communication step [s] of the absorber's SSP package (its
+    DefaultExperiment's fixed step), 1 ms if it was not built. One exchange
+    per step delays the absorber's force by a step: the cable's 1.1 MN/m
+    against the wheel then needs 0.1 ms, see docs/models/quarter_car.md."""
+    import re
+    import zipfile
+    path = ssp_file(absorber, dist)
+    if not path.exists():
+        return 1e-3
+    with zipfile.ZipFile(path) as z:
+        ssd = z.read("SystemStructure.ssd").decode()
+    return float(re.search(r'baseStepSize="([^"]+)"', ssd).group(1))
+
+
 def run(absorber: str, preset: str = "002", road_class: str = "C", speed_kmh: float = 60.0,
-        r_load=None, duration: float = 10.0, h: float = 1e-3, seed: int = 0, settle: float = 1.0,
+        r_load=None, duration: float = 10.0, h: float | None = None, seed: int = 0, settle: float = 1.0,
         start_values: dict | None = None, dist=cosim.DIST, passive_damping: float = 0.0):
-    """One quarter-car run; returns the cosim.Result."""
+    """One quarter-car run through the QuarterCar FMU (its ISO 8608 road
+    generated inside); returns the cosim.Result. This is the system that
+    dist/ssp/<absorber>QuarterCar.ssp runs in any SSP tool; h defaults to
+    its step (`coupling_step`)."""
+    h = coupling_step(absorber, dist) if h is None else h
     veh = vehicles.quarter_car(preset, passive_damping)
-    z = road.profile(road.roughness(road_class), road.kmh(speed_kmh), duration, h, seed)
+    road_params = {"G_q": road.roughness(road_class), "speed": road.kmh(speed_kmh), "road_seed": seed}
     path = cosim.fmu_file(absorber, dist)
     start = {**ROAD_START.get(path.stem, {}), **(start_values or {})}
     ab = cosim.Absorber(path, start, dist=dist)
     try:
-        return cosim.simulate(veh, [ab], z[None, :], h, r_load=r_load, settle=settle)
+        return cosim.simulate_car(veh, ab, road_params, int(round(duration / h)), h, r_load=r_load, settle=settle)
     finally:
         ab.free()
 
@@ -130,7 +154,7 @@ def main(argv=None):
     ap.add_argument("--speed", type=float, default=60.0, help="vehicle speed [km/h]")
     ap.add_argument("--R-load", type=float, default=None, help="load [Ohm] (default: the FMU's start value)")
     ap.add_argument("--duration", type=float, default=10.0, help="simulated time [s]")
-    ap.add_argument("--step", type=float, default=1e-3, help="communication step [s]")
+    ap.add_argument("--step", type=float, default=None, help="communication step [s] (default: the SSP package's)")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--out", type=Path, default=cosim.ROOT / "out" / "quarter_car")
     a = ap.parse_args(argv)

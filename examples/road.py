@@ -14,6 +14,11 @@ The filter is discretised exactly (an Ornstein–Uhlenbeck process sampled at
 the step h), so the sampled sequence has the continuous process's
 autocorrelation and no integration error at any h.
 
+The white noise is the QuarterCar FMU's (`noise`): number k of a seed is
+Box–Muller (cosine branch) on SplitMix64 outputs 2k and 2k+1, so the FMU
+generating its road inside and this module make the same road from the
+same seed (to the last digit or so: numpy's log and cos are not libm's).
+
 The rear wheels see the front profile delayed by τ = (a+b)/u; eq. (31) is the
 second-order Padé approximant of that delay (exact in magnitude, so the PSD
 is unchanged; its phase is right only below ≈ 1/(2τ) Hz). `delay="pade"`
@@ -69,9 +74,26 @@ def profile(gq: float, speed: float, t_end: float, h: float, seed: int = 0) -> n
     # one-step variance g²·(1/2)·(1 − φ²)/(2a).
     sd = g * np.sqrt(0.5 * (1 - phi ** 2) / (2 * a))
     n = int(round(t_end / h)) + 1
-    xi = np.random.default_rng(seed).standard_normal(n)
+    xi = noise(seed, np.arange(n, dtype=np.uint64))
     xi[0] = 0.0
     return signal.lfilter([sd], [1.0, -phi], xi)
+
+
+def _splitmix(seed: int, j: np.ndarray) -> np.ndarray:
+    """Output j of SplitMix64 started at seed (uint64 arithmetic wraps)."""
+    z = np.uint64(seed) + (j + np.uint64(1)) * np.uint64(0x9E3779B97F4A7C15)
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return z ^ (z >> np.uint64(31))
+
+
+def noise(seed: int, k: np.ndarray) -> np.ndarray:
+    """Standard normal numbers k (uint64 indices) of the stream `seed`: the
+    QuarterCar FMU's road noise (src/physics/road.rs)."""
+    ulp = 1.0 / 2.0 ** 53
+    u1 = ((_splitmix(seed, np.uint64(2) * k) >> np.uint64(11)) + np.uint64(1)).astype(np.float64) * ulp
+    u2 = (_splitmix(seed, np.uint64(2) * k + np.uint64(1)) >> np.uint64(11)).astype(np.float64) * ulp
+    return np.sqrt(-2.0 * np.log(u1)) * np.cos(2.0 * np.pi * u2)
 
 
 def delayed(z: np.ndarray, tau: float, h: float, method: str = "pade") -> np.ndarray:

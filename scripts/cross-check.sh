@@ -28,22 +28,29 @@ cd "$(dirname "$0")/.."
 CROSS_CHECK_TOL="${CROSS_CHECK_TOL:-1e-9}"
 
 # The input of every model: a sum of two sines starting from rest (mean zero
-# over the run, both velocity signs), peak velocity scaled per model so that
-# no model hits a limit, R_load stepping from 30 to 10 Ohm halfway.
+# over the run, both signs), its peak scaled per model so that no model hits
+# a limit. An absorber is driven in v with R_load stepping from 30 to 10 Ohm
+# halfway; the QuarterCar in F_absorber, on its generated road.
 START=0.0 STOP=1.0 STEP=0.002 RELTOL=1e-6
-peak_velocity() {  # m/s, a little above the signal's actual peak
+drive() {  # ID: the driven input and its peak (a little above the signal's actual peak)
   case "$1" in
-    BallScrewEHSA | CableEHSA) echo 0.1 ;;  # 10 Ohm: I_gen stays below I_max = 1.38 A
-    *) echo 0.45 ;;
+    BallScrewEHSA | CableEHSA) echo "v 0.1" ;;  # 10 Ohm: I_gen stays below I_max = 1.38 A
+    QuarterCar) echo "F_absorber 800" ;;       # N
+    *) echo "v 0.45" ;;                        # m/s
   esac
 }
-write_input() {  # ID FILE: v = s (0.65 sin 8πt + 0.35 sin 22πt), decimal to 10 digits
-  awk -v s="$(peak_velocity "$1")" -v t0="$START" -v t1="$STOP" -v h="$STEP" 'BEGIN {
+write_input() {  # ID FILE: drive = s (0.65 sin 8πt + 0.35 sin 22πt), decimal to 10 digits
+  local name peak
+  read -r name peak <<<"$(drive "$1")"
+  awk -v s="$peak" -v name="$name" -v t0="$START" -v t1="$STOP" -v h="$STEP" 'BEGIN {
     pi = atan2(0, -1); n = int((t1 - t0) / h + 0.5)
-    print "time,v,R_load"
+    load = name == "v"
+    print "time," name (load ? ",R_load" : "")
     for (k = 0; k <= n; k++) {
       t = t0 + k * h
-      printf "%.10g,%.10g,%d\n", t, s * (0.65 * sin(8 * pi * t) + 0.35 * sin(22 * pi * t)), (t < t0 + (t1 - t0) / 2 - h / 2) ? 30 : 10
+      printf "%.10g,%.10g", t, s * (0.65 * sin(8 * pi * t) + 0.35 * sin(22 * pi * t))
+      if (load) printf ",%d", (t < t0 + (t1 - t0) / 2 - h / 2) ? 30 : 10
+      printf "\n"
     }
   }' >"$2"
 }

@@ -18,6 +18,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/cross-env.sh
+source scripts/fmu-roles.sh
 # The test binaries are built without the FMUs' whole-program LTO (the
 # CARGO_PROFILE_RELEASE_* below): it only makes the packaged libraries'
 # small FMI functions inline, and costs each test binary a single-threaded
@@ -66,12 +67,12 @@ run_platform() {
     guid=$(sed -n 's/.* guid="\([^"]*\)".*/\1/p' "$work/$id/modelDescription.xml" | head -1)
     lib="$work/$id/binaries/$folder/$id.$ext"
     [ "$name" != win64 ] || lib=$(to_winpath "$lib")
-    "${run[@]}" "$host" "$lib" "$guid" 400 </dev/null
+    "${run[@]}" "$host" "$lib" "$guid" 400 $(fmu_roles "$work/$id/modelDescription.xml") </dev/null
     unzip -q -o "dist/fmi3/$id.fmu" -d "$work/fmi3-$id"
     token=$(sed -n 's/.* instantiationToken="\([^"]*\)".*/\1/p' "$work/fmi3-$id/modelDescription.xml" | head -1)
     lib="$work/fmi3-$id/binaries/$tuple/$id.$ext"
     [ "$name" != win64 ] || lib=$(to_winpath "$lib")
-    "${run[@]}" "$host3" "$lib" "$token" 400 </dev/null
+    "${run[@]}" "$host3" "$lib" "$token" 400 $(fmu_roles "$work/fmi3-$id/modelDescription.xml") </dev/null
     echo "   $id: full FMI 2.0 and FMI 3.0 cycles OK"
   done
   rm -rf "$work"

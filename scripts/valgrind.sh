@@ -17,6 +17,7 @@ trap 'rm -rf "$work"' EXIT
 gcc -std=c11 -D_GNU_SOURCE -O1 -g -Wall -Wextra -o "$work/cycle" tests/c/cycle.c -ldl -lm
 gcc -std=c11 -D_GNU_SOURCE -O1 -g -Wall -Wextra -o "$work/cycle3" tests/c/cycle3.c -ldl -lm
 shopt -s nullglob
+source scripts/fmu-roles.sh
 fmus=(dist/*.fmu)
 [ ${#fmus[@]} -gt 0 ] || { echo "no dist/*.fmu: build first (cargo run --release -p build-fmu)"; exit 1; }
 memcheck() {
@@ -29,10 +30,10 @@ for fmu in "${fmus[@]}"; do
   unzip -q -o "$fmu" -d "$work/$id"
   guid="$(sed -n 's/.* guid="\([^"]*\)".*/\1/p' "$work/$id/modelDescription.xml" | head -1)"
   echo "== valgrind memcheck: $id (FMI 2.0)"
-  memcheck "$work/cycle" "$work/$id/binaries/linux64/$id.so" "$guid" "$steps"
+  memcheck "$work/cycle" "$work/$id/binaries/linux64/$id.so" "$guid" "$steps" $(fmu_roles "$work/$id/modelDescription.xml")
   unzip -q -o "dist/fmi3/$id.fmu" -d "$work/fmi3/$id"
   token="$(sed -n 's/.* instantiationToken="\([^"]*\)".*/\1/p' "$work/fmi3/$id/modelDescription.xml" | head -1)"
   echo "== valgrind memcheck: $id (FMI 3.0)"
-  memcheck "$work/cycle3" "$work/fmi3/$id/binaries/x86_64-linux/$id.so" "$token" "$steps"
+  memcheck "$work/cycle3" "$work/fmi3/$id/binaries/x86_64-linux/$id.so" "$token" "$steps" $(fmu_roles "$work/fmi3/$id/modelDescription.xml")
   echo "   $id: no invalid access, no leak"
 done

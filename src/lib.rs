@@ -21,3 +21,4 @@ pub mod physics;
 pub mod registry;
 pub mod solver;
 pub mod validate;
+pub mod vehicle;

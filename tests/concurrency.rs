@@ -3,18 +3,20 @@
 
 mod common;
 
-use common::{velocity, vr, Host};
-use ehsa::registry::{ModelEntry, MODELS};
+use common::{Host, Io};
+use ehsa::registry::{self, ModelEntry};
 
 const STEPS: usize = 2000;
 const THREADS: usize = 8;
 
-/// Run `STEPS` steps with a per-run amplitude and load, save/restore the
-/// state half-way (the state path must be thread-safe too); output bits.
+/// Run `STEPS` steps with a per-run amplitude and second input (a load; the
+/// quarter car's road height, which its generated road leaves unused),
+/// save/restore the state half-way (the state path must be thread-safe
+/// too); the bits of the first two outputs (`common::Io`).
 fn run(entry: &ModelEntry, k: usize) -> Vec<u64> {
     let mut host = Host::started(entry, &format!("t{k}"));
-    let (v, r, f, p) = (vr(entry, "v"), vr(entry, "R_load"), vr(entry, "F"), vr(entry, "P_elec"));
-    assert_eq!(host.set(r, 10.0 + 5.0 * k as f64), 0);
+    let io = Io::of(entry);
+    assert_eq!(host.set(io.second, io.second_value(10.0 + 5.0 * k as f64)), 0);
     let scale = 1.0 + 0.1 * k as f64;
     let mut bits = Vec::with_capacity(2 * STEPS);
     for n in 0..STEPS {
@@ -27,16 +29,16 @@ fn run(entry: &ModelEntry, k: usize) -> Vec<u64> {
             assert_eq!(unsafe { ehsa::fmi::exports::fmi2SetFMUstate(host.c, s) }, 0);
             host.free_state(s);
         }
-        assert_eq!(host.set(v, scale * velocity(host.time)), 0);
+        assert_eq!(host.set(io.drive, scale * io.drive_at(host.time)), 0);
         assert!(host.step(1e-3) <= 1);
-        bits.extend(host.get(&[f, p]).iter().map(|x| x.to_bits()));
+        bits.extend(host.get(&io.outputs).iter().map(|x| x.to_bits()));
     }
     bits
 }
 
 #[test]
 fn eight_threads_times_every_model_match_sequential_runs() {
-    let jobs: Vec<(&'static ModelEntry, usize)> = MODELS.iter().flat_map(|e| (0..THREADS).map(move |k| (e, k))).collect();
+    let jobs: Vec<(&'static ModelEntry, usize)> = registry::all().flat_map(|e| (0..THREADS).map(move |k| (e, k))).collect();
     let sequential: Vec<Vec<u64>> = jobs.iter().map(|&(e, k)| run(e, k)).collect();
     // Each thread runs every model, all threads at once.
     let parallel: Vec<Vec<(usize, Vec<u64>)>> = std::thread::scope(|s| {

@@ -13,7 +13,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use ehsa::registry::MODELS;
+use ehsa::registry;
 
 /// The 34 functions of fmi2Functions.h.
 const FMI2_FUNCTIONS: [&str; 34] = [
@@ -296,7 +296,7 @@ fn fmi3_tuple(platform: &str) -> &'static str {
 /// Every binary of every archive: (archive, entry in it, file on disk).
 fn every_binary(dir: &Path) -> Vec<(PathBuf, String, PathBuf)> {
     let mut archives = Vec::new();
-    for entry in MODELS {
+    for entry in registry::all() {
         archives.push(dist().join(format!("{}.fmu", entry.identifier)));
         archives.push(dist().join("aarch64-linux").join(format!("{}.fmu", entry.identifier)));
         archives.push(dist().join("fmi3").join(format!("{}.fmu", entry.identifier)));

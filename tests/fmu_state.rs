@@ -1,16 +1,18 @@
 //! FMU state for every model: bit-identical replay after fmi2SetFMUstate and
 //! after a serialize → deserialize round trip into another instance, and
 //! refusal (fmi2Error + message, no out-of-bounds read) of every corrupted
-//! buffer: wrong magic, version, model, size, checksum, payload.
+//! buffer: wrong magic, version, model, size, checksum, payload. Each model
+//! is driven through its own first input (`common::Io`: an absorber's v,
+//! the quarter car's F_absorber, its road generated inside).
 
 mod common;
 
-use common::{velocity, vr, Host};
+use common::{Host, Io};
 use ehsa::fmi::exports::*;
 use ehsa::fmi::snapshot::{checksum, Clock, Snapshot, FORMAT_VERSION};
 use ehsa::fmi::state::{State, Version};
 use ehsa::fmi::types::*;
-use ehsa::registry::{ModelEntry, MODELS};
+use ehsa::registry::{self, ModelEntry};
 
 const H: f64 = 1e-3;
 
@@ -25,10 +27,10 @@ fn outputs(entry: &ModelEntry) -> Vec<u32> {
 
 /// `n` steps of the reference drive; every Real output's bits after each.
 fn run(host: &mut Host, entry: &ModelEntry, n: usize) -> Vec<u64> {
-    let (v, outs) = (vr(entry, "v"), outputs(entry));
+    let (io, outs) = (Io::of(entry), outputs(entry));
     let mut bits = Vec::new();
     for _ in 0..n {
-        assert_eq!(host.set(v, velocity(host.time)), 0);
+        assert_eq!(host.set(io.drive, io.drive_at(host.time)), 0);
         assert_eq!(host.step(H), 0);
         bits.extend(host.get(&outs).iter().map(|x| x.to_bits()));
     }
@@ -37,7 +39,7 @@ fn run(host: &mut Host, entry: &ModelEntry, n: usize) -> Vec<u64> {
 
 #[test]
 fn restoring_a_state_replays_bit_identically() {
-    for entry in MODELS {
+    for entry in registry::all() {
         let mut host = Host::started(entry, "replay");
         run(&mut host, entry, 300);
         let (state, t0) = (host.get_state(), host.time);
@@ -55,7 +57,7 @@ fn restoring_a_state_replays_bit_identically() {
 
 #[test]
 fn a_serialized_state_replays_bit_identically_in_a_fresh_instance() {
-    for entry in MODELS {
+    for entry in registry::all() {
         let mut a = Host::started(entry, "a");
         run(&mut a, entry, 300);
         let state = a.get_state();
@@ -84,7 +86,7 @@ fn a_serialized_state_replays_bit_identically_in_a_fresh_instance() {
 
 #[test]
 fn get_fmu_state_reuses_the_state_it_is_handed() {
-    for entry in MODELS {
+    for entry in registry::all() {
         let mut host = Host::started(entry, "reuse");
         let state = host.get_state();
         run(&mut host, entry, 10);
@@ -155,7 +157,7 @@ fn valid(entry: &ModelEntry) -> Vec<u8> {
 
 #[test]
 fn corrupted_buffers_are_refused() {
-    for entry in MODELS {
+    for entry in registry::all() {
         let good = valid(entry);
         let l = layout(&good);
 
@@ -194,7 +196,7 @@ fn corrupted_buffers_are_refused() {
 
 #[test]
 fn every_truncation_and_every_flipped_payload_byte_is_refused() {
-    for entry in MODELS {
+    for entry in registry::all() {
         let good = valid(entry);
         let l = layout(&good);
         for n in 0..good.len() {
@@ -209,42 +211,50 @@ fn every_truncation_and_every_flipped_payload_byte_is_refused() {
     }
 }
 
+/// Each entry with the next (absorbers and systems alike); the library has
+/// six models, so a shorter registry is a failure, not a reason to skip.
+fn neighbours() -> Vec<(&'static ModelEntry, &'static ModelEntry)> {
+    let entries: Vec<&ModelEntry> = registry::all().collect();
+    assert!(entries.len() >= 2, "{} model(s) registered: these tests need two", entries.len());
+    entries.windows(2).map(|w| (w[0], w[1])).collect()
+}
+
 #[test]
 fn a_state_of_another_model_is_refused_by_set_fmu_state() {
-    // Any two distinct entries; the library has five models, so a shorter
-    // registry is a failure, not a reason to skip.
-    let [a, b, ..] = MODELS else { panic!("{} model(s) registered: this test needs two", MODELS.len()) };
-    let (ha, hb) = (Host::started(a, "a"), Host::started(b, "b"));
-    let s = ha.get_state();
-    // SAFETY: hb.c is a live instance; s is a live state of this library
-    // (from ha, of model a), which hb must refuse by its entry, not misuse.
-    assert_eq!(unsafe { fmi2SetFMUstate(hb.c, s) }, 3);
-    assert!(hb.messages().iter().any(|(_, m)| m.contains("is of model")));
-    ha.free_state(s);
-    let bytes = valid(a);
-    assert_refused(b, &bytes, "belongs to the model with GUID");
+    for (a, b) in neighbours() {
+        let (ha, hb) = (Host::started(a, "a"), Host::started(b, "b"));
+        let s = ha.get_state();
+        // SAFETY: hb.c is a live instance; s is a live state of this library
+        // (from ha, of model a), which hb must refuse by its entry, not misuse.
+        assert_eq!(unsafe { fmi2SetFMUstate(hb.c, s) }, 3);
+        assert!(hb.messages().iter().any(|(_, m)| m.contains("is of model")), "{} in {}", a.identifier, b.identifier);
+        ha.free_state(s);
+        let bytes = valid(a);
+        assert_refused(b, &bytes, "belongs to the model with GUID");
+    }
 }
 
 #[test]
 fn a_state_whose_model_is_not_of_its_entry_is_refused() {
     // An instance's variable table is its entry's: its model must stay of
     // that type, so SetFMUstate refuses a state whose model is another's.
-    let [a, b, ..] = MODELS else { panic!("{} model(s) registered: this test needs two", MODELS.len()) };
-    let host = Host::started(a, "a");
-    let forged = Snapshot::new(a, Version::Fmi2, State::StepComplete, Clock::default(), (b.create)());
-    let mut s = Box::into_raw(Box::new(forged)) as fmi2FMUstate;
-    // SAFETY: host.c is a live instance; s is a boxed Snapshot, exactly what
-    // fmi2GetFMUstate hands out (only its model is of the wrong type, which
-    // the FMU must refuse).
-    assert_eq!(unsafe { fmi2SetFMUstate(host.c, s) }, 3);
-    assert!(host.messages().iter().any(|(_, m)| m.contains("holds a model of another type")), "{:?}", host.messages());
-    // SAFETY: as above; &mut s is a local slot holding that box, freed once.
-    unsafe { fmi2FreeFMUstate(host.c, &mut s) };
+    for (a, b) in neighbours() {
+        let host = Host::started(a, "a");
+        let forged = Snapshot::new(a, Version::Fmi2, State::StepComplete, Clock::default(), (b.create)());
+        let mut s = Box::into_raw(Box::new(forged)) as fmi2FMUstate;
+        // SAFETY: host.c is a live instance; s is a boxed Snapshot, exactly what
+        // fmi2GetFMUstate hands out (only its model is of the wrong type, which
+        // the FMU must refuse).
+        assert_eq!(unsafe { fmi2SetFMUstate(host.c, s) }, 3);
+        assert!(host.messages().iter().any(|(_, m)| m.contains("holds a model of another type")), "{:?}", host.messages());
+        // SAFETY: as above; &mut s is a local slot holding that box, freed once.
+        unsafe { fmi2FreeFMUstate(host.c, &mut s) };
+    }
 }
 
 #[test]
 fn null_arguments_are_refused_not_dereferenced() {
-    for entry in MODELS {
+    for entry in registry::all() {
         let host = Host::started(entry, "null");
         // SAFETY: host.c is a live instance; the state slot is NULL on
         // purpose: the FMU must refuse it without dereferencing.

@@ -1,5 +1,5 @@
-//! Seeded random-sequence fuzzing of the C ABI against every model, with an
-//! oracle. Most calls are legal ones (chosen among the calls the state table
+//! Seeded random-sequence fuzzing of the C ABI against every model (the
+//! absorbers and the quarter car), with an oracle. Most calls are legal ones (chosen among the calls the state table
 //! allows in the instance's state, with valid arguments) so that runs go
 //! deep: thousands of steps, with FMU states saved, serialized and restored
 //! in between. The rest are wild: any call in any state with random
@@ -16,7 +16,8 @@
 //! - an allowed call returns fmi2OK, or the status documented for it
 //!   (fmi2Warning for ignored log categories and input derivatives,
 //!   fmi2Discard for a step done only partly and for status kinds that are
-//!   not available; a step that reaches a physical limit is fmi2OK and its
+//!   not available, fmi2Error for the input and output derivatives of a
+//!   model that declares it has none; a step that reaches a physical limit is fmi2OK and its
 //!   event message is logged with fmi2OK), or fmi2Error for a reason the
 //!   generator states (an invalid argument it knows it produced, or a model
 //!   it drove out of its range); any other status fails the test;
@@ -44,7 +45,7 @@ use ehsa::fmi::exports::*;
 use ehsa::fmi::instance::Instance;
 use ehsa::fmi::state::State;
 use ehsa::fmi::types::*;
-use ehsa::registry::{ModelEntry, MODELS};
+use ehsa::registry::{self, ModelEntry};
 use model_description::{Causality, Initial, Kind, Variability, Variable};
 
 const OK: u32 = Status::Ok as u32;
@@ -319,12 +320,15 @@ impl Vars {
 }
 
 /// Inputs within these ranges keep the model in its range (the legal
-/// generator's), for the common inputs and the tunable load.
+/// generator's), for the absorbers' common inputs and tunable load, and the
+/// quarter car's inputs.
 fn sane(v: &Variable, x: f64) -> bool {
     match v.name {
         "v" => x.abs() <= 2.0,
         "R_load" => (0.5..=1e4).contains(&x),
         "R_load_compression" => x == 0.0 || (0.5..=1e4).contains(&x),
+        "F_absorber" => x.abs() <= 2e4,
+        "z_road" => x.abs() <= 0.1,
         _ => false,
     }
 }
@@ -479,6 +483,8 @@ struct Fuzz {
     rng: Rng,
     seed: u64,
     table: Table,
+    /// Every model, and its variables: `model` indexes both.
+    entries: Vec<&'static ModelEntry>,
     vars: Vec<Vars>,
     slots: Vec<Slot>,
     calls: usize,
@@ -501,7 +507,8 @@ impl Fuzz {
             rng: Rng(seed),
             seed,
             table: Table::new(),
-            vars: MODELS.iter().map(Vars::of).collect(),
+            entries: registry::all().collect(),
+            vars: registry::all().map(Vars::of).collect(),
             slots: Vec::new(),
             calls: 0,
             statuses: [0; 5],
@@ -519,8 +526,8 @@ impl Fuzz {
     }
 
     fn new_slot(&mut self) {
-        let model = self.rng.below(MODELS.len());
-        let entry = &MODELS[model];
+        let model = self.rng.below(self.entries.len());
+        let entry = self.entries[model];
         let (host, m) = if self.rng.chance(0.5) {
             (Host::started(entry, "fuzz"), Mirror::started())
         } else {
@@ -588,11 +595,14 @@ impl Fuzz {
     }
 
     /// A legal value for a settable Real at time `t`: the velocity of a
-    /// 2 Hz drive with a little noise (a master's smooth input), the load in
-    /// its sane range, parameters near their start value within their bounds.
+    /// 2 Hz drive with a little noise (a master's smooth input; for the car
+    /// the absorber force), the load and the road in their sane ranges,
+    /// parameters near their start value within their bounds.
     fn legal_value(&mut self, v: &Variable, t: f64) -> f64 {
         match v.name {
             "v" => 0.5 * (4.0 * std::f64::consts::PI * t).sin() + self.rng.uniform(-0.01, 0.01),
+            "F_absorber" => 1e4 * (4.0 * std::f64::consts::PI * t).sin() + self.rng.uniform(-200.0, 200.0),
+            "z_road" => self.rng.uniform(-0.05, 0.05),
             "R_load" => self.rng.uniform(1.0, 100.0),
             "R_load_compression" => {
                 if self.rng.chance(0.5) {
@@ -1230,7 +1240,8 @@ impl Fuzz {
                 };
                 let (pv, po, px) = (self.ptr(&vrs), self.ptr(&order), self.ptr(&vals));
                 let vars = &self.vars[model];
-                let v_ref = vars.all.iter().position(|v| v.name == "v").unwrap() as u32;
+                let v_ref = vars.inputs[0]; // an absorber's v
+                let interpolates = self.entries[model].capabilities.can_interpolate_inputs;
                 let null = (pv.is_null() || po.is_null() || px.is_null()) && !vrs.is_empty();
                 let valid = |(&vr, (&o, &x)): (&u32, (&i32, &f64))| {
                     vars.get(vr).is_some_and(|v| settable(v, running) && is_real(v) && v.causality == Causality::Input)
@@ -1242,6 +1253,8 @@ impl Fuzz {
                 let ignored = vrs.iter().zip(&order).any(|(&vr, &o)| vr != v_ref || o != 1);
                 let expect = if null {
                     Expect::refused("NULL array")
+                } else if !interpolates {
+                    Expect::refused("canInterpolateInputs = false: no input derivatives")
                 } else if !all_valid {
                     Expect::refused("not a settable Real input, order < 1, value not finite or |dv/dt| > 1e6")
                 } else if ignored {
@@ -1249,7 +1262,7 @@ impl Fuzz {
                 } else {
                     Expect::ok()
                 };
-                let used: Vec<f64> = if null {
+                let used: Vec<f64> = if null || !interpolates {
                     Vec::new()
                 } else {
                     vrs.iter()
@@ -1281,6 +1294,8 @@ impl Fuzz {
                 let vars = &self.vars[model];
                 let expect = if (pv.is_null() || po.is_null() || px.is_null()) && !vrs.is_empty() {
                     Expect::refused("NULL array")
+                } else if self.entries[model].capabilities.max_output_derivative_order == 0 {
+                    Expect::refused("maxOutputDerivativeOrder = 0: no output derivatives")
                 } else if let Some(unready) = m.unready() {
                     unready
                 } else if !vrs.iter().zip(&order).all(|(vr, &o)| vars.outputs.contains(vr) && o == 1) {

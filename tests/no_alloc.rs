@@ -2,7 +2,8 @@
 //! initialisation, fmi2SetReal / fmi2DoStep / fmi2GetReal of every model in
 //! the registry run without a single allocation (a counting global
 //! allocator sees every one made in this process, the FMU's included: the
-//! exported functions are called in-process).
+//! exported functions are called in-process). Each model is driven through
+//! its own inputs (`common::Io`), the quarter car also with its road input on.
 // Host-side code: std's math is fine here (clippy.toml's rule is for the FMU
 // code in src/, which must give the same bits on every platform).
 #![allow(clippy::disallowed_methods)]
@@ -12,9 +13,12 @@ use std::ffi::CString;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
+mod common;
+
+use common::Io;
 use ehsa::fmi::exports::*;
 use ehsa::fmi::types::*;
-use ehsa::registry::MODELS;
+use ehsa::registry;
 
 struct Counting;
 
@@ -66,10 +70,6 @@ fn allocations_in(body: impl FnOnce()) -> usize {
     ALLOCATIONS.load(Ordering::SeqCst)
 }
 
-fn vr(variables: &[model_description::Variable], name: &str) -> u32 {
-    variables.iter().position(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}")) as u32
-}
-
 #[test]
 fn inner_loop_does_not_allocate() {
     let callbacks = fmi2CallbackFunctions {
@@ -79,25 +79,32 @@ fn inner_loop_does_not_allocate() {
         stepFinished: None,
         componentEnvironment: std::ptr::null_mut(),
     };
-    for entry in MODELS {
-        let variables = (entry.variables)();
-        let inputs = [vr(&variables, "v"), vr(&variables, "R_load")];
-        let outputs = [vr(&variables, "F"), vr(&variables, "P_elec")];
+    // Every model as built, and each with its second input switched on where
+    // a Boolean parameter does that (the quarter car's road_input).
+    let runs = registry::all().flat_map(|entry| [None].into_iter().chain(Io::of(entry).second_on.map(Some)).map(move |s| (entry, s)));
+    for (entry, switch) in runs {
+        let io = Io::of(entry);
+        let (inputs, outputs) = ([io.drive, io.second], io.outputs);
         let (name, guid) = (CString::new("no_alloc").unwrap(), CString::new(entry.guid()).unwrap());
         // SAFETY: name and guid are CStrings and callbacks a local (no
         // logger: the FMU logs nothing), all outliving the instance; c is
         // checked non-null before use and freed once, at the end; inputs,
-        // values, outputs and out are 2-element arrays, matching nvr = 2.
+        // values, outputs and out are 2-element arrays, matching nvr = 2;
+        // the switch and its value are one local each, matching nvr = 1.
         unsafe {
             let c = fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, fmi2False, fmi2False);
             assert!(!c.is_null(), "{}: fmi2Instantiate failed", entry.identifier);
+            if let Some(vr) = switch {
+                assert_eq!(fmi2SetBoolean(c, &vr, 1, &fmi2True), 0);
+            }
             assert_eq!(fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), 0);
             assert_eq!(fmi2EnterInitializationMode(c), 0);
             assert_eq!(fmi2ExitInitializationMode(c), 0);
             let (h, mut out, mut statuses) = (1e-3, [0.0; 2], 0);
             let mut step = |k: usize| {
                 // Rebound and compression, both loads: every branch of the step path.
-                let values = [0.3 * (k as f64 * 0.05).sin(), if k % 200 < 100 { 30.0 } else { 5.0 }];
+                let (drive, second) = (0.3 * (k as f64 * 0.05).sin(), if k % 200 < 100 { 30.0 } else { 5.0 });
+                let values = [io.drive_value(drive), io.second_value(second)];
                 statuses |= fmi2SetReal(c, inputs.as_ptr(), 2, values.as_ptr())
                     | fmi2DoStep(c, k as f64 * h, h, fmi2True)
                     | fmi2GetReal(c, outputs.as_ptr(), 2, out.as_mut_ptr());

@@ -6,7 +6,7 @@ mod common;
 
 use ehsa::fmi::exports::*;
 use ehsa::fmi::types::*;
-use ehsa::registry::{ModelEntry, MODELS, TEST_MODELS};
+use ehsa::registry::{self, ModelEntry, TEST_MODELS};
 use model_description::{Causality, Kind, Variability};
 
 use common::Host;
@@ -14,7 +14,7 @@ use common::Host;
 #[test]
 fn a_fixed_boolean_parameter_is_refused_after_initialisation() {
     let mut refused = 0;
-    for entry in MODELS {
+    for entry in registry::all() {
         for (vr, var) in (entry.variables)().iter().enumerate() {
             let fixed = var.causality == Causality::Parameter && var.variability == Variability::Fixed;
             if !(fixed && matches!(var.kind, Kind::Boolean { .. })) {
@@ -30,8 +30,8 @@ fn a_fixed_boolean_parameter_is_refused_after_initialisation() {
             refused += 1;
         }
     }
-    // friction_on (ball-screw, cable), start_charged (pneumatic), ...
-    assert!(refused >= 3, "only {refused} fixed Boolean parameters found");
+    // friction_on (ball-screw, cable), start_charged (pneumatic), road_input (quarter car), ...
+    assert!(refused >= 4, "only {refused} fixed Boolean parameters found");
 }
 
 /// The test absorber that gives F = NaN in any step driven faster than 1 m/s.

@@ -7,6 +7,9 @@
 //! cross-platform comparison with linux64. Its FMI 3.0 importer does the
 //! same with dist/fmi3/<model>.fmu, loading the binary of this platform's
 //! tuple (`<model>-fmi3.txt`; the crate has no FMU-state calls for FMI 3.0).
+//! Each model is driven through its own first input and read at its first
+//! two outputs (`common::Io`: an absorber's v -> F, P_elec; the quarter
+//! car's F_absorber -> v_piston, travel).
 
 mod common;
 
@@ -16,8 +19,8 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::{FmiImport, FmiStatus};
 
-use common::{velocity, vr, Host};
-use ehsa::registry::{by_identifier, ModelEntry, MODELS};
+use common::{Host, Io};
+use ehsa::registry::{self, by_identifier, ModelEntry};
 
 const H: f64 = 1e-3;
 const STEPS: usize = 500;
@@ -33,15 +36,17 @@ fn dist3() -> PathBuf {
     std::env::var_os("EHSA_DIST_FMI3").map_or_else(|| dist().join("fmi3"), PathBuf::from)
 }
 
-/// (F, P_elec) after each step, through the fmi crate.
+/// The first two outputs (F, P_elec) after each step, through the fmi crate.
 fn imported_run(entry: &ModelEntry) -> Vec<(f64, f64)> {
     let path = dist().join(format!("{}.fmu", entry.identifier));
     assert!(path.exists(), "{} missing: build the FMUs first (cargo run --release -p build-fmu)", path.display());
     let import: Fmi2Import = fmi::import::from_path(&path).expect("the fmi crate reads the FMU");
     let md = import.model_description();
     assert_eq!(md.guid, entry.guid(), "dist/ holds an FMU of another build");
-    let vref = |name: &str| md.model_variable_by_name(name).expect("declared").value_reference;
-    let (v, f, p) = (vref("v"), vref("F"), vref("P_elec"));
+    let io = Io::of(entry);
+    // By name, as the fmi crate reads them.
+    let vref = |vr: u32| md.model_variable_by_name((entry.variables)()[vr as usize].name).expect("declared").value_reference;
+    let (v, f, p) = (vref(io.drive), vref(io.outputs[0]), vref(io.outputs[1]));
     let mut inst = import.instantiate_cs("rust", false, true).expect("instantiate");
     inst.setup_experiment(None, 0.0, None).expect("setup");
     Common::enter_initialization_mode(&mut inst).expect("enter init");
@@ -58,7 +63,7 @@ fn imported_run(entry: &ModelEntry) -> Vec<(f64, f64)> {
             assert!(inst.set_fmu_state(&s2).ok().is_ok());
             saved = Some(s);
         }
-        inst.set_real(&[v], &[velocity(t)]).expect("set v");
+        inst.set_real(&[v], &[io.drive_at(t)]).expect("set the drive");
         inst.do_step(t, H, true).expect("step");
         let mut y = [0.0; 2];
         inst.get_real(&[f, p], &mut y).expect("get");
@@ -68,7 +73,7 @@ fn imported_run(entry: &ModelEntry) -> Vec<(f64, f64)> {
     assert!(inst.set_fmu_state(saved.as_ref().unwrap()).ok().is_ok());
     for (k, expected) in out.iter().enumerate().skip(STEPS / 2) {
         let t = k as f64 * H;
-        inst.set_real(&[v], &[velocity(t)]).unwrap();
+        inst.set_real(&[v], &[io.drive_at(t)]).unwrap();
         inst.do_step(t, H, true).unwrap();
         let mut y = [0.0; 2];
         inst.get_real(&[f, p], &mut y).unwrap();
@@ -81,13 +86,13 @@ fn imported_run(entry: &ModelEntry) -> Vec<(f64, f64)> {
 
 fn in_process_run(entry: &ModelEntry) -> Vec<(f64, f64)> {
     let mut host = Host::started(entry, "lib");
-    let (v, f, p) = (vr(entry, "v"), vr(entry, "F"), vr(entry, "P_elec"));
+    let io = Io::of(entry);
     (0..STEPS)
         .map(|k| {
             host.time = k as f64 * H;
-            host.set(v, velocity(host.time));
+            host.set(io.drive, io.drive_at(host.time));
             assert_eq!(host.step(H), 0);
-            let y = host.get(&[f, p]);
+            let y = host.get(&io.outputs);
             (y[0], y[1])
         })
         .collect()
@@ -143,7 +148,7 @@ fn without_attribute(line: &str, name: &str) -> String {
     format!("{}{}", &line[..start], &line[end + 1..])
 }
 
-/// (F, P_elec) after each step, through the fmi crate's FMI 3.0 importer.
+/// The first two outputs after each step, through the fmi crate's FMI 3.0 importer.
 fn imported_run3(entry: &ModelEntry) -> Vec<(f64, f64)> {
     use fmi::fmi3::import::Fmi3Import;
     use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet};
@@ -154,11 +159,13 @@ fn imported_run3(entry: &ModelEntry) -> Vec<(f64, f64)> {
     let import: Fmi3Import = fmi::import::from_path(readable_by_fmi_schema(&path, &work)).expect("the fmi crate reads the FMI 3.0 FMU");
     let md = import.model_description();
     assert_eq!(md.instantiation_token, entry.guid(), "dist/fmi3 holds an FMU of another build");
-    for name in ["v", "F", "P_elec"] {
+    let io = Io::of(entry);
+    for vr in [io.drive, io.outputs[0], io.outputs[1]] {
+        let name = (entry.variables)()[vr as usize].name;
         let declared = md.model_variables.find_by_name(name).expect("declared").value_reference();
-        assert_eq!(declared, vr(entry, name), "{name}: the FMI 3.0 value reference is the FMI 2.0 one");
+        assert_eq!(declared, vr, "{name}: the FMI 3.0 value reference is the FMI 2.0 one");
     }
-    let (v, f, p) = (vr(entry, "v"), vr(entry, "F"), vr(entry, "P_elec"));
+    let (v, [f, p]) = (io.drive, io.outputs);
     let mut inst = import.instantiate_cs("rust3", false, true, false, false, &[]).expect("instantiate");
     inst.enter_initialization_mode(None, 0.0, None).expect("enter init");
     inst.exit_initialization_mode().expect("exit init");
@@ -166,7 +173,7 @@ fn imported_run3(entry: &ModelEntry) -> Vec<(f64, f64)> {
     let mut out = Vec::with_capacity(STEPS);
     for k in 0..STEPS {
         let t = k as f64 * H;
-        inst.set_float64(&[v], &[velocity(t)]).expect("set v");
+        inst.set_float64(&[v], &[io.drive_at(t)]).expect("set the drive");
         inst.do_step(t, H, true, &mut event, &mut terminate, &mut early, &mut last).expect("step");
         assert!(!event && !terminate && !early && last == t + H, "step {k}: {event} {terminate} {early} {last}");
         let mut y = [0.0; 2];
@@ -183,7 +190,7 @@ fn the_fmi_crate_importer_runs_every_built_fmu_like_the_library() {
     let runs = std::env::var_os("EHSA_IMPORTER_RUNS")
         .map_or_else(|| PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("importer-runs"), PathBuf::from);
     std::fs::create_dir_all(&runs).unwrap();
-    for entry in MODELS {
+    for entry in registry::all() {
         let expected = in_process_run(entry);
         for (imported, file) in
             [(imported_run(entry), format!("{}.txt", entry.identifier)), (imported_run3(entry), format!("{}-fmi3.txt", entry.identifier))]
@@ -210,11 +217,11 @@ fn dist_holds_exactly_the_registered_models() {
             (path.extension()? == "fmu").then(|| path.file_stem()?.to_str().map(String::from))?
         })
         .collect();
-    for entry in MODELS {
+    for entry in registry::all() {
         assert!(names.iter().any(|n| n == entry.identifier), "no dist/{}.fmu", entry.identifier);
     }
     for name in &names {
         assert!(by_identifier(name).is_some(), "dist/{name}.fmu is not a registered model (an orphan of another build?)");
     }
-    assert_eq!(names.len(), MODELS.len(), "{names:?}");
+    assert_eq!(names.len(), registry::all().count(), "{names:?}");
 }

@@ -3,7 +3,9 @@
 //! valid arguments, and must be refused (fmi2Error plus a message naming the
 //! call and the state) exactly where the standard forbids it, and elsewhere
 //! return the status it documents (fmi2OK, or fmi2Discard with a message
-//! for the status kinds this FMU never has). The expected table is the one
+//! for the status kinds this FMU never has, or fmi2Error with a message
+//! naming the capability for the input and output derivatives of a model
+//! that declares it does not offer them). The expected table is the one
 //! in `common/table.rs`, transcribed from the standard independently of
 //! `src/fmi/state.rs`.
 
@@ -15,14 +17,21 @@ use ehsa::fmi::exports::*;
 use ehsa::fmi::instance::Instance;
 use ehsa::fmi::state::{State, ALL_STATES};
 use ehsa::fmi::types::*;
-use ehsa::registry::{ModelEntry, MODELS};
+use ehsa::registry::{self, ModelEntry};
 
-/// What a call with the arguments of [`call`] returns where it is allowed.
-fn documented(name: &str) -> u32 {
+/// What a call with the arguments of [`call`] returns where it is allowed,
+/// and what its message then says (if it must say something).
+fn documented(entry: &ModelEntry, name: &str) -> (u32, Option<&'static str>) {
+    let capabilities = entry.capabilities;
     match name {
         // This FMU never returns fmi2Pending: these kinds are not available.
-        "GetStatus" | "GetIntegerStatus" | "GetStringStatus" => Status::Discard as u32,
-        _ => Status::Ok as u32,
+        "GetStatus" | "GetIntegerStatus" | "GetStringStatus" => (Status::Discard as u32, Some("not available")),
+        // The capabilities a model without input ramps (the quarter car) declares false.
+        "SetRealInputDerivatives" if !capabilities.can_interpolate_inputs => (Status::Error as u32, Some("canInterpolateInputs = false")),
+        "GetRealOutputDerivatives" if capabilities.max_output_derivative_order == 0 => {
+            (Status::Error as u32, Some("maxOutputDerivativeOrder = 0"))
+        }
+        _ => (Status::Ok as u32, None),
     }
 }
 
@@ -151,9 +160,10 @@ fn walk(entry: &'static ModelEntry) -> usize {
                     assert_eq!(fmi2FreeFMUstate(c, &mut saved), 0);
                 }
             }
+            let io = Io::of(entry);
             let mut args = Args {
-                f: vr(entry, "F"),
-                v: vr(entry, "v"),
+                f: io.outputs[0],
+                v: io.drive,
                 steps: vr(entry, "steps"),
                 identifier: vr(entry, "model_identifier"),
                 boolean: boolean.map(|i| i as u32),
@@ -173,11 +183,12 @@ fn walk(entry: &'static ModelEntry) -> usize {
             let at = format!("{model}: {name} in {state:?}");
             if allowed.contains(&name) {
                 assert!(!refused, "{at} was refused: {log:?}");
-                assert_eq!(status, documented(name), "{at}: {log:?}");
+                let (expected, why) = documented(entry, name);
+                assert_eq!(status, expected, "{at}: {log:?}");
                 let worst = log.iter().map(|(s, ..)| *s).max().unwrap_or(0);
                 assert!(worst <= status, "{at} returned {status} but logged {log:?}");
-                if status == Status::Discard as u32 {
-                    assert!(log.iter().any(|(s, _, m)| *s == status && m.contains("not available")), "{at}: {log:?}");
+                if let Some(why) = why {
+                    assert!(log.iter().any(|(s, _, m)| *s == status && m.contains(why)), "{at}: {log:?}");
                 }
             } else {
                 if name != "FreeInstance" {
@@ -208,15 +219,15 @@ fn walk(entry: &'static ModelEntry) -> usize {
 
 #[test]
 fn every_state_function_cell_follows_the_standard_in_every_model() {
-    assert!(!MODELS.is_empty());
-    for entry in MODELS {
+    assert!(registry::all().next().is_some());
+    for entry in registry::all() {
         assert_eq!(walk(entry), 9 * 31, "{}", entry.identifier);
     }
 }
 
 #[test]
 fn a_refused_call_leaves_the_instance_in_the_error_state() {
-    for entry in MODELS {
+    for entry in registry::all() {
         let c = instantiate(entry);
         // SAFETY: c is a live instance from fmi2Instantiate (an Instance this
         // crate boxed), freed once, at the end; the field reads happen

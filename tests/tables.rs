@@ -2,13 +2,13 @@
 //! reads back (through fmi-schema, an independent parser) with the same
 //! variables, in value-reference order.
 
-use ehsa::registry::{guid, CAPABILITIES, MODELS};
+use ehsa::registry::{self, guid, MODELS};
 use fmi_schema::fmi2::{Fmi2ModelDescription, ScalarVariableElement};
 use model_description::{unit, Causality, FmiVersion, Kind, Variable};
 
 #[test]
 fn every_table_is_well_formed() {
-    for entry in MODELS {
+    for entry in registry::all() {
         let vars = (entry.variables)();
         for (i, v) in vars.iter().enumerate() {
             let at = format!("{}.{}", entry.identifier, v.name);
@@ -43,7 +43,7 @@ fn every_table_is_well_formed() {
 #[test]
 fn every_model_has_its_documentation_and_cites_only_what_ships() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    for entry in MODELS {
+    for entry in registry::all() {
         let doc = root.join("docs/models").join(format!("{}.md", entry.module));
         let text = std::fs::read_to_string(&doc).unwrap_or_else(|e| panic!("{}: {}: {e}", entry.identifier, doc.display()));
         assert!(text.len() > 5000, "{}: {} is a stub", entry.identifier, doc.display());
@@ -66,7 +66,7 @@ fn every_model_has_its_documentation_and_cites_only_what_ships() {
 
 #[test]
 fn model_description_reads_back_in_value_reference_order() {
-    for entry in MODELS {
+    for entry in registry::all() {
         let guid = entry.guid();
         let vars = (entry.variables)();
         let xml = model_description::write_xml(&entry.model_info(&guid), &vars, FmiVersion::V2);
@@ -94,12 +94,12 @@ fn model_description_reads_back_in_value_reference_order() {
 /// XML against the standard's schema is checked by hand (xmlschema, fmpy).
 #[test]
 fn fmi3_model_description_keeps_the_value_references() {
-    for entry in MODELS {
+    for entry in registry::all() {
         let guid = entry.guid();
         let vars = (entry.variables)();
         let xml = model_description::write_xml(&entry.model_info(&guid), &vars, FmiVersion::V3);
         assert!(xml.contains(&format!(r#"fmiVersion="3.0" modelName="{}" instantiationToken="{guid}""#, entry.identifier)));
-        let adjoint = format!(r#"providesAdjointDerivatives="{}""#, CAPABILITIES.provides_adjoint_derivatives);
+        let adjoint = format!(r#"providesAdjointDerivatives="{}""#, entry.capabilities.provides_adjoint_derivatives);
         assert!(xml.contains(&adjoint), "{}", entry.identifier);
         for (vr, v) in vars.iter().enumerate() {
             let tag = match v.kind {
@@ -127,17 +127,18 @@ fn fmi3_model_description_keeps_the_value_references() {
 /// variable table, the capabilities, the crate version): when this test
 /// fails, the change must be deliberate, and then these literals are
 /// updated with it (an FMU of the old GUID no longer loads this binary).
-const PINNED_GUIDS: [(&str, &str); 5] = [
+const PINNED_GUIDS: [(&str, &str); 6] = [
     ("RackPinionEHSA", "{73a9abdc-c8ac-ad18-77df-08c2988f6c23}"),
     ("HydraulicEHSA", "{e3504c9a-4653-d027-ae9c-7d0a10ff28c4}"),
     ("PneumaticEHSA", "{579acb29-89a5-5a10-e8a2-69c4fb497977}"),
     ("BallScrewEHSA", "{68aec5e2-147e-e068-e27f-e77805a10321}"),
     ("CableEHSA", "{354f5c4d-2b16-fcca-0e64-d1d3dbd92987}"),
+    ("QuarterCar", "{b6db8174-94f7-004e-f7db-2a5396d5d2b1}"),
 ];
 
 #[test]
 fn guids_are_the_pinned_ones_and_distinct() {
-    let guids: Vec<(&str, String)> = MODELS.iter().map(|m| (m.identifier, m.guid())).collect();
+    let guids: Vec<(&str, String)> = registry::all().map(|m| (m.identifier, m.guid())).collect();
     let pinned: Vec<(&str, String)> = PINNED_GUIDS.iter().map(|(m, g)| (*m, g.to_string())).collect();
     assert_eq!(guids, pinned, "the GUIDs changed: if the interface change is deliberate, update PINNED_GUIDS");
     for (i, (_, g)) in guids.iter().enumerate() {
@@ -171,4 +172,8 @@ fn a_guid_changes_when_its_table_changes() {
         assert_ne!(guid(base.identifier, &variables()), base.guid(), "changing {what} kept the GUID");
     }
     assert_eq!(guid(base.identifier, &(base.variables)()), base.guid(), "the same table gives the same GUID");
+    // `guid` is an absorber's, with the absorbers' capabilities: a system's differ, and so does its GUID.
+    for system in registry::SYSTEMS {
+        assert_ne!(guid(system.identifier, &(system.variables)()), system.guid(), "{}: capabilities left out", system.identifier);
+    }
 }

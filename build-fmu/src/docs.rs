@@ -48,17 +48,12 @@ source, the errors found in the papers, and the published figures the model reac
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title>\n\
 <style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:2px 6px}}</style>\n\
 </head><body>\n<h1>{id}</h1>\n<p>{desc}</p>\n{doc}\n{reference}\
-<h3>Interface common to every EHSA FMU</h3>\n<p>Inputs v [m/s] and R_load [Ω]; outputs F [N], P_elec [W] and the internal quantities below. \
-Outputs are computed by fmi2DoStep from the inputs held over the step (fmi2GetReal after fmi2SetReal returns the last step's outputs). \
-With fmi2SetRealInputDerivatives (dv/dt, order 1) v ramps over the step and the inertial force uses the master's acceleration. \
-fmi2GetRealOutputDerivatives (order 1) gives the output trend; fmi2GetDirectionalDerivative the sensitivity of the outputs after the next step to the inputs held over it. \
-The FMU state can be saved, restored and serialized (versioned, checksummed, pointer-free). \
-Errors, warnings and events are reported through the FMI logger.</p>\n\
-<h3>Variables</h3>\n<table><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th><th>source of the default</th></tr>\n{rows}</table>\n\
+{interface}<h3>Variables</h3>\n<table><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th><th>source of the default</th></tr>\n{rows}</table>\n\
 </body></html>\n",
         id = entry.identifier,
         desc = escape(entry.description),
         doc = entry.doc,
+        interface = entry.interface,
     )
 }
 
@@ -86,7 +81,7 @@ mod tests {
     #[test]
     fn readme_variable_tables_match_the_model_tables() {
         let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md")).unwrap();
-        for entry in ehsa::registry::MODELS {
+        for entry in ehsa::registry::all() {
             let table = super::markdown_table(entry, &(entry.variables)());
             assert!(readme.contains(&table), "README lacks the current table of {}:\n{table}", entry.identifier);
         }

@@ -6,6 +6,7 @@ mod docs;
 mod macos;
 mod package;
 mod platform;
+mod ssp;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -30,6 +31,9 @@ OUTPUT:
     dist/fmi3/<id>.fmu            FMI 3.0: every platform built, one archive
                                   (x86_64-linux, x86_64-windows, aarch64-linux
                                   [+ x86_64-darwin, aarch64-darwin])
+    dist/ssp/<Short>QuarterCar.ssp
+                                  SSP 1.0: the QuarterCar FMU driving one
+                                  absorber's, with named parameter sets
 
 Every other .fmu in these three folders is removed (one line each says so),
 so they hold only this run's archives. dist/build-manifest.txt lists the
@@ -66,7 +70,7 @@ fn parse(args: &[String]) -> Result<Option<Args>, String> {
         match arg.as_str() {
             "-h" | "--help" => return Ok(None),
             "--variables-md" => {
-                for entry in registry::MODELS {
+                for entry in registry::all() {
                     println!("{}", docs::markdown_table(entry, &(entry.variables)()));
                 }
                 std::process::exit(0);
@@ -76,13 +80,13 @@ fn parse(args: &[String]) -> Result<Option<Args>, String> {
             "--macos" => a.macos = true,
             "--require-all" => a.require_all = true,
             name => a.types.push(registry::by_identifier(name).ok_or_else(|| {
-                let known: Vec<_> = registry::MODELS.iter().map(|m| m.identifier).collect();
-                format!("unknown absorber type '{name}'; known: {}", known.join(", "))
+                let known: Vec<_> = registry::all().map(|m| m.identifier).collect();
+                format!("unknown model '{name}'; known: {}", known.join(", "))
             })?),
         }
     }
     if a.types.is_empty() {
-        a.types = registry::MODELS.iter().collect();
+        a.types = registry::all().collect();
     }
     Ok(Some(a))
 }
@@ -203,6 +207,8 @@ fn run(args: Args) -> Result<(), String> {
         }
         remove_unbuilt(&dir, &written, !binaries.is_empty())?;
     }
+    // SSP archives of each absorber on the QuarterCar, from the FMI 2.0 FMUs just written.
+    ssp::write_all(&args.out, &args.types)?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     std::fs::write(&manifest, package::manifest(&args.out, &sources, &packaged))
         .map_err(|e| format!("cannot write {}: {e}", manifest.display()))?;

@@ -250,18 +250,20 @@ impl Cable {
     }
 
     /// The exact step over `h`, or `false` (nothing changed) if the
-    /// current changes sign into a different load inside it.
+    /// current changes sign into a different load inside it, or if the
+    /// system is beyond the exact step (`Propagator::new`).
     fn exact_step(&mut self, h: f64, io: &mut Io) -> bool {
         let circuit = DiodeLoad::new(&self.gen, io);
         let r = circuit.load(self.i);
         let y = Linear::new(self.stretch, self.v1, self.i, io.v);
         let span = match self.exact.find(h, r) {
             Some(p) => p.span(&y),
-            // The system matrix is needed only to build a propagator.
-            None => {
-                let p = Propagator::new::<8>(&self.linear_system(r), h, 2);
-                self.exact.insert(h, r, p).span(&y)
-            }
+            // The system matrix is needed only to build a propagator; a
+            // system beyond it (absurd parameters) takes the integrator.
+            None => match Propagator::new::<8>(&self.linear_system(r), h, 2) {
+                Some(p) => self.exact.insert(h, r, p).span(&y),
+                None => return false,
+            },
         };
         if circuit.load(span.end[2]) != r {
             return false;
@@ -398,5 +400,27 @@ mod tests {
         let m = defaults();
         let tau_c = libm::exp(0.15 * 6.0 * std::f64::consts::PI);
         assert!((m.m_max - 2.0 * 1000.0 * 0.01 * (tau_c - 1.0) / (tau_c + 1.0)).abs() < 1e-12);
+    }
+}
+
+#[cfg(test)]
+mod beyond_tests {
+    use super::Cable;
+    use crate::model::{Adapter, Heard};
+
+    /// A torque constant no generator has (kt = 1e150 N·m/A) puts the drive
+    /// beyond the exact step: the integrator takes the step instead, in
+    /// finite time (it used to hang in the matrix exponential), and its
+    /// result is finite.
+    #[test]
+    fn an_absurd_generator_takes_the_integrator_not_forever() {
+        for kt in [1e150, 1.68e167] {
+            let mut fmu = Adapter::<Cable>::default();
+            fmu.model.gen.kt = kt;
+            fmu.initialize().unwrap();
+            fmu.io.v = 0.1;
+            let result = fmu.do_step(1e-3, &mut Heard::default());
+            assert!(result.is_ok() && fmu.first_non_finite().is_none(), "kt = {kt}: {result:?}");
+        }
     }
 }

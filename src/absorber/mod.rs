@@ -4,7 +4,9 @@
 //! The list below is the set of models this library serves: each line
 //! declares the model's module and makes it a variant of the closed
 //! [`Model`] enum and an entry of [`MODELS`] (one FMU each). A new absorber
-//! is its file plus its line there. `crate::registry` finds entries by GUID
+//! is its file plus its line there; so is a system (a model with its own
+//! interface, `crate::model::System`, such as the quarter car), in the
+//! second list and [`SYSTEMS`]. `crate::registry` finds entries by GUID
 //! and describes them to the FMI layer.
 
 use model_description::Variable;
@@ -29,6 +31,10 @@ pub struct ModelEntry {
     pub variables: fn() -> Vec<Variable>,
     /// A model at its start values.
     pub create: fn() -> Model,
+    /// What the FMI layer offers for it.
+    pub capabilities: model_description::Capabilities,
+    /// HTML paragraph of the documentation on its interface.
+    pub interface: &'static str,
 }
 
 /// Writes the [`Model`] enum, its dispatch by `match`, and the entries,
@@ -36,7 +42,9 @@ pub struct ModelEntry {
 /// served (each also declares its module); lines after it are test models
 /// that no list holds (their modules are declared by hand).
 macro_rules! absorbers {
-    ($($(#[$m:meta])* $module:ident::$ty:ident),* $(,)? ; $($(#[$tm:meta])* $tmodule:ident::$tty:ident),* $(,)?) => {
+    ($($(#[$m:meta])* $module:ident::$ty:ident),* $(,)? ;
+     systems: $($spath:ident::$smodule:ident::$sty:ident),* $(,)? ;
+     $($(#[$tm:meta])* $tmodule:ident::$tty:ident),* $(,)?) => {
         $($(#[$m])* pub mod $module;)*
 
         /// One absorber of any type this library serves.
@@ -47,20 +55,33 @@ macro_rules! absorbers {
         #[derive(Clone)]
         pub enum Model {
             $($(#[$m])* $ty($crate::model::Adapter<$module::$ty>),)*
+            $($sty($crate::model::SystemAdapter<$crate::$spath::$smodule::$sty>),)*
             $($(#[$tm])* $tty($crate::model::Adapter<$tmodule::$tty>),)*
         }
 
         /// The models `build-fmu` packages, in this order.
         pub static MODELS: &[$crate::absorber::ModelEntry] = &[$($(#[$m])* entry!($module::$ty),)*];
 
+        /// The systems `build-fmu` packages after the absorbers, in this order.
+        pub static SYSTEMS: &[$crate::absorber::ModelEntry] = &[$(system_entry!($spath::$smodule::$sty),)*];
+
         /// Models for the tests only (they fail on purpose); no GUID reaches them.
         pub static TEST_MODELS: &[$crate::absorber::ModelEntry] = &[$($(#[$tm])* entry!($tmodule::$tty),)*];
 
-        /// Each call is the same call on the adapter of the model's type.
+        /// Each call is the same call on the adapter of the model's type
+        /// (`absorbers only` gives what a system answers to a call that
+        /// only absorbers have).
         macro_rules! each {
             ($model:expr, $a:ident => $body:expr) => {
+                each!($model, $a => $body, systems $a => $body)
+            };
+            ($model:expr, $a:ident => $body:expr, absorbers only $other:expr) => {
+                each!($model, $a => $body, systems _s => $other)
+            };
+            ($model:expr, $a:ident => $body:expr, systems $sa:pat => $sbody:expr) => {
                 match $model {
                     $($(#[$m])* Model::$ty($a) => $body,)*
+                    $(Model::$sty($sa) => $sbody,)*
                     $($(#[$tm])* Model::$tty($a) => $body,)*
                 }
             };
@@ -72,6 +93,7 @@ macro_rules! absorbers {
             pub fn load(&self, bytes: &[u8]) -> Result<Model, String> {
                 match self {
                     $($(#[$m])* Model::$ty(_) => $crate::model::Adapter::<$module::$ty>::load(bytes).map(Model::$ty),)*
+                    $(Model::$sty(_) => $crate::model::SystemAdapter::<$crate::$spath::$smodule::$sty>::load(bytes).map(Model::$sty),)*
                     $($(#[$tm])* Model::$tty(_) => $crate::model::Adapter::<$tmodule::$tty>::load(bytes).map(Model::$tty),)*
                 }
             }
@@ -93,6 +115,28 @@ macro_rules! entry {
             doc: $module::$ty::DOC,
             variables: $crate::model::Adapter::<$module::$ty>::variables,
             create,
+            capabilities: $crate::registry::CAPABILITIES,
+            interface: $crate::registry::ABSORBER_INTERFACE,
+        }
+    }};
+}
+
+/// The entry of the system `path::module::Type`.
+macro_rules! system_entry {
+    ($spath:ident::$smodule:ident::$sty:ident) => {{
+        fn create() -> Model {
+            Model::$sty($crate::model::SystemAdapter::default())
+        }
+        use $crate::model::System as _;
+        $crate::absorber::ModelEntry {
+            identifier: $crate::$spath::$smodule::$sty::IDENTIFIER,
+            module: stringify!($smodule),
+            description: $crate::$spath::$smodule::$sty::DESCRIPTION,
+            doc: $crate::$spath::$smodule::$sty::DOC,
+            variables: $crate::model::SystemAdapter::<$crate::$spath::$smodule::$sty>::variables,
+            create,
+            capabilities: $crate::registry::SYSTEM_CAPABILITIES,
+            interface: $crate::registry::SYSTEM_INTERFACE,
         }
     }};
 }
@@ -104,6 +148,8 @@ absorbers! {
     ball_screw::BallScrew,
     cable::Cable,
     #[cfg(feature = "sixth-model")] viscous::Viscous,
+    ;
+    systems: vehicle::quarter_car::QuarterCar,
     ;
     #[cfg(feature = "test-models")] faults::HalfWay,
     #[cfg(feature = "test-models")] faults::NanAbove,
@@ -154,12 +200,12 @@ impl Model {
 
     /// See [`crate::model::Absorber::reference`].
     pub fn reference(&mut self, rtol: f64) {
-        each!(self, a => crate::model::Absorber::reference(&mut a.model, rtol))
+        each!(self, a => crate::model::Absorber::reference(&mut a.model, rtol), absorbers only ())
     }
 
     /// The model's own step alone (the benchmark's compute floor).
     pub fn step_physics(&mut self, v: f64, r_load: f64, h: f64, notify: &mut dyn Notify) -> Result<[f64; 2], StepFailure> {
-        each!(self, a => a.step_physics(v, r_load, h, notify))
+        each!(self, a => a.step_physics(v, r_load, h, notify), absorbers only Err(not_an_absorber()))
     }
 
     /// Append the complete model state in a pointer-free byte form.
@@ -172,16 +218,22 @@ impl Model {
     }
 
     pub fn input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<bool, String> {
-        each!(self, a => a.input_derivative(vr, order, value))
+        each!(self, a => a.input_derivative(vr, order, value), absorbers only Err(not_an_absorber().reason))
     }
 
     pub fn output_slopes(&self, vrs: &[u32], orders: &[i32], out: &mut [f64]) -> Result<(), String> {
-        each!(self, a => a.output_slopes(vrs, orders, out))
+        each!(self, a => a.output_slopes(vrs, orders, out), absorbers only Err(not_an_absorber().reason))
     }
 
     pub fn step_jacobian(&self, unknowns: &[u32], knowns: &[(u32, (f64, f64))], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
         each!(self, a => a.step_jacobian(unknowns, knowns, dv, out))
     }
+}
+
+/// What a system answers to a call only absorbers have (the FMI layer
+/// refuses such calls by the entry's capabilities before they get here).
+fn not_an_absorber() -> StepFailure {
+    StepFailure { done: 0.0, reason: "not available for this model (see its capabilities)".into() }
 }
 
 #[cfg(test)]

@@ -48,6 +48,25 @@ pub struct Instance {
     time_vr: Option<u32>,
 }
 
+/// The length a step is integrated over: `h` on the grid of whole
+/// nanoseconds when it lies within 10 ps of it, else `h` as it is (1/3 ms).
+/// Masters that count time in integer nanoseconds (libcosim) hand over the
+/// difference of two converted time points, 0.0009999999999999974 s or
+/// 0.0010000000000000009 s for 1 ms, off by up to two units in the last
+/// place of t (4 fs at 10 s, 4 ps at 10⁴ s), and a model's results
+/// should not depend on the last bits of a time conversion (an adaptive
+/// integrator's step decisions do): the same system then gives the same
+/// bits in every master. A length written as a decimal of whole
+/// nanoseconds (0.001) is its own grid value.
+fn on_nanosecond_grid(h: f64) -> f64 {
+    let ns = (h * 1e9).round();
+    if ns >= 1.0 && (h * 1e9 - ns).abs() <= 1e-2 {
+        ns / 1e9
+    } else {
+        h
+    }
+}
+
 /// Relative tolerance on communication points: masters accumulate t += h.
 const TIME_RTOL: f64 = 1e-9;
 
@@ -371,6 +390,10 @@ impl Instance {
     }
 
     pub fn set_input_derivatives(&mut self, vrs: &[u32], orders: &[i32], values: &[f64]) -> FmiResult {
+        if !self.entry.capabilities.can_interpolate_inputs {
+            let message = format!("{} declares canInterpolateInputs = false: its inputs are held over each step", self.entry.identifier);
+            return Err(self.fail(Func::SetRealInputDerivatives, message));
+        }
         self.check_settable_all(Func::SetRealInputDerivatives, vrs)?;
         let mut ignored = Vec::new();
         for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
@@ -409,6 +432,12 @@ impl Instance {
 
     pub fn output_derivatives(&self, vrs: &[u32], orders: &[i32], out: &mut [f64]) -> FmiResult {
         let func = Func::GetRealOutputDerivatives;
+        if self.entry.capabilities.max_output_derivative_order == 0 {
+            return Err(self.fail(
+                func,
+                format!("{} declares maxOutputDerivativeOrder = 0: it provides no output derivatives", self.entry.identifier),
+            ));
+        }
         vrs.iter().try_for_each(|&vr| self.real_with(func, vr, Causality::Output).map(drop))?;
         self.model.output_slopes(vrs, orders, out).map_err(|e| self.fail(func, e))?;
         Ok(Status::Ok)
@@ -442,7 +471,7 @@ impl Instance {
 
     pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult {
         self.check_step(t, h)?;
-        match self.model.do_step(h, &mut Events { logger: &self.logger }) {
+        match self.model.do_step(on_nanosecond_grid(h), &mut Events { logger: &self.logger }) {
             Ok(()) => {
                 self.clock.time = t + h;
                 self.clock.last_successful_time = self.clock.time;
@@ -500,5 +529,27 @@ impl Instance {
 
     pub fn last_successful_time(&self) -> f64 {
         self.clock.last_successful_time
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::on_nanosecond_grid;
+
+    #[test]
+    fn step_lengths_snap_to_whole_nanoseconds_only_when_that_close() {
+        for h in [1e-3, 5e-4, 2e-2, 1e-6, 3.3e-4, 1.0, 10.0] {
+            assert_eq!(on_nanosecond_grid(h).to_bits(), h.to_bits(), "{h} is its own grid value");
+        }
+        // libcosim's 1 ms from integer-nanosecond time points, early and late
+        assert_eq!(on_nanosecond_grid(0.0009999999999999992), 1e-3);
+        assert_eq!(on_nanosecond_grid(0.0010000000000000009), 1e-3);
+        for k in [1u64, 9_999, 9_999_999] {
+            let (t0, t1) = ((k * 1_000_000) as f64 / 1e9, ((k + 1) * 1_000_000) as f64 / 1e9);
+            assert_eq!(on_nanosecond_grid(t1 - t0), 1e-3, "k = {k}: {}", t1 - t0);
+        }
+        for h in [1e-3 / 3.0, 1e-10, 2.5e-10, 1e300, f64::MIN_POSITIVE] {
+            assert_eq!(on_nanosecond_grid(h).to_bits(), h.to_bits(), "{h} is off the grid");
+        }
     }
 }

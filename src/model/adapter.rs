@@ -47,6 +47,44 @@ impl LastStep {
 const STEPS: u32 = 0;
 const IDENTIFIER: u32 = 1;
 
+/// The rows every FMU ends with: the step count, the model identifier
+/// (described as `identifier`) and the independent variable.
+pub(super) fn common_tail(rows: &mut Vec<Variable>, identifier: &'static str) {
+    rows.push(Variable::integer("steps", "Communication steps completed since initialisation").output());
+    rows.push(Variable::string("model_identifier", identifier).calculated());
+    rows.push(Variable::real("time", "s", "Simulation time, the independent variable").independent());
+}
+
+/// A start value of a row that has one.
+pub(super) enum Start {
+    Real(f64),
+    Boolean(bool),
+}
+
+/// The Real and Boolean start values of `rows` by value reference (outputs
+/// have none: they are computed).
+pub(super) fn start_values(rows: &[Variable]) -> impl Iterator<Item = (u32, Start)> + '_ {
+    (0..).zip(rows).filter_map(|(vr, v)| match v.kind {
+        Kind::Real { start: Some(x), .. } => Some((vr, Start::Real(x))),
+        Kind::Boolean { start: Some(b) } => Some((vr, Start::Boolean(b))),
+        _ => None,
+    })
+}
+
+/// Append a model's complete state in a pointer-free byte form.
+pub(super) fn append_state<T: serde::Serialize>(state: &T, out: &mut Vec<u8>) {
+    *out = postcard::to_extend(state, std::mem::take(out)).expect("serializing to a Vec cannot fail");
+}
+
+/// The state that [`append_state`] wrote; the bytes must be used up exactly.
+pub(super) fn read_state<T: serde::de::DeserializeOwned>(bytes: &[u8]) -> Result<T, String> {
+    let (state, rest) = postcard::take_from_bytes::<T>(bytes).map_err(|e| format!("model state does not decode: {e}"))?;
+    if !rest.is_empty() {
+        return Err(format!("{} bytes left over after the model state", rest.len()));
+    }
+    Ok(state)
+}
+
 /// An absorber with its common inputs and outputs.
 #[derive(Clone, serde::Serialize, serde::Deserialize)]
 #[serde(bound = "")]
@@ -108,9 +146,7 @@ impl<A: Absorber> Adapter<A> {
         let mut rows = Vec::new();
         Io::rows(&(), &mut rows);
         A::rows(&(), &mut rows);
-        rows.push(Variable::integer("steps", "Communication steps completed since initialisation").output());
-        rows.push(Variable::string("model_identifier", "FMI model identifier of this absorber type").calculated());
-        rows.push(Variable::real("time", "s", "Simulation time, the independent variable").independent());
+        common_tail(&mut rows, "FMI model identifier of this absorber type");
         rows
     }
 
@@ -173,16 +209,11 @@ impl<A: Absorber> Adapter<A> {
 
     /// Outputs are not written: they are computed.
     fn apply_start_values(&mut self, variables: &[Variable]) {
-        for (vr, v) in (0..).zip(variables) {
-            match v.kind {
-                Kind::Real { start: Some(x), .. } => {
-                    self.set_real(vr, x);
-                }
-                Kind::Boolean { start: Some(b) } => {
-                    self.set_boolean(vr, b);
-                }
-                _ => {}
-            }
+        for (vr, start) in start_values(variables) {
+            let _written = match start {
+                Start::Real(x) => self.set_real(vr, x),
+                Start::Boolean(b) => self.set_boolean(vr, b),
+            };
         }
     }
 
@@ -272,17 +303,12 @@ impl<A: Absorber> Adapter<A> {
 
     /// Append the complete state in a pointer-free byte form.
     pub fn save(&self, out: &mut Vec<u8>) {
-        let bytes = postcard::to_extend(self, std::mem::take(out)).expect("serializing to a Vec cannot fail");
-        *out = bytes;
+        append_state(self, out);
     }
 
     /// The state that [`Self::save`] wrote; the bytes must be used up exactly.
     pub fn load(bytes: &[u8]) -> Result<Self, String> {
-        let (adapter, rest) = postcard::take_from_bytes::<Self>(bytes).map_err(|e| format!("model state does not decode: {e}"))?;
-        if !rest.is_empty() {
-            return Err(format!("{} bytes left over after the model state", rest.len()));
-        }
-        Ok(adapter)
+        read_state(bytes)
     }
 
     /// Piston position and mechanical power after `done` seconds of a step

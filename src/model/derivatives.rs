@@ -3,7 +3,7 @@
 //! "step with held inputs" code).
 
 use super::adapter::LastStep;
-use super::{Absorber, Adapter, Notify};
+use super::{Absorber, Adapter, Notify, System, SystemAdapter};
 
 /// Largest |dv/dt| accepted as an input derivative [m/s²] (10⁵ g: far
 /// beyond crash pulses, so only nonsense is refused).
@@ -34,15 +34,6 @@ impl Notify for Silent {
 /// check: Real inputs for `knowns` and input derivatives, Real outputs for
 /// `unknowns` and output derivatives.
 impl<A: Absorber> Adapter<A> {
-    /// Derivatives step clones of the model: only a validly initialised one.
-    fn check_ready(&self) -> Result<(), String> {
-        if self.ready {
-            Ok(())
-        } else {
-            Err("the model has not been initialised successfully (fmi2ExitInitializationMode failed or was not called)".into())
-        }
-    }
-
     /// Only dv/dt is used; R_load is a command held over each step.
     /// Ok(true) if used, Ok(false) if accepted but ignored.
     pub fn input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<bool, String> {
@@ -79,7 +70,7 @@ impl<A: Absorber> Adapter<A> {
     /// discretisation, so their differences carry the trend and not the
     /// scheme's lag; the error is O(h²·y‴) plus the jerk estimate's O(h).
     pub fn output_slopes(&self, vrs: &[u32], orders: &[i32], out: &mut [f64]) -> Result<(), String> {
-        self.check_ready()?;
+        ready(self.ready)?;
         for &order in orders.iter().take(vrs.len()) {
             if order != 1 {
                 return Err(format!("derivative order {order} is not available (maxOutputDerivativeOrder=\"1\")"));
@@ -103,45 +94,106 @@ impl<A: Absorber> Adapter<A> {
         finite(out)
     }
 
-    /// The outputs after a step of the last size from the present state
-    /// with input `vr` set to `u` (the adapter's own step: same
-    /// acceleration estimate, same ramp if one is pending).
-    fn outputs_after_step(&self, vr: u32, u: f64, unknowns: &[u32]) -> Result<Vec<f64>, String> {
-        let mut c = self.clone();
-        c.set_real(vr, u);
-        c.do_step(self.last_step().h, &mut Silent).map_err(|e| format!("trial step failed: {}", e.reason))?;
-        unknowns.iter().map(|&u| c.get_real(u).ok_or_else(|| format!("value reference {u} is not a Real"))).collect()
-    }
-
-    /// Central differences of the step map, one input at a time (one-sided
-    /// second order where the input's range ends), perturbation
-    /// [`PERTURB`]·max(|u|, 1). The trial steps start from the same state
-    /// and solver sub-step as the real next step would. Each known comes
-    /// with its declared [min, max].
+    /// See [`step_jacobian`].
     pub fn step_jacobian(&self, unknowns: &[u32], knowns: &[(u32, (f64, f64))], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
-        self.check_ready()?;
-        if let Some(bad) = dv.iter().find(|x| !x.is_finite()) {
-            return Err(format!("dvKnown {bad} is not finite"));
-        }
-        out.iter_mut().for_each(|x| *x = 0.0);
-        for (&(vr, bounds), &d) in knowns.iter().zip(dv).filter(|(_, &d)| d != 0.0) {
-            let column = self.jacobian_column(vr, bounds, unknowns)?;
-            out.iter_mut().zip(column).for_each(|(o, j)| *o += j * d);
-        }
-        finite(out)
+        step_jacobian(self, unknowns, knowns, dv, out)
+    }
+}
+
+impl<A: Absorber> Trial for Adapter<A> {
+    fn check_ready(&self) -> Result<(), String> {
+        ready(self.ready)
     }
 
-    fn jacobian_column(&self, vr: u32, (min, max): (f64, f64), unknowns: &[u32]) -> Result<Vec<f64>, String> {
-        let u = self.get_real(vr).ok_or_else(|| format!("value reference {vr} is not a Real"))?;
-        let h = PERTURB * u.abs().max(1.0);
-        let y = |x: f64| self.outputs_after_step(vr, x, unknowns);
-        if u - h >= min && u + h <= max {
-            let (lo, hi) = (y(u - h)?, y(u + h)?);
-            return Ok(lo.iter().zip(&hi).map(|(lo, hi)| (hi - lo) / (2.0 * h)).collect());
-        }
-        let d = if u + 2.0 * h <= max { h } else { -h };
-        let (a, b, c) = (y(u)?, y(u + d)?, y(u + 2.0 * d)?);
-        Ok(a.iter().zip(&b).zip(&c).map(|((a, b), c)| (-3.0 * a + 4.0 * b - c) / (2.0 * d)).collect())
+    /// The adapter's own step: same acceleration estimate, same ramp if
+    /// one is pending.
+    fn trial_step(&mut self, vr: u32, u: f64) -> Result<(), String> {
+        self.set_real(vr, u);
+        let h = self.last_step().h;
+        self.do_step(h, &mut Silent).map_err(|e| format!("trial step failed: {}", e.reason))
+    }
+
+    fn real(&self, vr: u32) -> Option<f64> {
+        self.get_real(vr)
+    }
+}
+
+impl<S: System> Trial for SystemAdapter<S> {
+    fn check_ready(&self) -> Result<(), String> {
+        ready(self.ready)
+    }
+
+    fn trial_step(&mut self, vr: u32, u: f64) -> Result<(), String> {
+        self.set_real(vr, u);
+        self.do_step(self.last_h.unwrap_or(H_DEFAULT), &mut Silent).map_err(|e| format!("trial step failed: {}", e.reason))
+    }
+
+    fn real(&self, vr: u32) -> Option<f64> {
+        self.get_real(vr)
+    }
+}
+
+impl<S: System> SystemAdapter<S> {
+    /// See [`step_jacobian`].
+    pub fn step_jacobian(&self, unknowns: &[u32], knowns: &[(u32, (f64, f64))], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
+        step_jacobian(self, unknowns, knowns, dv, out)
+    }
+}
+
+/// What the directional derivative needs of an adapter: trial steps of
+/// the last step size, on clones, from the present state.
+trait Trial: Clone {
+    fn check_ready(&self) -> Result<(), String>;
+    /// Set Real input `vr` to `u`, then step.
+    fn trial_step(&mut self, vr: u32, u: f64) -> Result<(), String>;
+    fn real(&self, vr: u32) -> Option<f64>;
+}
+
+/// The outputs `unknowns` after a trial step with input `vr` set to `u`.
+fn outputs_after_step<T: Trial>(model: &T, vr: u32, u: f64, unknowns: &[u32]) -> Result<Vec<f64>, String> {
+    let mut c = model.clone();
+    c.trial_step(vr, u)?;
+    unknowns.iter().map(|&u| c.real(u).ok_or_else(|| format!("value reference {u} is not a Real"))).collect()
+}
+
+/// J·dv, J the step map's Jacobian of the Real outputs `unknowns` to the
+/// Real inputs `knowns`: central differences of the step map, one input at
+/// a time (one-sided second order where the input's range ends),
+/// perturbation [`PERTURB`]·max(|u|, 1). The trial steps start from the
+/// same state and solver sub-step as the real next step would. Each known
+/// comes with its declared [min, max].
+fn step_jacobian<T: Trial>(model: &T, unknowns: &[u32], knowns: &[(u32, (f64, f64))], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
+    model.check_ready()?;
+    if let Some(bad) = dv.iter().find(|x| !x.is_finite()) {
+        return Err(format!("dvKnown {bad} is not finite"));
+    }
+    out.iter_mut().for_each(|x| *x = 0.0);
+    for (&(vr, bounds), &d) in knowns.iter().zip(dv).filter(|(_, &d)| d != 0.0) {
+        let column = jacobian_column(model, vr, bounds, unknowns)?;
+        out.iter_mut().zip(column).for_each(|(o, j)| *o += j * d);
+    }
+    finite(out)
+}
+
+fn jacobian_column<T: Trial>(model: &T, vr: u32, (min, max): (f64, f64), unknowns: &[u32]) -> Result<Vec<f64>, String> {
+    let u = model.real(vr).ok_or_else(|| format!("value reference {vr} is not a Real"))?;
+    let h = PERTURB * u.abs().max(1.0);
+    let y = |x: f64| outputs_after_step(model, vr, x, unknowns);
+    if u - h >= min && u + h <= max {
+        let (lo, hi) = (y(u - h)?, y(u + h)?);
+        return Ok(lo.iter().zip(&hi).map(|(lo, hi)| (hi - lo) / (2.0 * h)).collect());
+    }
+    let d = if u + 2.0 * h <= max { h } else { -h };
+    let (a, b, c) = (y(u)?, y(u + d)?, y(u + 2.0 * d)?);
+    Ok(a.iter().zip(&b).zip(&c).map(|((a, b), c)| (-3.0 * a + 4.0 * b - c) / (2.0 * d)).collect())
+}
+
+/// Derivatives step clones of the model: only a validly initialised one.
+fn ready(ready: bool) -> Result<(), String> {
+    if ready {
+        Ok(())
+    } else {
+        Err("the model has not been initialised successfully (fmi2ExitInitializationMode failed or was not called)".into())
     }
 }
 

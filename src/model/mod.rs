@@ -7,6 +7,7 @@ mod adapter;
 mod alarm;
 mod common;
 mod derivatives;
+mod system;
 mod variables;
 
 pub use adapter::{Adapter, LastStep};
@@ -16,6 +17,7 @@ pub use alarm::Heard;
 pub use common::{Io, V_MAX};
 pub use derivatives::A_MAX;
 pub use ehsa_derive::Variables;
+pub use system::{System, SystemAdapter};
 pub use variables::Variables;
 
 /// Sink for what a model wants the user to know during a step.

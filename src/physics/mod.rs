@@ -8,4 +8,5 @@ pub mod gas;
 pub mod hydraulics;
 pub mod pneumatic;
 pub mod rl_circuit;
+pub mod road;
 pub mod transmission;

@@ -36,8 +36,12 @@ pub struct Span<const N: usize> {
 
 impl<const N: usize> Propagator<N> {
     /// The propagator of `m` over `h` [s], with the square integral of state
-    /// `k`. `N2` is 2·N, the size of the block matrices.
-    pub fn new<const N2: usize>(m: &SMatrix<f64, N, N>, h: f64, k: usize) -> Self
+    /// `k`. `N2` is 2·N, the size of the block matrices. None if Σ|M_ij|·h
+    /// is not finite or beyond 2⁶³ (no parameter set within a model's
+    /// declared ranges gets there): then the exponential of the blocks is
+    /// no longer cheap or accurate, and the caller steps otherwise or
+    /// refuses the step.
+    pub fn new<const N2: usize>(m: &SMatrix<f64, N, N>, h: f64, k: usize) -> Option<Self>
     where
         Const<N2>: DimMin<Const<N2>, Output = Const<N2>>,
     {
@@ -46,6 +50,9 @@ impl<const N: usize> Propagator<N> {
         while size * tau > 0.5 && doublings < 64 {
             (tau, doublings) = (tau * 0.5, doublings + 1);
         }
+        if !size.is_finite() || size * tau > 0.5 {
+            return None;
+        }
         let mut p = Self::short::<N2>(m, tau, k);
         for _ in 0..doublings {
             let Propagator { phi, psi, q } = p;
@@ -53,7 +60,7 @@ impl<const N: usize> Propagator<N> {
         }
         // Symmetric by construction; make it so to the bit.
         p.q = (p.q + p.q.transpose()) * 0.5;
-        p
+        Some(p)
     }
 
     /// The three over a span τ with Σ|M_ij|·τ ≤ 1/2, from the block exponentials.
@@ -95,7 +102,7 @@ mod tests {
         for (lambda, h) in [(3.0, 0.7), (5e4, 2e-3), (1e6, 1e-2)] {
             let (y0, u) = (2.0, 1.5 * lambda);
             let m = SMatrix::<f64, 2, 2>::new(-lambda, 1.0, 0.0, 0.0);
-            let p = Propagator::<2>::new::<4>(&m, h, 0);
+            let p = Propagator::<2>::new::<4>(&m, h, 0).unwrap();
             let s = p.span(&SVector::<f64, 2>::new(y0, u));
             let q = libm::exp(-lambda * h);
             let (yinf, c) = (u / lambda, y0 - u / lambda);
@@ -110,11 +117,22 @@ mod tests {
         }
     }
 
+    /// A matrix no 64 halvings bring into range, or not finite, is refused
+    /// rather than exponentiated (nalgebra's exp would take its time).
+    #[test]
+    fn a_system_beyond_range_is_refused() {
+        let stiff = SMatrix::<f64, 2, 2>::new(0.0, 1.0, -1e150, 0.0);
+        assert!(Propagator::<2>::new::<4>(&stiff, 1e-3, 0).is_none());
+        let nan = SMatrix::<f64, 2, 2>::new(0.0, 1.0, f64::NAN, 0.0);
+        assert!(Propagator::<2>::new::<4>(&nan, 1e-3, 0).is_none());
+        assert!(Propagator::<2>::new::<4>(&SMatrix::<f64, 2, 2>::new(0.0, 1.0, -1e6, 0.0), 1e-3, 0).is_some());
+    }
+
     #[test]
     fn oscillator_keeps_its_energy() {
         // y'' = −y: y₀ = 1, v₀ = 0 gives cos t; ∫cos² over 2π is π.
         let m = SMatrix::<f64, 2, 2>::new(0.0, 1.0, -1.0, 0.0);
-        let p = Propagator::<2>::new::<4>(&m, 2.0 * std::f64::consts::PI, 0);
+        let p = Propagator::<2>::new::<4>(&m, 2.0 * std::f64::consts::PI, 0).unwrap();
         let s = p.span(&SVector::<f64, 2>::new(1.0, 0.0));
         assert!((s.end[0] - 1.0).abs() < 1e-12 && s.end[1].abs() < 1e-12);
         assert!(s.integral[0].abs() < 1e-12);

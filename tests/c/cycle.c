@@ -1,7 +1,10 @@
 /* Plain C host for scripts/valgrind.sh: instantiate -> simulate -> FMU
  * state save/restore/serialize/deserialize (and a refused corrupted buffer)
  * -> derivatives -> free, on one FMU binary. Exits non-zero if any call
- * returns an unexpected status. Builds with gcc on Linux (x86_64,
+ * returns an unexpected status. The optional IN1 IN2 OUT1 OUT2 DERIVS
+ * (scripts/fmu-roles.sh) name the drive input, a second input, two
+ * outputs, and whether input and output derivatives are offered (else
+ * they must be refused); the default 0 1 3 4 1 is an absorber's. Builds with gcc on Linux (x86_64,
  * aarch64) and with mingw for Windows; types and loader in fmu_lib.h. */
 #include "fmu_lib.h"
 #include <math.h>
@@ -19,25 +22,28 @@ static int failures;
 #define EXPECT(call, want) do { int s_ = (call); if (s_ != (want)) { fprintf(stderr, "%s:%d %s -> %d, want %d\n", __FILE__, __LINE__, #call, s_, want); failures++; } } while (0)
 
 int main(int argc, char **argv) {
-    if (argc != 4) { fprintf(stderr, "usage: cycle LIB GUID STEPS\n"); return 2; }
+    if (argc != 4 && argc != 9) { fprintf(stderr, "usage: cycle LIB GUID STEPS [IN1 IN2 OUT1 OUT2 DERIVS]\n"); return 2; }
     if (!fmu_lib_open(argv[1])) return 2;
     const fmi2_api fmi = fmu_api();
 
     callbacks cb = {logger, NULL, NULL, NULL, NULL};
     int steps = atoi(argv[3]);
+    const int custom = argc == 9;
+    const vref v = custom ? (vref)atoi(argv[4]) : 0, knowns[2] = {v, custom ? (vref)atoi(argv[5]) : 1};
+    const vref outs[2] = {custom ? (vref)atoi(argv[6]) : 3, custom ? (vref)atoi(argv[7]) : 4};
+    const int derivs = custom ? atoi(argv[8]) : 1;
     for (int round = 0; round < 2; round++) {
         comp c = fmi.instantiate("valgrind", 1, argv[2], NULL, &cb, 0, 1);
         if (!c) { fprintf(stderr, "instantiate failed\n"); return 1; }
         EXPECT(fmi.setup(c, 0, 0.0, 0.0, 0, 0.0), 0);
         EXPECT(fmi.enter_init(c), 0);
         EXPECT(fmi.exit_init(c), 0);
-        const vref v = 0, outs[2] = {3, 4}, knowns[2] = {0, 1};
         const int one = 1;
         double y[2], d[2], t = 0.0, h = 1e-3, w = 2 * M_PI * 2.0;
         for (int k = 0; k < steps; k++, t += h) {
             double vel = 0.01 * w * cos(w * t), acc = -0.01 * w * w * sin(w * t), dv[2] = {1.0, 0.0};
             EXPECT(fmi.set_real(c, &v, 1, &vel), 0);
-            if (round == 1) EXPECT(fmi.set_in_deriv(c, &v, 1, &one, &acc), 0);
+            if (round == 1 && derivs) EXPECT(fmi.set_in_deriv(c, &v, 1, &one, &acc), 0);
             EXPECT(fmi.do_step(c, t, h, 1), 0);
             EXPECT(fmi.get_real(c, outs, 2, y), 0);
             if (k % 100 == 50) {
@@ -51,7 +57,7 @@ int main(int argc, char **argv) {
                 EXPECT(fmi.deserialize(c, buf, n, &s2), 0);
                 EXPECT(fmi.set_state(c, s2), 0);
                 EXPECT(fmi.dir_deriv(c, outs, 2, knowns, 2, dv, d), 0);
-                EXPECT(fmi.get_out_deriv(c, outs, 1, &one, d), 0);
+                EXPECT(fmi.get_out_deriv(c, outs, 1, &one, d), derivs ? 0 : 3); /* refused: not offered */
                 const char *name = NULL;
                 const vref id_ref = 0xffffffffu;
                 EXPECT(fmi.get_string(c, &id_ref, 1, &name), 3); /* unknown reference: error ... */

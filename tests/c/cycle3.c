@@ -5,7 +5,7 @@
  * directional, adjoint and output derivatives -> a function of an
  * interface not offered (refused, then reset) -> terminate -> free, twice,
  * on one FMU binary. Exits non-zero if any call returns an unexpected
- * status. The FMI 3.0 types are written out from fmi3PlatformTypes.h
+ * status. Optional IN1 IN2 OUT1 OUT2 DERIVS as for cycle.c. The FMI 3.0 types are written out from fmi3PlatformTypes.h
  * (fmi3Boolean is C bool); the loader is fmu_lib.h's. */
 #include "fmu_lib.h"
 #include <math.h>
@@ -42,7 +42,7 @@ typedef int (*deriv_t)(inst3, const uint32_t *, size_t, const uint32_t *, size_t
 typedef int (*out_deriv_t)(inst3, const uint32_t *, size_t, const int32_t *, double *, size_t);
 
 int main(int argc, char **argv) {
-    if (argc != 4) { fprintf(stderr, "usage: cycle3 LIB INSTANTIATION_TOKEN STEPS\n"); return 2; }
+    if (argc != 4 && argc != 9) { fprintf(stderr, "usage: cycle3 LIB INSTANTIATION_TOKEN STEPS [IN1 IN2 OUT1 OUT2 DERIVS]\n"); return 2; }
     if (!fmu_lib_open(argv[1])) return 2;
     instantiate_t instantiate = (instantiate_t)fmu_sym("fmi3InstantiateCoSimulation");
     void (*free_instance)(inst3) = (void (*)(inst3))fmu_sym("fmi3FreeInstance");
@@ -65,12 +65,15 @@ int main(int argc, char **argv) {
     out_deriv_t out_deriv = (out_deriv_t)fmu_sym("fmi3GetOutputDerivatives");
 
     int steps = atoi(argv[3]);
+    const int custom = argc == 9;
+    const uint32_t v = custom ? (uint32_t)atoi(argv[4]) : 0, knowns[2] = {v, custom ? (uint32_t)atoi(argv[5]) : 1};
+    const uint32_t outs[2] = {custom ? (uint32_t)atoi(argv[6]) : 3, custom ? (uint32_t)atoi(argv[7]) : 4};
+    const int derivs = custom ? atoi(argv[8]) : 1;
     for (int round = 0; round < 2; round++) {
         inst3 c = instantiate("cycle3", argv[2], NULL, false, true, false, false, NULL, 0, NULL, log3, NULL);
         if (!c) { fprintf(stderr, "fmi3InstantiateCoSimulation failed\n"); return 1; }
         EXPECT(enter_init(c, false, 0.0, 0.0, round == 1, 10.0), 0);
         EXPECT(exit_init(c), 0);
-        const uint32_t v = 0, outs[2] = {3, 4}, knowns[2] = {0, 1};
         const int32_t orders[2] = {1, 1};
         double y[2], d[2], t = 0.0, h = 1e-3, w = 2 * M_PI * 2.0, last = 0.0;
         bool event = true, stop = true, early = true;
@@ -92,7 +95,7 @@ int main(int argc, char **argv) {
                 EXPECT(set_state(c, s2), 0);
                 EXPECT(dir_deriv(c, outs, 2, knowns, 2, seed, 2, d, 2), 0);
                 EXPECT(adj_deriv(c, outs, 2, knowns, 2, seed, 2, d, 2), 0);
-                EXPECT(out_deriv(c, outs, 2, orders, d, 2), 0);
+                EXPECT(out_deriv(c, outs, 2, orders, d, 2), derivs ? 0 : 3); /* refused: not offered */
                 EXPECT(enter_event_mode(c), 3); /* no event mode: refused ... */
                 EXPECT(reset(c), 0);            /* ... and the importer resets */
                 EXPECT(set_state(c, s), 0);     /* back where we were */

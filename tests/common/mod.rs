@@ -228,6 +228,75 @@ pub fn velocity(t: f64) -> f64 {
     0.01 * w * libm::cos(w * t)
 }
 
+/// What the tests of FMI behaviour every model has drive and read, from its
+/// variable table (as tests/python/support.py's `Interface`): the first
+/// Real input (an absorber's v, the quarter car's F_absorber), the second
+/// (R_load; z_road), the first two Real outputs (F and P_elec; v_piston and
+/// travel), and the Boolean parameter under which the second input acts, if
+/// its description names one ("used when road_input = true").
+pub struct Io {
+    pub drive: u32,
+    pub second: u32,
+    pub outputs: [u32; 2],
+    pub second_on: Option<u32>,
+    drive_scale: f64,
+    second_scale: f64,
+}
+
+impl Io {
+    pub fn of(entry: &ModelEntry) -> Io {
+        use model_description::{Causality, Kind};
+        let vars = (entry.variables)();
+        let real = |causality: Causality| -> Vec<usize> {
+            (0..vars.len()).filter(|&i| vars[i].causality == causality && matches!(vars[i].kind, Kind::Real { .. })).collect()
+        };
+        let (inputs, outputs) = (real(Causality::Input), real(Causality::Output));
+        let (drive, second) = (inputs[0], inputs[1]);
+        let switch = vars[second].description.split("used when ").nth(1).and_then(|rest| rest.split(" = true").next());
+        let scale = |i: usize| match vars[i].kind {
+            Kind::Real { unit, .. } => unit_scale(unit),
+            _ => unreachable!("a Real"),
+        };
+        Io {
+            drive: drive as u32,
+            second: second as u32,
+            outputs: [outputs[0] as u32, outputs[1] as u32],
+            second_on: switch.map(|name| vr(entry, name)),
+            drive_scale: scale(drive),
+            second_scale: scale(second),
+        }
+    }
+
+    /// The drive input at `t`: the reference [`velocity`] in the input's
+    /// unit (see [`unit_scale`]).
+    pub fn drive_at(&self, t: f64) -> f64 {
+        self.drive_value(velocity(t))
+    }
+
+    /// `x` in an absorber's velocity unit [m/s] as a value of the drive input.
+    pub fn drive_value(&self, x: f64) -> f64 {
+        self.drive_scale * x
+    }
+
+    /// `x` in an absorber's load unit [Ω] as a value of the second input.
+    pub fn second_value(&self, x: f64) -> f64 {
+        self.second_scale * x
+    }
+}
+
+/// The tests' input values are written for an absorber's v [m/s] and
+/// R_load [Ω]; an input in another unit takes them times this: the
+/// reference drive of 0.13 m/s is a force of 2.5 kN, a load of 30 Ω a road
+/// 30 mm high (the same table as tests/python/support.py's UNIT_SCALE).
+pub fn unit_scale(unit: &str) -> f64 {
+    match unit {
+        "m/s" | "Ohm" => 1.0,
+        "N" => 2e4,
+        "m" => 1e-3,
+        other => panic!("no test scale for the unit {other}"),
+    }
+}
+
 /// An instance of a test model (an entry no GUID reaches), without a
 /// logger, set up at `start` and initialised: ready for fmi2DoStep.
 pub fn started_test_model(entry: &'static ModelEntry, start: f64) -> fmi2Component {

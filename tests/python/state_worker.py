@@ -1,7 +1,8 @@
 """One side of the cross-process FMU-state test, run as its own process.
 
     python state_worker.py save ID STATE_FILE   run 300 steps, serialize the
-        state to STATE_FILE, then print the next 200 (F, P_elec) as hex floats
+        state to STATE_FILE, then print the next 200 of the first two Real
+        outputs (F, P_elec; the car's v_piston, travel) as hex floats
     python state_worker.py load ID STATE_FILE   fresh instance (never
         initialised), deserialize + set the state, print the next 200
 A fourth argument 3 uses the model's FMI 3.0 archive (default 2).
@@ -16,11 +17,12 @@ V, _, _ = sinusoid(0.01, 2.0)
 
 
 def steps(sim, k0, n):
+    io = sim.io
     out = []
     for k in range(k0, k0 + n):
-        sim.slave.setReal([sim.vr["v"]], [V(k * H)])
+        sim.slave.setReal([sim.vr[io.drive]], [io.drive_scale * V(k * H)])
         sim.slave.doStep(k * H, H)
-        out.append([x.hex() for x in sim.get("F", "P_elec")])
+        out.append([x.hex() for x in sim.get(*io.outputs[:2])])
     return out
 
 

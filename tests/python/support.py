@@ -15,6 +15,7 @@ import os
 import re
 import shutil
 import tempfile
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -33,6 +34,57 @@ def fmu_path(identifier: str, fmi: int = 2) -> Path:
     if not path.exists():
         raise FileNotFoundError(f"{path} missing: run the README's build command first")
     return path
+
+
+# The tests' input values are written for an absorber's v [m/s] and R_load
+# [Ohm]; an input in another unit takes them times this: the reference drive
+# of 0.13 m/s is a force of 2.5 kN, a load of 30 Ohm a road 30 mm high.
+UNIT_SCALE = {"m/s": 1.0, "Ohm": 1.0, "N": 2e4, "m": 1e-3}
+
+
+@dataclass
+class Interface:
+    """What the tests of FMI behaviour every FMU has drive and read, taken
+    from its model description: an absorber's v, R_load -> F, P_elec, ...
+    and the quarter car's F_absorber, z_road -> v_piston, travel, ... alike."""
+
+    drive: str  # the first Real input, moved every step (v, F_absorber)
+    second: str  # the second Real input (R_load, z_road)
+    second_min: float  # its declared minimum (0 Ohm, -10 m)
+    outputs: tuple[str, ...]  # the Real outputs in value-reference order (F, P_elec, ...; v_piston, travel, ...)
+    fixed: str  # the first fixed Real parameter
+    tunable: str | None  # the first tunable Real parameter (R_load_compression), if there is one
+    second_on: dict  # start values under which `second` acts ({}; {"road_input": True})
+    interpolates: bool  # canInterpolateInputs (an FMI 2.0 attribute: False from an FMI 3.0 description)
+    output_derivatives: int  # maxOutputDerivativeOrder
+    absorber: bool  # the absorbers' interface (inputs v, R_load; outputs F, P_elec)
+    drive_scale: float  # UNIT_SCALE of `drive`
+    second_scale: float  # UNIT_SCALE of `second`
+
+    @staticmethod
+    def of(md) -> "Interface":
+        """From an fmpy model description of either standard. An input that
+        is used only while a Boolean parameter is true says so in its
+        description ("used when road_input = true")."""
+        real = [v for v in md.modelVariables if v.type in ("Real", "Float64")]
+        drive, second = [v for v in real if v.causality == "input"][:2]
+        parameters = [v for v in real if v.causality == "parameter"]
+        switch = re.search(r"used when (\w+) = true", second.description or "")
+        outputs = tuple(v.name for v in real if v.causality == "output")
+        cs = md.coSimulation
+        return Interface(
+            drive=drive.name, second=second.name, second_min=float(second.min), outputs=outputs,
+            fixed=next(v.name for v in parameters if v.variability == "fixed"),
+            tunable=next((v.name for v in parameters if v.variability == "tunable"), None),
+            second_on={switch[1]: True} if switch else {},
+            interpolates=bool(cs.canInterpolateInputs), output_derivatives=int(cs.maxOutputDerivativeOrder or 0),
+            absorber=(drive.name, second.name) == ("v", "R_load") and outputs[:2] == ("F", "P_elec"),
+            drive_scale=UNIT_SCALE[drive.unit], second_scale=UNIT_SCALE[second.unit])
+
+
+def interface(identifier: str | Path, fmi: int = 2) -> Interface:
+    """The `Interface` of a built FMU (see `unpacked`)."""
+    return Interface.of(unpacked(identifier, fmi)[1])
 
 
 class StatusRecording:
@@ -82,6 +134,9 @@ class FMU3StatusSlave(StatusRecording, FMU3Slave):
     def getInteger(self, vr):
         return self.getInt32(vr)
 
+    def getRealOutputDerivatives(self, vr, order):
+        return self.getOutputDerivatives(vr, order)
+
     def getFMUstate(self):
         return self.getFMUState()
 
@@ -114,6 +169,7 @@ class Sim:
         self.unzipdir, self.md = unpacked(identifier, self.fmi)
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.var = {v.name: v for v in self.md.modelVariables}
+        self.io = Interface.of(self.md)
         self.recorder = Recorder(environment)
         self.messages = self.recorder.messages
         slave = FMU2StatusSlave if self.fmi == 2 else FMU3StatusSlave

@@ -89,18 +89,72 @@ def test_cosimulation_matches_a_linear_reference():
     assert res.inertia[0] == pytest.approx(m_eq, rel=0.01)
     c_eq = G * G * ke * kt / (eta * (94.0 + Ri))
     ref_car = vehicles.quarter_car("002", passive_damping=c_eq)
-    Ad, _, Bz, Bzd = cosim.discretise(ref_car, 1e-3, [m_eq])
+    h = res.t[1] - res.t[0]  # the example's step (its SSP package's)
+    Ad, _, Bz, Bzd = cosim.discretise(ref_car, h, [m_eq])
     z = res.z_r[:, 0]
     z_all = np.concatenate([[0.0], z])
     X, qd = np.zeros(4), np.empty(len(z))
     for k in range(len(z)):
-        X = Ad @ X + Bz[:, 0] * 0.5 * (z_all[k] + z_all[k + 1]) + Bzd[:, 0] * (z_all[k + 1] - z_all[k]) / 1e-3
+        X = Ad @ X + Bz[:, 0] * 0.5 * (z_all[k] + z_all[k + 1]) + Bzd[:, 0] * (z_all[k + 1] - z_all[k]) / h
         qd[k] = X[2]
     sel = res.t >= 1.0
-    acc_ref = np.sqrt(np.mean((np.diff(qd, prepend=0.0) / 1e-3)[sel] ** 2))
+    acc_ref = np.sqrt(np.mean((np.diff(qd, prepend=0.0) / h)[sel] ** 2))
     s = res.summary()
     assert s["acc_rms_mps2"] == pytest.approx(acc_ref, rel=0.03)
     _finite_and_passive(s)
+
+
+# ---------------------------------------------------------------- QuarterCar FMU
+needs_car = pytest.mark.skipif(not (cosim.DIST / "QuarterCar.fmu").exists(), reason="QuarterCar.fmu not built")
+
+
+@needs_car
+@pytest.mark.parametrize("preset", ["002", "twizy", "focus"])
+def test_the_quarter_car_fmu_is_the_python_vehicle_open_loop(preset):
+    """The FMU against the exact ZOH vehicle of cosim.py (scipy's expm, a
+    separate implementation) on its own generated road and a random force,
+    with an absorber inertia in the mass matrix and the lagged estimate
+    removed as the FMU documents: the states agree to 1e-10."""
+    h, n, m_c, f_static = 1e-3, 3000, 60.0, -300.0
+    veh = vehicles.quarter_car(preset)
+    info = veh.info
+    gq, u, seed = road.roughness("D"), road.kmh(80), 3
+    car = cosim.Car({**{k: info[k] for k in ("m_s", "m_u", "k_s", "k_t", "c_t", "c_p")},
+                     "G_q": gq, "speed": u, "road_seed": seed, "m_absorber": m_c, "F_static": f_static})
+    force = f_static + 400.0 * np.random.default_rng(1).standard_normal(n)
+    out = np.array([list(car.step(f, h)) for f in force])
+    car.free()
+    z = road.profile(gq, u, n * h, h, seed)
+    Ad, Bf, Bz, Bzd = cosim.discretise(veh, h, [m_c])
+    X, v, ref = np.zeros(4), [0.0, 0.0], np.empty((n, 5))
+    for k in range(n):
+        lagged = (v[-2] - v[-3]) / h if k >= 2 else 0.0
+        f = 0.0 if k == 0 else force[k] - f_static - m_c * lagged
+        X = Ad @ X + Bf[:, 0] * f + Bz[:, 0] * 0.5 * (z[k] + z[k + 1]) + Bzd[:, 0] * (z[k + 1] - z[k]) / h
+        v.append(X[2] - X[3])
+        ref[k] = [X[2] - X[3], X[0], X[1], X[2], X[3]]
+    got = out[:, :5]  # v_piston, z_body, z_wheel, v_body, v_wheel
+    scale = np.max(np.abs(ref), axis=0)
+    assert np.max(np.abs(got - ref) / scale) < 1e-10
+    assert np.max(np.abs(out[:, 5] - z[1:])) < 1e-15 * max(1.0, np.max(np.abs(z)))  # road.py's road
+    assert np.max(np.abs(ref[:, 0])) > 0.05  # the road and the force moved it
+
+
+@needs_car
+@pytest.mark.skipif("RackPinionEHSA" not in PRESENT, reason="RackPinionEHSA not built")
+def test_the_quarter_car_example_is_the_python_vehicle_closed_loop():
+    """quarter_car.run (the FMU pair) and cosim.simulate (the Python vehicle)
+    with the same coupling agree to 1e-9 of the RMS power: the rack-pinion's
+    step is exact, so nothing in it amplifies the vehicles' 1e-13 difference."""
+    import quarter_car
+    res = quarter_car.run("RackPinionEHSA", "002", "C", 60.0, None, duration=3.0, h=1e-3, settle=0.5)
+    ab = cosim.Absorber("RackPinionEHSA")
+    z = road.profile(road.roughness("C"), road.kmh(60), 3.0, 1e-3, 0)
+    ref = cosim.simulate(vehicles.quarter_car("002"), [ab], z[None, :], 1e-3, settle=0.5, coupling="jacobi")
+    ab.free()
+    p, p_ref = res.P_elec[:, 0], ref.P_elec[:, 0]
+    assert np.max(np.abs(p - p_ref)) < 1e-9 * np.sqrt(np.mean(p_ref ** 2))
+    assert res.inertia[0] == ref.inertia[0] and res.inertia[0] > 100  # the 119 kg inertia, carried by the car
 
 
 # ---------------------------------------------------------------- examples

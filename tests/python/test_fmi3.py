@@ -4,7 +4,10 @@ arguments, fmi3DoStep's outputs, adjoint derivatives, the functions of the
 interfaces this FMU does not offer), a misuse subset, the serialized-state
 checks, and bit-identity with the FMI 2.0 archive of the same model. The
 tests both standards share (state replay, directional derivatives, paper
-figures) run through both by the `fmi_version` fixture in their own files."""
+figures) run through both by the `fmi_version` fixture in their own files.
+The tests drive and read each FMU's own variables (support.Interface): an
+absorber's v, R_load -> F, P_elec, the quarter car's F_absorber, z_road ->
+v_piston, travel."""
 import ctypes
 import json
 import math
@@ -18,7 +21,7 @@ import numpy as np
 import pytest
 from fmpy.fmi3 import FMU3Slave
 
-from support import DIST, Recorder, Sim, sinusoid, status_of, unpacked
+from support import DIST, Recorder, Sim, interface, sinusoid, status_of, unpacked
 
 IDS = sorted(p.stem for p in DIST.glob("*.fmu"))
 FMUS3 = sorted((DIST / "fmi3").glob("*.fmu"))
@@ -48,57 +51,85 @@ def test_one_archive_holds_every_platform(fmu):
     for flag in ("canGetAndSetFMUState", "canSerializeFMUState", "providesDirectionalDerivatives", "providesAdjointDerivatives",
                  "canHandleVariableCommunicationStepSize"):
         assert cs.get(flag) == "true", flag
-    assert cs.get("maxOutputDerivativeOrder") == "1"
+    # The FMI 2.0 archive's order (each value's test: test_fmi_features.py).
+    assert cs.get("maxOutputDerivativeOrder") == str(interface(fmu.stem).output_derivatives)
 
 
 def drive(sim, k0, n, names=None):
-    """Steps k0 .. k0+n with v = V(t) and R_load switching every 100 steps;
-    returns every Float64 output after each step, as raw bytes per row."""
-    names = names or [v.name for v in sim.md.modelVariables if v.causality == "output" and v.type in ("Real", "Float64")]
+    """Steps k0 .. k0+n with the drive input at V(t) (support.UNIT_SCALE:
+    the car's force) and the second input switching every 100 steps between
+    40 and 20 (R_load [Ohm]; the car's road z_road, 40 and 20 mm); returns
+    every Float64 output after each step, as raw bytes per row."""
+    io = sim.io
+    names = names or list(io.outputs)
     refs = [sim.vr[n] for n in names]
     rows = []
     for k in range(k0, k0 + n):
         t = k * H
-        sim.slave.setReal([sim.vr["v"], sim.vr["R_load"]], [V(t), 20.0 if (k // 100) % 2 else 40.0])
+        second = io.second_scale * (20.0 if (k // 100) % 2 else 40.0)
+        sim.slave.setReal([sim.vr[io.drive], sim.vr[io.second]], [io.drive_scale * V(t), second])
         sim.slave.doStep(t, H)
         rows.append(np.array(sim.slave.getReal(refs)))
     return names, np.array(rows)
 
 
-@pytest.mark.parametrize("identifier", IDS)
-def test_fmi3_and_fmi2_give_bit_identical_outputs(identifier):
-    two, three = Sim(identifier, fmi=2), Sim(identifier, fmi=3)
+def setups(identifier):
+    """(identifier, start values): as built, and for the car also with its
+    road from z_road (as built its road is generated inside), so that the
+    drive's second input acts in one run."""
+    io = interface(identifier)
+    return [(identifier, {})] + ([(identifier, io.second_on)] if io.second_on else [])
+
+
+SETUPS = [s for i in IDS for s in setups(i)]
+
+
+@pytest.mark.parametrize("identifier, start", SETUPS, ids=[i + "".join(f"-{k}" for k in s) for i, s in SETUPS])
+def test_fmi3_and_fmi2_give_bit_identical_outputs(identifier, start):
+    two, three = Sim(identifier, start, fmi=2), Sim(identifier, start, fmi=3)
+    io = two.io
     names, a = drive(two, 0, 600)
     names3, b = drive(three, 0, 600, names)
     assert a.tobytes() == b.tobytes(), [n for j, n in enumerate(names) if a[:, j].tobytes() != b[:, j].tobytes()]
-    assert np.abs(a[:, names.index("F")]).max() > 0 and np.abs(a[:, names.index("P_elec")]).max() > 0
+    assert np.abs(a[:, 0]).max() > 0 and np.abs(a[:, 1]).max() > 0  # F and P_elec; v_piston and travel
     assert three.slave.getInteger([three.vr["steps"]]) == [600]
     assert three.slave.getString([three.vr["model_identifier"]]) == [identifier]
-    # fmi3GetOutputDerivatives gives what fmi2GetRealOutputDerivatives does
-    # (validated against the outputs' trend in test_fmi_features.py).
     refs = [two.vr[n] for n in names]
-    assert (np.array(three.slave.getOutputDerivatives(refs, [1] * len(refs))).tobytes()
-            == np.array(two.slave.getRealOutputDerivatives(refs, [1] * len(refs))).tobytes())
-    refused(three, lambda: three.slave.getOutputDerivatives([three.vr["v"]], [1]), "fmi3GetOutputDerivatives", "not a Real output")
+    if io.output_derivatives:
+        # fmi3GetOutputDerivatives gives what fmi2GetRealOutputDerivatives does
+        # (validated against the outputs' trend in test_fmi_features.py).
+        assert (np.array(three.slave.getOutputDerivatives(refs, [1] * len(refs))).tobytes()
+                == np.array(two.slave.getRealOutputDerivatives(refs, [1] * len(refs))).tobytes())
+        refused(three, lambda: three.slave.getOutputDerivatives([three.vr[io.drive]], [1]), "fmi3GetOutputDerivatives",
+                "not a Real output")
+    else:  # refused by both standards (test_fmi_features.py)
+        refused(three, lambda: three.slave.getOutputDerivatives(refs, [1] * len(refs)), "fmi3GetOutputDerivatives",
+                "maxOutputDerivativeOrder = 0")
     two.free()
 
 
 @pytest.mark.parametrize("identifier", IDS)
 def test_instances_in_one_process_are_independent(identifier):
     """Two FMI 3.0 instances of one library, stepped in turn with different
-    loads, each give what it gives alone."""
-    def alone(r_load):
-        sim, out = Sim(identifier, fmi=3, start_values={"R_load": r_load}), []
+    values of the second input (loads; the car's road heights), each give
+    what it gives alone."""
+    io = interface(identifier, 3)
+
+    def started(second):
+        return Sim(identifier, fmi=3, start_values={**io.second_on, io.second: second * io.second_scale})
+
+    def alone(second):
+        sim, out = started(second), []
         for k in range(300):
-            sim.step(H, v=V(k * H))
-            out.append(sim.get("F", "P_elec"))
+            sim.step(H, **{io.drive: io.drive_scale * V(k * H)})
+            out.append(sim.get(*io.outputs[:2]))
         return out
-    a, b = Sim(identifier, fmi=3, start_values={"R_load": 20.0}), Sim(identifier, fmi=3, start_values={"R_load": 60.0})
+    a, b = started(20.0), started(60.0)
     together = [[], []]
     for k in range(300):
         for sim, out in zip((a, b), together):
-            sim.step(H, v=V(k * H))
-            out.append(sim.get("F", "P_elec"))
+            sim.step(H, **{io.drive: io.drive_scale * V(k * H)})
+            out.append(sim.get(*io.outputs[:2]))
     assert together[0] == alone(20.0) and together[1] == alone(60.0)
     assert together[0] != together[1]
 
@@ -106,7 +137,7 @@ def test_instances_in_one_process_are_independent(identifier):
 @pytest.mark.parametrize("identifier", IDS)
 def test_get_and_set_state_replays_bit_identically(identifier):
     sim = Sim(identifier, fmi=3)
-    drive(sim, 0, 300, ["F"])
+    drive(sim, 0, 300, sim.io.outputs[:1])
     state = sim.slave.getFMUstate()
     _, first = drive(sim, 300, 200)
     for _ in range(2):
@@ -128,7 +159,7 @@ def test_the_independent_variable_is_the_time(identifier):
 @pytest.mark.parametrize("identifier", IDS)
 def test_do_step_reports_no_event_no_early_return_and_its_end(identifier):
     sim = Sim(identifier, fmi=3)
-    sim.slave.setReal([sim.vr["v"]], [0.05])
+    sim.slave.setReal([sim.vr[sim.io.drive]], [0.05 * sim.io.drive_scale])
     assert FMU3Slave.doStep(sim.slave, 0.0, H) == (False, False, False, pytest.approx(H, abs=0))
     h2 = 2.5e-3  # variable step sizes
     assert FMU3Slave.doStep(sim.slave, H, h2) == (False, False, False, H + h2)
@@ -153,23 +184,25 @@ def test_misuse_is_refused_with_a_message(identifier):
     refused(sim, lambda: sim.slave.exitInitializationMode(), "fmi3ExitInitializationMode is not allowed in state 'step mode'")
     sim = fresh(identifier)
     refused(sim, lambda: sim.slave.getFloat64([100_000]), "fmi3GetFloat64", "unknown value reference 100000")
+    io = interface(identifier, 3)
     sim = fresh(identifier)
-    refused(sim, lambda: sim.slave.setFloat64([sim.vr["v"]], [math.nan]), "fmi3SetFloat64", "v = NaN")
+    refused(sim, lambda: sim.slave.setFloat64([sim.vr[io.drive]], [math.nan]), "fmi3SetFloat64", f"{io.drive} = NaN")
     sim = fresh(identifier)
-    refused(sim, lambda: sim.slave.setFloat64([sim.vr["R_load"]], [math.inf]), "fmi3SetFloat64", "R_load = inf")
+    refused(sim, lambda: sim.slave.setFloat64([sim.vr[io.second]], [math.inf]), "fmi3SetFloat64", f"{io.second} = inf")
     for h in (0.0, -1e-3, math.nan):
         sim = fresh(identifier)
         refused(sim, lambda: sim.slave.doStep(0.0, h), "fmi3DoStep", "communicationStepSize")
+    first = io.outputs[0]
     sim = fresh(identifier)
-    refused(sim, lambda: sim.slave.setFloat64([sim.vr["F"]], [1.0]), "fmi3SetFloat64", "'F'")
+    refused(sim, lambda: sim.slave.setFloat64([sim.vr[first]], [1.0]), "fmi3SetFloat64", f"'{first}'")
     sim = fresh(identifier)
     fixed = next(v.name for v in sim.md.modelVariables if v.causality == "parameter" and v.variability == "fixed")
     refused(sim, lambda: sim.slave.setFloat64([sim.vr[fixed]], [1.0]), "fmi3SetFloat64", f"'{fixed}'", "step mode")
     sim = fresh(identifier)
-    refused(sim, lambda: sim.slave.fmi3GetFloat64(sim.slave.component, (ctypes.c_uint32 * 1)(sim.vr["F"]), 1,
+    refused(sim, lambda: sim.slave.fmi3GetFloat64(sim.slave.component, (ctypes.c_uint32 * 1)(sim.vr[first]), 1,
                                                   (ctypes.c_double * 2)(), 2), "nValues = 2, expected 1")
     sim = fresh(identifier)
-    refused(sim, lambda: sim.slave.getInt8([sim.vr["v"]]), "fmi3GetInt8", "variable 'v' is not of type Int8")
+    refused(sim, lambda: sim.slave.getInt8([sim.vr[io.drive]]), "fmi3GetInt8", f"variable '{io.drive}' is not of type Int8")
     sim = fresh(identifier)
     refused(sim, lambda: sim.slave.getBoolean([100_000]), "fmi3GetBoolean", "unknown value reference")
     # After an error only reset, free, a state restore and logging are allowed; reset recovers.
@@ -244,11 +277,14 @@ def derivatives_at(sim, unknowns, knowns, u0):
 
 @pytest.mark.parametrize("identifier", IDS)
 def test_adjoint_derivative_is_the_seed_times_the_jacobian(identifier):
-    sim = Sim(identifier, fmi=3)
-    drive(sim, 0, 200, ["F"])
+    """The car with its road from z_road, so that both inputs act."""
+    io = interface(identifier, 3)
+    sim = Sim(identifier, io.second_on, fmi=3)
+    drive(sim, 0, 200, io.outputs[:1])
     sim.time = 200 * H
-    unknowns, knowns = ["F", "P_elec"], [("v", 1e-5), ("R_load", 1e-2)]
-    u0 = {"v": V(sim.time), "R_load": 40.0}
+    unknowns = list(io.outputs[:2])
+    knowns = [(io.drive, 1e-5 * io.drive_scale), (io.second, 1e-2 * io.second_scale)]
+    u0 = {io.drive: io.drive_scale * V(sim.time), io.second: 40.0 * io.second_scale}
     fd = derivatives_at(sim, unknowns, knowns, u0)
     u, k = [sim.vr[n] for n in unknowns], [sim.vr[n] for n, _ in knowns]
     jac = np.array([sim.slave.getDirectionalDerivative(u, [kk], [1.0]) for kk in k]).T
@@ -268,7 +304,7 @@ def test_adjoint_derivative_is_the_seed_times_the_jacobian(identifier):
 
 def serialized(identifier, fmi, steps=50):
     sim = Sim(identifier, fmi=fmi)
-    drive(sim, 0, steps, ["F"])
+    drive(sim, 0, steps, sim.io.outputs[:1])
     state = sim.slave.getFMUstate()
     data = bytes(sim.slave.serializeFMUstate(state))
     sim.slave.freeFMUstate(state)

@@ -1,6 +1,9 @@
-"""Every capability flag our model descriptions set to true, exercised
-through fmpy on every built FMU, plus the status functions and the Integer
-and String variables. A flag without a test here fails the first test."""
+"""Every capability flag of our model descriptions, exercised through fmpy
+on every built FMU that declares it (one declared false, on every FMU that
+does so: its refusal), plus the status functions and the Integer and String
+variables. A flag value without a test here fails the first test. The tests
+drive and read each FMU's own variables (support.Interface): an absorber's
+v -> F, P_elec, the quarter car's F_absorber -> v_piston, travel."""
 import json
 import math
 import subprocess
@@ -15,26 +18,37 @@ from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE
 
-from support import DIST, Sim, sinusoid
+from support import DIST, Sim, interface, sinusoid
 
 FMUS = sorted(DIST.glob("*.fmu"))
 IDS = [p.stem for p in FMUS]
+# The FMUs with and without input derivatives (canInterpolateInputs) and
+# output derivatives (maxOutputDerivativeOrder): the absorbers, and the car.
+INTERPOLATING = [i for i in IDS if interface(i).interpolates]
+HOLDING = [i for i in IDS if not interface(i).interpolates]
+DERIVING = [i for i in IDS if interface(i).output_derivatives >= 1]
+NOT_DERIVING = [i for i in IDS if interface(i).output_derivatives == 0]
 H = 1e-3
 V, X, A = sinusoid(0.01, 2.0)
 
-# The flags this file proves (test named after each), and their values.
+# The flag values this file proves: for each value, the test named after it.
 TESTED_FLAGS = {
-    "canGetAndSetFMUstate": (True, "test_get_and_set_state_replays_bit_identically"),
-    "canSerializeFMUstate": (True, "test_a_serialized_state_crosses_processes"),
-    "canInterpolateInputs": (True, "test_input_derivatives_give_the_inertial_force_the_masters_acceleration"),
-    "maxOutputDerivativeOrder": (1, "test_output_derivatives_follow_the_output_trend"),
-    "providesDirectionalDerivative": (True, "test_directional_derivative_is_the_sensitivity_of_the_next_step"),
-    "canHandleVariableCommunicationStepSize": (True, "test_variable_communication_steps"),
-    "canBeInstantiatedOnlyOncePerProcess": (False, "test_instances_in_one_process_are_independent"),
-    "canNotUseMemoryManagementFunctions": (True, "test_the_memory_callbacks_are_never_called"),
-    "canRunAsynchronuously": (False, "test_cancel_step_is_refused_steps_are_synchronous"),
-    "needsExecutionTool": (False, "test_get_and_set_state_replays_bit_identically"),
+    "canGetAndSetFMUstate": {True: "test_get_and_set_state_replays_bit_identically"},
+    "canSerializeFMUstate": {True: "test_a_serialized_state_crosses_processes"},
+    "canInterpolateInputs": {True: "test_input_derivatives_give_the_inertial_force_the_masters_acceleration",
+                             False: "test_input_derivatives_are_refused_where_inputs_are_held"},
+    "maxOutputDerivativeOrder": {1: "test_output_derivatives_follow_the_output_trend",
+                                 0: "test_output_derivatives_are_refused_where_none_are_provided"},
+    "providesDirectionalDerivative": {True: "test_directional_derivative_is_the_sensitivity_of_the_next_step"},
+    "canHandleVariableCommunicationStepSize": {True: "test_variable_communication_steps"},
+    "canBeInstantiatedOnlyOncePerProcess": {False: "test_instances_in_one_process_are_independent"},
+    "canNotUseMemoryManagementFunctions": {True: "test_the_memory_callbacks_are_never_called"},
+    "canRunAsynchronuously": {False: "test_cancel_step_is_refused_steps_are_synchronous"},
+    "needsExecutionTool": {False: "test_get_and_set_state_replays_bit_identically"},
 }
+# The flags of two values: an absorber's, and a system's (the car's:
+# src/registry.rs SYSTEM_CAPABILITIES), which holds its inputs.
+ABSORBER_AND_SYSTEM = {"canInterpolateInputs": (True, False), "maxOutputDerivativeOrder": (1, 0)}
 
 
 def runs_on(test: str, identifier: str) -> bool:
@@ -47,41 +61,50 @@ def runs_on(test: str, identifier: str) -> bool:
     marks = getattr(fn, "pytestmark", [])
     if any(m.name in ("skip", "skipif", "xfail") for m in marks):
         return False
-    return any(m.name == "parametrize" and "identifier" in m.args[0].split(",") and identifier in m.args[1]
-               for m in marks)
+    return any(m.name == "parametrize" and "identifier" in [a.strip() for a in m.args[0].split(",")]
+               and any(identifier == (p[0] if isinstance(p, tuple) else p) for p in m.args[1]) for m in marks)
 
 
 @pytest.mark.parametrize("fmu", FMUS, ids=IDS)
 def test_capability_flags_are_exactly_the_tested_ones(fmu):
     # Read the XML itself (not fmpy's view of it): every capability attribute
-    # the CoSimulation element sets must be one this file tests.
+    # the CoSimulation element sets must be one this file tests, and the
+    # value this FMU declares one whose test runs on it.
     with zipfile.ZipFile(fmu) as z:
         cs = ElementTree.fromstring(z.read("modelDescription.xml")).find("CoSimulation")
     declared = {k: v for k, v in cs.attrib.items() if k != "modelIdentifier"}
     assert set(declared) <= set(TESTED_FLAGS), f"untested capability attributes: {set(declared) - set(TESTED_FLAGS)}"
     parsed = read_model_description(str(fmu)).coSimulation
-    for flag, (value, test) in TESTED_FLAGS.items():
-        default = 0 if isinstance(value, int) and not isinstance(value, bool) else "false"
-        raw = declared.get(flag, str(default))
-        assert (int(raw) if not isinstance(value, bool) else raw == "true") == value, (flag, raw)
+    absorber = interface(fmu.stem).absorber
+    for flag, tests in TESTED_FLAGS.items():
+        boolean = all(isinstance(value, bool) for value in tests)
+        raw = declared.get(flag, "false" if boolean else "0")
+        value = raw == "true" if boolean else int(raw)
+        assert value in tests, f"{fmu.stem}: {flag} = {raw}, a value no test here proves"
+        if flag in ABSORBER_AND_SYSTEM:
+            assert value == ABSORBER_AND_SYSTEM[flag][0 if absorber else 1], (fmu.stem, flag, raw)
         assert getattr(parsed, flag) == value, flag
-        assert runs_on(test, fmu.stem), f"{flag}: {test} is not a test that runs on {fmu.stem}"
+        assert runs_on(tests[value], fmu.stem), f"{flag} = {raw}: {tests[value]} is not a test that runs on {fmu.stem}"
 
 
-def drive(sim, k0, n, derivatives=False, outputs=("F", "P_elec")):
+def drive(sim, k0, n, derivatives=False, outputs=None, scale=1.0):
+    """Steps k0 .. k0+n with the drive input at scale·V(t) (an absorber's
+    velocity; for the car a force: support.UNIT_SCALE), with dv/dt if
+    `derivatives`; the first two Real outputs (or `outputs`) after each."""
+    io = sim.io
     out = []
     for k in range(k0, k0 + n):
         t = k * H
-        sim.slave.setReal([sim.vr["v"]], [V(t)])
+        sim.slave.setReal([sim.vr[io.drive]], [scale * io.drive_scale * V(t)])
         if derivatives:
-            sim.slave.setRealInputDerivatives([sim.vr["v"]], [1], [A(t)])
+            sim.slave.setRealInputDerivatives([sim.vr[io.drive]], [1], [scale * io.drive_scale * A(t)])
         sim.slave.doStep(t, H)
-        out.append(sim.get(*outputs))
+        out.append(sim.get(*(outputs or io.outputs[:2])))
     return np.array(out)
 
 
-@pytest.mark.parametrize("derivatives", [False, True], ids=["held", "ramp"])
-@pytest.mark.parametrize("identifier", IDS)
+@pytest.mark.parametrize("identifier, derivatives", [(i, False) for i in IDS] + [(i, True) for i in INTERPOLATING],
+                         ids=[f"{i}-held" for i in IDS] + [f"{i}-ramp" for i in INTERPOLATING])
 def test_get_and_set_state_replays_bit_identically(identifier, derivatives):
     sim = Sim(identifier)
     drive(sim, 0, 300, derivatives)
@@ -129,7 +152,7 @@ def rms(x):
     return float(np.sqrt(np.mean(np.square(x))))
 
 
-@pytest.mark.parametrize("identifier", IDS)
+@pytest.mark.parametrize("identifier", INTERPOLATING)
 def test_input_derivatives_give_the_inertial_force_the_masters_acceleration(identifier):
     # Reference: 20 µs steps (the acceleration estimate is then accurate).
     fine = Sim(identifier)
@@ -168,7 +191,7 @@ def vr_args(vrs, orders, values):
     return (c_uint * len(vrs))(*vrs), len(vrs), (c_int * len(vrs))(*orders), (c_double * len(vrs))(*values)
 
 
-@pytest.mark.parametrize("identifier", IDS)
+@pytest.mark.parametrize("identifier", INTERPOLATING)
 def test_input_derivatives_of_other_inputs_are_ignored_with_a_warning(identifier):
     sim = Sim(identifier)
     status = sim.slave.fmi2SetRealInputDerivatives(sim.slave.component, *vr_args([sim.vr["R_load"]], [1], [5.0]))
@@ -179,7 +202,27 @@ def test_input_derivatives_of_other_inputs_are_ignored_with_a_warning(identifier
     assert any("'F'" in m and "cannot be set" in m for _, _, m in sim.messages), sim.messages
 
 
-@pytest.mark.parametrize("identifier", IDS)
+@pytest.mark.parametrize("identifier", HOLDING)
+def test_input_derivatives_are_refused_where_inputs_are_held(identifier):
+    """canInterpolateInputs = false: fmi2SetRealInputDerivatives is refused
+    (fmi2Error) with a message naming the capability, for each input, before
+    and after initialisation; nothing of it is kept (after a reset the
+    instance runs as a fresh one)."""
+    io = interface(identifier)
+    for initialize in (False, True):
+        for name in (io.drive, io.second):
+            sim = Sim(identifier, initialize=initialize)
+            with pytest.raises(FMICallException, match="status 3"):
+                sim.slave.setRealInputDerivatives([sim.vr[name]], [1], [1e3])
+            assert any(s == 3 and "canInterpolateInputs = false" in m for s, _, m in sim.messages), sim.messages
+    sim.slave.reset()
+    sim.slave.setupExperiment(startTime=0.0)
+    sim.slave.enterInitializationMode()
+    sim.slave.exitInitializationMode()
+    assert drive(sim, 0, 50).tobytes() == drive(Sim(identifier), 0, 50).tobytes()
+
+
+@pytest.mark.parametrize("identifier", INTERPOLATING)
 def test_an_extrapolation_beyond_the_speed_limit_is_discarded(identifier):
     sim = Sim(identifier)
     drive(sim, 0, 10)
@@ -212,7 +255,7 @@ def derivative_run(identifier, velocity, acceleration, n):
     return sim, np.array(y), np.array(dy)
 
 
-@pytest.mark.parametrize("identifier", IDS)
+@pytest.mark.parametrize("identifier", DERIVING)
 def test_output_derivatives_follow_the_output_trend(identifier):
     """Constant piston acceleration given as dv/dt: the probes continue the
     inputs exactly as the next steps do, so the derivative equals the
@@ -232,7 +275,7 @@ def test_output_derivatives_follow_the_output_trend(identifier):
     assert any("maxOutputDerivativeOrder" in m for _, _, m in sim.messages)
 
 
-@pytest.mark.parametrize("identifier", IDS)
+@pytest.mark.parametrize("identifier", DERIVING)
 def test_output_derivatives_follow_a_sinusoidal_drive(identifier):
     """With jerk (the inertial force's rate matters): against central
     differences of the FMU's own outputs, within 1 % (the jerk estimate's
@@ -247,21 +290,40 @@ def test_output_derivatives_follow_a_sinusoidal_drive(identifier):
         assert err <= 1e-2 * scale + bound[j], (name, err / scale, bound[j] / scale)
 
 
+@pytest.mark.parametrize("identifier", NOT_DERIVING)
+def test_output_derivatives_are_refused_where_none_are_provided(identifier, fmi_version):
+    """maxOutputDerivativeOrder = 0 (in both standards' descriptions):
+    fmi2GetRealOutputDerivatives and fmi3GetOutputDerivatives are refused
+    (error) for every Real output with a message naming the capability."""
+    assert interface(identifier, fmi_version).output_derivatives == 0
+    function = "fmi2GetRealOutputDerivatives" if fmi_version == 2 else "fmi3GetOutputDerivatives"
+    for name in interface(identifier).outputs:
+        sim = Sim(identifier)
+        drive(sim, 0, 5)
+        with pytest.raises(FMICallException, match="status 3"):
+            sim.slave.getRealOutputDerivatives([sim.vr[name]], [1])
+        assert any(s == 3 and function in m and "maxOutputDerivativeOrder = 0" in m for s, _, m in sim.messages), sim.messages
+
+
 @pytest.mark.parametrize("identifier", IDS)
 def test_directional_derivative_is_the_sensitivity_of_the_next_step(identifier, fmi_version):
-    sim = Sim(identifier)
+    """Against central differences of the next step, to each input (the car
+    with its road from z_road, so that both act)."""
+    io = interface(identifier)
+    sim = Sim(identifier, io.second_on)
     drive(sim, 0, 200)
-    unknowns = [sim.vr["F"], sim.vr["P_elec"]]
+    unknowns = [sim.vr[n] for n in io.outputs[:2]]
+    drive_vr = sim.vr[io.drive]
     state = sim.slave.getFMUstate()
     t = 200 * H
-    v0 = V(t)
-    for known, u0, du in [("v", v0, 1e-5), ("R_load", 30.0, 1e-2)]:
-        sim.slave.setReal([sim.vr["v"]], [v0])
+    v0 = io.drive_scale * V(t)
+    for known, u0, du in [(io.drive, v0, 1e-5 * io.drive_scale), (io.second, 30.0 * io.second_scale, 1e-2 * io.second_scale)]:
+        sim.slave.setReal([drive_vr], [v0])
         jac = sim.slave.getDirectionalDerivative(unknowns, [sim.vr[known]], [1.0])
         fd = []
         for sign in (+1, -1):
             sim.slave.setFMUstate(state)
-            sim.slave.setReal([sim.vr["v"]], [v0])
+            sim.slave.setReal([drive_vr], [v0])
             sim.slave.setReal([sim.vr[known]], [u0 + sign * du])
             sim.slave.doStep(t, H)
             fd.append(np.array(sim.slave.getReal(unknowns)))
@@ -297,16 +359,24 @@ def test_rack_pinion_step_sensitivity_matches_the_closed_form():
 @pytest.mark.parametrize("identifier", IDS)
 def test_variable_communication_steps(identifier):
     """Steps of 0.5, 1 and 2 ms in turn land on the same trajectory as
-    constant 0.1 ms steps (compared at the shared communication points)."""
+    constant 0.1 ms steps (compared at the shared communication points).
+    The car's generated road is a new random sample each step, so another
+    road for other steps: it runs on its road input z_road instead, a
+    smooth road given at each step's start like the force."""
+    io = interface(identifier)
+    names = ("E_elec", "x") if io.absorber else ("z_body", "travel")
+
     def run(sizes, t_end=0.3):
-        sim = Sim(identifier)
+        sim = Sim(identifier, io.second_on)
         t, k, out = 0.0, 0, {}
         while t < t_end - 1e-12:
             h = sizes[k % len(sizes)]
-            sim.slave.setReal([sim.vr["v"]], [V(t)])
+            sim.slave.setReal([sim.vr[io.drive]], [io.drive_scale * V(t)])
+            if io.second_on:
+                sim.slave.setReal([sim.vr[io.second]], [io.second_scale * 10.0 * (1 - np.cos(2 * np.pi * 3.0 * t))])
             sim.slave.doStep(t, h)
             t, k = t + h, k + 1
-            out[round(t, 7)] = sim.get("E_elec", "x")
+            out[round(t, 7)] = sim.get(*names)
         return out
 
     fine, mixed = run([1e-4]), run([5e-4, 1e-3, 2e-3, 5e-4])
@@ -314,22 +384,26 @@ def test_variable_communication_steps(identifier):
     assert len(common) > 50
     e_f = np.array([fine[t] for t in common])
     e_m = np.array([mixed[t] for t in common])
-    assert np.max(np.abs(e_m[:, 1] - e_f[:, 1])) < 0.02 * 0.01  # x within 2 % of the stroke
-    assert abs(e_m[-1, 0] - e_f[-1, 0]) < 0.05 * abs(e_f[-1, 0])  # harvested energy within 5 %
+    if io.absorber:
+        assert np.max(np.abs(e_m[:, 1] - e_f[:, 1])) < 0.02 * 0.01  # x within 2 % of the stroke
+        assert abs(e_m[-1, 0] - e_f[-1, 0]) < 0.05 * abs(e_f[-1, 0])  # harvested energy within 5 %
+    else:
+        for j, name in enumerate(names):  # body height and travel within 2 % of their largest
+            assert np.max(np.abs(e_m[:, j] - e_f[:, j])) < 0.02 * np.max(np.abs(e_f[:, j])), name
 
 
 @pytest.mark.parametrize("identifier", IDS)
 def test_instances_in_one_process_are_independent(identifier):
+    io = interface(identifier)
     alone = drive(Sim(identifier, instance_name="alone"), 0, 300)
-    a, b = Sim(identifier, instance_name="a"), Sim(identifier, instance_name="b", start_values={"R_load": 5.0})
+    a = Sim(identifier, instance_name="a")
+    b = Sim(identifier, instance_name="b", start_values={**io.second_on, io.second: 5.0 * io.second_scale})
     out_a = []
     for k in range(300):
-        for sim in (b, a):
-            sim.slave.setReal([sim.vr["v"]], [V(k * H) * (2.0 if sim is b else 1.0)])
-            sim.slave.doStep(k * H, H)
-        out_a.append(a.get("F", "P_elec"))
+        out_b = drive(b, k, 1, scale=2.0)
+        out_a.append(drive(a, k, 1)[0])
     assert np.array(out_a).tobytes() == alone.tobytes()
-    assert b.get("F") != a.get("F")
+    assert out_b[0, 0] != out_a[-1][0]
 
 
 @pytest.mark.parametrize("identifier", IDS)
@@ -395,4 +469,4 @@ def test_integer_and_string_variables(identifier):
     with pytest.raises(FMICallException):
         fresh.slave.setString([fresh.vr["model_identifier"]], ["other"])
     with pytest.raises(FMICallException):
-        fresh.slave.getInteger([fresh.vr["F"]])
+        fresh.slave.getInteger([fresh.vr[fresh.io.outputs[0]]])

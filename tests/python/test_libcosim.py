@@ -1,7 +1,9 @@
 """Independent importers: libcosim (C++ master on FMI Library) and the Rust
 `fmi` crate (its run is written by `cargo test`) give the same outputs as
 fmpy for the same sinusoidal run, to 1e-9 relative; FMI Library logs no
-warning or error about our model descriptions."""
+warning or error about our model descriptions. The run drives and reads
+each FMU's own variables (support.Interface): an absorber's v -> F, P_elec,
+the quarter car's F_absorber -> v_piston, travel."""
 import json
 import os
 import re
@@ -23,11 +25,12 @@ RUST_RUNS = Path(os.environ.get("EHSA_IMPORTER_RUNS", ROOT / "target" / "tmp" / 
 def fmpy_run(identifier):
     v, _, _ = sinusoid(0.01, 2.0)
     sim = Sim(identifier)
+    io = sim.io
     out = []
     for k in range(STEPS):
-        sim.slave.setReal([sim.vr["v"]], [v(k * H)])
+        sim.slave.setReal([sim.vr[io.drive]], [io.drive_scale * v(k * H)])
         sim.slave.doStep(k * H, H)
-        out.append(sim.get("F", "P_elec"))
+        out.append(sim.get(*io.outputs[:2]))
     return np.array(out)
 
 

@@ -4,7 +4,9 @@ non-finite output), and fmi2Reset brings the instance back to its start.
 
 Raw C calls (NULL pointers, model-exchange type, exact status codes) go
 through ctypes on the FMU's own library; the rest through fmpy's FMU2Slave,
-which raises on an error status."""
+which raises on an error status. The cases name each FMU's own variables
+(support.Interface): an absorber's v, R_load and F are the quarter car's
+F_absorber, z_road and v_piston."""
 import ctypes
 import math
 
@@ -12,29 +14,32 @@ import numpy as np
 import pytest
 from fmpy.fmi2 import FMU2Slave, fmi2DoStepStatus, fmi2LastSuccessfulTime, fmi2ModelExchange
 
-from support import DIST, FMI2_STATUS, Library, Recorder, Sim, printf_text, raw, status_of, unpacked
+from support import DIST, FMI2_STATUS, Interface, Library, Recorder, Sim, interface, printf_text, raw, status_of, unpacked
 
 FMUS = sorted(p.stem for p in DIST.glob("*.fmu"))
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
 UNKNOWN_VR = 987_654
 H = 1e-3
-START = {"R_load": 55.0, "R_load_compression": 77.0}
 
-pytestmark = pytest.mark.parametrize("fmu", FMUS)
+
+def start(io: Interface) -> dict:
+    """Values away from the start values, settable again after a reset:
+    the second input (and the tunable parameter, if there is one)."""
+    return {io.second: 55.0 * io.second_scale, **({io.tunable: 77.0} if io.tunable else {})}
 
 
 def drive(sim: Sim, n: int = 50):
-    """A short run with a moving piston; returns every Real output after each step (Booleans: get_bool)."""
-    outputs = [v.name for v in sim.md.modelVariables if v.causality == "output" and v.type == "Real"]
+    """A short run with a moving drive input (an absorber's piston, the car's
+    absorber force); returns every Real output after each step (Booleans: get_bool)."""
     rows = []
     for _ in range(n):
-        sim.step(H, v=0.1 * math.sin(2 * math.pi * sim.time))
-        rows.append(sim.get(*outputs))
+        sim.step(H, **{sim.io.drive: 0.1 * sim.io.drive_scale * math.sin(2 * math.pi * sim.time)})
+        rows.append(sim.get(*sim.io.outputs))
     return np.array(rows)
 
 
 def running(fmu: str) -> Sim:
-    sim = Sim(fmu, START)
+    sim = Sim(fmu, start(interface(fmu)))
     drive(sim, 20)
     return sim
 
@@ -73,17 +78,12 @@ def assert_reset_restores(sim: Sim):
         if v.type == "Real" and v.start is not None and v.causality in ("input", "parameter"):
             assert sim.get(v.name)[0] == float(v.start), v.name
     sim.slave.exitInitializationMode()
-    sim.set(**START)
+    sim.set(**start(sim.io))
     fresh = Sim(sim.md.coSimulation.modelIdentifier)
-    fresh.set(**START)
+    fresh.set(**start(sim.io))
     assert np.array_equal(drive(sim), drive(fresh))
     fresh.free()
     sim.free()
-
-
-def first_fixed_parameter(md):
-    return next((v.name for v in md.modelVariables
-                 if v.type == "Real" and v.causality == "parameter" and v.variability == "fixed"), None)
 
 
 # --- wrong calls on a running instance -------------------------------------
@@ -101,43 +101,64 @@ def _terminate_then_step(s):
     s.slave.doStep(s.time, H)
 
 
-MISUSE = {
-    "set_output_F": (_set("F", 1.0), ("'F'", "cannot be set")),
-    "set_output_E_elec": (_set("E_elec", 0.0), ("'E_elec'", "cannot be set")),
-    "set_unknown_vr": (lambda s: s.slave.setReal([UNKNOWN_VR], [1.0]), ("unknown value reference", str(UNKNOWN_VR))),
-    "get_unknown_vr": (lambda s: s.slave.getReal([UNKNOWN_VR]), ("unknown value reference", str(UNKNOWN_VR))),
-    "step_zero": (_step(0.0, 0.0), ("communicationStepSize",)),
-    "step_negative": (_step(0.0, -H), ("communicationStepSize",)),
-    "step_nan": (_step(0.0, float("nan")), ("communicationStepSize",)),
-    "step_inf": (_step(0.0, float("inf")), ("communicationStepSize",)),
-    "time_ahead": (_step(0.5, H), ("currentCommunicationPoint",)),
-    "time_repeated": (_step(-H, H), ("currentCommunicationPoint",)),
-    "time_nan": (lambda s: s.slave.doStep(float("nan"), H), ("currentCommunicationPoint",)),
-    "v_nan": (_set("v", float("nan")), ("v = NaN", "finite")),
-    "v_inf": (_set("v", float("inf")), ("v = inf", "finite")),
-    "v_minus_inf": (_set("v", float("-inf")), ("v = -inf", "finite")),
-    "v_absurd_1e6": (_set("v", 1e6), ("v = 1000000", "range")),
-    "v_absurd_minus_1e6": (_set("v", -1e6), ("v = -1000000", "range")),
-    "R_load_nan": (_set("R_load", float("nan")), ("R_load", "finite")),
-    "R_load_inf": (_set("R_load", float("inf")), ("R_load", "finite")),
-    "R_load_negative": (_set("R_load", -5.0), ("R_load = -5", "range")),
-    "R_load_compression_nan": (_set("R_load_compression", float("nan")), ("R_load_compression", "finite")),
-    "R_load_compression_negative": (_set("R_load_compression", -5.0), ("R_load_compression = -5", "range")),
-    "step_after_terminate": (_terminate_then_step, ("fmi2DoStep", "terminated")),
-    "enter_initialization_again": (lambda s: s.slave.enterInitializationMode(),
-                                   ("fmi2EnterInitializationMode", "step complete")),
-    "setup_experiment_again": (lambda s: s.slave.setupExperiment(startTime=0.0),
-                               ("fmi2SetupExperiment", "step complete")),
-}
+def misuse(fmu: str) -> dict:
+    """The wrong calls on a running instance of `fmu` and what their
+    messages must say, by its variable names. "drive" is v (the car:
+    F_absorber), "second" R_load (z_road), the outputs F ... E_mech (v_piston
+    ... z_r); the tunable parameter's cases are for the FMUs that have one
+    (R_load_compression). Out of range: 10^6 times the drive's unit scale
+    (v = 10^6 m/s), and the second input 5 units below its minimum (R_load = -5)."""
+    io = interface(fmu)
+    drive, second, first, last = io.drive, io.second, io.outputs[0], io.outputs[-1]
+    below = io.second_min - 5.0 * io.second_scale
+    cases = {
+        "set_first_output": (_set(first, 1.0), (f"'{first}'", "cannot be set")),
+        "set_last_output": (_set(last, 0.0), (f"'{last}'", "cannot be set")),
+        "set_unknown_vr": (lambda s: s.slave.setReal([UNKNOWN_VR], [1.0]), ("unknown value reference", str(UNKNOWN_VR))),
+        "get_unknown_vr": (lambda s: s.slave.getReal([UNKNOWN_VR]), ("unknown value reference", str(UNKNOWN_VR))),
+        "step_zero": (_step(0.0, 0.0), ("communicationStepSize",)),
+        "step_negative": (_step(0.0, -H), ("communicationStepSize",)),
+        "step_nan": (_step(0.0, float("nan")), ("communicationStepSize",)),
+        "step_inf": (_step(0.0, float("inf")), ("communicationStepSize",)),
+        "time_ahead": (_step(0.5, H), ("currentCommunicationPoint",)),
+        "time_repeated": (_step(-H, H), ("currentCommunicationPoint",)),
+        "time_nan": (lambda s: s.slave.doStep(float("nan"), H), ("currentCommunicationPoint",)),
+        "drive_nan": (_set(drive, float("nan")), (f"{drive} = NaN", "finite")),
+        "drive_inf": (_set(drive, float("inf")), (f"{drive} = inf", "finite")),
+        "drive_minus_inf": (_set(drive, float("-inf")), (f"{drive} = -inf", "finite")),
+        "drive_absurd": (_set(drive, 1e6 * io.drive_scale), (f"{drive} = {1e6 * io.drive_scale:.15g}", "range")),
+        "drive_absurd_negative": (_set(drive, -1e6 * io.drive_scale), (f"{drive} = {-1e6 * io.drive_scale:.15g}", "range")),
+        "second_nan": (_set(second, float("nan")), (second, "finite")),
+        "second_inf": (_set(second, float("inf")), (second, "finite")),
+        "second_below_min": (_set(second, below), (f"{second} = {below:.15g}", "range")),
+        "step_after_terminate": (_terminate_then_step, ("fmi2DoStep", "terminated")),
+        "enter_initialization_again": (lambda s: s.slave.enterInitializationMode(),
+                                       ("fmi2EnterInitializationMode", "step complete")),
+        "setup_experiment_again": (lambda s: s.slave.setupExperiment(startTime=0.0),
+                                   ("fmi2SetupExperiment", "step complete")),
+    }
+    if io.tunable:
+        cases["tunable_nan"] = (_set(io.tunable, float("nan")), (io.tunable, "finite"))
+        cases["tunable_negative"] = (_set(io.tunable, -5.0), (f"{io.tunable} = -5", "range"))
+    return cases
 
 
-@pytest.mark.parametrize("case", MISUSE)
+def pytest_generate_tests(metafunc):
+    # Every test runs on every FMU; test_misuse_is_refused_and_reset_recovers
+    # on each case of misuse(fmu).
+    if metafunc.function is test_misuse_is_refused_and_reset_recovers:
+        pairs = [(fmu, case) for fmu in FMUS for case in misuse(fmu)]
+        metafunc.parametrize("fmu, case", pairs, ids=[f"{case}-{fmu}" for fmu, case in pairs])
+    else:
+        metafunc.parametrize("fmu", FMUS)
+
+
 def test_misuse_is_refused_and_reset_recovers(fmu, case):
-    call, fragments = MISUSE[case]
+    call, fragments = misuse(fmu)[case]
     sim = running(fmu)
-    inputs_before = sim.get("v", "R_load")
+    inputs_before = sim.get(sim.io.drive, sim.io.second)
     assert_refused(sim, lambda: call(sim), *fragments)
-    assert sim.get("v", "R_load") == inputs_before  # a refused value is not stored
+    assert sim.get(sim.io.drive, sim.io.second) == inputs_before  # a refused value is not stored
     # The error state refuses further steps until the reset.
     assert status_of(lambda: sim.slave.doStep(sim.time, H)) == ERROR
     assert_reset_restores(sim)
@@ -145,8 +166,7 @@ def test_misuse_is_refused_and_reset_recovers(fmu, case):
 
 def test_fixed_parameter_refused_while_stepping(fmu):
     sim = running(fmu)
-    name = first_fixed_parameter(sim.md)
-    assert name is not None, "every absorber has fixed parameters"
+    name = sim.io.fixed
     assert_refused(sim, lambda: _set(name, 1.0)(sim), f"'{name}'", "step complete")
     assert_reset_restores(sim)
 
@@ -169,7 +189,7 @@ EARLY = {
     "setup_negative_tolerance": (_setup(tolerance=-1e-6, startTime=0.0), ("fmi2SetupExperiment", "tolerance")),
     "step_instantiated": (lambda s: s.slave.doStep(0.0, H), ("fmi2DoStep", "'instantiated'")),
     "step_initialization_mode": (_enter_then_step, ("fmi2DoStep", "'initialization mode'")),
-    "get_real_instantiated": (lambda s: s.slave.getReal([s.vr["F"]]), ("fmi2GetReal", "'instantiated'")),
+    "get_real_instantiated": (lambda s: s.slave.getReal([s.vr[s.io.outputs[0]]]), ("fmi2GetReal", "'instantiated'")),
     "exit_without_enter": (lambda s: s.slave.exitInitializationMode(), ("fmi2ExitInitializationMode", "'instantiated'")),
     "terminate_instantiated": (lambda s: s.slave.terminate(), ("fmi2Terminate", "'instantiated'")),
 }
@@ -195,18 +215,18 @@ def test_steps_must_follow_start_and_stop_time(fmu):
     sim.slave.exitInitializationMode()
     sim.time = 1.5
     for _ in range(5):  # t accumulates rounding: compared with a tolerance
-        sim.step(H, v=0.05)
+        sim.step(H, **{sim.io.drive: 0.05 * sim.io.drive_scale})
     assert_refused(sim, lambda: sim.slave.doStep(sim.time, H), "stop time")
     assert_reset_restores(sim)
 
 
 def test_free_in_error_state(fmu):
     sim = running(fmu)
-    assert_refused(sim, lambda: sim.slave.setReal([sim.vr["v"]], [float("nan")]), "v")
+    assert_refused(sim, lambda: sim.slave.setReal([sim.vr[sim.io.drive]], [float("nan")]), sim.io.drive)
     sim.slave.freeInstance()  # allowed in the error state, without a reset
 
 
-RECOVERABLE = ["v_nan", "set_output_F", "time_ahead", "step_after_terminate"]
+RECOVERABLE = ["drive_nan", "set_first_output", "time_ahead", "step_after_terminate"]
 
 
 @pytest.mark.parametrize("case", RECOVERABLE)
@@ -215,7 +235,7 @@ def test_set_fmu_state_recovers_from_the_error_state(fmu, case):
     got before the error with fmi2SetFMUstate. The README's state is a copy
     of model, clock and state machine: the restored instance is back in
     step complete and runs on bit for bit as one that never failed."""
-    call, fragments = MISUSE[case]
+    call, fragments = misuse(fmu)[case]
     sim, twin = running(fmu), running(fmu)
     state = sim.slave.getFMUstate()
     assert_refused(sim, lambda: call(sim), *fragments)
@@ -241,7 +261,7 @@ def test_a_refused_set_fmu_state_leaves_the_error_state_as_it_is(fmu):
     """fmi2SetFMUstate with a NULL state is refused and changes nothing: the
     instance stays in the error state, and fmi2Reset still recovers it."""
     sim = running(fmu)
-    assert_refused(sim, lambda: _set("v", float("nan"))(sim), "v = NaN")
+    assert_refused(sim, lambda: _set(sim.io.drive, float("nan"))(sim), f"{sim.io.drive} = NaN")
     before = len(sim.messages)
     assert raw(sim, "fmi2SetFMUstate", None) == ERROR
     assert any(s == ERROR and "fmi2SetFMUstate" in m and "NULL" in m for s, _, m in sim.messages[before:]), sim.messages[before:]
@@ -312,7 +332,7 @@ def test_null_logger_function_is_survivable(fmu):
 
 def test_null_pointers_refused(fmu):
     sim = running(fmu)
-    vr = (ctypes.c_uint * 1)(sim.vr["F"])
+    vr = (ctypes.c_uint * 1)(sim.vr[sim.io.outputs[0]])
     value = (ctypes.c_double * 1)(0.0)
     lib = sim.slave.dll
     assert lib.fmi2DoStep(None, sim.time, H, 1) == ERROR
@@ -342,13 +362,16 @@ def test_null_pointers_refused(fmu):
 
 @pytest.mark.parametrize("v_name", ["max", "min"])
 def test_extreme_allowed_inputs_stay_finite(fmu, v_name):
-    """At the declared velocity limit, from rest in one step, into a short
-    circuit, with a huge and a tiny step: never a non-finite output."""
-    sim = Sim(fmu, {"R_load": 0.0})
-    v = sim.var["v"]
+    """At the drive's declared limit (an absorber's velocity, the car's
+    force), from rest in one step, with the second input at its minimum (an
+    absorber's short circuit, the car's road 10 m down), with a huge and a
+    tiny step: never a non-finite output."""
+    io = interface(fmu)
+    sim = Sim(fmu, {**io.second_on, io.second: io.second_min})
+    v = sim.var[io.drive]
     v_limit = float(v.max if v_name == "max" else v.min)
     for h in (1e-3, 1e-12, 1.0, 100.0, 1e-3):
-        status = raw(sim, "fmi2SetReal", (ctypes.c_uint * 1)(sim.vr["v"]), 1, (ctypes.c_double * 1)(v_limit))
+        status = raw(sim, "fmi2SetReal", (ctypes.c_uint * 1)(sim.vr[io.drive]), 1, (ctypes.c_double * 1)(v_limit))
         assert status == OK
         before = len(sim.messages)
         status = raw(sim, "fmi2DoStep", sim.time, h, 1)
@@ -360,8 +383,9 @@ def test_extreme_allowed_inputs_stay_finite(fmu, v_name):
         assert_outputs_finite(sim)
         sim.time += h
     check_messages(sim.recorder, sim.md)
-    F, v_out, P_mech = sim.get("F", "v", "P_mech")
-    assert F * v_out >= 0 and P_mech == pytest.approx(F * v_out)  # still a resisting force
+    if io.absorber:
+        F, v_out, P_mech = sim.get("F", "v", "P_mech")
+        assert F * v_out >= 0 and P_mech == pytest.approx(F * v_out)  # still a resisting force
 
 
 # --- logging ---------------------------------------------------------------
@@ -395,10 +419,11 @@ def test_debug_logging_category_filter(fmu):
 
 
 def test_logging_off_still_reports_errors(fmu):
-    sim = Sim(fmu, START, logging_on=False)
+    sim = Sim(fmu, start(interface(fmu)), logging_on=False)
     drive(sim, 5)
     assert discard_message_count(sim) == 0
-    assert_refused(sim, lambda: sim.slave.setReal([sim.vr["F"]], [1.0]), "'F'")
+    first = sim.io.outputs[0]
+    assert_refused(sim, lambda: sim.slave.setReal([sim.vr[first]], [1.0]), f"'{first}'")
     assert_reset_restores(sim)
 
 
@@ -419,9 +444,10 @@ def test_status_of_tells_warning_from_ok(fmu):
     sim = running(fmu)
     assert status_of(lambda: sim.slave.setDebugLogging(True, ["logStatusWarning"])) == OK
     assert status_of(lambda: sim.slave.setDebugLogging(True, ["logStatusWarning", "logNoSuchCategory"])) == WARNING
-    assert status_of(lambda: sim.slave.setRealInputDerivatives([sim.vr["R_load"]], [1], [0.0])) == WARNING
-    assert status_of(lambda: sim.step(H, v=0.01)) == OK
-    assert status_of(lambda: sim.slave.setReal([sim.vr["F"]], [1.0])) == ERROR
+    if sim.io.interpolates:  # the derivative of an input other than the drive is ignored
+        assert status_of(lambda: sim.slave.setRealInputDerivatives([sim.vr[sim.io.second]], [1], [0.0])) == WARNING
+    assert status_of(lambda: sim.step(H, **{sim.io.drive: 0.01 * sim.io.drive_scale})) == OK
+    assert status_of(lambda: sim.slave.setReal([sim.vr[sim.io.outputs[0]]], [1.0])) == ERROR
     sim.slave.freeInstance()  # fmi2Terminate is refused in the error state
 
 
@@ -446,10 +472,10 @@ def test_literal_percent_reaches_host_intact(fmu):
 
 def test_component_environment_and_name_passed_back(fmu):
     env = 0x5EED_F00D
-    sim = Sim(fmu, START, environment=env, instance_name="front-left")
+    sim = Sim(fmu, start(interface(fmu)), environment=env, instance_name="front-left")
     drive(sim, 5)
     discard_message_count(sim)
-    assert_refused(sim, lambda: sim.slave.setReal([sim.vr["v"]], [float("nan")]), "v")
+    assert_refused(sim, lambda: sim.slave.setReal([sim.vr[sim.io.drive]], [float("nan")]), sim.io.drive)
     assert len(sim.recorder.environments) >= 2
     assert set(sim.recorder.environments) == {env}
     assert set(sim.recorder.names) == {"front-left"}

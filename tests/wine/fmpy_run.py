@@ -8,8 +8,9 @@ a Windows CPython in wine), and the comparison of the two.
 The input has to be the same bits on both sides: v = A sin(2 pi 3 t) is
 computed here from +, -, *, / only (math.sin is the platform's libm, glibc
 on one side and the UCRT on the other, which may differ in the last bit),
-and R_load steps 30 -> 10 Ohm at t = 0.5 s. The recorded columns include v
-and R_load as the FMU sees them, so an input that differed would show. Values
+and R_load steps 30 -> 10 Ohm at t = 0.5 s (the QuarterCar takes the same
+sine as F_absorber, on its generated road). The recorded columns include
+the inputs as the FMU sees them, so an input that differed would show. Values
 are written as float.hex: equal text is equal bits."""
 import struct
 import sys
@@ -25,10 +26,13 @@ N = 1000  # communication steps, t_k = k / N
 R_STEP = (0.5, 30.0, 10.0)  # at 0.5 s, 30 -> 10 Ohm
 # BallScrewEHSA and CableEHSA exceed their generator's rated current above
 # about 0.1 m/s at 10 Ohm (a logged event): a smaller stroke for them.
-AMPLITUDE = {"BallScrewEHSA": 0.08, "CableEHSA": 0.08}
+AMPLITUDE = {"BallScrewEHSA": 0.08, "CableEHSA": 0.08, "QuarterCar": 500.0}
 AMPLITUDE_DEFAULT = 0.3
 FREQ = 3  # Hz: 3 full periods in 1 s
 OUTPUTS = ["v", "R_load", "F", "P_elec", "x", "U_gen", "I_gen", "E_elec"]
+#: A system has its own interface: its driven input, then the columns recorded.
+#: (Its other inputs are given as 0: the car's road is generated, z_road unused.)
+SYSTEMS = {"QuarterCar": (("F_absorber", "z_road"), ["F_absorber", "v_piston", "travel", "a_body", "F_tyre", "z_r"])}
 
 
 def sin_turns(n, d):
@@ -63,6 +67,9 @@ def input_signals(model):
             rows += [(t, v, r0), (t, v, r1)]
         else:
             rows.append((t, v, r1))
+    if model in SYSTEMS:
+        drive, other = SYSTEMS[model][0]
+        return np.array([(r[0], r[1], 0.0) for r in rows], dtype=[("time", np.float64), (drive, np.float64), (other, np.float64)])
     return np.array(rows, dtype=[("time", np.float64), ("v", np.float64), ("R_load", np.float64)])
 
 
@@ -80,7 +87,7 @@ def run(outdir, fmus, expect_platform=None):
         model = Path(fmu).stem
         result = simulate_fmu(
             fmu, fmi_type="CoSimulation", start_time=0.0, stop_time=STOP, step_size=DT,
-            output_interval=DT, input=input_signals(model), output=OUTPUTS,
+            output_interval=DT, input=input_signals(model), output=SYSTEMS.get(model, (None, OUTPUTS))[1],
             remote_platform=None)  # the FMU's own binary for this platform, no remoting
         names = result.dtype.names
         assert len(result) == N + 1, (model, len(result))

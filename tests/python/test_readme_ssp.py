@@ -1,0 +1,29 @@
+"""The README's "Use the systems in any SSP tool" examples run as written,
+in fmpy and in libcosim, and print the figure the README states."""
+import re
+import subprocess
+import sys
+
+import pytest
+
+from support import DIST, ROOT
+
+SECTION = ROOT.joinpath("README.md").read_text().split("## Use the systems in any SSP tool", 1)[1].split("\n## ", 1)[0]
+BLOCKS = re.findall(r"```python\n(.*?)```", SECTION, re.S)
+STATED = re.search(r"Both print ([0-9.]+) W", SECTION)
+
+
+def test_the_section_has_an_fmpy_and_a_libcosim_example_and_states_their_figure():
+    assert len(BLOCKS) == 2 and "fmpy" in BLOCKS[0] and "libcosim" in BLOCKS[1]
+    assert all(len(b.strip().splitlines()) <= 12 for b in BLOCKS)
+    assert STATED, "the section says what both print"
+
+
+@pytest.mark.parametrize("block", [0, 1], ids=["fmpy", "libcosim"])
+def test_the_example_prints_the_stated_figure(block):
+    code = BLOCKS[block].replace('"dist/', f'"{DIST.as_posix()}/')
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
+    printed = [line for line in r.stdout.splitlines() if "W harvested on average" in line]
+    assert len(printed) == 1, r.stdout[-2000:]
+    assert printed[0].split()[0] == STATED.group(1)
