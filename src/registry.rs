@@ -47,7 +47,7 @@ impl ModelEntry {
     /// GUID derived from everything the model description declares, so a
     /// changed interface can never be loaded with a stale description.
     pub fn guid(&self) -> String {
-        guid_of(self.identifier, &(self.variables)(), self.capabilities)
+        guid(self.identifier, &(self.variables)(), self.capabilities)
     }
 
     pub fn model_info<'a>(&'a self, guid: &'a str) -> ModelInfo<'a> {
@@ -65,12 +65,8 @@ impl ModelEntry {
     }
 }
 
-/// The GUID of an absorber `identifier` with these variables.
-pub fn guid(identifier: &str, variables: &[Variable]) -> String {
-    guid_of(identifier, variables, CAPABILITIES)
-}
-
-fn guid_of(identifier: &str, variables: &[Variable], capabilities: Capabilities) -> String {
+/// The GUID of a model `identifier` with these variables and capabilities.
+pub fn guid(identifier: &str, variables: &[Variable], capabilities: Capabilities) -> String {
     let text = format!("{}|{}|{:?}|{:?}", identifier, env!("CARGO_PKG_VERSION"), capabilities, variables);
     let (a, b) = (fnv1a(text.as_bytes(), 0xcbf2_9ce4_8422_2325), fnv1a(text.as_bytes(), 0x8422_2325_cbf2_9ce4));
     format!("{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}", a >> 32, (a >> 16) & 0xffff, a & 0xffff, b >> 48, b & 0xffff_ffff_ffff)

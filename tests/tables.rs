@@ -2,7 +2,7 @@
 //! reads back (through fmi-schema, an independent parser) with the same
 //! variables, in value-reference order.
 
-use ehsa::registry::{self, guid, MODELS};
+use ehsa::registry::{self, guid, CAPABILITIES, MODELS};
 use fmi_schema::fmi2::{Fmi2ModelDescription, ScalarVariableElement};
 use model_description::{unit, Causality, FmiVersion, Kind, Variable};
 
@@ -169,11 +169,16 @@ fn changed_start() -> Vec<Variable> {
 fn a_guid_changes_when_its_table_changes() {
     let base = &MODELS[0];
     for (what, variables) in [("a description", changed_description as fn() -> Vec<Variable>), ("a start value", changed_start)] {
-        assert_ne!(guid(base.identifier, &variables()), base.guid(), "changing {what} kept the GUID");
+        assert_ne!(guid(base.identifier, &variables(), base.capabilities), base.guid(), "changing {what} kept the GUID");
     }
-    assert_eq!(guid(base.identifier, &(base.variables)()), base.guid(), "the same table gives the same GUID");
-    // `guid` is an absorber's, with the absorbers' capabilities: a system's differ, and so does its GUID.
+    assert_eq!(guid(base.identifier, &(base.variables)(), base.capabilities), base.guid(), "the same table gives the same GUID");
+    // A system's capabilities differ from the absorbers', and so does its GUID.
     for system in registry::SYSTEMS {
-        assert_ne!(guid(system.identifier, &(system.variables)()), system.guid(), "{}: capabilities left out", system.identifier);
+        assert_ne!(
+            guid(system.identifier, &(system.variables)(), CAPABILITIES),
+            system.guid(),
+            "{}: capabilities left out",
+            system.identifier
+        );
     }
 }

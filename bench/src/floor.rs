@@ -9,7 +9,7 @@
 
 use std::hint::black_box;
 
-use ehsa::model::Notify;
+use ehsa::model::Silent;
 use ehsa::registry::{self, Model};
 
 use crate::Stepper;
@@ -39,12 +39,6 @@ fn make(identifier: &str, rtol: Option<f64>) -> Option<Result<Box<dyn Stepper>, 
     }))
 }
 
-struct Quiet;
-
-impl Notify for Quiet {
-    fn event(&mut self, _message: &str) {}
-}
-
 struct Floor {
     model: Model,
     identifier: &'static str,
@@ -53,7 +47,7 @@ struct Floor {
 impl Stepper for Floor {
     fn steps(&mut self, velocity: &[f64], r_load: f64, h: f64, out: &mut [f64; 2]) -> Result<(), String> {
         for &v in velocity {
-            let outputs = self.model.step_physics(v, r_load, h, &mut Quiet).map_err(|e| format!("{}: {}", self.identifier, e.reason))?;
+            let outputs = self.model.step_physics(v, r_load, h, &mut Silent).map_err(|e| format!("{}: {}", self.identifier, e.reason))?;
             *out = black_box(outputs);
         }
         Ok(())

@@ -11,7 +11,7 @@ mod xml;
 
 pub use units::P_ATM;
 pub use units::{unit, DisplayUnit, Unit, UNITS};
-pub use variable::{Causality, Initial, Kind, Variability, Variable};
+pub use variable::{Causality, Initial, Kind, Value, Variability, Variable};
 pub use xml::{write_xml, FmiVersion};
 
 /// Co-simulation capability flags: each must be true exactly where the

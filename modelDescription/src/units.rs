@@ -17,6 +17,16 @@ pub struct Unit {
     pub display: &'static [DisplayUnit],
 }
 
+impl Unit {
+    /// The non-zero exponents, named as the `BaseUnit` attributes of FMI
+    /// and SSP name them (none where the exponents are not whole).
+    pub fn base_units(&self) -> Vec<(&'static str, i32)> {
+        const NAMES: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
+        let exponents = self.exponents.unwrap_or_default();
+        NAMES.into_iter().zip(exponents).filter(|(_, e)| *e != 0).collect()
+    }
+}
+
 const fn du(name: &'static str, factor: f64) -> DisplayUnit {
     DisplayUnit { name, factor, offset: 0.0 }
 }

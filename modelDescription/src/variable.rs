@@ -52,6 +52,28 @@ pub enum Kind {
     },
 }
 
+/// A Real or Boolean value: the start value of such a variable, or what a
+/// parameter set gives it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Boolean(bool),
+}
+
+impl Value {
+    /// Reals in Rust's shortest round-trip form, so a reader gets the same
+    /// bits; Booleans in the lowercase xs:boolean form.
+    pub fn text(self) -> String {
+        match self {
+            Value::Real(x) => {
+                assert!(x.is_finite(), "a parameter value must be finite");
+                format!("{x:?}")
+            }
+            Value::Boolean(b) => b.to_string(),
+        }
+    }
+}
+
 /// A scalar variable. Its value reference is its position in the table.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Variable {
@@ -170,6 +192,15 @@ impl Variable {
             Kind::Boolean { start } => start.map(|b| b as u8 as f64),
             Kind::Integer { start, .. } => start.map(f64::from),
             Kind::String { .. } => None,
+        }
+    }
+
+    /// The start value of a Real or Boolean, if it has one.
+    pub fn typed_start(&self) -> Option<Value> {
+        match self.kind {
+            Kind::Real { start: Some(x), .. } => Some(Value::Real(x)),
+            Kind::Boolean { start: Some(b) } => Some(Value::Boolean(b)),
+            _ => None,
         }
     }
 

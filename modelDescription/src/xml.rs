@@ -163,9 +163,8 @@ fn unit_definitions(w: &mut W, vars: &[Variable]) -> io::Result<()> {
 
 fn unit_element(w: &mut W, u: &Unit) -> io::Result<()> {
     w.create_element("Unit").with_attribute(("name", u.name)).write_inner_content(|w| {
-        if let Some(exp) = u.exponents {
-            let names = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
-            let attrs: Vec<(&str, String)> = names.iter().zip(exp).filter(|(_, e)| *e != 0).map(|(n, e)| (*n, e.to_string())).collect();
+        if u.exponents.is_some() {
+            let attrs: Vec<(&str, String)> = u.base_units().into_iter().map(|(n, e)| (n, e.to_string())).collect();
             w.create_element("BaseUnit").with_attributes(attrs.iter().map(|(n, v)| (*n, v.as_str()))).write_empty()?;
         }
         for d in u.display {

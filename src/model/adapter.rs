@@ -3,7 +3,7 @@
 //! the bookkeeping every model shares. It knows nothing of FMI's rules
 //! (which variable may be set when): the FMI layer applies those.
 
-use model_description::{Causality, Kind, Variable};
+use model_description::{Causality, Kind, Value, Variable};
 
 use super::common::V_MAX;
 use super::{Absorber, Io, Notify, StepFailure, Variables};
@@ -41,11 +41,12 @@ impl LastStep {
     }
 }
 
-/// Value references: the common rows of [`Io`], then the model's own, then
-/// these three the adapter adds (the third, the independent variable time,
-/// is declared here with the others; the FMI layer's clock answers it).
-const STEPS: u32 = 0;
-const IDENTIFIER: u32 = 1;
+/// Value references: the common rows of [`Io`] (an absorber's only), then
+/// the model's own, then the three of [`common_tail`], counted from its
+/// first (the third, the independent variable time, is declared there with
+/// the others; the FMI layer's clock answers it).
+pub(super) const STEPS: u32 = 0;
+pub(super) const IDENTIFIER: u32 = 1;
 
 /// The rows every FMU ends with: the step count, the model identifier
 /// (described as `identifier`) and the independent variable.
@@ -55,20 +56,10 @@ pub(super) fn common_tail(rows: &mut Vec<Variable>, identifier: &'static str) {
     rows.push(Variable::real("time", "s", "Simulation time, the independent variable").independent());
 }
 
-/// A start value of a row that has one.
-pub(super) enum Start {
-    Real(f64),
-    Boolean(bool),
-}
-
 /// The Real and Boolean start values of `rows` by value reference (outputs
 /// have none: they are computed).
-pub(super) fn start_values(rows: &[Variable]) -> impl Iterator<Item = (u32, Start)> + '_ {
-    (0..).zip(rows).filter_map(|(vr, v)| match v.kind {
-        Kind::Real { start: Some(x), .. } => Some((vr, Start::Real(x))),
-        Kind::Boolean { start: Some(b) } => Some((vr, Start::Boolean(b))),
-        _ => None,
-    })
+pub(super) fn start_values(rows: &[Variable]) -> impl Iterator<Item = (u32, Value)> + '_ {
+    (0..).zip(rows).filter_map(|(vr, v)| Some((vr, v.typed_start()?)))
 }
 
 /// Append a model's complete state in a pointer-free byte form.
@@ -211,8 +202,8 @@ impl<A: Absorber> Adapter<A> {
     fn apply_start_values(&mut self, variables: &[Variable]) {
         for (vr, start) in start_values(variables) {
             let _written = match start {
-                Start::Real(x) => self.set_real(vr, x),
-                Start::Boolean(b) => self.set_boolean(vr, b),
+                Value::Real(x) => self.set_real(vr, x),
+                Value::Boolean(b) => self.set_boolean(vr, b),
             };
         }
     }

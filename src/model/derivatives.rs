@@ -3,7 +3,7 @@
 //! "step with held inputs" code).
 
 use super::adapter::LastStep;
-use super::{Absorber, Adapter, Notify, System, SystemAdapter};
+use super::{Absorber, Adapter, Silent, System, SystemAdapter};
 
 /// Largest |dv/dt| accepted as an input derivative [m/s²] (10⁵ g: far
 /// beyond crash pulses, so only nonsense is refused).
@@ -21,14 +21,6 @@ const PERTURB: f64 = 1e-4;
 
 /// Value reference of `v` (the first row of [`super::Io`]).
 const V_REF: u32 = 0;
-
-/// Model events during a probe are not the user's business: the probe
-/// steps a clone, the user hears of a limit when a real step reaches it.
-struct Silent;
-
-impl Notify for Silent {
-    fn event(&mut self, _message: &str) {}
-}
 
 /// The value references handed to these functions are the caller's to
 /// check: Real inputs for `knowns` and input derivatives, Real outputs for

@@ -29,6 +29,15 @@ pub trait Notify {
     fn event(&mut self, message: &str);
 }
 
+/// Ignores every event: for the steps no user watches (probes and trial
+/// steps on clones, benchmarks); the user hears of a limit when a real step
+/// reaches it.
+pub struct Silent;
+
+impl Notify for Silent {
+    fn event(&mut self, _message: &str) {}
+}
+
 /// A step that could be done only partly.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepFailure {

@@ -5,9 +5,9 @@
 //! the rows every FMU has, the value-reference layout, start values, the
 //! check after each step and the state as bytes.
 
-use model_description::Variable;
+use model_description::{Value, Variable};
 
-use super::adapter::{append_state, common_tail, read_state, start_values, Start};
+use super::adapter::{append_state, common_tail, read_state, start_values, IDENTIFIER, STEPS};
 use super::{Notify, StepFailure, Variables};
 
 /// One self-contained model. Implementations know nothing of C or of the
@@ -26,11 +26,6 @@ pub trait System: Variables<Spec = ()> + Default + Clone + Send + serde::Seriali
     /// Advance by `h` [s] with the inputs held over the step.
     fn step(&mut self, h: f64, notify: &mut dyn Notify) -> Result<(), StepFailure>;
 }
-
-/// Value references after the model's own rows: the same three rows every
-/// absorber FMU has.
-const STEPS: u32 = 0;
-const IDENTIFIER: u32 = 1;
 
 /// A [`System`] with the bookkeeping every FMU shares.
 #[derive(Clone, serde::Serialize, serde::Deserialize)]
@@ -51,8 +46,8 @@ impl<S: System> Default for SystemAdapter<S> {
         let mut adapter = SystemAdapter { model: S::default(), steps: 0, last_h: None, ready: false };
         for (vr, start) in start_values(&Self::variables()) {
             let _written = match start {
-                Start::Real(x) => adapter.set_real(vr, x),
-                Start::Boolean(b) => adapter.set_boolean(vr, b),
+                Value::Real(x) => adapter.set_real(vr, x),
+                Value::Boolean(b) => adapter.set_boolean(vr, b),
             };
         }
         adapter

@@ -275,13 +275,7 @@ impl QuarterCar {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::SystemAdapter;
-
-    struct Quiet;
-
-    impl Notify for Quiet {
-        fn event(&mut self, _message: &str) {}
-    }
+    use crate::model::{Silent, SystemAdapter};
 
     fn car(setup: impl FnOnce(&mut QuarterCar)) -> QuarterCar {
         let mut c = SystemAdapter::<QuarterCar>::default().model;
@@ -301,10 +295,10 @@ mod tests {
         let setup = |c: &mut QuarterCar| (c.road_input, c.c_p, c.z_road) = (true, 1500.0, 0.0);
         let (mut a, mut b) = (car(setup), car(setup));
         (a.z_road, b.z_road) = (0.01, 0.01);
-        a.step(0.02, &mut Quiet).unwrap();
-        b.step(0.001, &mut Quiet).unwrap();
+        a.step(0.02, &mut Silent).unwrap();
+        b.step(0.001, &mut Silent).unwrap();
         for _ in 1..20 {
-            b.step(0.001, &mut Quiet).unwrap();
+            b.step(0.001, &mut Silent).unwrap();
         }
         for (x, y) in state(&a).iter().zip(state(&b)) {
             assert!((x - y).abs() <= 1e-12 * (1.0 + y.abs()), "{:?} vs {:?}", state(&a), state(&b));
@@ -318,7 +312,7 @@ mod tests {
         let mut c = car(|c| (c.road_input, c.c_p) = (true, 1500.0));
         c.z_road = 0.02;
         for _ in 0..20 {
-            c.step(0.5, &mut Quiet).unwrap();
+            c.step(0.5, &mut Silent).unwrap();
         }
         assert!((c.z_body - 0.02).abs() < 1e-9 && (c.z_wheel - 0.02).abs() < 1e-9 && c.travel.abs() < 1e-9, "{:?}", state(&c));
         assert!(c.f_tyre.abs() < 1e-6 && c.v_piston.abs() < 1e-9);
@@ -331,14 +325,14 @@ mod tests {
     #[test]
     fn the_absorber_force_pulls_body_and_wheel_together() {
         let mut c = car(|c| c.road_input = true);
-        c.step(1e-3, &mut Quiet).unwrap(); // the first step takes the absorber at rest
+        c.step(1e-3, &mut Silent).unwrap(); // the first step takes the absorber at rest
         c.f_absorber = 100.0;
-        c.step(1e-3, &mut Quiet).unwrap();
+        c.step(1e-3, &mut Silent).unwrap();
         assert!(c.v_body < 0.0 && c.v_wheel > 0.0 && c.v_piston < 0.0, "{:?}", state(&c));
         // and the first step after initialisation ignores the input (rest)
         let mut d = car(|c| c.road_input = true);
         d.f_absorber = 100.0;
-        d.step(1e-3, &mut Quiet).unwrap();
+        d.step(1e-3, &mut Silent).unwrap();
         assert_eq!(state(&d), [0.0; 4]);
     }
 
@@ -349,9 +343,9 @@ mod tests {
         let mut c = car(|c| c.road_input = true);
         c.z_road = 0.01;
         let before = state(&c);
-        assert!(c.step(1e30, &mut Quiet).is_err());
+        assert!(c.step(1e30, &mut Silent).is_err());
         assert_eq!((state(&c), c.samples), (before, 0));
-        assert!(c.step(1e-3, &mut Quiet).is_ok());
+        assert!(c.step(1e-3, &mut Silent).is_ok());
     }
 
     /// The generated road is the process of `physics::road`, from z = 0,
@@ -361,7 +355,7 @@ mod tests {
         let mut c = car(|c| c.road_seed = 5.0);
         let mut z = 0.0;
         for k in 1..=100u64 {
-            c.step(1e-3, &mut Quiet).unwrap();
+            c.step(1e-3, &mut Silent).unwrap();
             z = road::next(z, 1e-3, 256e-6, 60.0 / 3.6, road::normal(5, k));
             assert_eq!(c.z_r, z);
         }
@@ -385,7 +379,7 @@ mod tests {
                 if m_absorber == m {
                     assert_eq!(c.suspension_force(), 0.0, "step {k}");
                 }
-                c.step(1e-3, &mut Quiet).unwrap();
+                c.step(1e-3, &mut Silent).unwrap();
                 v = [c.v_piston, v[0], v[1]];
                 peak = peak.max(c.v_piston.abs());
             }

@@ -55,6 +55,14 @@ def steps_of(seconds: float, h: float) -> int:
     return n
 
 
+def xs_boolean(text) -> bool:
+    """An .ssv Boolean's value (xs:boolean: true, false, 1 or 0)."""
+    text = str(text).strip()
+    if text not in ("true", "false", "1", "0"):
+        raise ValueError(f"{text!r} is not an xs:boolean")
+    return text in ("true", "1")
+
+
 def run_fmpy(ssp, set_name: str = "Default", seconds: float = 10.0, h: float | None = None) -> dict[str, np.ndarray]:
     """fmpy.ssp.simulate_ssp with the set's resources/<Set>.ssv (full names),
     at step h (default: the archive's, `base_step`).
@@ -72,10 +80,7 @@ def run_fmpy(ssp, set_name: str = "Default", seconds: float = 10.0, h: float | N
     parameters = read_ssv(str(ssp), f"resources/{set_name}.ssv")
     for p in parameters.parameters:
         if p.type == "Boolean":
-            text = str(p.value).strip()
-            if text not in ("true", "false", "1", "0"):
-                raise ValueError(f"{p.name}: {text!r} is not an xs:boolean")
-            p.value = text in ("true", "1")
+            p.value = xs_boolean(p.value)
     r = simulate_ssp(str(ssp), stop_time=(n - 0.5) * h, step_size=h, parameter_set=parameters)
     if len(r) != n:
         raise AssertionError(f"fmpy took {len(r)} steps, not {n}")
@@ -161,7 +166,7 @@ def run_jacobi(ssp, set_name: str = "Default", seconds: float = 10.0, h: float |
                 if p.name.startswith(name + "."):
                     v = names[name][p.name[len(name) + 1:]]
                     if v.type == "Boolean":
-                        s.setBoolean([v.valueReference], [p.value.strip() in ("true", "1")])
+                        s.setBoolean([v.valueReference], [xs_boolean(p.value)])
                     else:
                         s.setReal([v.valueReference], [float(p.value)])
             s.enterInitializationMode()

@@ -56,7 +56,7 @@ def values(ssp: Path, member: str) -> dict:
     """name → value (float or bool) of an .ssv of the archive."""
     out = {}
     for p in read_ssv(str(ssp), member).parameters:
-        out[p.name] = p.value.strip() == "true" if p.type == "Boolean" else float(p.value)
+        out[p.name] = ss.xs_boolean(p.value) if p.type == "Boolean" else float(p.value)
     return out
 
 

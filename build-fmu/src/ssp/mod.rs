@@ -25,7 +25,7 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 use ehsa::registry::{self, ModelEntry};
-use model_description::Causality;
+use model_description::{Causality, Value};
 use zip::write::SimpleFileOptions;
 
 /// Folder of the SSP archives under the output folder.
@@ -68,7 +68,7 @@ pub(super) const CONNECTIONS: [(End, End); 2] = [((CAR, "v_piston"), (ABSORBER, 
 mod sets;
 mod xml;
 
-use sets::{parameter_sets, Value};
+use sets::parameter_sets;
 use xml::{ssd, ssv, unit_of, Component};
 
 /// The archive's name stem: the identifier without "EHSA", then the car.

@@ -3,32 +3,11 @@
 
 use std::f64::consts::PI;
 
-use ehsa::model::Notify;
+use ehsa::model::Silent;
 use ehsa::registry::{Model, ModelEntry};
-use model_description::{Kind, Variable};
+use model_description::{Kind, Value, Variable};
 
 use super::*;
-
-/// A parameter value as an .ssv holds it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) enum Value {
-    Real(f64),
-    Boolean(bool),
-}
-
-impl Value {
-    /// Reals in Rust's shortest round-trip form, so a reader gets the same
-    /// bits; Booleans in the lowercase xs:boolean form libcosim requires.
-    pub(super) fn text(self) -> String {
-        match self {
-            Value::Real(x) => {
-                assert!(x.is_finite(), "a parameter value must be finite");
-                format!("{x:?}")
-            }
-            Value::Boolean(b) => b.to_string(),
-        }
-    }
-}
 
 /// One quarter car's chassis parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -163,22 +142,6 @@ pub(super) fn vr(vars: &[Variable], name: &str) -> Option<u32> {
     vars.iter().position(|v| v.name == name).map(|i| i as u32)
 }
 
-/// The start value of a parameter, as an .ssv would hold it.
-pub(super) fn start_value(v: &Variable) -> Option<Value> {
-    match v.kind {
-        Kind::Real { start: Some(x), .. } => Some(Value::Real(x)),
-        Kind::Boolean { start: Some(b) } => Some(Value::Boolean(b)),
-        _ => None,
-    }
-}
-
-/// Ignores the model's physical events: the probes only read forces.
-pub(super) struct Quiet;
-
-impl Notify for Quiet {
-    fn event(&mut self, _message: &str) {}
-}
-
 /// A fresh, initialised model of `entry` with `values` set.
 pub(super) fn initialised(entry: &ModelEntry, vars: &[Variable], values: &[(&str, Value)]) -> Result<Model, String> {
     let mut m = (entry.create)();
@@ -211,7 +174,7 @@ pub(super) fn measure(entry: &ModelEntry, vars: &[Variable], values: &[(&str, Va
     let v = vr(vars, "v").ok_or_else(|| format!("{} has no input v", entry.identifier))?;
     let mut step = |x: f64| -> Result<f64, String> {
         probe.set_real(v, x);
-        probe.do_step(h, &mut Quiet).map_err(|e| format!("{}: inertia probe: {}", entry.identifier, e.reason))?;
+        probe.do_step(h, &mut Silent).map_err(|e| format!("{}: inertia probe: {}", entry.identifier, e.reason))?;
         force(&probe).ok_or_else(no_force)
     };
     step(0.0)?;
@@ -235,7 +198,7 @@ pub(super) fn parameter_sets(absorber: &ModelEntry, vars: &[Variable]) -> Result
         for v in vars.iter().filter(|v| named.contains(v.name)) {
             let given = spec.absorber.iter().find(|(n, _)| *n == v.name).map(|(_, x)| *x);
             let value =
-                given.or_else(|| start_value(v)).ok_or_else(|| format!("{}: {} has no start value", absorber.identifier, v.name))?;
+                given.or_else(|| v.typed_start()).ok_or_else(|| format!("{}: {} has no start value", absorber.identifier, v.name))?;
             values.push((v.name, value));
         }
         if let Some((n, _)) = spec.absorber.iter().find(|(n, _)| vr(vars, n).is_none()) {

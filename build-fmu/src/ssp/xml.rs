@@ -4,11 +4,10 @@
 use std::collections::BTreeSet;
 use std::io;
 
-use model_description::Variable;
+use model_description::{Value, Variable};
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 
-use super::sets::Value;
 use super::*;
 
 pub(super) type W = Writer<Vec<u8>>;
@@ -39,12 +38,7 @@ pub(super) fn units(w: &mut W, prefix: &str, names: &BTreeSet<&str>) -> io::Resu
         for name in names {
             let u = model_description::unit(name).expect("every variable's unit is in UNITS");
             w.create_element("ssc:Unit").with_attribute(("name", *name)).write_inner_content(|w| {
-                let exps: Vec<(&str, String)> = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"]
-                    .iter()
-                    .zip(u.exponents.unwrap_or_default())
-                    .filter(|(_, e)| *e != 0)
-                    .map(|(n, e)| (*n, e.to_string()))
-                    .collect();
+                let exps: Vec<(&str, String)> = u.base_units().into_iter().map(|(n, e)| (n, e.to_string())).collect();
                 w.create_element("ssc:BaseUnit").with_attributes(exps.iter().map(|(n, e)| (*n, e.as_str()))).write_empty()?;
                 Ok(())
             })?;
