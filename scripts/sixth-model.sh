@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Adding an absorber is its file plus its line in src/absorber/mod.rs. The
+# Adding an absorber is its file, its module line and its registry line. The
 # test-only sixth absorber (src/absorber/viscous.rs, feature sixth-model) is
 # registered that way and nowhere else; this builds it as an FMU and shows
 # that build-fmu, the Rust tests, the bench's floor, the Python tests and

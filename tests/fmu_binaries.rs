@@ -12,7 +12,7 @@
 //! - a platform's binary is the same bytes in every archive (one library per
 //!   platform per run);
 //! - the sources the archives were built from (the `sources` line: a
-//!   SHA-256 over `src/`, `modelDescription/`, `build-fmu/`, `Cargo.toml` and
+//!   SHA-256 over `src/`, `model-description/`, `build-fmu/`, `Cargo.toml` and
 //!   `Cargo.lock`) are the sources now: an FMU packaged before a change to
 //!   the code fails.
 //!
@@ -134,7 +134,7 @@ fn sources_sha256() -> String {
     }
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = Vec::new();
-    for rel in ["src", "derive", "modelDescription", "build-fmu", "docs", "Cargo.toml", "Cargo.lock"] {
+    for rel in ["src", "derive", "model-description", "build-fmu", "docs", "Cargo.toml", "Cargo.lock"] {
         walk(root, rel, &mut files);
     }
     files.sort();
@@ -158,7 +158,7 @@ fn the_fmus_were_built_from_the_current_sources() {
     assert_eq!(
         recorded[0],
         sources_sha256(),
-        "the FMUs in dist/ were built from other sources than these (src/, modelDescription/, build-fmu/, \
+        "the FMUs in dist/ were built from other sources than these (src/, model-description/, build-fmu/, \
          Cargo.toml, Cargo.lock): they are stale, rerun `cargo run --release -p build-fmu`"
     );
 }

@@ -1,6 +1,6 @@
-//! Adding an absorber is its file plus its line in `src/absorber/mod.rs`.
-//! The test-only sixth model (`src/absorber/viscous.rs`, feature
-//! `sixth-model`) is registered that way and nowhere else; here the library
+//! Adding an absorber is its file, its module line in `src/absorber/mod.rs`
+//! and its line in `src/registry.rs`. The test-only sixth model
+//! (`src/absorber/viscous.rs`, feature `sixth-model`) is registered that way and nowhere else; here the library
 //! serves it like the five: by its GUID, through the C ABI, with its own
 //! variables after the common ones. `scripts/sixth-model.sh` runs this
 //! with build-fmu, the bench, the Python tests and the examples.
@@ -16,7 +16,7 @@ const ID: &str = "ViscousTestEHSA";
 #[test]
 fn the_sixth_model_is_registered_by_its_line_alone() {
     assert_eq!(MODELS.len(), 6);
-    assert_eq!(MODELS.last().map(|m| m.identifier), Some(ID), "its line comes last in src/absorber/mod.rs");
+    assert_eq!(MODELS.last().map(|m| m.identifier), Some(ID), "its line comes last among the absorbers in src/registry.rs");
     let entry = registry::by_identifier(ID).unwrap();
     assert_eq!(registry::by_guid(&entry.guid()).map(|m| m.identifier), Some(ID));
     assert_eq!(entry.module, "viscous");

@@ -47,7 +47,7 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 /// and of build-fmu (the XML and the documentation), the model
 /// documentation, the manifests and the lock file (`tests/fmu_binaries.rs`
 /// lists the same).
-pub const SOURCES: [&str; 7] = ["src", "derive", "modelDescription", "build-fmu", "docs", "Cargo.toml", "Cargo.lock"];
+pub const SOURCES: [&str; 7] = ["src", "derive", "model-description", "build-fmu", "docs", "Cargo.toml", "Cargo.lock"];
 
 /// SHA-256 over every file of [`SOURCES`] (folders walked, any `target/`
 /// skipped), in path order: each file's `/`-separated path, a NUL, its

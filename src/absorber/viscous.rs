@@ -1,8 +1,8 @@
 //! A test-only sixth absorber (feature `sixth-model`): a linear viscous
 //! damper whose harvester turns a fixed share of the absorbed power into
 //! electrical power. Declared exactly as the five published designs are,
-//! so that the tests can show what adding an absorber takes: this file and
-//! its line in `src/absorber/mod.rs`.
+//! so that the tests can show what adding an absorber takes: this file,
+//! its module line in `src/absorber/mod.rs` and its line in `src/registry.rs`.
 
 use model_description::Variable as V;
 

@@ -1,5 +1,5 @@
 //! Models of what the absorbers are built into: systems with their own
-//! interface (`crate::model::System`), registered beside the absorbers in
-//! `src/absorber/mod.rs`.
+//! interface (`crate::model::System`), listed in `crate::registry` after
+//! the absorbers.
 
 pub mod quarter_car;
