@@ -5,49 +5,45 @@ z_u,RR] (heave [m] up, pitch θ [rad] nose up, roll φ [rad] left side up).
 The absorber sits at the wheel (motion ratio 1, assumed for every preset)
 and replaces the passive damper (c_p = 0 unless asked for).
 
-Sources. "002": paper 002 Table 1 (conventional passive suspension; its
-tyre damping B1 is printed "150 N/m", read as N·s/m). Renault Twizy 45 and
-Ford Focus (Mk3 5-door): paper 003 uses both in a 7-DOF model but its
-parameter table (Fig. 12) is an image missing from the text, so the values
-below are ASSUMED: wheelbase, tracks and curb masses from the makers'
-published specifications; a 75 kg driver; weight split, unsprung masses,
-inertias, tyre stiffness and ride frequencies (springs from
-k = (2π f_ride)² m_corner) are typical values for such cars.
+The numbers and their sources are the project's one table of car presets
+(src/vehicle/presets.rs), which build-fmu writes to dist/vehicles.json:
+"002" is paper 002 Table 1; the Renault Twizy 45 and Ford Focus Mk3 carry
+the makers' wheelbases, tracks and curb masses, the rest assumed typical
+(paper 003 uses both in a 7-DOF model, but its parameter table, Fig. 12, is
+missing from its text).
 """
 from __future__ import annotations
 
+import json
+
 import numpy as np
 
-from cosim import G, Corner, Vehicle
+from cosim import DIST, G, Corner, Vehicle
 
-#: Full-car data: total mass [kg] incl. driver, front share of sprung mass,
-#: wheelbase [m], tracks [m], unsprung mass per wheel F/R [kg], pitch and
-#: roll inertia [kg·m²], ride frequency F/R [Hz], tyre stiffness [N/m].
-CARS = {
-    "twizy": dict(label="Renault Twizy 45", m_total=450 + 75, front=0.43, wheelbase=1.686,
-                  track=(1.094, 1.080), m_u=(18.0, 22.0), I_pitch=180.0, I_roll=60.0,
-                  f_ride=(1.6, 1.6), k_t=130e3, c_t=100.0,
-                  source="wheelbase 1.686 m, tracks 1.094/1.080 m, curb 450 kg: Renault spec; rest assumed"),
-    "focus": dict(label="Ford Focus", m_total=1300 + 75, front=0.60, wheelbase=2.648,
-                  track=(1.544, 1.534), m_u=(45.0, 40.0), I_pitch=1950.0, I_roll=450.0,
-                  f_ride=(1.3, 1.45), k_t=220e3, c_t=100.0,
-                  source="wheelbase 2.648 m, tracks 1.544/1.534 m, curb 1300 kg: Ford spec (Mk3); rest assumed"),
-}
+
+def presets(dist=DIST) -> dict:
+    """dist/vehicles.json: {"quarter_cars": {id: {...}}, "cars": {id: {...}}}."""
+    path = dist / "vehicles.json"
+    if not path.is_file():
+        raise FileNotFoundError(f"{path} not found: build the FMUs first (cargo run --release -p build-fmu)")
+    return json.loads(path.read_text())
+
+
+#: Full-car data by id: total mass [kg] incl. driver, front share of sprung
+#: mass, wheelbase [m], tracks [m], unsprung mass per wheel F/R [kg], pitch
+#: and roll inertia [kg·m²], ride frequency F/R [Hz], tyre stiffness [N/m].
+CARS = presets()["cars"]
 
 
 def quarter_car(preset: str = "002", passive_damping: float = 0.0) -> Vehicle:
-    """2-DOF quarter car. '002': paper 002 Table 1; 'twizy', 'focus': the
-    front corner of the full-car presets (assumed, see module doc)."""
-    if preset == "002":
-        m_s, m_u, k_s, k_t, c_t = 300.0, 40.0, 15_000.0, 150_000.0, 150.0
-        source = "paper 002 Table 1 (B2 = 1000 N.s/m replaced by the absorber)"
-    elif preset in CARS:
-        car = CARS[preset]
-        m_s, m_u = _corner_sprung(car)[0], car["m_u"][0]
-        k_s, k_t, c_t = (2 * np.pi * car["f_ride"][0]) ** 2 * m_s, car["k_t"], car["c_t"]
-        source = f"{car['label']} front corner: {car['source']}"
-    else:
-        raise ValueError(f"unknown quarter-car preset {preset!r} (002, twizy, focus)")
+    """2-DOF quarter car: '002' (paper 002 Table 1), 'twizy', 'focus' (the
+    front corner of the full-car presets)."""
+    cars = presets()["quarter_cars"]
+    if preset not in cars:
+        raise ValueError(f"unknown quarter-car preset {preset!r} ({', '.join(cars)})")
+    p = cars[preset]
+    m_s, m_u, k_s, k_t, c_t = (p[k] for k in ("m_s", "m_u", "k_s", "k_t", "c_t"))
+    source = "; ".join(x for x in (p["label"], p["source"], p["assumed"]) if x)
     corner = Corner(c=np.array([1.0, -1.0]), w=np.array([0.0, 1.0]), k_s=k_s, k_t=k_t, c_t=c_t,
                     c_p=passive_damping, static_load=(m_s + m_u) * G)
     info = dict(m_s=m_s, m_u=m_u, k_s=k_s, k_t=k_t, c_t=c_t, c_p=passive_damping)

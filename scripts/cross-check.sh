@@ -7,10 +7,10 @@
 #       builds the host with gcc, writes <id>_in.csv and <id>_ref.opt, and
 #       <id>_ref.csv from the linux64 binary of every dist/*.fmu.
 #   bash scripts/cross-check.sh check PLATFORM [LIB]
-#       PLATFORM linux64 (gcc, dist/<id>.fmu binaries/linux64/<id>.so),
-#       win64 (mingw, under Wine; dist/<id>.fmu binaries/win64/<id>.dll) or
-#       aarch64-linux (aarch64-linux-gnu-gcc, under qemu-aarch64-static;
-#       dist/aarch64-linux/<id>.fmu binaries/linux64/<id>.so). Runs every
+#       PLATFORM is a name of build-fmu's platform table (`cargo run -q
+#       --release -p build-fmu -- --platforms`: linux64, win64 under Wine,
+#       aarch64-linux under qemu), which gives its C compiler, archive
+#       folder and binary, and how to run it. Runs every
 #       model of cross-check/ on that binary and compares with <id>_ref.csv.
 #       LIB: use this bare library (ehsa.dll / libehsa.so) for every model
 #       instead of the FMUs' binaries (model descriptions from dist/<id>.fmu).
@@ -65,27 +65,19 @@ case "$mode" in
 esac
 [ -z "$lib_override" ] || [ -f "$lib_override" ] || { echo "no such library: $lib_override" >&2; exit 1; }
 
-run=()
-case "$platform" in
-  linux64) cc=gcc exe=crosscheck dist=dist ext=so dir=linux64 ;;
-  aarch64-linux) cc=aarch64-linux-gnu-gcc exe=crosscheck dist=dist/aarch64-linux ext=so dir=linux64
-           run=(qemu-aarch64-static -L /usr/aarch64-linux-gnu) ;;
-  win64) cc=x86_64-w64-mingw32-gcc exe=crosscheck.exe dist=dist ext=dll dir=win64
-         source scripts/wine-env.sh; wine_env; run=("${WINE[@]}") ;;
-  *) echo "unknown platform '$platform' (linux64, win64, aarch64-linux)" >&2; exit 2 ;;
-esac
+source scripts/cross-env.sh
+platform_info "$platform"
+cc=$P_CC exe=crosscheck$P_EXE dist=dist/$P_ARCHIVE ext=${P_LIB#.} dir=$P_FMI2 run=("${P_RUN[@]}")
 command -v "$cc" >/dev/null || { echo "$cc not found" >&2; exit 1; }
-[ ${#run[@]} -eq 0 ] || command -v "${run[0]}" >/dev/null || { echo "${run[0]} not found" >&2; exit 1; }
 
 # The host, built once per platform (rebuilt when a source is newer).
 cache="target/cross-check/$platform"
 mkdir -p "$cache/out"
 host="$cache/$exe"
 if [ ! -x "$host" ] || [ tests/c/crosscheck.c -nt "$host" ] || [ tests/c/fmu_lib.h -nt "$host" ]; then
-  case "$platform" in
-    win64) "$cc" -std=c11 -O1 -Wall -Wextra -Werror -o "$host" tests/c/crosscheck.c ;;
-    *) "$cc" -std=c11 -D_GNU_SOURCE -O1 -Wall -Wextra -Werror -o "$host" tests/c/crosscheck.c -ldl -lm ;;
-  esac
+  libs=()
+  [ "$P_EXE" = .exe ] || libs=(-ldl -lm)
+  "$cc" -std=c11 -D_GNU_SOURCE -O1 -Wall -Wextra -Werror -o "$host" tests/c/crosscheck.c "${libs[@]}"
 fi
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
@@ -116,7 +108,7 @@ unpack() {
 
 simulate() {  # ID IN OPT OUT
   local l="$lib"
-  [ "$platform" != win64 ] || l="$(to_winpath "$lib")"
+  [ "$P_EXE" != .exe ] || l="$(to_winpath "$lib")"
   "${run[@]}" "$host" "$l" "$guid" "$2" "$3" "$4" "${vars[@]}" || { why="the host failed (its message above)"; return 1; }
 }
 

@@ -1,38 +1,32 @@
-# Sourced by the cross-platform test scripts: how to run cargo for another
-# target, and how to run its programs here (wine for win64, qemu for
-# aarch64 Linux). Needs scripts/cross-toolchains.sh to have run.
+# Sourced by the cross-platform test scripts. The platforms are build-fmu's
+# table (build-fmu/src/platform.rs), read here, never repeated:
+#   platform_info NAME   sets P_TRIPLE, P_ARCHIVE (folder of its FMI 2.0
+#                        archives under dist/), P_FMI2 (its binaries/ folder
+#                        there), P_FMI3 (its FMI 3.0 platform tuple), P_LIB
+#                        (library suffix), P_EXE (executable suffix), P_CC
+#                        (its C compiler) and the array P_RUN (the command
+#                        that runs its programs here; empty: natively)
+#   cargo_for NAME ARGS  cargo for NAME's target, with its toolchain, linker
+#                        and runner (`build-fmu --cargo`)
+# Needs scripts/cross-toolchains.sh to have run for the cross platforms.
 
-WIN64=x86_64-pc-windows-gnu
-AARCH64=aarch64-unknown-linux-gnu
-QEMU_AARCH64=(qemu-aarch64-static -L /usr/aarch64-linux-gnu)
-CLANG_INCLUDE=$(ls -d /usr/lib/llvm-*/lib/clang/*/include 2>/dev/null | sort -V | tail -n 1)
+build_fmu() { cargo run -q --release -p build-fmu -- "$@"; }
 
-# cargo_for TRIPLE ARGS...: cargo for TRIPLE, by rustup's target where it has
-# one, else by Debian's rustc building std from source (as build-fmu does).
-cargo_for() {
-  local triple=$1; shift
-  local upper=${triple^^}; upper=${upper//-/_}
-  local linker
-  case $triple in
-    "$WIN64") linker=x86_64-w64-mingw32-gcc ;;
-    "$AARCH64") linker=aarch64-linux-gnu-gcc ;;
+platform_info() {
+  local line name runner
+  line=$(build_fmu --platforms | awk -F'\t' -v n="$1" '$1 == n')
+  [ -n "$line" ] || { echo "unknown platform '$1' (build-fmu --platforms lists them)" >&2; return 2; }
+  IFS=$'\t' read -r name P_TRIPLE P_ARCHIVE P_FMI2 P_FMI3 P_LIB P_EXE P_CC runner <<<"$line"
+  [ "$P_EXE" != - ] || P_EXE=""
+  case $runner in
+    unavailable:*) echo "$name: $runner" >&2; return 1 ;;
+    -) P_RUN=() ;;
+    *) read -ra P_RUN <<<"$runner" ;;
   esac
-  local env=("CARGO_TARGET_${upper}_LINKER=$linker")
-  # fmi-sys runs bindgen for the target: clang needs its own headers, and
-  # the aarch64 libc's.
-  case $triple in
-    "$WIN64") env+=("BINDGEN_EXTRA_CLANG_ARGS_${triple//-/_}=-I$CLANG_INCLUDE"
-                    "CARGO_TARGET_${upper}_RUNNER=${WINE[*]}") ;;
-    "$AARCH64") env+=("BINDGEN_EXTRA_CLANG_ARGS_${triple//-/_}=--sysroot=/usr/aarch64-linux-gnu -I$CLANG_INCLUDE"
-                      "CARGO_TARGET_${upper}_RUNNER=${QEMU_AARCH64[*]}") ;;
-  esac
-  if rustup target list --installed 2>/dev/null | grep -x "$triple" >/dev/null; then
-    env "${env[@]}" cargo "$1" --target "$triple" "${@:2}"
-  else
-    env -u RUSTUP_TOOLCHAIN "${env[@]}" PATH="/usr/bin:$PATH" RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1 \
-      /usr/bin/cargo "$1" --target "$triple" -Zbuild-std=std,panic_unwind "${@:2}"
-  fi
+  if [ "$name" = win64 ]; then wine_env "${P_RUN[0]}"; P_RUN=("${WINE[@]}"); fi
 }
+
+cargo_for() { build_fmu --cargo "$@"; }
 
 # wine_env (scripts/wine-env.sh): the private wine prefix with the
 # test-only ProcessPrng stand-in.

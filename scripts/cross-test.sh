@@ -30,19 +30,15 @@ TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import js
 TESTS=(--test fmu_state --test guard --test concurrency --test fuzz --test partial_step --test rust_importer)
 
 run_platform() {
-  local name=$1 triple dist cc folder tuple ext run=()
-  case $name in
-    win64) triple=$WIN64 dist=dist cc=x86_64-w64-mingw32-gcc folder=win64 tuple=x86_64-windows ext=dll; wine_env; run=("${WINE[@]}") ;;
-    aarch64-linux) triple=$AARCH64 dist=dist/aarch64-linux cc=aarch64-linux-gnu-gcc folder=linux64 tuple=aarch64-linux ext=so
-                   run=("${QEMU_AARCH64[@]}") ;;
-    *) echo "unknown platform $name" >&2; return 2 ;;
-  esac
+  local name=$1
+  platform_info "$name"
+  local dist="dist/$P_ARCHIVE" run=("${P_RUN[@]}")
   local runs="$TARGET_DIR/tmp/importer-runs-$name"
-  echo "== $name: Rust integration tests ($triple, under ${run[0]##*/})"
+  echo "== $name: Rust integration tests ($P_TRIPLE, under ${run[0]##*/})"
   rm -rf "$runs"
   EHSA_DIST="$PWD/$dist" EHSA_DIST_FMI3="$PWD/dist/fmi3" EHSA_IMPORTER_RUNS="$runs" \
     CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 \
-    cargo_for "$triple" test --release -q -p ehsa "${TESTS[@]}"
+    cargo_for "$name" test --release -q -p ehsa "${TESTS[@]}"
 
   echo "== $name: fmi-crate importer runs against linux64's"
   local model
@@ -54,23 +50,24 @@ run_platform() {
     echo "   $model: bit-identical"
   done
 
-  echo "== $name: C hosts tests/c/cycle.c and cycle3.c ($cc) over every FMU's $folder and $tuple binaries"
-  local work exe=$([ "$name" != win64 ] || echo .exe) fmu id guid lib token
-  local host="$TARGET_DIR/cross-check/$name/cycle$exe" host3="$TARGET_DIR/cross-check/$name/cycle3$exe"
+  echo "== $name: C hosts tests/c/cycle.c and cycle3.c ($P_CC) over every FMU's $P_FMI2 and $P_FMI3 binaries"
+  local work fmu id guid lib token libs=()
+  local host="$TARGET_DIR/cross-check/$name/cycle$P_EXE" host3="$TARGET_DIR/cross-check/$name/cycle3$P_EXE"
   work=$(mktemp -d)
   mkdir -p "$(dirname "$host")"
-  "$cc" -std=c11 -D_GNU_SOURCE -O1 -Wall -Wextra -Werror -o "$host" tests/c/cycle.c $([ "$name" = win64 ] || echo -ldl -lm)
-  "$cc" -std=c11 -D_GNU_SOURCE -O1 -Wall -Wextra -Werror -o "$host3" tests/c/cycle3.c $([ "$name" = win64 ] || echo -ldl -lm)
+  [ "$P_EXE" = .exe ] || libs=(-ldl -lm)
+  "$P_CC" -std=c11 -D_GNU_SOURCE -O1 -Wall -Wextra -Werror -o "$host" tests/c/cycle.c "${libs[@]}"
+  "$P_CC" -std=c11 -D_GNU_SOURCE -O1 -Wall -Wextra -Werror -o "$host3" tests/c/cycle3.c "${libs[@]}"
   for fmu in "$dist"/*.fmu; do
     id=$(basename "$fmu" .fmu)
     unzip -q -o "$fmu" -d "$work/$id"
     guid=$(sed -n 's/.* guid="\([^"]*\)".*/\1/p' "$work/$id/modelDescription.xml" | head -1)
-    lib="$work/$id/binaries/$folder/$id.$ext"
+    lib="$work/$id/binaries/$P_FMI2/$id$P_LIB"
     [ "$name" != win64 ] || lib=$(to_winpath "$lib")
     "${run[@]}" "$host" "$lib" "$guid" 400 $(fmu_roles "$work/$id/modelDescription.xml") </dev/null
     unzip -q -o "dist/fmi3/$id.fmu" -d "$work/fmi3-$id"
     token=$(sed -n 's/.* instantiationToken="\([^"]*\)".*/\1/p' "$work/fmi3-$id/modelDescription.xml" | head -1)
-    lib="$work/fmi3-$id/binaries/$tuple/$id.$ext"
+    lib="$work/fmi3-$id/binaries/$P_FMI3/$id$P_LIB"
     [ "$name" != win64 ] || lib=$(to_winpath "$lib")
     "${run[@]}" "$host3" "$lib" "$token" 400 $(fmu_roles "$work/fmi3-$id/modelDescription.xml") </dev/null
     echo "   $id: full FMI 2.0 and FMI 3.0 cycles OK"

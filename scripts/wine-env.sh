@@ -1,7 +1,8 @@
 # Sourced by test scripts that run win64 binaries under Wine (not run on
 # its own):
-#   source scripts/wine-env.sh; wine_env; "${WINE[@]}" prog.exe ARGS...
-# wine_env sets up a private Wine prefix once (EHSA_WINEPREFIX, default
+#   source scripts/wine-env.sh; wine_env [WINE64]; "${WINE[@]}" prog.exe ARGS...
+# WINE64 is the wine loader (default: the win64 runner of build-fmu's
+# platform table). wine_env sets up a private Wine prefix once (EHSA_WINEPREFIX, default
 # target/wineprefix of this checkout) and exports WINEPREFIX, WINEDEBUG and
 # WINEDLLOVERRIDES; WINE is the command to run a program with. It installs
 # the test-only bcryptprimitives.dll stand-in (tests/c/process_prng.c: Rust
@@ -12,8 +13,12 @@
 wine_env() {
   local repo
   repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-  WINE=("${EHSA_WINE:-/usr/lib/wine/wine64}")
-  [ -x "${WINE[0]}" ] || { echo "wine-env: ${WINE[0]} not found (apt-get install wine64)" >&2; return 1; }
+  local loader="${1:-}"
+  if [ -z "$loader" ]; then
+    loader=$(cargo run -q --release -p build-fmu -- --platforms | awk -F'\t' '$1 == "win64" { print $9 }')
+  fi
+  WINE=("${EHSA_WINE:-$loader}")
+  [ -x "${WINE[0]}" ] || { echo "wine-env: no wine64 loader (${WINE[0]}; apt-get install wine64)" >&2; return 1; }
   command -v x86_64-w64-mingw32-gcc >/dev/null || { echo "wine-env: x86_64-w64-mingw32-gcc not found" >&2; return 1; }
   export WINEPREFIX="${EHSA_WINEPREFIX:-$repo/target/wineprefix}"
   export WINEDEBUG=-all

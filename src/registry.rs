@@ -28,6 +28,8 @@ pub struct ModelEntry {
     pub capabilities: model_description::Capabilities,
     /// HTML paragraph of the documentation on its interface.
     pub interface: &'static str,
+    /// Published designs: parameter sets of the model for a car.
+    pub designs: &'static [crate::model::Design],
 }
 
 /// Writes the [`Model`] enum, its dispatch by `match`, and the entries,
@@ -108,6 +110,7 @@ macro_rules! entry {
             create,
             capabilities: CAPABILITIES,
             interface: ABSORBER_INTERFACE,
+            designs: crate::$dir::$module::$ty::DESIGNS,
         }
     }};
 }
@@ -128,6 +131,7 @@ macro_rules! system_entry {
             create,
             capabilities: SYSTEM_CAPABILITIES,
             interface: SYSTEM_INTERFACE,
+            designs: &[],
         }
     }};
 }
@@ -230,7 +234,6 @@ fn not_an_absorber() -> StepFailure {
     StepFailure { done: 0.0, reason: "not available for this model (see its capabilities)".into() }
 }
 
-
 /// What the FMI layer implements, for the model description.
 pub const CAPABILITIES: Capabilities = Capabilities {
     can_get_and_set_fmu_state: true,
@@ -257,13 +260,14 @@ fmi2GetDirectionalDerivative gives the sensitivity of the outputs after the next
 (canInterpolateInputs = false) and no output derivatives are provided. The FMU state can be saved, restored and serialized (versioned, \
 checksummed, pointer-free). Errors, warnings and events are reported through the FMI logger.</p>\n";
 
-/// Log categories the FMU uses (standard names of FMI 2.0 §2.2.4).
+/// Log categories the FMU uses (the standard names of FMI 2.0 §2.2.4,
+/// which FMI 3.0 keeps); the descriptions serve both standards.
 pub const LOG_CATEGORIES: &[LogCategory] = &[
     ("logEvents", "Physical events: limits exceeded, end stops, clamps"),
-    ("logStatusWarning", "Calls that returned fmi2Warning"),
-    ("logStatusDiscard", "Steps that could be done only partly (fmi2Discard)"),
-    ("logStatusError", "Calls that returned fmi2Error"),
-    ("logStatusFatal", "Calls that returned fmi2Fatal"),
+    ("logStatusWarning", "Calls that returned the status Warning"),
+    ("logStatusDiscard", "Steps that could be done only partly (status Discard)"),
+    ("logStatusError", "Calls that returned the status Error"),
+    ("logStatusFatal", "Calls that returned the status Fatal"),
     ("logAll", "All of the above"),
 ];
 
@@ -291,7 +295,8 @@ impl ModelEntry {
 
 /// The GUID of a model `identifier` with these variables and capabilities.
 pub fn guid(identifier: &str, variables: &[Variable], capabilities: Capabilities) -> String {
-    let text = format!("{}|{}|{:?}|{:?}", identifier, env!("CARGO_PKG_VERSION"), capabilities, variables);
+    let first_vr = model_description::value_reference(0);
+    let text = format!("{}|{}|{:?}|value references from {first_vr}|{:?}", identifier, env!("CARGO_PKG_VERSION"), capabilities, variables);
     let (a, b) = (fnv1a(text.as_bytes(), 0xcbf2_9ce4_8422_2325), fnv1a(text.as_bytes(), 0x8422_2325_cbf2_9ce4));
     format!("{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}", a >> 32, (a >> 16) & 0xffff, a & 0xffff, b >> 48, b & 0xffff_ffff_ffff)
 }
@@ -316,7 +321,7 @@ pub fn by_identifier(identifier: &str) -> Option<&'static ModelEntry> {
 
 #[cfg(test)]
 mod tests {
-    use model_description::{Causality, Kind};
+    use model_description::{value_reference, Causality, Kind};
 
     use super::MODELS;
 
@@ -333,31 +338,35 @@ mod tests {
             let mut written = 0;
             // The independent variable (time) is the FMI layer's clock, not the model's.
             let of_model = |v: &&model_description::Variable| v.causality != Causality::Independent;
-            for (vr, v) in variables.iter().enumerate().filter(|(_, v)| of_model(v)) {
+            let rows = || variables.iter().enumerate().filter(|(_, v)| of_model(v)).map(|(i, v)| (value_reference(i), v));
+            for (vr, v) in rows() {
+                let vr_ = vr as usize;
                 match v.kind {
-                    Kind::Real { .. } => assert!(model.set_real(vr as u32, value(vr)), "{}: {}", entry.identifier, v.name),
-                    Kind::Boolean { .. } => assert!(model.set_boolean(vr as u32, vr % 2 == 1), "{}: {}", entry.identifier, v.name),
+                    Kind::Real { .. } => assert!(model.set_real(vr, value(vr_)), "{}: {}", entry.identifier, v.name),
+                    Kind::Boolean { .. } => assert!(model.set_boolean(vr, vr % 2 == 1), "{}: {}", entry.identifier, v.name),
                     _ => continue,
                 }
                 written += 1;
             }
-            for (vr, v) in variables.iter().enumerate().filter(|(_, v)| of_model(v)) {
+            for (vr, v) in rows() {
                 let at = format!("{}: {} (vr {vr})", entry.identifier, v.name);
                 match v.kind {
                     // The breakaway speeds are stored as the Stribeck speed √2·v: one rounding.
                     Kind::Real { .. } => {
-                        let x = model.get_real(vr as u32).unwrap_or_else(|| panic!("{at}: not readable"));
-                        assert!((x - value(vr)).abs() <= 1e-15 * value(vr), "{at}: reads {x}");
+                        let x = model.get_real(vr).unwrap_or_else(|| panic!("{at}: not readable"));
+                        assert!((x - value(vr as usize)).abs() <= 1e-15 * value(vr as usize), "{at}: reads {x}");
                     }
-                    Kind::Boolean { .. } => assert_eq!(model.get_boolean(vr as u32), Some(vr % 2 == 1), "{at}"),
-                    _ => assert!(model.get_real(vr as u32).is_none() && !model.set_real(vr as u32, 0.0), "{at}: not a Real"),
+                    Kind::Boolean { .. } => assert_eq!(model.get_boolean(vr), Some(vr % 2 == 1), "{at}"),
+                    _ => assert!(model.get_real(vr).is_none() && !model.set_real(vr, 0.0), "{at}: not a Real"),
                 }
             }
             assert_eq!(written, variables.len() - 3, "{}: all but steps, model_identifier and time", entry.identifier);
-            let time = variables.iter().position(|v| !of_model(&v)).expect("declared") as u32;
+            let time = value_reference(variables.iter().position(|v| !of_model(&v)).expect("declared"));
             assert!(model.get_real(time).is_none() && !model.set_real(time, 0.0), "{}: time is not the model's", entry.identifier);
-            let n = variables.len() as u32;
-            assert!(model.get_real(n).is_none() && !model.set_real(n, 0.0) && model.get_boolean(n).is_none());
+            let past = value_reference(variables.len());
+            for vr in [0, past] {
+                assert!(model.get_real(vr).is_none() && !model.set_real(vr, 0.0) && model.get_boolean(vr).is_none(), "vr {vr}");
+            }
         }
     }
 }

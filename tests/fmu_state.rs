@@ -21,7 +21,7 @@ fn outputs(entry: &ModelEntry) -> Vec<u32> {
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == model_description::Causality::Output && matches!(v.kind, model_description::Kind::Real { .. }))
-        .map(|(i, _)| i as u32)
+        .map(|(i, _)| model_description::value_reference(i))
         .collect()
 }
 

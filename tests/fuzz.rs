@@ -46,7 +46,7 @@ use ehsa::fmi::instance::Instance;
 use ehsa::fmi::state::State;
 use ehsa::fmi::types::*;
 use ehsa::registry::{self, ModelEntry};
-use model_description::{Causality, Initial, Kind, Variability, Variable};
+use model_description::{index_of, value_reference, Causality, Initial, Kind, Variability, Variable};
 
 const OK: u32 = Status::Ok as u32;
 const WARNING: u32 = Status::Warning as u32;
@@ -302,7 +302,7 @@ struct Vars {
 impl Vars {
     fn of(entry: &ModelEntry) -> Vars {
         let all = (entry.variables)();
-        let pick = |f: &dyn Fn(&Variable) -> bool| (0..all.len() as u32).filter(|&i| f(&all[i as usize])).collect::<Vec<u32>>();
+        let pick = |f: &dyn Fn(&Variable) -> bool| (0..all.len()).filter(|&i| f(&all[i])).map(value_reference).collect::<Vec<u32>>();
         Vars {
             reals: pick(&is_real),
             integers: pick(&|v| matches!(v.kind, Kind::Integer { .. })),
@@ -315,7 +315,7 @@ impl Vars {
     }
 
     fn get(&self, vr: u32) -> Option<&Variable> {
-        self.all.get(vr as usize)
+        self.all.get(index_of(vr)?)
     }
 }
 
@@ -549,12 +549,13 @@ impl Fuzz {
 
     /// Value references for a wild call: mostly known ones, some unknown.
     fn wild_vrs(&mut self, model: usize) -> Vec<u32> {
-        let n = self.vars[model].all.len() as u32;
+        let n = self.vars[model].all.len();
         (0..self.rng.below(5))
             .map(|_| match self.rng.below(10) {
                 0 => u32::MAX,
-                1 => n + self.rng.below(3) as u32,
-                _ => self.rng.below(n as usize) as u32,
+                1 => value_reference(n + self.rng.below(3)),
+                2 => 0,
+                _ => value_reference(self.rng.below(n)),
             })
             .collect()
     }
@@ -883,11 +884,20 @@ impl Fuzz {
                     let vals = vrs.iter().map(|_| self.rng.real()).collect();
                     (vrs, vals)
                 } else {
-                    let pool: Vec<u32> = vars.reals.iter().copied().filter(|&vr| settable(&vars.all[vr as usize], running)).collect();
-                    let inputs: Vec<u32> = pool.iter().copied().filter(|&vr| vars.all[vr as usize].causality == Causality::Input).collect();
+                    let pool: Vec<u32> = vars
+                        .reals
+                        .iter()
+                        .copied()
+                        .filter(|&vr| settable(&*vars.get(vr).expect("a known value reference"), running))
+                        .collect();
+                    let inputs: Vec<u32> = pool
+                        .iter()
+                        .copied()
+                        .filter(|&vr| vars.get(vr).expect("a known value reference").causality == Causality::Input)
+                        .collect();
                     // Mostly inputs; a parameter now and then.
                     let vrs = if self.rng.chance(0.95) { self.some_of(&inputs) } else { self.some_of(&pool) };
-                    let metas: Vec<Variable> = vrs.iter().map(|&vr| self.vars[model].all[vr as usize]).collect();
+                    let metas: Vec<Variable> = vrs.iter().map(|&vr| *self.vars[model].get(vr).expect("a known value reference")).collect();
                     let vals = metas.iter().map(|v| self.legal_value(v, m.time)).collect();
                     (vrs, vals)
                 };
@@ -910,7 +920,11 @@ impl Fuzz {
                 let touched: Vec<(Variable, f64)> = if pv.is_null() || px.is_null() {
                     Vec::new()
                 } else {
-                    vrs.iter().zip(&vals).take_while(|(&vr, &x)| valid(vr, x)).map(|(&vr, &x)| (vars.all[vr as usize], x)).collect()
+                    vrs.iter()
+                        .zip(&vals)
+                        .take_while(|(&vr, &x)| valid(vr, x))
+                        .map(|(&vr, &x)| (*vars.get(vr).expect("a known value reference"), x))
+                        .collect()
                 };
                 // SAFETY: c is slot i's live instance; pv and px are vrs and vals, both
                 // of vrs.len() elements, or in a wild call NULL on purpose, which the
@@ -996,7 +1010,12 @@ impl Fuzz {
                 let vrs = if self.wild {
                     self.wild_vrs(model)
                 } else {
-                    let pool: Vec<u32> = vars.booleans.iter().copied().filter(|&vr| settable(&vars.all[vr as usize], running)).collect();
+                    let pool: Vec<u32> = vars
+                        .booleans
+                        .iter()
+                        .copied()
+                        .filter(|&vr| settable(&*vars.get(vr).expect("a known value reference"), running))
+                        .collect();
                     self.some_of(&pool)
                 };
                 let vals: Vec<i32> = vrs.iter().map(|_| self.rng.below(2) as i32).collect();

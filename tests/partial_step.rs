@@ -23,7 +23,7 @@ fn started() -> fmi2Component {
 #[test]
 fn a_partial_step_is_discarded_and_reported_with_its_last_successful_time() {
     let c = started();
-    let (v, f) = (0u32, 3u32);
+    let (v, f) = (common::vr(half_way(), "v"), common::vr(half_way(), "F"));
     // SAFETY: c is a live instance from started_test_model, freed once, at
     // the end; every pointer is to a local or a constant (one element each,
     // matching nvr = 1) that outlives its call; before is NULL for
@@ -69,12 +69,12 @@ fn after_a_discard_only_the_allowed_calls_are_accepted() {
     // once, at the end; the value pointers are to constants, one element
     // each, matching nvr = 1.
     unsafe {
-        assert_eq!(fmi2SetReal(c, &0u32, 1, &2.0), 0);
+        assert_eq!(fmi2SetReal(c, &common::vr(half_way(), "v"), 1, &2.0), 0);
         assert_eq!(fmi2DoStep(c, 1.0, 0.1, 0), 2);
         assert_eq!(fmi2DoStep(c, 1.0, 0.1, 0), 3, "no further step in step failed");
         fmi2Reset(c);
         let c2 = started();
-        assert_eq!(fmi2SetReal(c2, &0u32, 1, &2.0), 0);
+        assert_eq!(fmi2SetReal(c2, &common::vr(half_way(), "v"), 1, &2.0), 0);
         assert_eq!(fmi2DoStep(c2, 1.0, 0.1, 0), 2);
         assert_eq!(fmi2Terminate(c2), 0, "terminate is allowed in step failed");
         fmi2FreeInstance(c2);
@@ -108,7 +108,7 @@ fn types_platform_and_version_are_the_standard_strings() {
 fn derivatives_of_a_model_that_was_never_initialised_are_refused() {
     let inst = Instance::new(half_way(), Logger::new(Sink::Fmi2(None), std::ptr::null_mut(), "t", true));
     let c = Box::into_raw(Box::new(inst)) as fmi2Component;
-    let (f, v) = (3u32, 0u32);
+    let (f, v) = (common::vr(half_way(), "F"), common::vr(half_way(), "v"));
     let mut out = 0.0;
     // SAFETY: c is a boxed Instance, as fmi2Instantiate would return it,
     // freed once, at the end; f, v, out and the constants are one element
@@ -140,7 +140,7 @@ fn started3() -> ehsa::fmi::types3::fmi3Instance {
 fn fmi3_a_partial_step_is_discarded_asks_to_terminate_and_gives_its_last_successful_time() {
     use ehsa::fmi::exports3::*;
     let c = started3();
-    let (v, f) = (0u32, 3u32);
+    let (v, f) = (common::vr(half_way(), "v"), common::vr(half_way(), "F"));
     let (mut event, mut terminate, mut early, mut last) = (true, true, true, 0.0);
     // SAFETY: c is a live instance from started3, freed once, at the end;
     // every pointer is to a local or a constant (one element each, matching

@@ -21,7 +21,7 @@ fn a_fixed_boolean_parameter_is_refused_after_initialisation() {
                 continue;
             }
             let h = Host::started(entry, "bool");
-            let (vr, on) = (vr as u32, fmi2True);
+            let (vr, on) = (model_description::value_reference(vr), fmi2True);
             // SAFETY: h.c is the Host's live instance; vr and on are one
             // local each, matching nvr = 1.
             assert_eq!(unsafe { fmi2SetBoolean(h.c, &vr, 1, &on) }, 3, "{} {}", entry.identifier, var.name);
@@ -42,7 +42,7 @@ fn nan_above() -> &'static ModelEntry {
 #[test]
 fn a_step_that_produces_a_non_finite_value_is_not_ok_and_never_reaches_the_host() {
     let c = common::started_test_model(nan_above(), 0.0);
-    let (v, f) = (0u32, 3u32);
+    let (v, f) = (common::vr(nan_above(), "v"), common::vr(nan_above(), "F"));
     // SAFETY: c is a live instance from started_test_model, freed once, at
     // the end; every pointer is to a local or a constant (one element each,
     // matching nvr = 1) that outlives its call.

@@ -45,7 +45,11 @@ fn imported_run(entry: &ModelEntry) -> Vec<(f64, f64)> {
     assert_eq!(md.guid, entry.guid(), "dist/ holds an FMU of another build");
     let io = Io::of(entry);
     // By name, as the fmi crate reads them.
-    let vref = |vr: u32| md.model_variable_by_name((entry.variables)()[vr as usize].name).expect("declared").value_reference;
+    let vref = |vr: u32| {
+        md.model_variable_by_name((entry.variables)()[model_description::index_of(vr).expect("a value reference")].name)
+            .expect("declared")
+            .value_reference
+    };
     let (v, f, p) = (vref(io.drive), vref(io.outputs[0]), vref(io.outputs[1]));
     let mut inst = import.instantiate_cs("rust", false, true).expect("instantiate");
     inst.setup_experiment(None, 0.0, None).expect("setup");
@@ -161,7 +165,7 @@ fn imported_run3(entry: &ModelEntry) -> Vec<(f64, f64)> {
     assert_eq!(md.instantiation_token, entry.guid(), "dist/fmi3 holds an FMU of another build");
     let io = Io::of(entry);
     for vr in [io.drive, io.outputs[0], io.outputs[1]] {
-        let name = (entry.variables)()[vr as usize].name;
+        let name = (entry.variables)()[model_description::index_of(vr).expect("a value reference")].name;
         let declared = md.model_variables.find_by_name(name).expect("declared").value_reference();
         assert_eq!(declared, vr, "{name}: the FMI 3.0 value reference is the FMI 2.0 one");
     }

@@ -166,7 +166,7 @@ fn walk(entry: &'static ModelEntry) -> usize {
                 v: io.drive,
                 steps: vr(entry, "steps"),
                 identifier: vr(entry, "model_identifier"),
-                boolean: boolean.map(|i| i as u32),
+                boolean: boolean.map(model_description::value_reference),
                 saved,
                 bytes,
             };

@@ -4,7 +4,7 @@
 
 use ehsa::registry::{self, guid, CAPABILITIES, MODELS};
 use fmi_schema::fmi2::{Fmi2ModelDescription, ScalarVariableElement};
-use model_description::{unit, Causality, FmiVersion, Kind, Variable};
+use model_description::{unit, value_reference, Causality, FmiVersion, Kind, Variable};
 
 #[test]
 fn every_table_is_well_formed() {
@@ -77,7 +77,7 @@ fn model_description_reads_back_in_value_reference_order() {
         assert_eq!(vars.last().map(|v| v.causality), Some(Causality::Independent), "{}", entry.identifier);
         assert_eq!(parsed.len(), vars.len() - 1);
         for (i, (p, v)) in parsed.iter().zip(&vars).enumerate() {
-            assert_eq!((p.name.as_str(), p.value_reference), (v.name, i as u32));
+            assert_eq!((p.name.as_str(), p.value_reference), (v.name, value_reference(i)));
             let is_real = matches!(p.elem, ScalarVariableElement::Real(_));
             assert_eq!(is_real, matches!(v.kind, Kind::Real { .. }), "{}", v.name);
         }
@@ -101,7 +101,7 @@ fn fmi3_model_description_keeps_the_value_references() {
         assert!(xml.contains(&format!(r#"fmiVersion="3.0" modelName="{}" instantiationToken="{guid}""#, entry.identifier)));
         let adjoint = format!(r#"providesAdjointDerivatives="{}""#, entry.capabilities.provides_adjoint_derivatives);
         assert!(xml.contains(&adjoint), "{}", entry.identifier);
-        for (vr, v) in vars.iter().enumerate() {
+        for (vr, v) in vars.iter().enumerate().map(|(i, v)| (value_reference(i), v)) {
             let tag = match v.kind {
                 Kind::Real { .. } => "Float64",
                 Kind::Integer { .. } => "Int32",
@@ -115,7 +115,7 @@ fn fmi3_model_description_keeps_the_value_references() {
             .iter()
             .enumerate()
             .filter(|(_, v)| v.causality == Causality::Output)
-            .map(|(vr, _)| format!(r#"<Output valueReference="{vr}" "#))
+            .map(|(i, _)| format!(r#"<Output valueReference="{}" "#, value_reference(i)))
             .collect();
         let written: Vec<&str> = xml.lines().map(str::trim_start).filter(|l| l.starts_with("<Output ")).collect();
         assert_eq!(written.len(), outputs.len(), "{}", entry.identifier);
@@ -128,12 +128,12 @@ fn fmi3_model_description_keeps_the_value_references() {
 /// fails, the change must be deliberate, and then these literals are
 /// updated with it (an FMU of the old GUID no longer loads this binary).
 const PINNED_GUIDS: [(&str, &str); 6] = [
-    ("RackPinionEHSA", "{73a9abdc-c8ac-ad18-77df-08c2988f6c23}"),
-    ("HydraulicEHSA", "{e3504c9a-4653-d027-ae9c-7d0a10ff28c4}"),
-    ("PneumaticEHSA", "{579acb29-89a5-5a10-e8a2-69c4fb497977}"),
-    ("BallScrewEHSA", "{68aec5e2-147e-e068-e27f-e77805a10321}"),
-    ("CableEHSA", "{354f5c4d-2b16-fcca-0e64-d1d3dbd92987}"),
-    ("QuarterCar", "{b6db8174-94f7-004e-f7db-2a5396d5d2b1}"),
+    ("RackPinionEHSA", "{4824f603-f25f-f1e0-c6ae-27b07e9ef043}"),
+    ("HydraulicEHSA", "{89356ca1-1254-3437-ba10-757fa769ca7c}"),
+    ("PneumaticEHSA", "{e2a457a5-2986-ebc8-42be-aed293299dd7}"),
+    ("BallScrewEHSA", "{0246b506-9994-1f48-1d91-71c86fff47c1}"),
+    ("CableEHSA", "{8881d0ab-8849-ab7a-292d-22ecf5aab15f}"),
+    ("QuarterCar", "{ffbe99aa-0f39-446e-6757-3d8c9aa7a3a9}"),
 ];
 
 #[test]

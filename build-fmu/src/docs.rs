@@ -2,7 +2,7 @@
 //! variable table, generated from the same rows as the XML.
 
 use ehsa::registry::ModelEntry;
-use model_description::{Kind, Variable};
+use model_description::{value_reference, Kind, Variable};
 
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
@@ -12,7 +12,7 @@ fn opt(x: Option<f64>) -> String {
     x.map(|v| format!("{v}")).unwrap_or_default()
 }
 
-fn row(vr: usize, v: &Variable) -> String {
+fn row(vr: u32, v: &Variable) -> String {
     let (unit, start, min, max) = match v.kind {
         Kind::Real { unit, start, min, max, .. } => (unit.to_string(), opt(start), opt(min), opt(max)),
         Kind::Boolean { start } => ("".into(), start.map(|b| b.to_string()).unwrap_or_default(), "".into(), "".into()),
@@ -33,7 +33,7 @@ fn row(vr: usize, v: &Variable) -> String {
 /// `model_doc`: the FMU carries `documentation/model.md` (equations,
 /// every default's derivation and source, the papers' errors).
 pub fn index_html(entry: &ModelEntry, variables: &[Variable], model_doc: bool) -> String {
-    let rows: String = variables.iter().enumerate().map(|(vr, v)| row(vr, v)).collect();
+    let rows: String = variables.iter().enumerate().map(|(i, v)| row(value_reference(i), v)).collect();
     let reference = if model_doc {
         format!(
             "<p>The model reference, <a href=\"model.md\">model.md</a> beside this page (<code>docs/models/{}.md</code> in the project's repository, \
@@ -61,7 +61,7 @@ source, the errors found in the papers, and the published figures the model reac
 pub fn markdown_table(entry: &ModelEntry, variables: &[Variable]) -> String {
     let mut md =
         format!("#### {}\n\n| vr | name | causality | unit | start | description |\n|---|---|---|---|---|---|\n", entry.identifier);
-    for (vr, v) in variables.iter().enumerate() {
+    for (vr, v) in variables.iter().enumerate().map(|(i, v)| (value_reference(i), v)) {
         let (unit, start) = match v.kind {
             Kind::Real { unit, start, .. } => (unit.to_string(), opt(start)),
             Kind::Boolean { start } => ("".into(), start.map(|b| b.to_string()).unwrap_or_default()),

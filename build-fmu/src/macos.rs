@@ -1,11 +1,12 @@
 //! The opt-in macOS binary: one dylib per architecture, linked by zig
-//! (cargo-zigbuild) over Debian's rustc with std built from source, then
-//! joined into a universal binary. Untested: nothing here can load a Mach-O.
+//! (cargo-zigbuild) over a rustc that ships its std sources, with std built
+//! from source, then joined into a universal binary. Untested: nothing here
+//! can load a Mach-O.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::platform::{find_program, DEBIAN_CARGO, DEBIAN_RUSTC};
+use crate::toolchain::{find_program, BuildStd};
 
 /// The architectures of the universal binary, as Rust targets.
 const SLICES: [&str; 2] = ["x86_64-apple-darwin", "aarch64-apple-darwin"];
@@ -26,7 +27,7 @@ pub fn tools(root: &Path) -> Result<(PathBuf, PathBuf), String> {
 
 /// One slice's build: a cdylib only (an rlib beside it would export std's
 /// `__isOSVersionAtLeast` from the dylib too).
-fn slice_command(zigbuild: &Path, triple: &str) -> Command {
+fn slice_command(zigbuild: &Path, triple: &str, rust: &BuildStd) -> Command {
     let mut c = Command::new(zigbuild);
     c.args(["rustc", "-Zbuild-std=std,panic_unwind", "--release", "--lib", "-p", "ehsa", "--crate-type", "cdylib"])
         .args(["--target", triple]);
@@ -34,8 +35,8 @@ fn slice_command(zigbuild: &Path, triple: &str) -> Command {
     let path = std::env::var_os("PATH").unwrap_or_default();
     let dirs = zigbuild.parent().map(Path::to_path_buf).into_iter().chain(std::env::split_paths(&path));
     c.env("PATH", std::env::join_paths(dirs).expect("PATH entries are valid"))
-        .env("CARGO", DEBIAN_CARGO)
-        .env("RUSTC", DEBIAN_RUSTC)
+        .env("CARGO", &rust.cargo)
+        .env("RUSTC", &rust.rustc)
         .env("RUSTC_BOOTSTRAP", "1")
         // A probe cached without RUSTC_BOOTSTRAP would refuse -Z for good.
         .env("CARGO_CACHE_RUSTC_INFO", "0")
@@ -57,11 +58,11 @@ fn run(mut cmd: Command, what: &str) -> Result<(), String> {
 }
 
 /// Build both slices and join them; the universal dylib's path.
-pub fn build(root: &Path, target_dir: &Path) -> Result<PathBuf, String> {
+pub fn build(root: &Path, target_dir: &Path, rust: &BuildStd) -> Result<PathBuf, String> {
     let (zigbuild, lipo) = tools(root)?;
     let mut slices = Vec::new();
     for triple in SLICES {
-        let mut cmd = slice_command(&zigbuild, triple);
+        let mut cmd = slice_command(&zigbuild, triple, rust);
         cmd.current_dir(root);
         run(cmd, &format!("the {triple} build"))?;
         slices.push(target_dir.join(triple).join("release").join("libehsa.dylib"));

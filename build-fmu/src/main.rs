@@ -7,6 +7,8 @@ mod macos;
 mod package;
 mod platform;
 mod ssp;
+mod toolchain;
+mod vehicles;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -14,7 +16,8 @@ use std::process::ExitCode;
 use ehsa::registry::{self, ModelEntry};
 use model_description::FmiVersion;
 use package::Binary;
-use platform::{Archive, Platform, Toolchain, PLATFORMS};
+use platform::{Archive, Platform, PLATFORMS};
+use toolchain::Toolchain;
 
 const HELP: &str = "\
 build-fmu: build the EHSA shared library for every platform it can and
@@ -48,7 +51,14 @@ OPTIONS:
                      nothing here can load a Mach-O, so it has never run.
     --require-all    fail if a default platform cannot be built (the test
                      command uses it)
-    --variables-md   print the README's variable tables and exit (no build)
+    --variables-md   print the variable tables of docs/variables.md and exit
+    --presets-md     print the car preset table of docs/models/quarter_car.md and exit
+    --platforms      print the platform table the test scripts read and exit
+    --cargo PLATFORM ARGS...
+                     run `cargo ARGS...` for PLATFORM's target with the
+                     toolchain build-fmu builds it with, its linker, and
+                     its runner (wine, qemu) for what cargo runs; exit with
+                     cargo's status (the cross-platform tests use it)
     -h, --help       this text
 
 Cross toolchains: `bash scripts/cross-toolchains.sh` installs them on Debian.
@@ -75,6 +85,15 @@ fn parse(args: &[String]) -> Result<Option<Args>, String> {
                 }
                 std::process::exit(0);
             }
+            "--presets-md" => {
+                print!("{}", vehicles::markdown_table());
+                std::process::exit(0);
+            }
+            "--platforms" => {
+                print!("{}", platform::table());
+                std::process::exit(0);
+            }
+            "--cargo" => std::process::exit(cargo_for_platform(it.as_slice())),
             "--out" => a.out = PathBuf::from(it.next().ok_or("--out needs a folder")?),
             "--host-only" => a.host_only = true,
             "--macos" => a.macos = true,
@@ -110,28 +129,47 @@ fn left_out(p: &Platform, host: &str, args: &Args) -> Option<String> {
     }
 }
 
+/// `--cargo PLATFORM ARGS...`: cargo for that platform's target; its exit code.
+fn cargo_for_platform(args: &[String]) -> i32 {
+    let run = || -> Result<i32, String> {
+        let (name, rest) = args.split_first().ok_or("--cargo needs a platform and a cargo subcommand")?;
+        let p = platform::by_name(name).ok_or_else(|| format!("unknown platform '{name}'"))?;
+        let (subcommand, rest) = rest.split_first().ok_or("--cargo needs a cargo subcommand after the platform")?;
+        let tc = toolchain::toolchain(p, &toolchain::host_triple()?, &workspace_root())?;
+        let status = toolchain::test_command(p, &tc, subcommand, rest)?
+            .current_dir(workspace_root())
+            .status()
+            .map_err(|e| format!("cannot run cargo: {e}"))?;
+        Ok(status.code().unwrap_or(1))
+    };
+    run().unwrap_or_else(|e| {
+        eprintln!("build-fmu --cargo: {e}");
+        2
+    })
+}
+
 /// Build the library for `p` and return where it is.
 fn build(p: &Platform, tc: &Toolchain) -> Result<PathBuf, String> {
-    if let Toolchain::Zig = tc {
-        return macos::build(&workspace_root(), &target_dir());
+    if let Toolchain::Zig(rust) = tc {
+        return macos::build(&workspace_root(), &target_dir(), rust);
     }
-    let status = platform::build_command(p, tc)
+    let status = toolchain::build_command(p, tc)
         .current_dir(workspace_root())
         .status()
         .map_err(|e| format!("cannot run the {} build: {e}", p.name))?;
     if !status.success() {
         return Err(format!("the {} build of the ehsa library failed", p.name));
     }
-    let lib = platform::artifact_path(&target_dir(), p, tc);
+    let lib = toolchain::artifact_path(&target_dir(), p, tc);
     lib.exists().then_some(lib.clone()).ok_or_else(|| format!("built library not found at {}", lib.display()))
 }
 
 /// Build every platform that can be built; one line each on what happened.
 fn build_all(args: &Args) -> Result<Vec<(&'static Platform, Binary)>, String> {
-    let host = platform::host_triple()?;
+    let host = toolchain::host_triple()?;
     let mut built = Vec::new();
     for p in PLATFORMS {
-        let tc = match left_out(p, &host, args).map_or_else(|| platform::toolchain(p, &host, &workspace_root()), Err) {
+        let tc = match left_out(p, &host, args).map_or_else(|| toolchain::toolchain(p, &host, &workspace_root()), Err) {
             Ok(tc) => tc,
             Err(why) => {
                 println!("build-fmu: skipped {} ({}): {why}", p.name, p.triple);
@@ -210,6 +248,9 @@ fn run(args: Args) -> Result<(), String> {
     // SSP archives of each absorber on the QuarterCar, from the FMI 2.0 FMUs just written.
     ssp::write_all(&args.out, &args.types)?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
+    let presets = args.out.join(vehicles::JSON);
+    std::fs::write(&presets, vehicles::json()).map_err(|e| format!("cannot write {}: {e}", presets.display()))?;
+    println!("wrote {} (the car presets)", presets.display());
     std::fs::write(&manifest, package::manifest(&args.out, &sources, &packaged))
         .map_err(|e| format!("cannot write {}: {e}", manifest.display()))?;
     println!("wrote {} (SHA-256 of the {} binaries packaged)", manifest.display(), packaged.len());

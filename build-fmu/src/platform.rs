@@ -1,9 +1,8 @@
-//! The platforms an FMU can carry a binary for: which Rust target builds
-//! each, where its binary goes in the archive, and which toolchain on this
-//! machine can build it (or why none can).
-
-use std::path::{Path, PathBuf};
-use std::process::Command;
+//! The platforms an FMU can carry a binary for: the one table of them.
+//! Which Rust target builds each, which C compiler links it, where its
+//! binary goes in the archives, and how this machine runs its programs.
+//! `build-fmu --platforms` prints it for the test scripts, and
+//! `build-fmu --cargo PLATFORM ...` runs cargo for it (`crate::toolchain`).
 
 /// Which archive a platform's binary goes into.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -26,17 +25,39 @@ pub struct Platform {
     pub linker: Option<&'static str>,
     /// Built only when asked for (`--macos`): it cannot be run here.
     pub opt_in: bool,
+    /// How its programs run on this machine (tests, C hosts).
+    pub runner: Runner,
+}
+
+/// How this machine runs a platform's programs.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Runner {
+    Native,
+    /// Windows programs under Wine (64-bit).
+    Wine,
+    /// Under this qemu user-mode emulator, with the target's libc from its C compiler.
+    Qemu(&'static str),
+    /// Not at all (macOS: nothing here loads a Mach-O).
+    None,
 }
 
 /// Every platform, the host first. macOS is a universal binary (x86_64 + arm64).
 pub const PLATFORMS: &[Platform] = &[
-    Platform { name: "linux64", triple: "x86_64-unknown-linux-gnu", archive: Archive::Main, linker: None, opt_in: false },
+    Platform {
+        name: "linux64",
+        triple: "x86_64-unknown-linux-gnu",
+        archive: Archive::Main,
+        linker: None,
+        opt_in: false,
+        runner: Runner::Native,
+    },
     Platform {
         name: "win64",
         triple: "x86_64-pc-windows-gnu",
         archive: Archive::Main,
         linker: Some("x86_64-w64-mingw32-gcc"),
         opt_in: false,
+        runner: Runner::Wine,
     },
     Platform {
         name: "aarch64-linux",
@@ -44,16 +65,29 @@ pub const PLATFORMS: &[Platform] = &[
         archive: Archive::Separate("aarch64-linux"),
         linker: Some("aarch64-linux-gnu-gcc"),
         opt_in: false,
+        runner: Runner::Qemu("qemu-aarch64-static"),
     },
-    Platform { name: "darwin64", triple: "universal2-apple-darwin", archive: Archive::Main, linker: None, opt_in: true },
+    Platform {
+        name: "darwin64",
+        triple: "universal2-apple-darwin",
+        archive: Archive::Main,
+        linker: None,
+        opt_in: true,
+        runner: Runner::None,
+    },
 ];
+
+/// The platform called `name`.
+pub fn by_name(name: &str) -> Option<&'static Platform> {
+    PLATFORMS.iter().find(|p| p.name == name)
+}
 
 impl Platform {
     fn is_windows(&self) -> bool {
         self.triple.contains("-windows-")
     }
 
-    fn is_apple(&self) -> bool {
+    pub fn is_apple(&self) -> bool {
         self.triple.ends_with("-apple-darwin")
     }
 
@@ -98,136 +132,55 @@ impl Platform {
         let artifact = self.artifact();
         &artifact[artifact.rfind('.').unwrap_or(0)..]
     }
-}
 
-/// How a platform's library gets built on this machine.
-pub enum Toolchain {
-    /// The cargo that runs build-fmu, for the machine it runs on.
-    Host,
-    /// That cargo with a target rustup installed.
-    Rustup,
-    /// Debian's rustc-web with its std sources, std built from source
-    /// (`-Zbuild-std`): for targets rustup cannot provide here.
-    DebianBuildStd,
-    /// cargo-zigbuild (zig as the Mach-O linker) over Debian's rustc.
-    Zig,
-}
-
-impl Toolchain {
-    pub fn describe(&self) -> &'static str {
-        match self {
-            Toolchain::Host => "host toolchain",
-            Toolchain::Rustup => "rustup target",
-            Toolchain::DebianBuildStd => "Debian rustc-web, std built from source",
-            Toolchain::Zig => "cargo-zigbuild over Debian rustc-web, untested: no Mach-O can be loaded here",
+    /// Suffix of its executables (the C hosts).
+    pub fn exe_suffix(&self) -> &'static str {
+        if self.is_windows() {
+            ".exe"
+        } else {
+            ""
         }
     }
-}
 
-pub const DEBIAN_RUSTC: &str = "/usr/bin/rustc";
-pub const DEBIAN_CARGO: &str = "/usr/bin/cargo";
-const SETUP_HINT: &str = "bash scripts/cross-toolchains.sh installs it";
-
-/// The target triple of the machine build-fmu runs on.
-pub fn host_triple() -> Result<String, String> {
-    let out = Command::new(std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into()))
-        .arg("-vV")
-        .output()
-        .map_err(|e| format!("cannot run rustc: {e}"))?;
-    String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .find_map(|l| l.strip_prefix("host: ").map(str::to_string))
-        .ok_or_else(|| "rustc -vV names no host triple".into())
-}
-
-/// `program` on PATH, else in one of `extra`.
-pub fn find_program(program: &str, extra: &[PathBuf]) -> Option<PathBuf> {
-    let path = std::env::var_os("PATH").unwrap_or_default();
-    std::env::split_paths(&path).chain(extra.iter().cloned()).map(|dir| dir.join(program)).find(|p| p.is_file())
-}
-
-fn on_path(program: &str) -> bool {
-    find_program(program, &[]).is_some()
-}
-
-fn rustup_has(triple: &str) -> bool {
-    Command::new("rustup")
-        .args(["target", "list", "--installed"])
-        .output()
-        .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).lines().any(|l| l.trim() == triple))
-}
-
-/// The std sources `-Zbuild-std` needs, where Debian's rust-web-src puts them.
-fn debian_std_sources() -> bool {
-    Path::new(DEBIAN_RUSTC).is_file() && Path::new(DEBIAN_CARGO).is_file() && Path::new("/usr/lib/rustlib/src/rust/library/std").is_dir()
-}
-
-/// The toolchain that builds `p` here, or why there is none.
-pub fn toolchain(p: &Platform, host: &str, root: &Path) -> Result<Toolchain, String> {
-    if p.triple == host {
-        return Ok(Toolchain::Host);
+    /// The C compiler that builds its programs: its linker, or the host's `cc`.
+    pub fn c_compiler(&self) -> &'static str {
+        self.linker.unwrap_or("cc")
     }
-    if let Some(linker) = p.linker.filter(|l| !on_path(l)) {
-        return Err(format!("no linker {linker} ({SETUP_HINT})"));
+
+    /// The folder of its FMI 2.0 archives under the output folder (`.`: the main one).
+    pub fn archive_folder(&self) -> &'static str {
+        match self.archive {
+            Archive::Main => ".",
+            Archive::Separate(folder) => folder,
+        }
     }
-    if p.is_apple() {
-        crate::macos::tools(root)?;
-        return if debian_std_sources() { Ok(Toolchain::Zig) } else { Err(format!("no Rust std sources for -Zbuild-std ({SETUP_HINT})")) };
-    }
-    if rustup_has(p.triple) {
-        Ok(Toolchain::Rustup)
-    } else if debian_std_sources() {
-        Ok(Toolchain::DebianBuildStd)
-    } else {
-        Err(format!("no Rust std for {} (rustup target add {0}, or {SETUP_HINT})", p.triple))
+
+    /// The triple as cargo's environment variables spell it (`CARGO_TARGET_<THIS>_LINKER`).
+    pub fn env_triple(&self) -> String {
+        self.triple.to_uppercase().replace('-', "_")
     }
 }
 
-/// The cargo command that builds the library for `p` with `tc` (not
-/// macOS: `crate::macos::build` makes that one).
-pub fn build_command(p: &Platform, tc: &Toolchain) -> Command {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut cmd = match tc {
-        Toolchain::DebianBuildStd => debian_cargo(DEBIAN_CARGO),
-        _ => Command::new(cargo),
-    };
-    cmd.args(["build", "--release", "--lib", "-p", "ehsa"]);
-    // The library must serve the models this build-fmu packages.
-    if cfg!(feature = "sixth-model") {
-        cmd.args(["--features", "sixth-model"]);
+/// The table the test scripts read (`build-fmu --platforms`): a comment,
+/// then one tab-separated line per platform that is built by default,
+/// `name triple archive-folder fmi2-folder fmi3-tuple library-suffix
+/// exe-suffix c-compiler runner`, no field empty ("-" for none), where the
+/// runner is the command words that
+/// run its programs here, space-separated ("-" if it runs natively; the
+/// line says `unavailable: <why>` there if this machine cannot run it).
+pub fn table() -> String {
+    let mut text = String::from("# name\ttriple\tarchive\tfmi2\tfmi3\tlib\texe\tcc\trunner\n");
+    for p in PLATFORMS.iter().filter(|p| !p.opt_in) {
+        let runner = match crate::toolchain::run_prefix(p) {
+            Ok(words) if words.is_empty() => "-".to_string(),
+            Ok(words) => words.join(" "),
+            Err(why) => format!("unavailable: {why}"),
+        };
+        let exe = if p.exe_suffix().is_empty() { "-" } else { p.exe_suffix() };
+        let fields = [p.name, p.triple, p.archive_folder(), p.fmi2_folder(), p.fmi3_tuples()[0], p.suffix(), exe, p.c_compiler()];
+        text += &format!("{}\t{runner}\n", fields.join("\t"));
     }
-    if !matches!(tc, Toolchain::Host) {
-        cmd.args(["--target", p.triple]);
-    }
-    if matches!(tc, Toolchain::DebianBuildStd) {
-        cmd.arg("-Zbuild-std=std,panic_unwind");
-    }
-    if let Some(linker) = p.linker {
-        cmd.env(format!("CARGO_TARGET_{}_LINKER", p.triple.to_uppercase().replace('-', "_")), linker);
-    }
-    cmd
-}
-
-/// A cargo run with Debian's rustc.
-fn debian_cargo(program: &str) -> Command {
-    let mut c = Command::new(program);
-    let path = std::env::var_os("PATH").unwrap_or_default();
-    let mut dirs = vec![PathBuf::from("/usr/bin")];
-    dirs.extend(std::env::split_paths(&path));
-    c.env("PATH", std::env::join_paths(dirs).expect("PATH entries are valid"))
-        .env("RUSTC", DEBIAN_RUSTC)
-        .env("RUSTC_BOOTSTRAP", "1")
-        .env_remove("RUSTUP_TOOLCHAIN");
-    c
-}
-
-/// Where cargo leaves the library of `p` built by `tc`.
-pub fn artifact_path(target_dir: &Path, p: &Platform, tc: &Toolchain) -> PathBuf {
-    let dir = match tc {
-        Toolchain::Host => target_dir.join("release"),
-        _ => target_dir.join(p.triple).join("release"),
-    };
-    dir.join(p.artifact())
+    text
 }
 
 #[cfg(test)]
@@ -235,7 +188,7 @@ mod tests {
     use super::*;
 
     fn by_name(name: &str) -> &'static Platform {
-        PLATFORMS.iter().find(|p| p.name == name).unwrap()
+        super::by_name(name).unwrap()
     }
 
     #[test]
@@ -268,13 +221,26 @@ mod tests {
     }
 
     #[test]
-    fn a_cross_build_names_its_target_and_linker() {
-        let p = by_name("win64");
-        let cmd = build_command(p, &Toolchain::DebianBuildStd);
-        let args: Vec<_> = cmd.get_args().map(|a| a.to_string_lossy().into_owned()).collect();
-        assert!(args.windows(2).any(|w| w == ["--target", "x86_64-pc-windows-gnu"]), "{args:?}");
-        assert!(args.iter().any(|a| a == "-Zbuild-std=std,panic_unwind"), "{args:?}");
-        let linker = cmd.get_envs().find(|(k, _)| *k == "CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER");
-        assert_eq!(linker.and_then(|(_, v)| v).and_then(|v| v.to_str()), Some("x86_64-w64-mingw32-gcc"));
+    fn the_table_lists_every_default_platform_once_with_its_folders() {
+        let table = table();
+        let rows: Vec<Vec<&str>> = table.lines().skip(1).map(|l| l.split('\t').collect()).collect();
+        let names: Vec<&str> = rows.iter().map(|r| r[0]).collect();
+        assert_eq!(names, ["linux64", "win64", "aarch64-linux"]);
+        assert!(rows.iter().all(|r| r.len() == 9), "{table}");
+        assert_eq!(
+            &rows[2][..8],
+            [
+                "aarch64-linux",
+                "aarch64-unknown-linux-gnu",
+                "aarch64-linux",
+                "linux64",
+                "aarch64-linux",
+                ".so",
+                "-",
+                "aarch64-linux-gnu-gcc"
+            ]
+        );
+        assert_eq!(&rows[1][2..8], [".", "win64", "x86_64-windows", ".dll", ".exe", "x86_64-w64-mingw32-gcc"]);
+        assert_eq!(rows[0][8], "-", "linux64 runs natively");
     }
 }

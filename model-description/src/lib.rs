@@ -28,6 +28,23 @@ pub struct Capabilities {
     pub max_output_derivative_order: u32,
 }
 
+/// The value reference of the variable at `index` of a model's table: its
+/// 1-based position in `ModelVariables`. FMI lets value references be any
+/// numbers; position + 1 is what importers that read FMI 3.0's
+/// value-reference `dependencies` as FMI 2.0's 1-based indices (OMSimulator)
+/// also find there.
+pub const fn value_reference(index: usize) -> u32 {
+    index as u32 + 1
+}
+
+/// The table index of value reference `vr` (None for 0, which no variable has).
+pub const fn index_of(vr: u32) -> Option<usize> {
+    match vr.checked_sub(1) {
+        Some(i) => Some(i as usize),
+        None => None,
+    }
+}
+
 /// Log categories, as (name, description).
 pub type LogCategory = (&'static str, &'static str);
 

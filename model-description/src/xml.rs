@@ -11,7 +11,7 @@ use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 
 use crate::variable::{Causality, Initial, Kind, Variability, Variable};
-use crate::{unit, ModelInfo, Unit};
+use crate::{unit, value_reference, ModelInfo, Unit};
 
 type W = Writer<Vec<u8>>;
 
@@ -22,9 +22,9 @@ pub enum FmiVersion {
     V3,
 }
 
-/// The whole model description. Value reference of each variable = its index
-/// in `variables`, in both versions, so the ABI's dispatch and this file
-/// cannot disagree.
+/// The whole model description. The value reference of each variable is
+/// [`value_reference`] of its index in `variables`, in both versions, so the
+/// ABI's dispatch and this file cannot disagree.
 ///
 /// Panics if a variable names a unit or display unit that [`crate::UNITS`]
 /// does not define: a programming error caught by the unit tests.
@@ -228,10 +228,10 @@ fn initial(i: Initial) -> &'static str {
 
 fn model_variables(w: &mut W, vars: &[Variable], version: FmiVersion) -> io::Result<()> {
     w.create_element("ModelVariables").write_inner_content(|w| {
-        for (vr, v) in vars.iter().enumerate() {
+        for (i, v) in vars.iter().enumerate() {
             match version {
-                FmiVersion::V2 => scalar_variable(w, vr, v)?,
-                FmiVersion::V3 => typed_variable(w, vr, v)?,
+                FmiVersion::V2 => scalar_variable(w, value_reference(i), v)?,
+                FmiVersion::V3 => typed_variable(w, value_reference(i), v)?,
             }
         }
         Ok(())
@@ -258,7 +258,7 @@ fn as_str<'a>(attrs: &'a [(&'static str, String)]) -> impl Iterator<Item = (&'a 
 }
 
 /// FMI 2.0: `<ScalarVariable …><Real …/></ScalarVariable>`.
-fn scalar_variable(w: &mut W, vr: usize, v: &Variable) -> io::Result<()> {
+fn scalar_variable(w: &mut W, vr: u32, v: &Variable) -> io::Result<()> {
     let common = common_attributes(&vr.to_string(), v);
     w.create_element("ScalarVariable").with_attributes(as_str(&common)).write_inner_content(|w| {
         let typed = type_attributes(&v.kind);
@@ -271,7 +271,7 @@ fn scalar_variable(w: &mut W, vr: usize, v: &Variable) -> io::Result<()> {
 /// FMI 3.0: one element per variable, named after its type and carrying the
 /// type's attributes itself; a String has none but its start, which is a
 /// child `<Start value="…"/>` (a String may be an array of several starts).
-fn typed_variable(w: &mut W, vr: usize, v: &Variable) -> io::Result<()> {
+fn typed_variable(w: &mut W, vr: u32, v: &Variable) -> io::Result<()> {
     let mut attrs = common_attributes(&vr.to_string(), v);
     let string_start = match v.kind {
         Kind::String { start } => start,
@@ -368,7 +368,8 @@ fn positions(vars: &[Variable], pred: fn(&Variable) -> bool) -> impl Iterator<It
 
 /// FMI 2.0 wraps each list (`<Outputs><Unknown index="…"/>`) and refers to a
 /// variable by its 1-based position in ModelVariables; FMI 3.0 names each
-/// entry (`<Output valueReference="…"/>`) and refers by value reference.
+/// entry (`<Output valueReference="…"/>`) and refers by value reference
+/// (which is that position too, [`value_reference`]).
 fn model_structure(w: &mut W, vars: &[Variable], version: FmiVersion) -> io::Result<()> {
     let lists = [("Outputs", "Output", outputs(vars)), ("InitialUnknowns", "InitialUnknown", initial_unknowns(vars))];
     w.create_element("ModelStructure").write_inner_content(|w| {
@@ -389,7 +390,7 @@ fn model_structure(w: &mut W, vars: &[Variable], version: FmiVersion) -> io::Res
 fn unknown(w: &mut W, tag: &str, u: &Unknown, version: FmiVersion) -> io::Result<()> {
     let (attribute, reference): (&str, fn(usize) -> String) = match version {
         FmiVersion::V2 => ("index", |i| (i + 1).to_string()),
-        FmiVersion::V3 => ("valueReference", |i| i.to_string()),
+        FmiVersion::V3 => ("valueReference", |i| value_reference(i).to_string()),
     };
     let mut e = w.create_element(tag).with_attribute((attribute, reference(u.var).as_str()));
     if let Some(deps) = &u.dependencies {
@@ -435,14 +436,15 @@ mod tests {
         assert!(xml.contains(r#"<Unknown index="4" dependencies=""/>"#), "{xml}");
     }
 
-    /// FMI 3.0 refers by value reference (0-based, the table index), not by
-    /// 1-based position, both to the unknown and to its dependencies.
+    /// FMI 3.0 refers by value reference, both to the unknown and to its
+    /// dependencies: the 1-based position, as FMI 2.0's indices.
     #[test]
     fn fmi3_model_structure_uses_value_references() {
         let xml = write_xml(&info(Default::default()), &table(), FmiVersion::V3);
-        assert!(xml.contains(r#"<Output valueReference="2" dependencies="0 1"/>"#), "{xml}");
-        assert!(xml.contains(r#"<Output valueReference="3" dependencies=""/>"#), "{xml}");
-        assert!(xml.contains(r#"<InitialUnknown valueReference="2"/>"#), "{xml}");
+        assert!(xml.contains(r#"<Float64 name="v" valueReference="1""#), "{xml}");
+        assert!(xml.contains(r#"<Output valueReference="3" dependencies="1 2"/>"#), "{xml}");
+        assert!(xml.contains(r#"<Output valueReference="4" dependencies=""/>"#), "{xml}");
+        assert!(xml.contains(r#"<InitialUnknown valueReference="3"/>"#), "{xml}");
         assert!(!xml.contains("index=") && !xml.contains("<Outputs>"), "{xml}");
     }
 
@@ -454,7 +456,7 @@ mod tests {
         let v3 = write_xml(&info(Default::default()), &vars, FmiVersion::V3);
         assert!(
             v3.contains(
-                r#"<Float64 name="time" valueReference="4" description="" causality="independent" variability="continuous" unit="s"/>"#
+                r#"<Float64 name="time" valueReference="5" description="" causality="independent" variability="continuous" unit="s"/>"#
             ),
             "{v3}"
         );
@@ -466,7 +468,7 @@ mod tests {
     fn fmi3_variables_carry_their_type_attributes() {
         let vars = [Variable::real("x", "m", "d").display("mm").range(-1.0, 1.0).parameter(0.5, "")];
         let xml = write_xml(&info(Default::default()), &vars, FmiVersion::V3);
-        let expected = r#"<Float64 name="x" valueReference="0" description="d" causality="parameter" variability="fixed" initial="exact" unit="m" displayUnit="mm" min="-1.0" max="1.0" start="0.5"/>"#;
+        let expected = r#"<Float64 name="x" valueReference="1" description="d" causality="parameter" variability="fixed" initial="exact" unit="m" displayUnit="mm" min="-1.0" max="1.0" start="0.5"/>"#;
         assert!(xml.contains(expected), "{xml}");
         assert!(!xml.contains("ScalarVariable"), "{xml}");
     }
@@ -476,7 +478,7 @@ mod tests {
         let mut s = Variable::string("s", "").causality(Causality::Parameter);
         s.kind = Kind::String { start: Some("a&b") };
         let xml = write_xml(&info(Default::default()), &[s], FmiVersion::V3);
-        let expected = "<String name=\"s\" valueReference=\"0\" description=\"\" causality=\"parameter\" variability=\"fixed\">\n      <Start value=\"a&amp;b\"/>\n    </String>";
+        let expected = "<String name=\"s\" valueReference=\"1\" description=\"\" causality=\"parameter\" variability=\"fixed\">\n      <Start value=\"a&amp;b\"/>\n    </String>";
         assert!(xml.contains(expected), "{xml}");
     }
 

@@ -10,10 +10,10 @@
 //! With v and a held over a step the current's loop is linear: the shared
 //! rigid drive solves it exactly (diode switch included).
 
-use model_description::Variable as V;
+use model_description::{Value, Variable as V};
 
-use super::electromagnetic::{Friction, Limits, Rigid};
-use crate::model::{Absorber, Io, Notify, StepFailure, Variables};
+use super::electromagnetic::{Friction, Limits, Rigid, MAXON_136210, TABLE_5};
+use crate::model::{Absorber, Design, Io, Notify, StepFailure, Variables};
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
 use crate::physics::transmission::Transmission;
 use crate::validate::{non_negative, positive};
@@ -68,11 +68,40 @@ const MAXON: &str = "Maxon 218010, paper 003 Table 1";
 /// 5 mm/rev as m/rad.
 const LEAD: f64 = 5e-3 / (2.0 * std::f64::consts::PI);
 
+/// Paper 003 Table 5: the Focus design, 3.5 mm/rev with the Maxon 136210,
+/// and the Twizy design, 6 mm/rev with the default Maxon 218010 (their very
+/// low extension damping reproduced as printed).
+const DESIGNS: &[Design] = &[
+    Design {
+        name: "DesignFocus",
+        car: "focus",
+        source: TABLE_5,
+        values: &[
+            &[
+                ("tau", Value::Real(3.5e-3 / (2.0 * std::f64::consts::PI))),
+                ("R_load", Value::Real(1000.0)),
+                ("R_load_compression", Value::Real(0.6)),
+            ],
+            MAXON_136210,
+        ],
+    },
+    Design {
+        name: "DesignTwizy",
+        car: "twizy",
+        source: TABLE_5,
+        values: &[&[
+            ("tau", Value::Real(6.0e-3 / (2.0 * std::f64::consts::PI))),
+            ("R_load", Value::Real(1300.0)),
+            ("R_load_compression", Value::Real(3.0)),
+        ]],
+    },
+];
+
 impl Absorber for BallScrew {
     const IDENTIFIER: &'static str = "BallScrewEHSA";
-    const DESCRIPTION: &'static str =
-        "Ball-screw electromagnetic energy-harvesting shock absorber BS-EHSA (Bowen et al., Energies 2020)";
+    const DESCRIPTION: &'static str = "Ball-screw electromagnetic energy-harvesting shock absorber BS-EHSA (Bowen et al., Energies 2020)";
     const DOC: &'static str = include_str!("ball_screw.html");
+    const DESIGNS: &'static [Design] = DESIGNS;
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.gen.check()?;

@@ -19,11 +19,11 @@
 //! load). A step in which the current changes sign between two different
 //! loads, friction on, and the reference runs integrate with the shared stiff integrator (ROS34PW2).
 
-use model_description::Variable as V;
+use model_description::{Value, Variable as V};
 use nalgebra::{SMatrix, SVector};
 
-use super::electromagnetic::{DiodeLoad, Friction, Limits};
-use crate::model::{Absorber, Alarm, Io, Notify, StepFailure, Variables};
+use super::electromagnetic::{DiodeLoad, Friction, Limits, MAXON_136210, TABLE_5};
+use crate::model::{Absorber, Alarm, Design, Io, Notify, StepFailure, Variables};
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
 use crate::physics::transmission::Transmission;
 use crate::solver::{integrate, Control, OdeSystem, Propagator, SolveError};
@@ -293,6 +293,34 @@ const CABLE_GEN: GeneratorSpec = GeneratorSpec { sources: [MAXON; 4], ..Generato
 const T1: &str = "paper 004 Table 1";
 /// Equal split of the calibrated product 0.8031 (docs/models/cable.md, section 4.1).
 const ETA: f64 = 0.94666;
+/// Paper 003 Table 5: the Focus design, 3 mm/rev with the Maxon 136210,
+/// and the Twizy design, 6 mm/rev with the default Maxon 218010. The feed
+/// 2π·R_pg/(k_mu·k_pt) is set through the pulley radius R_pg.
+const DESIGNS: &[Design] = &[
+    Design {
+        name: "DesignFocus",
+        car: "focus",
+        source: TABLE_5,
+        values: &[
+            &[
+                ("R_pg", Value::Real(3e-3 * 10.0 / (2.0 * std::f64::consts::PI))),
+                ("R_load", Value::Real(0.7)),
+                ("R_load_compression", Value::Real(3.0)),
+            ],
+            MAXON_136210,
+        ],
+    },
+    Design {
+        name: "DesignTwizy",
+        car: "twizy",
+        source: TABLE_5,
+        values: &[&[
+            ("R_pg", Value::Real(6e-3 * 10.0 / (2.0 * std::f64::consts::PI))),
+            ("R_load", Value::Real(40.0)),
+            ("R_load_compression", Value::Real(2.0)),
+        ]],
+    },
+];
 const ETA_SRC: &str = "assumed equal split of 0.8031, calibrated to paper 004 Table 2 (docs/models/cable.md, section 4.1)";
 
 impl Absorber for Cable {
@@ -300,6 +328,7 @@ impl Absorber for Cable {
     const DESCRIPTION: &'static str =
         "Cable-drive electromagnetic energy-harvesting shock absorber CD-EHSA (Bowen et al., paper 004 / Energies 2020)";
     const DOC: &'static str = include_str!("cable.html");
+    const DESIGNS: &'static [Design] = DESIGNS;
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.check()?;
@@ -361,7 +390,8 @@ mod tests {
         (0..(1.0 / h).round() as usize)
             .map(|k| {
                 let t = k as f64 * h;
-                let v = 0.2 * libm::sin(2.0 * std::f64::consts::PI * 3.0 * t) + 0.1 * libm::sin(2.0 * std::f64::consts::PI * 11.0 * t + 1.0);
+                let v =
+                    0.2 * libm::sin(2.0 * std::f64::consts::PI * 3.0 * t) + 0.1 * libm::sin(2.0 * std::f64::consts::PI * 11.0 * t + 1.0);
                 let [f, p] = fmu.step_physics(v, r_load, h, &mut quiet).unwrap();
                 [f, p, fmu.io.e_elec, fmu.io.e_mech]
             })

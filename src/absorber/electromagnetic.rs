@@ -2,7 +2,7 @@
 //! share: the generator with its diode load as the electrical state, the
 //! rigid converter that drives it, and the generator limits.
 
-use model_description::Variable as V;
+use model_description::{Value, Variable as V};
 use serde::{Deserialize, Serialize};
 
 use crate::model::{Alarm, Io, Notify, Variables};
@@ -12,6 +12,21 @@ use crate::physics::friction::Stribeck;
 use crate::physics::rl_circuit::{self, Span};
 use crate::physics::transmission::Transmission;
 use crate::validate::positive;
+
+/// The Maxon 136210 of paper 003 Table 6 (its generator for the Focus
+/// designs of Table 5): speed constant 364 rpm/V, torque constant
+/// 26.3 mN·m/A, 0.143 Ω, 0.056 mH, rated current 12.5 A. Its rotor inertia
+/// is not given: the 218010's is kept.
+pub const MAXON_136210: &[(&str, Value)] = &[
+    ("ke", Value::Real(60.0 / (364.0 * 2.0 * std::f64::consts::PI))),
+    ("kt", Value::Real(0.0263)),
+    ("R_i", Value::Real(0.143)),
+    ("L", Value::Real(0.056e-3)),
+    ("I_max", Value::Real(12.5)),
+];
+
+/// The source of the paper 003 Table 5 designs.
+pub const TABLE_5: &str = "paper 003 Table 5 (R_load: the extension load, R_load_compression: the compression load)";
 
 /// The generator and its diode load circuit over one communication step
 /// (R_load for positive current, R_load_compression for negative).

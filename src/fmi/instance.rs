@@ -3,7 +3,7 @@
 
 use std::ffi::CString;
 
-use model_description::{Causality, Kind, Variable};
+use model_description::{index_of, value_reference, Causality, Kind, Variable};
 
 use super::logger::{Category, Logger};
 use super::settable::{settable, writable, RealSet};
@@ -32,9 +32,9 @@ pub struct Instance {
     pub state: State,
     pub logger: Logger,
     pub entry: &'static ModelEntry,
-    /// The entry's variables, by value reference.
+    /// The entry's variables, by table index (`index_of` a value reference).
     variables: Vec<Variable>,
-    /// The set rule of each variable, by value reference.
+    /// The set rule of each variable, by table index.
     sets: Vec<RealSet>,
     model: Model,
     clock: Clock,
@@ -93,7 +93,7 @@ impl Notify for Events<'_> {
 impl Instance {
     pub fn new(entry: &'static ModelEntry, logger: Logger) -> Self {
         let variables = (entry.variables)();
-        let time_vr = (0..).zip(&variables).find(|(_, v)| v.causality == Causality::Independent).map(|(vr, _)| vr);
+        let time_vr = variables.iter().position(|v| v.causality == Causality::Independent).map(value_reference);
         Instance {
             time_vr,
             state: State::Instantiated,
@@ -109,7 +109,7 @@ impl Instance {
     }
 
     fn variable(&self, vr: u32) -> Option<&Variable> {
-        self.variables.get(vr as usize)
+        self.variables.get(index_of(vr)?)
     }
 
     /// Check the state table and tell the user which call, in which state.
@@ -273,7 +273,7 @@ impl Instance {
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         let running = self.running();
         for (&vr, &x) in vrs.iter().zip(values) {
-            match self.sets.get(vr as usize) {
+            match index_of(vr).and_then(|i| self.sets.get(i)) {
                 Some(rule) if rule.admits(x, running) => {
                     self.model.set_real(vr, x);
                 }

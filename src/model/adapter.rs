@@ -3,7 +3,7 @@
 //! the bookkeeping every model shares. It knows nothing of FMI's rules
 //! (which variable may be set when): the FMI layer applies those.
 
-use model_description::{Causality, Kind, Value, Variable};
+use model_description::{index_of, value_reference, Causality, Kind, Value, Variable};
 
 use super::common::V_MAX;
 use super::{Absorber, Io, Notify, StepFailure, Variables};
@@ -41,10 +41,11 @@ impl LastStep {
     }
 }
 
-/// Value references: the common rows of [`Io`] (an absorber's only), then
-/// the model's own, then the three of [`common_tail`], counted from its
-/// first (the third, the independent variable time, is declared there with
-/// the others; the FMI layer's clock answers it).
+/// The rows, in value-reference order: the common rows of [`Io`] (an
+/// absorber's only), then the model's own, then the three of
+/// [`common_tail`], counted here from its first (the third, the independent
+/// variable time, is declared there with the others; the FMI layer's clock
+/// answers it). Value reference = [`value_reference`] of the row's index.
 pub(super) const STEPS: u32 = 0;
 pub(super) const IDENTIFIER: u32 = 1;
 
@@ -59,7 +60,17 @@ pub(super) fn common_tail(rows: &mut Vec<Variable>, identifier: &'static str) {
 /// The Real and Boolean start values of `rows` by value reference (outputs
 /// have none: they are computed).
 pub(super) fn start_values(rows: &[Variable]) -> impl Iterator<Item = (u32, Value)> + '_ {
-    (0..).zip(rows).filter_map(|(vr, v)| Some((vr, v.typed_start()?)))
+    rows.iter().enumerate().filter_map(|(i, v)| Some((value_reference(i), v.typed_start()?)))
+}
+
+/// The name and value of the first Real of `reals` (value reference and
+/// value) that is NaN or infinite, named from `rows`.
+pub(super) fn first_non_finite(
+    rows: impl FnOnce() -> Vec<Variable>,
+    reals: impl Iterator<Item = (u32, f64)>,
+) -> Option<(&'static str, f64)> {
+    let (vr, x) = reals.into_iter().find(|(_, x)| !x.is_finite())?;
+    Some((rows()[index_of(vr)?].name, x))
 }
 
 /// Append a model's complete state in a pointer-free byte form.
@@ -106,11 +117,12 @@ fn computed<A: Absorber>() -> Vec<u32> {
     (0..A::COUNT).filter(|&k| changes(&rows[k as usize])).collect()
 }
 
-/// Where a value reference points.
+/// Where a value reference points (`None`: nowhere, value reference 0).
 enum Place {
     Io(u32),
     Model(u32),
     Own(u32),
+    None,
 }
 
 impl<A: Absorber> Default for Adapter<A> {
@@ -147,12 +159,14 @@ impl<A: Absorber> Adapter<A> {
 
     #[inline(always)]
     fn place(vr: u32) -> Place {
-        if vr < Io::COUNT {
-            Place::Io(vr)
-        } else if vr - Io::COUNT < A::COUNT {
-            Place::Model(vr - Io::COUNT)
+        let Some(k) = index_of(vr) else { return Place::None };
+        let k = k as u32;
+        if k < Io::COUNT {
+            Place::Io(k)
+        } else if k - Io::COUNT < A::COUNT {
+            Place::Model(k - Io::COUNT)
         } else {
-            Place::Own(vr - Io::COUNT - A::COUNT)
+            Place::Own(k - Io::COUNT - A::COUNT)
         }
     }
 
@@ -161,7 +175,7 @@ impl<A: Absorber> Adapter<A> {
         match Self::place(vr) {
             Place::Io(k) => self.io.get_real(k),
             Place::Model(k) => self.model.get_real(k),
-            Place::Own(_) => None,
+            Place::Own(_) | Place::None => None,
         }
     }
 
@@ -172,7 +186,7 @@ impl<A: Absorber> Adapter<A> {
         match Self::place(vr) {
             Place::Io(k) => self.io.set_real(k, x),
             Place::Model(k) => self.model.set_real(k, x),
-            Place::Own(_) => false,
+            Place::Own(_) | Place::None => false,
         }
     }
 
@@ -216,8 +230,8 @@ impl<A: Absorber> Adapter<A> {
     /// The name and value of the first Real that is NaN or infinite: no
     /// such value may reach the host.
     pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
-        let (vr, x) = (0..Io::COUNT + A::COUNT).filter_map(|vr| self.get_real(vr).map(|x| (vr, x))).find(|(_, x)| !x.is_finite())?;
-        Some((Self::variables()[vr as usize].name, x))
+        let reals = (0..(Io::COUNT + A::COUNT) as usize).map(value_reference).filter_map(|vr| Some((vr, self.get_real(vr)?)));
+        first_non_finite(Self::variables, reals)
     }
 
     /// Whether every Real is finite after a step, by a fast test: only what

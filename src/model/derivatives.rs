@@ -20,7 +20,7 @@ const H_DEFAULT: f64 = 1e-3;
 const PERTURB: f64 = 1e-4;
 
 /// Value reference of `v` (the first row of [`super::Io`]).
-const V_REF: u32 = 0;
+const V_REF: u32 = model_description::value_reference(0);
 
 /// The value references handed to these functions are the caller's to
 /// check: Real inputs for `knowns` and input derivatives, Real outputs for
@@ -205,6 +205,6 @@ mod tests {
 
     #[test]
     fn the_velocity_is_where_the_derivatives_look_for_it() {
-        assert_eq!(Adapter::<RackPinion>::variables()[V_REF as usize].name, "v");
+        assert_eq!(Adapter::<RackPinion>::variables()[model_description::index_of(V_REF).unwrap()].name, "v");
     }
 }

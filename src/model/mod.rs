@@ -7,6 +7,7 @@ mod adapter;
 mod alarm;
 mod common;
 mod derivatives;
+mod design;
 mod system;
 mod variables;
 
@@ -16,6 +17,7 @@ pub use alarm::Alarm;
 pub use alarm::Heard;
 pub use common::{Io, V_MAX};
 pub use derivatives::A_MAX;
+pub use design::Design;
 pub use ehsa_derive::Variables;
 pub use system::{System, SystemAdapter};
 pub use variables::Variables;
@@ -59,6 +61,8 @@ pub trait Absorber: Variables<Spec = ()> + Default + Clone + Send + serde::Seria
     const DESCRIPTION: &'static str;
     /// HTML fragment for the FMU documentation: physics, equations, sources.
     const DOC: &'static str;
+    /// Published designs of this absorber (parameter sets for a car).
+    const DESIGNS: &'static [Design] = &[];
 
     /// Check the parameters, derive what follows from them, set the initial
     /// state and the outputs at the start time. `io` holds the start inputs.

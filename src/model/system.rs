@@ -5,9 +5,9 @@
 //! the rows every FMU has, the value-reference layout, start values, the
 //! check after each step and the state as bytes.
 
-use model_description::{Value, Variable};
+use model_description::{index_of, value_reference, Value, Variable};
 
-use super::adapter::{append_state, common_tail, read_state, start_values, IDENTIFIER, STEPS};
+use super::adapter::{append_state, common_tail, first_non_finite, read_state, start_values, IDENTIFIER, STEPS};
 use super::{Notify, StepFailure, Variables};
 
 /// One self-contained model. Implementations know nothing of C or of the
@@ -67,30 +67,40 @@ impl<S: System> SystemAdapter<S> {
         S::IDENTIFIER
     }
 
+    /// The model's row of value reference `vr`.
+    fn row(vr: u32) -> Option<u32> {
+        index_of(vr).map(|k| k as u32)
+    }
+
+    /// Which of the trailing rows `vr` is.
+    fn own(vr: u32) -> Option<u32> {
+        Self::row(vr)?.checked_sub(S::COUNT)
+    }
+
     pub fn get_real(&self, vr: u32) -> Option<f64> {
-        self.model.get_real(vr)
+        self.model.get_real(Self::row(vr)?)
     }
 
     /// Write a Real without checks (the FMI layer checks); false if `vr`
     /// is not a Real.
     pub fn set_real(&mut self, vr: u32, x: f64) -> bool {
-        self.model.set_real(vr, x)
+        Self::row(vr).is_some_and(|k| self.model.set_real(k, x))
     }
 
     pub fn get_boolean(&self, vr: u32) -> Option<bool> {
-        self.model.get_boolean(vr)
+        self.model.get_boolean(Self::row(vr)?)
     }
 
     pub fn set_boolean(&mut self, vr: u32, b: bool) -> bool {
-        self.model.set_boolean(vr, b)
+        Self::row(vr).is_some_and(|k| self.model.set_boolean(k, b))
     }
 
     pub fn get_integer(&self, vr: u32) -> Option<i32> {
-        (vr.checked_sub(S::COUNT) == Some(STEPS)).then_some(self.steps)
+        (Self::own(vr) == Some(STEPS)).then_some(self.steps)
     }
 
     pub fn get_string(&self, vr: u32) -> Option<&'static str> {
-        (vr.checked_sub(S::COUNT) == Some(IDENTIFIER)).then_some(S::IDENTIFIER)
+        (Self::own(vr) == Some(IDENTIFIER)).then_some(S::IDENTIFIER)
     }
 
     /// Back to the start values.
@@ -101,8 +111,8 @@ impl<S: System> SystemAdapter<S> {
     /// The name and value of the first Real that is NaN or infinite: no
     /// such value may reach the host.
     pub fn first_non_finite(&self) -> Option<(&'static str, f64)> {
-        let (vr, x) = (0..S::COUNT).filter_map(|vr| self.get_real(vr).map(|x| (vr, x))).find(|(_, x)| !x.is_finite())?;
-        Some((Self::variables()[vr as usize].name, x))
+        let reals = (0..S::COUNT as usize).map(value_reference).filter_map(|vr| Some((vr, self.get_real(vr)?)));
+        first_non_finite(Self::variables, reals)
     }
 
     /// Check the parameters and set the initial state and outputs; on

@@ -15,6 +15,11 @@ pub const N0: f64 = 0.1;
 /// Cut-off of the shaping filter f₀ [Hz], paper 003 eq. (30) as printed.
 pub const F0: f64 = 0.0628;
 
+/// ISO 8608 road classes and the geometric mean of each class's range of
+/// G_d(n₀) [m³] (A: 16·10⁻⁶, each class 4 times the one before).
+pub const CLASSES: [(char, f64); 8] =
+    [('A', 16e-6), ('B', 64e-6), ('C', 256e-6), ('D', 1024e-6), ('E', 4096e-6), ('F', 16384e-6), ('G', 65536e-6), ('H', 262144e-6)];
+
 /// The road height after a step of `h` [s] from `z` [m], for roughness
 /// `g_q` [m³] at speed `u` [m/s], with `xi` a standard normal number:
 /// z' = φ·z + σ·ξ, φ = e^{−2πf₀h}, σ² = g²·(1 − φ²)/(4·2πf₀) (the

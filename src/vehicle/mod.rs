@@ -2,4 +2,5 @@
 //! interface (`crate::model::System`), listed in `crate::registry` after
 //! the absorbers.
 
+pub mod presets;
 pub mod quarter_car;

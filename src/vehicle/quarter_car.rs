@@ -12,6 +12,7 @@
 use model_description::Variable as V;
 use nalgebra::{SMatrix, SVector};
 
+use super::presets::PAPER_002;
 use crate::model::{Notify, StepFailure, System, Variables};
 use crate::physics::road;
 use crate::solver::Propagator;
@@ -36,19 +37,19 @@ pub struct QuarterCar {
         .range(-Z_MAX, Z_MAX))]
     pub z_road: f64,
     /// Sprung (body) mass of the corner m_s [kg].
-    #[var(V::real("m_s", "kg", "Sprung mass carried by this corner").parameter(300.0, P002).range(0.1, 1e5))]
+    #[var(V::real("m_s", "kg", "Sprung mass carried by this corner").parameter(PAPER_002.m_s, P002).range(0.1, 1e5))]
     pub m_s: f64,
     /// Unsprung (wheel) mass m_u [kg].
-    #[var(V::real("m_u", "kg", "Unsprung mass (wheel, hub, brake)").parameter(40.0, P002).range(0.01, 1e4))]
+    #[var(V::real("m_u", "kg", "Unsprung mass (wheel, hub, brake)").parameter(PAPER_002.m_u, P002).range(0.01, 1e4))]
     pub m_u: f64,
     /// Suspension spring stiffness k_s [N/m].
-    #[var(V::real("k_s", "N/m", "Suspension spring stiffness").parameter(15_000.0, P002).range(0.0, 1e9))]
+    #[var(V::real("k_s", "N/m", "Suspension spring stiffness").parameter(PAPER_002.k_s, P002).range(0.0, 1e9))]
     pub k_s: f64,
     /// Tyre stiffness k_t [N/m].
-    #[var(V::real("k_t", "N/m", "Tyre vertical stiffness").parameter(150_000.0, P002).range(1.0, 1e10))]
+    #[var(V::real("k_t", "N/m", "Tyre vertical stiffness").parameter(PAPER_002.k_t, P002).range(1.0, 1e10))]
     pub k_t: f64,
     /// Tyre damping c_t [N·s/m] (printed "150 N/m" in paper 002, read as N·s/m).
-    #[var(V::real("c_t", "N.s/m", "Tyre damping").parameter(150.0, P002).range(0.0, 1e7))]
+    #[var(V::real("c_t", "N.s/m", "Tyre damping").parameter(PAPER_002.c_t, P002).range(0.0, 1e7))]
     pub c_t: f64,
     /// Passive damper in parallel with the absorber c_p [N·s/m].
     #[var(V::real("c_p", "N.s/m", "Passive damper in parallel with the absorber (0: the absorber replaces the damper)")

@@ -79,7 +79,9 @@ pub fn initialized(entry: &ModelEntry) -> fmi2Component {
 }
 
 pub fn vr(entry: &ModelEntry, name: &str) -> u32 {
-    (entry.variables)().iter().position(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}")) as u32
+    model_description::value_reference(
+        (entry.variables)().iter().position(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}")),
+    )
 }
 
 // ---- Host: an instance whose log goes to its own environment pointer
@@ -245,7 +247,7 @@ pub struct Io {
 
 impl Io {
     pub fn of(entry: &ModelEntry) -> Io {
-        use model_description::{Causality, Kind};
+        use model_description::{value_reference, Causality, Kind};
         let vars = (entry.variables)();
         let real = |causality: Causality| -> Vec<usize> {
             (0..vars.len()).filter(|&i| vars[i].causality == causality && matches!(vars[i].kind, Kind::Real { .. })).collect()
@@ -258,9 +260,9 @@ impl Io {
             _ => unreachable!("a Real"),
         };
         Io {
-            drive: drive as u32,
-            second: second as u32,
-            outputs: [outputs[0] as u32, outputs[1] as u32],
+            drive: value_reference(drive),
+            second: value_reference(second),
+            outputs: [value_reference(outputs[0]), value_reference(outputs[1])],
             second_on: switch.map(|name| vr(entry, name)),
             drive_scale: scale(drive),
             second_scale: scale(second),

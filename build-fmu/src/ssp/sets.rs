@@ -1,95 +1,24 @@
 //! The parameter sets of an archive: the cars, the roads, the paper 003
 //! Table 5 designs, and the absorber quantities measured in-process for them.
 
-use std::f64::consts::PI;
-
 use ehsa::model::Silent;
+use ehsa::physics::road;
 use ehsa::registry::{Model, ModelEntry};
+use ehsa::vehicle::presets::{self, Corner};
 use model_description::{Kind, Value, Variable};
 
 use super::*;
 
-/// One quarter car's chassis parameters.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct Chassis {
-    pub(super) m_s: f64,
-    pub(super) m_u: f64,
-    pub(super) k_s: f64,
-    pub(super) k_t: f64,
-    pub(super) c_t: f64,
-}
-
-/// Paper 002 Table 1 (the QuarterCar FMU's own start values).
-pub(super) const PAPER_002: Chassis = Chassis { m_s: 300.0, m_u: 40.0, k_s: 15_000.0, k_t: 150_000.0, c_t: 150.0 };
-
-/// The full-car data a front corner is taken from: total mass incl. driver
-/// [kg], front share of the sprung mass, unsprung mass per wheel front and
-/// rear [kg], front ride frequency [Hz], tyre stiffness [N/m] and damping
-/// [N·s/m]. Source: `CARS` of `examples/vehicles.py` (makers' wheelbases,
-/// tracks and curb masses, the rest assumed typical, as that file says).
-pub(super) struct CarData {
-    pub(super) m_total: f64,
-    pub(super) front: f64,
-    pub(super) m_u: (f64, f64),
-    pub(super) f_ride_front: f64,
-    pub(super) k_t: f64,
-    pub(super) c_t: f64,
-}
-
-/// Renault Twizy 45 (`CARS["twizy"]`).
-pub(super) const TWIZY: CarData =
-    CarData { m_total: 450.0 + 75.0, front: 0.43, m_u: (18.0, 22.0), f_ride_front: 1.6, k_t: 130e3, c_t: 100.0 };
-/// Ford Focus Mk3 (`CARS["focus"]`).
-pub(super) const FOCUS: CarData =
-    CarData { m_total: 1300.0 + 75.0, front: 0.60, m_u: (45.0, 40.0), f_ride_front: 1.3, k_t: 220e3, c_t: 100.0 };
-
-/// The front corner, computed in the same operations and order as
-/// `quarter_car(preset)` of `examples/vehicles.py`, so both get the same
-/// bits: m_s = (m_total − 2·Σm_u)·front/2, k_s = (2π·f_ride)²·m_s.
-pub(super) fn front_corner(car: &CarData) -> Chassis {
-    let m_s = (car.m_total - 2.0 * (car.m_u.0 + car.m_u.1)) * car.front / 2.0;
-    let w = 2.0 * PI * car.f_ride_front;
-    Chassis { m_s, m_u: car.m_u.0, k_s: w * w * m_s, k_t: car.k_t, c_t: car.c_t }
-}
-
-/// ISO 8608 class means of G_q(n₀) [m³] (the QuarterCar's G_q description).
-pub(super) const CLASS_A: f64 = 16e-6;
-pub(super) const CLASS_B: f64 = 64e-6;
-pub(super) const CLASS_C: f64 = 256e-6;
-pub(super) const CLASS_D: f64 = 1024e-6;
-
-/// Maxon 136210, paper 003 Table 6 (`MAXON_136210` of the "Presets" of
-/// `src/absorber/ball_screw.html` and `src/absorber/cable.html`).
-pub(super) const MAXON_136210: [(&str, f64); 5] = [("ke", 0.026234), ("kt", 0.0263), ("R_i", 0.143), ("L", 0.056e-3), ("I_max", 12.5)];
-
-/// The paper 003 Table 5 designs for the Focus and the Twizy of an
-/// absorber that has them, as the "Presets" sections of its documentation
-/// print them (the Twizy designs keep the default Maxon 218010).
-pub(super) fn designs(identifier: &str) -> Option<[Vec<(&'static str, f64)>; 2]> {
-    let with_maxon = |mut v: Vec<(&'static str, f64)>| {
-        v.extend(MAXON_136210);
-        v
-    };
-    match identifier {
-        // ball_screw.html: FOCUS / TWIZY.
-        "BallScrewEHSA" => Some([
-            with_maxon(vec![("tau", 3.5e-3 / (2.0 * PI)), ("R_load", 1000.0), ("R_load_compression", 0.6)]),
-            vec![("tau", 6.0e-3 / (2.0 * PI)), ("R_load", 1300.0), ("R_load_compression", 3.0)],
-        ]),
-        // cable.html: FOCUS / TWIZY (3 and 6 mm/rev).
-        "CableEHSA" => Some([
-            with_maxon(vec![("R_pg", 3e-3 * 10.0 / (2.0 * PI)), ("R_load", 0.7), ("R_load_compression", 3.0)]),
-            vec![("R_pg", 6e-3 * 10.0 / (2.0 * PI)), ("R_load", 40.0), ("R_load_compression", 2.0)],
-        ]),
-        _ => None,
-    }
+/// The ISO 8608 class of a road set, by its class mean of G_q(n₀) [m³].
+fn class(letter: char) -> f64 {
+    road::CLASSES.iter().find(|(c, _)| *c == letter).map(|(_, g)| *g).expect("ISO 8608 classes A to H")
 }
 
 /// A named parameter set: the chassis, the road and the absorber's
 /// parameters that differ from its start values.
 pub(super) struct SetSpec {
     pub(super) name: &'static str,
-    pub(super) chassis: Chassis,
+    pub(super) chassis: Corner,
     pub(super) g_q: f64,
     pub(super) absorber: Vec<(&'static str, Value)>,
 }
@@ -107,25 +36,26 @@ pub(super) fn set_specs(absorber: &ModelEntry, vars: &[Variable]) -> Result<Vec<
         base.push(("start_charged", Value::Boolean(false)));
     }
     let set = |name, chassis, g_q| SetSpec { name, chassis, g_q, absorber: base.clone() };
+    let paper_002 = presets::PAPER_002;
     let mut sets = vec![
-        set("Default", PAPER_002, CLASS_C),
-        set("RoadA", PAPER_002, CLASS_A),
-        set("RoadB", PAPER_002, CLASS_B),
-        set("RoadD", PAPER_002, CLASS_D),
-        set("CarTwizy", front_corner(&TWIZY), CLASS_C),
-        set("CarFocus", front_corner(&FOCUS), CLASS_C),
+        set("Default", paper_002, class('C')),
+        set("RoadA", paper_002, class('A')),
+        set("RoadB", paper_002, class('B')),
+        set("RoadD", paper_002, class('D')),
+        set("CarTwizy", presets::TWIZY.corner(0), class('C')),
+        set("CarFocus", presets::FOCUS.corner(0), class('C')),
     ];
-    if let Some([focus, twizy]) = designs(absorber.identifier) {
-        for (name, car, design) in [("DesignFocus", &FOCUS, focus), ("DesignTwizy", &TWIZY, twizy)] {
-            let mut values = base.clone();
-            for (k, x) in design {
-                match values.iter_mut().find(|(n, _)| *n == k) {
-                    Some(slot) => slot.1 = Value::Real(x),
-                    None => values.push((k, Value::Real(x))),
-                }
+    for design in absorber.designs {
+        let car = presets::car(design.car)
+            .ok_or_else(|| format!("{}: design {} names no car {}", absorber.identifier, design.name, design.car))?;
+        let mut values = base.clone();
+        for (k, x) in design.values() {
+            match values.iter_mut().find(|(n, _)| *n == k) {
+                Some(slot) => slot.1 = x,
+                None => values.push((k, x)),
             }
-            sets.push(SetSpec { name, chassis: front_corner(car), g_q: CLASS_C, absorber: values });
         }
+        sets.push(SetSpec { name: design.name, chassis: car.corner(0), g_q: class('C'), absorber: values });
     }
     Ok(sets)
 }
@@ -137,9 +67,9 @@ pub(super) struct ParameterSet {
     pub(super) absorber: Vec<(&'static str, Value)>,
 }
 
-/// Value reference of `name` in `vars` (its index).
+/// Value reference of `name` in `vars`.
 pub(super) fn vr(vars: &[Variable], name: &str) -> Option<u32> {
-    vars.iter().position(|v| v.name == name).map(|i| i as u32)
+    vars.iter().position(|v| v.name == name).map(model_description::value_reference)
 }
 
 /// A fresh, initialised model of `entry` with `values` set.
@@ -237,18 +167,25 @@ mod tests {
                 |s: &ParameterSet| (s.car.iter().map(|p| p.0).collect::<Vec<_>>(), s.absorber.iter().map(|p| p.0).collect::<Vec<_>>());
             assert_eq!(sets[0].name, "Default");
             assert!(sets.iter().all(|s| names(s) == names(&sets[0])), "{}", absorber.identifier);
-            assert_eq!(sets.len(), if designs(absorber.identifier).is_some() { 8 } else { 6 });
+            assert_eq!(sets.len(), 6 + absorber.designs.len());
         }
     }
 
+    /// The paper 003 designs are the ball screw's and the cable's, one per car.
     #[test]
-    fn the_front_corners_are_those_of_the_car_data() {
-        let twizy = front_corner(&TWIZY);
-        assert_eq!(twizy.m_s, 445.0 * 0.43 / 2.0);
-        let w = 2.0 * PI * 1.6;
-        assert!((twizy.k_s / twizy.m_s - w * w).abs() < 1e-9);
-        assert_eq!((twizy.m_u, twizy.k_t, twizy.c_t), (18.0, 130e3, 100.0));
-        assert_eq!(front_corner(&FOCUS).m_s, 1205.0 * 0.6 / 2.0);
+    fn the_designs_are_those_of_the_models() {
+        for absorber in registry::MODELS {
+            let names: Vec<&str> = absorber.designs.iter().map(|d| d.name).collect();
+            let expected: &[&str] =
+                if ["BallScrewEHSA", "CableEHSA"].contains(&absorber.identifier) { &["DesignFocus", "DesignTwizy"] } else { &[] };
+            assert_eq!(names, expected, "{}", absorber.identifier);
+            let sets = set_specs(absorber, &(absorber.variables)()).unwrap();
+            for design in absorber.designs {
+                let set = sets.iter().find(|s| s.name == design.name).unwrap();
+                assert_eq!(set.chassis, presets::car(design.car).unwrap().corner(0));
+                assert!(design.values().all(|(n, x)| set.absorber.contains(&(n, x))), "{}", design.name);
+            }
+        }
     }
 
     #[test]
