@@ -9,9 +9,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # It always runs everything: an argument that narrowed the run (a pytest -k,
-# say) would still end in success. README "Tests" shows how to run a part.
+# say) would still end in success. docs/tests.md shows how to run a part.
 if [ $# -ne 0 ]; then
-  echo "scripts/test.sh takes no arguments (got: $*); to run a part, see README \"Tests\"" >&2
+  echo "scripts/test.sh takes no arguments (got: $*); to run a part, see docs/tests.md" >&2
   exit 2
 fi
 

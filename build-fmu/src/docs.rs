@@ -76,14 +76,14 @@ pub fn markdown_table(entry: &ModelEntry, variables: &[Variable]) -> String {
 
 #[cfg(test)]
 mod tests {
-    /// The README's tables are the generated ones: regenerate them with
-    /// `cargo run -q -p build-fmu -- --variables-md` when a table changes.
+    /// The tables of docs/variables.md are the generated ones: regenerate
+    /// them with `python3 scripts/variable-tables.py` when a table changes.
     #[test]
-    fn readme_variable_tables_match_the_model_tables() {
-        let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md")).unwrap();
+    fn docs_variable_tables_match_the_model_tables() {
+        let page = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/variables.md")).unwrap();
         for entry in ehsa::registry::all() {
             let table = super::markdown_table(entry, &(entry.variables)());
-            assert!(readme.contains(&table), "README lacks the current table of {}:\n{table}", entry.identifier);
+            assert!(page.contains(&table), "docs/variables.md lacks the current table of {}:\n{table}", entry.identifier);
         }
     }
 }

@@ -232,7 +232,7 @@ RECOVERABLE = ["drive_nan", "set_first_output", "time_ahead", "step_after_termin
 @pytest.mark.parametrize("case", RECOVERABLE)
 def test_set_fmu_state_recovers_from_the_error_state(fmu, case):
     """FMI 2.0 (fmi2Error): the simulation can be restarted from an FMU state
-    got before the error with fmi2SetFMUstate. The README's state is a copy
+    got before the error with fmi2SetFMUstate. An FMU state is a copy
     of model, clock and state machine: the restored instance is back in
     step complete and runs on bit for bit as one that never failed."""
     call, fragments = misuse(fmu)[case]

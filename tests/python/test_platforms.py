@@ -1,4 +1,4 @@
-"""The archives carry the platforms the README promises, each binary built
+"""The archives carry the platforms docs/platforms.md promises, each binary built
 for the machine its folder names: dist/<id>.fmu holds linux64 (x86-64 ELF)
 and win64 (x86-64 PE), dist/aarch64-linux/<id>.fmu the aarch64 ELF under
 binaries/linux64 (FMI 2.0 has no aarch64 folder) with the same model

@@ -1,5 +1,5 @@
-"""The README's "Use the systems in any SSP tool" examples run as written,
-in fmpy and in libcosim, and print the figure the README states."""
+"""The examples of docs/ssp.md ("Use the systems in any SSP tool") run as
+written, in fmpy and in libcosim, and print the figure the page states."""
 import re
 import subprocess
 import sys
@@ -8,15 +8,15 @@ import pytest
 
 from support import DIST, ROOT
 
-SECTION = ROOT.joinpath("README.md").read_text().split("## Use the systems in any SSP tool", 1)[1].split("\n## ", 1)[0]
-BLOCKS = re.findall(r"```python\n(.*?)```", SECTION, re.S)
-STATED = re.search(r"Both print ([0-9.]+) W", SECTION)
+PAGE = ROOT.joinpath("docs", "ssp.md").read_text()
+BLOCKS = re.findall(r"```python\n(.*?)```", PAGE, re.S)
+STATED = re.search(r"Both print ([0-9.]+) W", PAGE)
 
 
-def test_the_section_has_an_fmpy_and_a_libcosim_example_and_states_their_figure():
+def test_the_page_has_an_fmpy_and_a_libcosim_example_and_states_their_figure():
     assert len(BLOCKS) == 2 and "fmpy" in BLOCKS[0] and "libcosim" in BLOCKS[1]
     assert all(len(b.strip().splitlines()) <= 12 for b in BLOCKS)
-    assert STATED, "the section says what both print"
+    assert STATED, "the page says what both print"
 
 
 @pytest.mark.parametrize("block", [0, 1], ids=["fmpy", "libcosim"])
