@@ -1,8 +1,8 @@
-"""Markdown tables for bench/README.md from bench/results.json (timing,
+"""Markdown tables for docs/speed.md from bench/results.json (timing,
 floor, accuracy), bench/instructions.json (callgrind) and
 bench/fmpy_results.json (fmpy host).
 
-    python3 bench/table.py > /tmp/tables.md
+    python3 bench/table.py > tables.md
 """
 import json
 from pathlib import Path

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Instructions per step, the stable figure on noisy shared machines.
-#   bash scripts/callgrind.sh [N_STEPS]      (after build-fmu and the peer build, bench/README.md)
+#   bash scripts/callgrind.sh [N_STEPS]      (after build-fmu and the peer build, docs/speed.md)
 # Runs `ehsa-bench steps` (every FMU in dist/ and dist/peer/) and `ehsa-bench
 # floor` (every model with a compute floor) under callgrind, counting only
 # inside `measured_steps` (--toggle-collect; 0.1 s of warm-up steps, loading

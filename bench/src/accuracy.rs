@@ -1,5 +1,5 @@
 //! Force error vs communication step, in two parts and as a host sees it
-//! (bench/README.md, "Accuracy"):
+//! (docs/speed.md, "Accuracy per cost"):
 //!
 //! - **integration error**: the model at step h with its default settings
 //!   against the same model, same h, same held inputs, in reference mode

@@ -2,7 +2,7 @@
 //! every FMU in dist/ (and the PythonFMU peer in dist/peer/) driven like a
 //! host drives it, the compute floor of every model, and the force error vs
 //! the communication step (integration and co-simulation errors apart).
-//! Writes bench/results.json. See bench/README.md.
+//! Writes bench/results.json. See docs/speed.md.
 // Host-side code: std's math is fine here (clippy.toml's rule is for the FMU
 // code in src/, which must give the same bits on every platform).
 #![allow(clippy::disallowed_methods)]
