@@ -74,7 +74,9 @@ pub fn run(args: &[String]) -> Result<(), String> {
     for fmu in &fmus {
         let id = fmu.md.model_identifier.clone();
         let rows = cases(&plan, &id, &mut || Ok(Box::new(fmu.instance()?)))?;
-        fmu_rows.push(json!({"identifier": id, "path": fmu.path, "generation_tool": fmu.md.generation_tool, "cases": rows}));
+        // Relative to the workspace, so that the results name no machine's folders.
+        let path = fmu.path.strip_prefix(workspace_root()).unwrap_or(&fmu.path);
+        fmu_rows.push(json!({"identifier": id, "path": path, "generation_tool": fmu.md.generation_tool, "cases": rows}));
     }
     let mut floor_rows = Vec::new();
     for entry in ehsa::registry::MODELS {
