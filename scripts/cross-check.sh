@@ -39,13 +39,13 @@ drive() {  # ID: the driven input and its peak (a little above the signal's actu
     *) echo "v 0.45" ;;                        # m/s
   esac
 }
-write_input() {  # ID FILE: drive = s (0.65 sin 8πt + 0.35 sin 22πt), decimal to 10 digits
+write_input() {  # ID FILE: drive = s (0.65 sin 8πt + 0.35 sin 22πt), decimal to 10 digits; names quoted
   local name peak
   read -r name peak <<<"$(drive "$1")"
   awk -v s="$peak" -v name="$name" -v t0="$START" -v t1="$STOP" -v h="$STEP" 'BEGIN {
     pi = atan2(0, -1); n = int((t1 - t0) / h + 0.5)
     load = name == "v"
-    print "time," name (load ? ",R_load" : "")
+    print "\"time\",\"" name "\"" (load ? ",\"R_load\"" : "")
     for (k = 0; k <= n; k++) {
       t = t0 + k * h
       printf "%.10g,%.10g", t, s * (0.65 * sin(8 * pi * t) + 0.35 * sin(22 * pi * t))
@@ -153,7 +153,7 @@ for ref in cross-check/*/; do
   verdict="$(awk -F, -v tol="$CROSS_CHECK_TOL" '
     NR == FNR { ref[FNR] = $0; nref = FNR; next }
     FNR == 1 { if ($0 != ref[1]) { print "ERROR outputs differ from the reference header (regenerate?)"; bad = 1; exit }
-               nc = NF; for (j = 1; j <= nc; j++) name[j] = $j; next }
+               nc = NF; for (j = 1; j <= nc; j++) { name[j] = $j; gsub(/^"|"$/, "", name[j]) }; next }
     { if (FNR > nref) { print "ERROR more rows than the reference"; bad = 1; exit }
       split(ref[FNR], r, ",")
       for (j = 1; j <= nc; j++) {

@@ -8,9 +8,10 @@
  * `StepSize, x`, `RelTol, x`.
  * At t_k = StartTime + k*StepSize the inputs of the last IN.csv row with
  * time <= t_k are set and held over the step (no input derivatives), then
- * fmi2DoStep(t_k, StepSize). OUT.csv has a row at StartTime (after
- * initialisation, inputs of the first row set in initialisation mode) and
- * one after each step, values as "%.17g" so equal text means equal bits.
+ * fmi2DoStep(t_k, StepSize). OUT.csv has a header of the names in double
+ * quotes (`"time"` first), then a row at StartTime (after initialisation,
+ * inputs of the first row set in initialisation mode) and one after each
+ * step, values as "%.17g" so equal text means equal bits.
  * Exits non-zero, naming the call, on any status other than fmi2OK, and on
  * any message the FMU logs with a status other than fmi2OK (logging is on;
  * CROSSCHECK_VERBOSE=1 prints the fmi2OK messages too). */
@@ -40,17 +41,43 @@ static const char *status_name(int s) {
 }
 #define CHECK(fn, call) do { int s_ = (call); if (s_ != 0) { fprintf(stderr, "crosscheck: %s -> %s (%d), communication point t = %.9g\n", fn, status_name(s_), s_, t); exit(1); } } while (0)
 
-/* Splits a CSV line in place into at most MAXCOL fields (spaces and double
- * quotes around a field dropped); returns the number of fields. */
+/* Splits a CSV line in place into at most MAXCOL fields, as RFC 4180 (the
+ * FMI cross-check rules' CSV) has them: a field in double quotes may hold
+ * commas, and "" in it is one quote. Spaces around a field are dropped (an
+ * .opt line is "StartTime, 0.0"). Returns the number of fields. */
 static int split(char *line, char **field) {
+    char *p = line;
     int n = 0;
-    for (char *p = strtok(line, ",\r\n"); p && n < MAXCOL; p = strtok(NULL, ",\r\n")) {
-        while (*p == ' ' || *p == '"') p++;
-        char *e = p + strlen(p);
-        while (e > p && (e[-1] == ' ' || e[-1] == '"')) *--e = '\0';
-        field[n++] = p;
+    line[strcspn(line, "\r\n")] = '\0';
+    if (!*p) return 0;
+    for (;;) {
+        while (*p == ' ') p++;
+        char *w = field[n] = p;
+        if (*p == '"') {
+            for (p++; *p; p++) {
+                if (*p == '"' && *++p != '"') break; /* the closing quote */
+                *w++ = *p;
+            }
+            while (*p == ' ') p++;
+        } else {
+            while (*p && *p != ',') *w++ = *p++;
+            while (w > field[n] && w[-1] == ' ') w--;
+        }
+        char sep = *p;
+        *w = '\0';
+        if (++n == MAXCOL || sep != ',') return n;
+        p++;
     }
-    return n;
+}
+
+/* A header field: the name in double quotes, a quote in it doubled. */
+static void put_name(FILE *out, const char *name) {
+    fputc('"', out);
+    for (const char *c = name; *c; c++) {
+        if (*c == '"') fputc('"', out);
+        fputc(*c, out);
+    }
+    fputc('"', out);
 }
 
 static double number(const char *s, const char *where) {
@@ -84,7 +111,7 @@ int main(int argc, char **argv) {
     vref vr[MAXCOL];
     if (nvar > MAXCOL) die("too many variables", NULL);
     for (int i = 0; i < nvar; i++) {
-        char *eq = strchr(argv[6 + i], '=');
+        char *eq = strrchr(argv[6 + i], '='); /* a name may hold '=', a VR not */
         if (!eq) die("expected NAME=VR, got", argv[6 + i]);
         *eq = '\0';
         name[i] = argv[6 + i];
@@ -127,9 +154,12 @@ int main(int argc, char **argv) {
 
     FILE *out = fopen(argv[5], "wb"); /* "\n" line ends on every platform */
     if (!out) die("cannot write", argv[5]);
-    fprintf(out, "time");
-    for (int i = 0; i < nout; i++) fprintf(out, ",%s", out_name[i]);
-    fprintf(out, "\n");
+    put_name(out, "time");
+    for (int i = 0; i < nout; i++) {
+        fputc(',', out);
+        put_name(out, out_name[i]);
+    }
+    fputc('\n', out);
 
     callbacks cb = {logger, NULL, NULL, NULL, NULL};
     comp c = fmi.instantiate("crosscheck", 1, argv[2], NULL, &cb, 0, 1);
