@@ -2,6 +2,7 @@
 //! library for every platform this machine has a toolchain for and writes
 //! one FMI 2.0 and one FMI 3.0 co-simulation FMU per absorber type.
 
+mod compat;
 mod docs;
 mod macos;
 mod package;
@@ -34,6 +35,9 @@ OUTPUT:
     dist/ssp/<Short>QuarterCar.ssp
                                   SSP 1.0: the QuarterCar FMU driving one
                                   absorber's, with named parameter sets
+    dist/cross-check/             the FMI 2.0 FMUs with their cross-check
+                                  references as the FMI Cross-Check Rules
+                                  lay them out (fmus/, README.md, importers.md)
 
 Every other .fmu in these three folders is removed (one line each says so),
 so they hold only this run's archives. dist/build-manifest.txt lists the
@@ -209,6 +213,8 @@ fn run(args: Args) -> Result<(), String> {
     }
     // SSP archives of each absorber on the QuarterCar, from the FMI 2.0 FMUs just written.
     ssp::write_all(&args.out, &args.types)?;
+    // The FMI 2.0 archives again, as the FMI cross-check rules lay them out.
+    compat::write(&args.out, &workspace_root(), &packaged)?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("cannot create {}: {e}", args.out.display()))?;
     std::fs::write(&manifest, package::manifest(&args.out, &sources, &packaged))
         .map_err(|e| format!("cannot write {}: {e}", manifest.display()))?;
