@@ -57,7 +57,7 @@ source, the errors found in the papers, and the published figures the model reac
     )
 }
 
-/// The README's variable table of one FMU (`build-fmu --variables-md`).
+/// The variable table of one FMU in `docs/variables.md` (`build-fmu --variables-md`).
 pub fn markdown_table(entry: &ModelEntry, variables: &[Variable]) -> String {
     let mut md =
         format!("#### {}\n\n| vr | name | causality | unit | start | description |\n|---|---|---|---|---|---|\n", entry.identifier);

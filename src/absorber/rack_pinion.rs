@@ -14,7 +14,7 @@
 //! ([`Rigid`], with [`crate::physics::rl_circuit`]) solves it exactly, split
 //! at the one possible zero crossing of the current where the diode circuit
 //! switches the load. Exact at any h, and ~3000×
-//! fewer instructions than ROS2 sub-stepping at rtol 1e-6 (bench/README.md).
+//! fewer instructions than ROS2 sub-stepping at rtol 1e-6 (docs/speed.md).
 
 use model_description::Variable as V;
 

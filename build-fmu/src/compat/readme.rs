@@ -61,7 +61,7 @@ pub fn model(m: &Model) -> String {
          Parameters at their start values. {inputs} \
          Reference: `{id}_ref.csv`, columns `{ref}`, at StartTime and after each step.\n\n\
          How the input signal is built, why its amplitude, and what the run exercises: `cross-check/ReadMe.md` in \
-         the repository ({repo}), which holds these reference files.\n\n\
+         the project's repository, which holds these reference files.\n\n\
          ## How the reference was made\n\n\
          By a linux64 binary of this model under the repository's plain C host `tests/c/crosscheck.c` \
          (`bash scripts/cross-check.sh generate`, rerun after a change that moves an output; the test command checks \
@@ -84,7 +84,6 @@ pub fn model(m: &Model) -> String {
         tool = m.generation_tool,
         opt = m.opt.lines().map(|l| format!("    {l}\n")).collect::<String>(),
         ref = m.ref_header,
-        repo = env!("CARGO_PKG_REPOSITORY"),
         tol = m.tolerance,
     )
 }
