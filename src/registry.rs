@@ -10,15 +10,14 @@ use model_description::{Capabilities, LogCategory, ModelInfo, Variable};
 
 use crate::model::{Adapter, Notify, StepFailure, SystemAdapter};
 
-/// One absorber type: what the model description and the documentation
-/// say about it, and how to make one.
+/// One model type: what the model description says about it, and how to
+/// make one (its documentation is `docs/models/<module>.md`, which
+/// `build-fmu` packages: the library carries no documentation text).
 pub struct ModelEntry {
     pub identifier: &'static str,
     /// Its module (`src/<folder>/<module>.rs`, `docs/models/<module>.md`).
     pub module: &'static str,
     pub description: &'static str,
-    /// HTML fragment describing the physics.
-    pub doc: &'static str,
     /// All variables in value-reference order. Built on each call: a
     /// static table would be lost when a host unloads the library.
     pub variables: fn() -> Vec<Variable>,
@@ -26,8 +25,6 @@ pub struct ModelEntry {
     pub create: fn() -> Model,
     /// What the FMI layer offers for it.
     pub capabilities: model_description::Capabilities,
-    /// HTML paragraph of the documentation on its interface.
-    pub interface: &'static str,
 }
 
 /// Writes the [`Model`] enum, its dispatch by `match`, and the entries,
@@ -103,11 +100,9 @@ macro_rules! entry {
             identifier: crate::$dir::$module::$ty::IDENTIFIER,
             module: stringify!($module),
             description: crate::$dir::$module::$ty::DESCRIPTION,
-            doc: crate::$dir::$module::$ty::DOC,
             variables: Adapter::<crate::$dir::$module::$ty>::variables,
             create,
             capabilities: CAPABILITIES,
-            interface: ABSORBER_INTERFACE,
         }
     }};
 }
@@ -123,11 +118,9 @@ macro_rules! system_entry {
             identifier: crate::$dir::$module::$ty::IDENTIFIER,
             module: stringify!($module),
             description: crate::$dir::$module::$ty::DESCRIPTION,
-            doc: crate::$dir::$module::$ty::DOC,
             variables: SystemAdapter::<crate::$dir::$module::$ty>::variables,
             create,
             capabilities: SYSTEM_CAPABILITIES,
-            interface: SYSTEM_INTERFACE,
         }
     }};
 }
@@ -230,7 +223,6 @@ fn not_an_absorber() -> StepFailure {
     StepFailure { done: 0.0, reason: "not available for this model (see its capabilities)".into() }
 }
 
-
 /// What the FMI layer implements, for the model description.
 pub const CAPABILITIES: Capabilities = Capabilities {
     can_get_and_set_fmu_state: true,
@@ -246,16 +238,6 @@ pub const CAPABILITIES: Capabilities = Capabilities {
 /// the absorbers' velocity ramp provides.
 pub const SYSTEM_CAPABILITIES: Capabilities =
     Capabilities { can_interpolate_inputs: false, max_output_derivative_order: 0, ..CAPABILITIES };
-
-/// The FMU documentation's paragraph on the interface every absorber shares.
-pub const ABSORBER_INTERFACE: &str = "<h3>Interface common to every EHSA FMU</h3>\n<p>Inputs v [m/s] and R_load [Ω]; outputs F [N], P_elec [W] and the internal quantities below. Outputs are computed by fmi2DoStep from the inputs held over the step (fmi2GetReal after fmi2SetReal returns the last step's outputs). With fmi2SetRealInputDerivatives (dv/dt, order 1) v ramps over the step and the inertial force uses the master's acceleration. fmi2GetRealOutputDerivatives (order 1) gives the output trend; fmi2GetDirectionalDerivative the sensitivity of the outputs after the next step to the inputs held over it. The FMU state can be saved, restored and serialized (versioned, checksummed, pointer-free). Errors, warnings and events are reported through the FMI logger.</p>\n";
-
-/// The FMU documentation's paragraph on what a system offers.
-pub const SYSTEM_INTERFACE: &str =
-    "<h3>Interface</h3>\n<p>Inputs and outputs as listed below; they are computed by fmi2DoStep from the inputs held over the step. \
-fmi2GetDirectionalDerivative gives the sensitivity of the outputs after the next step to the inputs held over it; the inputs cannot ramp \
-(canInterpolateInputs = false) and no output derivatives are provided. The FMU state can be saved, restored and serialized (versioned, \
-checksummed, pointer-free). Errors, warnings and events are reported through the FMI logger.</p>\n";
 
 /// Log categories the FMU uses (standard names of FMI 2.0 §2.2.4).
 pub const LOG_CATEGORIES: &[LogCategory] = &[

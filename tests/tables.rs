@@ -48,7 +48,7 @@ fn every_model_has_its_documentation_and_cites_only_what_ships() {
         let text = std::fs::read_to_string(&doc).unwrap_or_else(|e| panic!("{}: {}: {e}", entry.identifier, doc.display()));
         assert!(text.len() > 5000, "{}: {} is a stub", entry.identifier, doc.display());
         let variables = (entry.variables)();
-        let texts = variables.iter().flat_map(|v| [v.source, v.description]).chain([entry.doc, entry.description]);
+        let texts = variables.iter().flat_map(|v| [v.source, v.description]).chain([entry.description]);
         for t in texts.chain([text.as_str()]) {
             for internal in ["MODELS.md", "TOOLS.md", "shared/"] {
                 assert!(!t.contains(internal), "{}: cites {internal}: {t}", entry.identifier);

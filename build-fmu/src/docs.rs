@@ -1,5 +1,6 @@
-//! `documentation/index.html`: the model's own physics text plus the
-//! variable table, generated from the same rows as the XML.
+//! `documentation/index.html`: the model's icon, its figures, its
+//! reference document rendered from Markdown, the interface paragraph and
+//! the variable table, generated from the same rows as the XML.
 
 use ehsa::registry::ModelEntry;
 use model_description::{Kind, Variable};
@@ -30,30 +31,51 @@ fn row(vr: usize, v: &Variable) -> String {
     )
 }
 
-/// `model_doc`: the FMU carries `documentation/model.md` (equations,
-/// every default's derivation and source, the papers' errors).
-pub fn index_html(entry: &ModelEntry, variables: &[Variable], model_doc: bool) -> String {
+/// The interface paragraphs, one for every absorber, one for the systems.
+const ABSORBER_INTERFACE: &str = include_str!("../../docs/models/interface-absorber.md");
+const SYSTEM_INTERFACE: &str = include_str!("../../docs/models/interface-system.md");
+
+/// A model with an interface of its own (the registry's systems), not an absorber's.
+pub fn is_system(entry: &ModelEntry) -> bool {
+    ehsa::registry::SYSTEMS.iter().any(|s| s.identifier == entry.identifier)
+}
+
+/// What the page shows besides the entry's own rows: its reference document
+/// (`docs/models/<module>.md`, Markdown) if it has one, its figures (HTML)
+/// if it has any, and its icon (SVG).
+pub struct Parts<'a> {
+    pub model_doc: Option<&'a str>,
+    pub figures: Option<&'a str>,
+    pub icon_svg: &'a str,
+}
+
+pub fn index_html(entry: &ModelEntry, variables: &[Variable], parts: &Parts) -> String {
     let rows: String = variables.iter().enumerate().map(|(vr, v)| row(vr, v)).collect();
-    let reference = if model_doc {
-        format!(
-            "<p>The model reference, <a href=\"model.md\">model.md</a> beside this page (<code>docs/models/{}.md</code> in the project's repository, \
-the name the sources below cite), gives the equations implemented with their paper numbers, how each default was derived and from which \
-source, the errors found in the papers, and the published figures the model reaches and those it cannot.</p>\n",
+    let figures = parts.figures.map_or(String::new(), |f| {
+        format!("<h2>Computed by the model</h2>\n<p>Computed when this FMU was built, by the code its binaries are compiled from.</p>\n{f}")
+    });
+    let reference = match parts.model_doc {
+        Some(md) => format!(
+            "{}<p>The text above is <code>docs/models/{}.md</code> of the project's repository, also beside this page as \
+<code>model.md</code>; the paths it names (<code>src/</code>, <code>tests/</code>, <code>examples/</code>, <code>validation/</code>, \
+<code>bench/</code>) are files of that repository.</p>\n",
+            crate::markdown::to_html(md),
             entry.module
-        )
-    } else {
-        String::new()
+        ),
+        None => "<h2>Model</h2>\n<p>No reference document ships with this model: the description above and the variables below are what it declares.</p>\n".into(),
     };
+    let interface = crate::markdown::to_html(if is_system(entry) { SYSTEM_INTERFACE } else { ABSORBER_INTERFACE });
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{id}</title>\n\
-<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:2px 6px}}</style>\n\
-</head><body>\n<h1>{id}</h1>\n<p>{desc}</p>\n{doc}\n{reference}\
-{interface}<h3>Variables</h3>\n<table><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th><th>source of the default</th></tr>\n{rows}</table>\n\
+<style>body{{font-family:sans-serif;max-width:70em;margin:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:2px 6px}}\
+header{{display:flex;align-items:center;gap:1em}}header svg{{width:96px;height:96px}}figure{{margin:1em 0}}figure svg{{max-width:100%;height:auto}}\
+figcaption{{max-width:640px;font-size:90%}}pre{{background:#f4f4f4;padding:4px 8px;overflow-x:auto}}</style>\n\
+</head><body>\n<header>{icon}<h1>{id}</h1></header>\n<p>{desc}</p>\n{figures}{reference}\
+{interface}<h2>Variables</h2>\n<table><tr><th>vr</th><th>name</th><th>causality</th><th>variability</th><th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th><th>source of the default</th></tr>\n{rows}</table>\n\
 </body></html>\n",
         id = entry.identifier,
         desc = escape(entry.description),
-        doc = entry.doc,
-        interface = entry.interface,
+        icon = parts.icon_svg,
     )
 }
 

@@ -3,9 +3,13 @@
 //! one FMI 2.0 and one FMI 3.0 co-simulation FMU per absorber type.
 
 mod docs;
+mod figures;
+mod icon;
 mod macos;
+mod markdown;
 mod package;
 mod platform;
+mod plot;
 mod ssp;
 
 use std::path::{Path, PathBuf};
@@ -192,13 +196,14 @@ fn run(args: Args) -> Result<(), String> {
     if manifest.exists() {
         std::fs::remove_file(&manifest).map_err(|e| format!("cannot remove {}: {e}", manifest.display()))?;
     }
+    let documentation = args.types.iter().map(|e| package::Documentation::of(e, &workspace_root())).collect::<Result<Vec<_>, _>>()?;
     let mut packaged = Vec::new();
     for (dir, version, platforms) in archives(&args.out, &built) {
         let binaries: Vec<&Binary> = built.iter().filter(|(p, _)| platforms.iter().any(|q| std::ptr::eq(*q, *p))).map(|(_, b)| b).collect();
         let mut written = Vec::new();
         if !binaries.is_empty() {
-            for entry in &args.types {
-                let (path, members) = package::write_fmu(entry, version, &binaries, &workspace_root(), &dir)?;
+            for (entry, doc) in args.types.iter().zip(&documentation) {
+                let (path, members) = package::write_fmu(entry, doc, version, &binaries, &dir)?;
                 let held: Vec<_> = platforms.iter().map(|p| describe(p, version)).collect();
                 println!("wrote {} ({})", path.display(), held.join(" + "));
                 written.push(entry.identifier);

@@ -1,5 +1,5 @@
 //! The .fmu archive: modelDescription.xml, one binary per platform folder,
-//! and the documentation; and the manifest of the binaries packaged.
+//! the documentation and the icon; and the manifest of the binaries packaged.
 
 use std::fs::File;
 use std::io::Write;
@@ -9,6 +9,8 @@ use ehsa::registry::ModelEntry;
 use model_description::FmiVersion;
 use sha2::{Digest, Sha256};
 use zip::write::SimpleFileOptions;
+
+use crate::icon::Icon;
 
 /// File in the output folder that lists every binary the last run packaged
 /// (`tests/fmu_binaries.rs` checks each archive against it).
@@ -85,28 +87,68 @@ pub fn sources_sha256(root: &Path) -> Result<String, String> {
     Ok(hash.finalize().iter().map(|b| format!("{b:02x}")).collect())
 }
 
+/// What an archive carries besides its description and binaries: the
+/// documentation and the icon, made once per model for all its archives.
+pub struct Documentation {
+    index_html: String,
+    /// `docs/models/<module>.md`, if the model has one.
+    model_md: Option<String>,
+    icon: Icon,
+    icon_png: Vec<u8>,
+}
+
+impl Documentation {
+    /// The documentation of `entry`, from `docs/models/` under `root` and
+    /// from runs of the model (its figures).
+    pub fn of(entry: &ModelEntry, root: &Path) -> Result<Documentation, String> {
+        let path = root.join("docs/models").join(format!("{}.md", entry.module));
+        let model_md = match std::fs::read_to_string(&path) {
+            Ok(md) => Some(md),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
+            Err(e) => return Err(format!("cannot read {}: {e}", path.display())),
+        };
+        let icon = Icon::of(entry.module);
+        let figures = crate::figures::html(entry)?;
+        let parts = crate::docs::Parts { model_doc: model_md.as_deref(), figures: figures.as_deref(), icon_svg: &icon.svg() };
+        let index_html = crate::docs::index_html(entry, &(entry.variables)(), &parts);
+        Ok(Documentation { index_html, model_md, icon, icon_png: icon.png()? })
+    }
+
+    /// The archive members, by name: the icon where standard `version`
+    /// looks for it (FMI 3.0 also takes the SVG; its terminalsAndIcons.xml
+    /// is optional and left out: the FMU has no terminals, and without
+    /// one the icon fills the default coordinate system).
+    fn files(&self, version: FmiVersion) -> Vec<(String, Vec<u8>)> {
+        let mut files = vec![("documentation/index.html".to_string(), self.index_html.clone().into_bytes())];
+        if let Some(md) = &self.model_md {
+            files.push(("documentation/model.md".into(), md.clone().into_bytes()));
+        }
+        match version {
+            FmiVersion::V2 => files.push(("model.png".into(), self.icon_png.clone())),
+            FmiVersion::V3 => files.extend([
+                ("terminalsAndIcons/icon.png".into(), self.icon_png.clone()),
+                ("terminalsAndIcons/icon.svg".into(), self.icon.svg().into_bytes()),
+            ]),
+        }
+        files
+    }
+}
+
 /// Write `<out>/<id>.fmu`, an FMU of standard `version`, holding every
-/// binary of `binaries` in that standard's platform folders and the
-/// model's documentation (`docs/models/<module>.md` under `root`, as
-/// `documentation/model.md`, if the model has one); returns its path and
-/// what it packaged.
+/// binary of `binaries` in that standard's platform folders, the model's
+/// documentation and its icon; returns its path and what it packaged.
 pub fn write_fmu(
     entry: &ModelEntry,
+    documentation: &Documentation,
     version: FmiVersion,
     binaries: &[&Binary],
-    root: &Path,
     out: &Path,
 ) -> Result<(PathBuf, Vec<Packaged>), String> {
     let guid = entry.guid();
     let variables = (entry.variables)();
     let xml = model_description::write_xml(&entry.model_info(&guid), &variables, version);
-    let model_doc = std::fs::read(root.join("docs/models").join(format!("{}.md", entry.module))).ok();
-    let html = crate::docs::index_html(entry, &variables, model_doc.is_some());
-    let mut files: Vec<(String, Vec<u8>)> =
-        vec![("modelDescription.xml".into(), xml.into_bytes()), ("documentation/index.html".into(), html.into_bytes())];
-    if let Some(doc) = model_doc {
-        files.push(("documentation/model.md".into(), doc));
-    }
+    let mut files: Vec<(String, Vec<u8>)> = vec![("modelDescription.xml".into(), xml.into_bytes())];
+    files.extend(documentation.files(version));
     let path = out.join(format!("{}.fmu", entry.identifier));
     let mut packaged = Vec::new();
     for b in binaries {
@@ -156,4 +198,46 @@ pub fn manifest(out: &Path, sources: &str, packaged: &[Packaged]) -> String {
         text += &format!("{} {} {} {} {}\n", p.sha256, p.platform, archive.join("/"), p.member, p.library.display());
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use model_description::FmiVersion;
+
+    use super::Documentation;
+
+    fn names(doc: &Documentation, version: FmiVersion) -> Vec<String> {
+        doc.files(version).into_iter().map(|(name, _)| name).collect()
+    }
+
+    /// The page is the Markdown reference rendered, with the icon and the
+    /// two figures inline; the icon sits where each standard looks for it.
+    #[test]
+    fn an_absorber_ships_its_rendered_reference_figures_and_icon() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+        let entry = ehsa::registry::by_identifier("RackPinionEHSA").unwrap();
+        let doc = Documentation::of(entry, root).unwrap();
+        let md = std::fs::read_to_string(root.join("docs/models/rack_pinion.md")).unwrap();
+        assert_eq!(doc.model_md.as_deref(), Some(md.as_str()));
+        let html = &doc.index_html;
+        assert!(html.contains("<h2>Rack-pinion absorber (RackPinionEHSA)</h2>") && html.contains("<h3>3. Parameters</h3>"));
+        assert!(html.contains("<td>calibrated (3.1)</td>"), "the Markdown tables are rendered");
+        assert!(html.contains("<h2>Interface common to every EHSA FMU</h2>"));
+        assert_eq!(html.matches("<svg").count(), 3, "icon and two figures");
+        assert_eq!(names(&doc, FmiVersion::V2), ["documentation/index.html", "documentation/model.md", "model.png"]);
+        let fmi3 = names(&doc, FmiVersion::V3);
+        assert_eq!(fmi3[2..], ["terminalsAndIcons/icon.png", "terminalsAndIcons/icon.svg"]);
+    }
+
+    /// A model without a reference document still packages, with a
+    /// paragraph saying so in its place and no model.md.
+    #[test]
+    fn a_model_without_a_reference_document_still_packages() {
+        let root = std::env::temp_dir().join(format!("build-fmu-nodoc-{}", std::process::id()));
+        let entry = ehsa::registry::by_identifier("QuarterCar").unwrap();
+        let doc = Documentation::of(entry, &root).unwrap();
+        assert!(doc.model_md.is_none() && doc.index_html.contains("No reference document ships with this model"));
+        assert!(doc.index_html.contains("<h2>Interface</h2>"), "the system's interface paragraph");
+        assert_eq!(names(&doc, FmiVersion::V2), ["documentation/index.html", "model.png"]);
+    }
 }

@@ -70,9 +70,7 @@ const LEAD: f64 = 5e-3 / (2.0 * std::f64::consts::PI);
 
 impl Absorber for BallScrew {
     const IDENTIFIER: &'static str = "BallScrewEHSA";
-    const DESCRIPTION: &'static str =
-        "Ball-screw electromagnetic energy-harvesting shock absorber BS-EHSA (Bowen et al., Energies 2020)";
-    const DOC: &'static str = include_str!("ball_screw.html");
+    const DESCRIPTION: &'static str = "Ball-screw electromagnetic energy-harvesting shock absorber BS-EHSA (Bowen et al., Energies 2020)";
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.gen.check()?;

@@ -299,7 +299,6 @@ impl Absorber for Cable {
     const IDENTIFIER: &'static str = "CableEHSA";
     const DESCRIPTION: &'static str =
         "Cable-drive electromagnetic energy-harvesting shock absorber CD-EHSA (Bowen et al., paper 004 / Energies 2020)";
-    const DOC: &'static str = include_str!("cable.html");
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.check()?;
@@ -361,7 +360,8 @@ mod tests {
         (0..(1.0 / h).round() as usize)
             .map(|k| {
                 let t = k as f64 * h;
-                let v = 0.2 * libm::sin(2.0 * std::f64::consts::PI * 3.0 * t) + 0.1 * libm::sin(2.0 * std::f64::consts::PI * 11.0 * t + 1.0);
+                let v =
+                    0.2 * libm::sin(2.0 * std::f64::consts::PI * 3.0 * t) + 0.1 * libm::sin(2.0 * std::f64::consts::PI * 11.0 * t + 1.0);
                 let [f, p] = fmu.step_physics(v, r_load, h, &mut quiet).unwrap();
                 [f, p, fmu.io.e_elec, fmu.io.e_mech]
             })

@@ -14,7 +14,6 @@ pub struct HalfWay {
 impl Absorber for HalfWay {
     const IDENTIFIER: &'static str = "HalfWay";
     const DESCRIPTION: &'static str = "test absorber";
-    const DOC: &'static str = "";
 
     fn initialize(&mut self, _io: &mut Io) -> Result<(), String> {
         Ok(())
@@ -38,7 +37,6 @@ pub struct NanAbove {}
 impl Absorber for NanAbove {
     const IDENTIFIER: &'static str = "NanAbove";
     const DESCRIPTION: &'static str = "test absorber";
-    const DOC: &'static str = "";
 
     fn initialize(&mut self, _io: &mut Io) -> Result<(), String> {
         Ok(())

@@ -18,12 +18,12 @@ use nalgebra::SVector;
 
 use crate::model::{Absorber, Alarm, Io, Notify, StepFailure, Variables};
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
-use crate::validate::{non_negative, positive};
 use crate::physics::diode::load_for;
 use crate::physics::friction::smooth_sign;
 use crate::physics::gas::polytropic_pressure;
 use crate::physics::hydraulics::{laminar_line, smooth_max, CheckValve, Motor};
 use crate::solver::{integrate, Control, OdeSystem};
+use crate::validate::{non_negative, positive};
 
 /// Width [Pa] of the cavitation floor at 0 Pa absolute (vapour/air release).
 const CAVITATION_WIDTH: f64 = 5e3;
@@ -190,7 +190,11 @@ impl Hydraulic {
     /// refills the annulus from the cap end, eq. 4).
     fn displaced(&self, v: f64) -> f64 {
         let a = self.areas();
-        if v >= 0.0 { a.c * v } else { -a.r * v }
+        if v >= 0.0 {
+            a.c * v
+        } else {
+            -a.r * v
+        }
     }
 
     /// Cap end: fed through valve 2 from the accumulator node in extension
@@ -284,8 +288,19 @@ impl Hydraulic {
     fn check(&self) -> Result<(), String> {
         self.gen.check()?;
         self.motor.check()?;
-        positive(&[("D", self.d_bore), ("d_rod", self.d_rod), ("J_g", self.j_g), ("rho", self.rho), ("nu", self.nu),
-            ("d_pi", self.d_pi), ("P0", self.p0), ("V0", self.v0), ("beta", self.beta), ("V_h", self.v_h), ("v_eps", self.v_eps)])?;
+        positive(&[
+            ("D", self.d_bore),
+            ("d_rod", self.d_rod),
+            ("J_g", self.j_g),
+            ("rho", self.rho),
+            ("nu", self.nu),
+            ("d_pi", self.d_pi),
+            ("P0", self.p0),
+            ("V0", self.v0),
+            ("beta", self.beta),
+            ("V_h", self.v_h),
+            ("v_eps", self.v_eps),
+        ])?;
         non_negative(&[("L_pi", self.l_pi), ("C_v1", self.valve1.c_v), ("C_v2", self.valve2.c_v)])?;
         if self.d_rod >= self.d_bore {
             return Err(format!("rod diameter {} m must be smaller than the bore {} m", self.d_rod, self.d_bore));
@@ -299,17 +314,13 @@ impl Hydraulic {
 
 const CAL: &str = "calibrated to paper 000 sections 4.1, 4.4 and conclusion 3 (docs/models/hydraulic.md, section 4.1)";
 /// Generator of paper 000: ke, kt and R_in calibrated, L_in assumed.
-const HYDRAULIC_GEN: GeneratorSpec = GeneratorSpec {
-    defaults: [0.39954, 0.39954, 13.204, 2e-3],
-    sources: [CAL, CAL, CAL, "assumed"],
-    names: ["R_in", "L_in"],
-};
+const HYDRAULIC_GEN: GeneratorSpec =
+    GeneratorSpec { defaults: [0.39954, 0.39954, 13.204, 2e-3], sources: [CAL, CAL, CAL, "assumed"], names: ["R_in", "L_in"] };
 
 impl Absorber for Hydraulic {
     const IDENTIFIER: &'static str = "HydraulicEHSA";
     const DESCRIPTION: &'static str =
         "Hydraulic energy-harvesting shock absorber with check-valve rectifier, accumulator, motor and generator (Wu & Xu, 2020)";
-    const DOC: &'static str = include_str!("hydraulic.html");
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.check()?;
@@ -403,8 +414,16 @@ mod tests {
     fn tight_tolerance_reference_within_half_a_percent_at_every_step() {
         // Sharp ±0.5 m/s reversals every 0.1 s, then a 1.655 Hz, ±50 mm sine;
         // the reference holds the same input and integrates with rtol 1e-10.
-        let v = |t: f64| if t < 0.4 { if (t / 0.1).floor() as i64 % 2 == 0 { 0.5 } else { -0.5 } } else {
-            0.05 * 2.0 * std::f64::consts::PI * 1.655 * libm::cos(2.0 * std::f64::consts::PI * 1.655 * t)
+        let v = |t: f64| {
+            if t < 0.4 {
+                if (t / 0.1).floor() as i64 % 2 == 0 {
+                    0.5
+                } else {
+                    -0.5
+                }
+            } else {
+                0.05 * 2.0 * std::f64::consts::PI * 1.655 * libm::cos(2.0 * std::f64::consts::PI * 1.655 * t)
+            }
         };
         for h in [1e-4, 1e-3, 2e-2] {
             let mut fmu = started(53.0);

@@ -17,11 +17,11 @@ use std::f64::consts::PI;
 use crate::model::{Absorber, Alarm, Io, Notify, StepFailure, Variables};
 use crate::physics::air_motor::VaneMotor;
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
-use crate::validate::{non_negative, positive};
 use crate::physics::diode::load_for;
 use crate::physics::friction::Stribeck;
 use crate::physics::pneumatic::{opening, Air, Iso6358, Polytrope, Regulator};
 use crate::solver::{integrate, Control, OdeSystem};
+use crate::validate::{non_negative, positive};
 
 /// Number of states: [p₁, p₂, p_r, ω, i, x, E_mech, E_elec, E_loss, m_del].
 const N: usize = 10;
@@ -293,7 +293,9 @@ impl PneumaticOde<'_> {
     fn losses(&self, c: &AirPoint) -> f64 {
         let (m, v) = (self.m, self.v);
         let [h1, h2, hr, h_in] = c.air.map(|a| a.h);
-        let valves = -c.intake.0 * h1 - c.intake.1 * h2 + c.delivery.0 * (h1 - hr) + c.delivery.1 * (h2 - hr)
+        let valves = -c.intake.0 * h1 - c.intake.1 * h2
+            + c.delivery.0 * (h1 - hr)
+            + c.delivery.1 * (h2 - hr)
             + c.relief * hr
             + c.mdot_motor * (hr - h_in);
         let motor = c.mdot_motor * h_in - c.torque * c.omega + c.t_fric * c.omega;
@@ -325,7 +327,9 @@ impl PneumaticOde<'_> {
     fn stored(&self, c: &AirPoint) -> f64 {
         let m = self.m;
         let (gas, rgas) = (m.chamber_gas(), m.receiver_gas());
-        gas.energy(&c.air[0], c.volumes.0) + gas.energy(&c.air[1], c.volumes.1) + rgas.energy(&c.air[2], m.v_r)
+        gas.energy(&c.air[0], c.volumes.0)
+            + gas.energy(&c.air[1], c.volumes.1)
+            + rgas.energy(&c.air[2], m.v_r)
             + 0.5 * m.j * c.omega * c.omega
             + 0.5 * m.gen.l * c.i * c.i
     }
@@ -346,9 +350,8 @@ impl OdeSystem<N, DYNAMIC> for PneumaticOde<'_> {
 }
 
 /// Absolute tolerances: pressures to 1 Pa, speed, current, travel, energy, mass.
-const ATOL: SVector<f64, N> = SVector::<f64, N>::from_array_storage(nalgebra::ArrayStorage([[
-    0.1, 0.1, 0.1, 1e-4, 1e-5, 1e-9, 1e-5, 1e-5, 1e-5, 1e-10,
-]]));
+const ATOL: SVector<f64, N> =
+    SVector::<f64, N>::from_array_storage(nalgebra::ArrayStorage([[0.1, 0.1, 0.1, 1e-4, 1e-5, 1e-9, 1e-5, 1e-5, 1e-5, 1e-10]]));
 
 impl Pneumatic {
     fn step_system(&self, io: &Io) -> PneumaticOde<'_> {
@@ -380,8 +383,15 @@ impl Pneumatic {
 
     fn check(&self) -> Result<(), String> {
         positive(&[
-            ("D", self.bore), ("d", self.rod), ("stroke", self.stroke), ("l_dead", self.dead), ("V_r", self.v_r),
-            ("p_a", self.p_a), ("T_a", self.t_a), ("J", self.j), ("dp_relief", self.dp_relief),
+            ("D", self.bore),
+            ("d", self.rod),
+            ("stroke", self.stroke),
+            ("l_dead", self.dead),
+            ("V_r", self.v_r),
+            ("p_a", self.p_a),
+            ("T_a", self.t_a),
+            ("J", self.j),
+            ("dp_relief", self.dp_relief),
             ("dp_reg", self.regulator.width),
         ])?;
         non_negative(&[("c_p", self.c_p), ("F_c", self.seal.f_c), ("v_t", self.seal.v_t), ("T_c", self.motor_friction.f_c)])?;
@@ -417,7 +427,8 @@ impl Pneumatic {
 }
 
 const P2: &str = "paper 002 section VIII";
-const CAL: &str = "calibrated to paper 002 section VIII (GAST 1AM at 4.2 barg: 1000 rpm, 40 W, 1.25 l/s; docs/models/pneumatic.md, section 3.1)";
+const CAL: &str =
+    "calibrated to paper 002 section VIII (GAST 1AM at 4.2 barg: 1000 rpm, 40 W, 1.25 l/s; docs/models/pneumatic.md, section 3.1)";
 /// A ~50 W DC generator matched to the air motor (assumed).
 const PNEUMATIC_GEN: GeneratorSpec = GeneratorSpec { defaults: [0.25, 0.25, 2.0, 2e-3], sources: [GEN; 4], names: ["R_i", "L"] };
 const GEN: &str = "assumed: paper 002 names no generator (docs/models/pneumatic.md, section 3)";
@@ -428,7 +439,6 @@ impl Absorber for Pneumatic {
     const IDENTIFIER: &'static str = "PneumaticEHSA";
     const DESCRIPTION: &'static str =
         "Pneumatic energy-harvesting shock absorber: double-acting cylinder, receiver, regulator, vane air motor and DC generator (Zakaria & Sahari, IJSRET 2017)";
-    const DOC: &'static str = include_str!("pneumatic.html");
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.check()?;
@@ -541,9 +551,16 @@ mod tests {
         for _ in 0..20_000 {
             let step = PneumaticOde { m: &fmu.model, v: 4.0 * rand() - 2.0, r_pos: 15.0, r_neg: 0.0 };
             let y = SVector::<f64, N>::from([
-                0.3e5 + 8e5 * rand(), 0.3e5 + 8e5 * rand(), 1e5 + 7e5 * rand(),
-                300.0 * rand() - 20.0, 4.0 * rand() - 1.0, 0.099 * rand() - 0.0495,
-                0.0, 0.0, 0.0, 0.0,
+                0.3e5 + 8e5 * rand(),
+                0.3e5 + 8e5 * rand(),
+                1e5 + 7e5 * rand(),
+                300.0 * rand() - 20.0,
+                4.0 * rand() - 1.0,
+                0.099 * rand() - 0.0495,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
             ]);
             let c = step.circuit(&y);
             assert!(step.losses(&c) >= 0.0, "{y:?}");

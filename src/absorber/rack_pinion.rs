@@ -86,9 +86,7 @@ impl RackPinion {
 
 impl Absorber for RackPinion {
     const IDENTIFIER: &'static str = "RackPinionEHSA";
-    const DESCRIPTION: &'static str =
-        "Rack-pinion electromagnetic energy-harvesting shock absorber (Li, Zuo et al., IEEE TVT 2013)";
-    const DOC: &'static str = include_str!("rack_pinion.html");
+    const DESCRIPTION: &'static str = "Rack-pinion electromagnetic energy-harvesting shock absorber (Li, Zuo et al., IEEE TVT 2013)";
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.gen.check()?;
@@ -144,7 +142,13 @@ mod tests {
 
     #[test]
     fn extreme_inputs_give_finite_outputs() {
-        for (v, r, rc, h) in [(50.0, 0.0, 0.0, 1e-3), (-50.0, 1e12, 0.0, 1e-12), (50.0, 1e-9, 1e9, 100.0), (1e-300, 30.0, 5.0, 1e-3), (-50.0, 0.0, 1e-300, 1.0)] {
+        for (v, r, rc, h) in [
+            (50.0, 0.0, 0.0, 1e-3),
+            (-50.0, 1e12, 0.0, 1e-12),
+            (50.0, 1e-9, 1e9, 100.0),
+            (1e-300, 30.0, 5.0, 1e-3),
+            (-50.0, 0.0, 1e-300, 1.0),
+        ] {
             let mut fmu = model(6.6, r, rc);
             for sign in [1.0, -1.0, 1.0] {
                 fmu.io.v = sign * v;

@@ -22,7 +22,6 @@ pub struct Viscous {
 impl Absorber for Viscous {
     const IDENTIFIER: &'static str = "ViscousTestEHSA";
     const DESCRIPTION: &'static str = "Test-only linear viscous absorber (not a published design)";
-    const DOC: &'static str = "<p>Test model: F = c·v, P_elec = η·F·v.</p>";
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         positive(&[("c", self.c)])?;

@@ -57,8 +57,6 @@ pub trait Absorber: Variables<Spec = ()> + Default + Clone + Send + serde::Seria
     const IDENTIFIER: &'static str;
     /// Human-readable one-line description.
     const DESCRIPTION: &'static str;
-    /// HTML fragment for the FMU documentation: physics, equations, sources.
-    const DOC: &'static str;
 
     /// Check the parameters, derive what follows from them, set the initial
     /// state and the outputs at the start time. `io` holds the start inputs.

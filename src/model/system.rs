@@ -17,8 +17,6 @@ pub trait System: Variables<Spec = ()> + Default + Clone + Send + serde::Seriali
     const IDENTIFIER: &'static str;
     /// Human-readable one-line description.
     const DESCRIPTION: &'static str;
-    /// HTML fragment for the FMU documentation: physics, equations, sources.
-    const DOC: &'static str;
 
     /// Check the parameters, set the initial state and the outputs.
     fn initialize(&mut self) -> Result<(), String>;

@@ -126,7 +126,6 @@ const SEED_MAX: f64 = 9_007_199_254_740_992.0;
 impl System for QuarterCar {
     const IDENTIFIER: &'static str = "QuarterCar";
     const DESCRIPTION: &'static str = "Quarter car (2 DOF) on an ISO 8608 road, to drive an absorber FMU";
-    const DOC: &'static str = include_str!("quarter_car.html");
 
     fn initialize(&mut self) -> Result<(), String> {
         positive(&[("m_s", self.m_s), ("m_u", self.m_u), ("k_t", self.k_t)])?;

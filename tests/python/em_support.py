@@ -66,7 +66,7 @@ def steady_damping(identifier: str, start: dict, v: float, t_end: float = 1.5, h
     return out["F"][-1] / v
 
 
-# Table 5 designs: the documentation (README, ball_screw.html, cable.html)
+# Table 5 designs: the documentation (README, docs/models/ball_screw.md, cable.md)
 # claims the closed-form damping (ω → 0) is met within 0.1 %; measured:
 # ball screw 0.0000 %, cable at most 0.062 % (Focus, compression).
 TABLE5_TOL = 0.001

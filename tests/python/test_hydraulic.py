@@ -6,7 +6,7 @@ peak = -min F).
 
 Tests named test_deviation_* assert the principled part where the paper
 cannot be met: the direction of the deviation and bounds computed from the
-parameters (reasons in hydraulic.html, "Known deviations"). Tests named
+parameters (reasons in docs/models/hydraulic.md, section 6). Tests named
 test_regression_* (marker `regression`) pin the model's own numbers."""
 
 import numpy as np
