@@ -37,6 +37,11 @@ pub const fn value_reference(index: usize) -> u32 {
     index as u32 + 1
 }
 
+/// The value reference of the variable called `name` in the table `variables`.
+pub fn value_reference_of(variables: &[Variable], name: &str) -> Option<u32> {
+    variables.iter().position(|v| v.name == name).map(value_reference)
+}
+
 /// The table index of value reference `vr` (None for 0, which no variable has).
 pub const fn index_of(vr: u32) -> Option<usize> {
     match vr.checked_sub(1) {

@@ -100,7 +100,6 @@ const DESIGNS: &[Design] = &[
 impl Absorber for BallScrew {
     const IDENTIFIER: &'static str = "BallScrewEHSA";
     const DESCRIPTION: &'static str = "Ball-screw electromagnetic energy-harvesting shock absorber BS-EHSA (Bowen et al., Energies 2020)";
-    const DOC: &'static str = include_str!("ball_screw.html");
     const DESIGNS: &'static [Design] = DESIGNS;
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {

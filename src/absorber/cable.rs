@@ -327,7 +327,6 @@ impl Absorber for Cable {
     const IDENTIFIER: &'static str = "CableEHSA";
     const DESCRIPTION: &'static str =
         "Cable-drive electromagnetic energy-harvesting shock absorber CD-EHSA (Bowen et al., paper 004 / Energies 2020)";
-    const DOC: &'static str = include_str!("cable.html");
     const DESIGNS: &'static [Design] = DESIGNS;
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {

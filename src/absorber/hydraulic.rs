@@ -321,7 +321,6 @@ impl Absorber for Hydraulic {
     const IDENTIFIER: &'static str = "HydraulicEHSA";
     const DESCRIPTION: &'static str =
         "Hydraulic energy-harvesting shock absorber with check-valve rectifier, accumulator, motor and generator (Wu & Xu, 2020)";
-    const DOC: &'static str = include_str!("hydraulic.html");
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.check()?;

@@ -439,7 +439,6 @@ impl Absorber for Pneumatic {
     const IDENTIFIER: &'static str = "PneumaticEHSA";
     const DESCRIPTION: &'static str =
         "Pneumatic energy-harvesting shock absorber: double-acting cylinder, receiver, regulator, vane air motor and DC generator (Zakaria & Sahari, IJSRET 2017)";
-    const DOC: &'static str = include_str!("pneumatic.html");
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.check()?;

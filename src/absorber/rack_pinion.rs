@@ -87,7 +87,6 @@ impl RackPinion {
 impl Absorber for RackPinion {
     const IDENTIFIER: &'static str = "RackPinionEHSA";
     const DESCRIPTION: &'static str = "Rack-pinion electromagnetic energy-harvesting shock absorber (Li, Zuo et al., IEEE TVT 2013)";
-    const DOC: &'static str = include_str!("rack_pinion.html");
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.gen.check()?;

@@ -59,8 +59,6 @@ pub trait Absorber: Variables<Spec = ()> + Default + Clone + Send + serde::Seria
     const IDENTIFIER: &'static str;
     /// Human-readable one-line description.
     const DESCRIPTION: &'static str;
-    /// HTML fragment for the FMU documentation: physics, equations, sources.
-    const DOC: &'static str;
     /// Published designs of this absorber (parameter sets for a car).
     const DESIGNS: &'static [Design] = &[];
 

@@ -79,9 +79,7 @@ pub fn initialized(entry: &ModelEntry) -> fmi2Component {
 }
 
 pub fn vr(entry: &ModelEntry, name: &str) -> u32 {
-    model_description::value_reference(
-        (entry.variables)().iter().position(|v| v.name == name).unwrap_or_else(|| panic!("no variable {name}")),
-    )
+    model_description::value_reference_of(&(entry.variables)(), name).unwrap_or_else(|| panic!("no variable {name}"))
 }
 
 // ---- Host: an instance whose log goes to its own environment pointer

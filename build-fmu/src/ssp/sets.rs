@@ -69,7 +69,7 @@ pub(super) struct ParameterSet {
 
 /// Value reference of `name` in `vars`.
 pub(super) fn vr(vars: &[Variable], name: &str) -> Option<u32> {
-    vars.iter().position(|v| v.name == name).map(model_description::value_reference)
+    model_description::value_reference_of(vars, name)
 }
 
 /// A fresh, initialised model of `entry` with `values` set.
