@@ -35,10 +35,10 @@ def presets(dist=DIST) -> dict:
 CARS = presets()["cars"]
 
 
-def quarter_car(preset: str = "002", passive_damping: float = 0.0) -> Vehicle:
+def quarter_car(preset: str = "002", passive_damping: float = 0.0, dist=DIST) -> Vehicle:
     """2-DOF quarter car: '002' (paper 002 Table 1), 'twizy', 'focus' (the
     front corner of the full-car presets)."""
-    cars = presets()["quarter_cars"]
+    cars = presets(dist)["quarter_cars"]
     if preset not in cars:
         raise ValueError(f"unknown quarter-car preset {preset!r} ({', '.join(cars)})")
     p = cars[preset]

@@ -23,7 +23,7 @@ platform_info() {
     -) P_RUN=() ;;
     *) read -ra P_RUN <<<"$runner" ;;
   esac
-  if [ "$name" = win64 ]; then wine_env "${P_RUN[0]}"; P_RUN=("${WINE[@]}"); fi
+  if [ "$name" = win64 ]; then wine_env "${P_RUN[0]}" "$P_CC"; P_RUN=("${WINE[@]}"); fi
 }
 
 cargo_for() { build_fmu --cargo "$@"; }

@@ -1,8 +1,8 @@
 # Sourced by test scripts that run win64 binaries under Wine (not run on
 # its own):
-#   source scripts/wine-env.sh; wine_env [WINE64]; "${WINE[@]}" prog.exe ARGS...
-# WINE64 is the wine loader (default: the win64 runner of build-fmu's
-# platform table). wine_env sets up a private Wine prefix once (EHSA_WINEPREFIX, default
+#   source scripts/wine-env.sh; wine_env [WINE64 CC]; "${WINE[@]}" prog.exe ARGS...
+# WINE64 is the wine loader and CC the win64 C compiler (default: both from
+# the win64 row of build-fmu's platform table). wine_env sets up a private Wine prefix once (EHSA_WINEPREFIX, default
 # target/wineprefix of this checkout) and exports WINEPREFIX, WINEDEBUG and
 # WINEDLLOVERRIDES; WINE is the command to run a program with. It installs
 # the test-only bcryptprimitives.dll stand-in (tests/c/process_prng.c: Rust
@@ -13,13 +13,13 @@
 wine_env() {
   local repo
   repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-  local loader="${1:-}"
+  local loader="${1:-}" cc="${2:-}"
   if [ -z "$loader" ]; then
-    loader=$(cargo run -q --release -p build-fmu -- --platforms | awk -F'\t' '$1 == "win64" { print $9 }')
+    read -r cc loader < <(cargo run -q --release -p build-fmu -- --platforms | awk -F'\t' '$1 == "win64" { print $8, $9 }')
   fi
   WINE=("${EHSA_WINE:-$loader}")
   [ -x "${WINE[0]}" ] || { echo "wine-env: no wine64 loader (${WINE[0]}; apt-get install wine64)" >&2; return 1; }
-  command -v x86_64-w64-mingw32-gcc >/dev/null || { echo "wine-env: x86_64-w64-mingw32-gcc not found" >&2; return 1; }
+  command -v "$cc" >/dev/null || { echo "wine-env: the win64 C compiler $cc is not found" >&2; return 1; }
   export WINEPREFIX="${EHSA_WINEPREFIX:-$repo/target/wineprefix}"
   export WINEDEBUG=-all
   # n,b: our stand-in first (Wine 8 has no builtin of that name anyway);
@@ -35,7 +35,7 @@ wine_env() {
   fi
   local src="$repo/tests/c/process_prng.c" dll="$sys32/bcryptprimitives.dll"
   if [ ! -f "$dll" ] || [ "$src" -nt "$dll" ]; then
-    x86_64-w64-mingw32-gcc -O2 -Wall -Wextra -shared -o "$dll" "$src" -lbcrypt
+    "$cc" -O2 -Wall -Wextra -shared -o "$dll" "$src" -lbcrypt
   fi
 }
 

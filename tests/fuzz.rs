@@ -479,6 +479,21 @@ fn legal_ops(state: State) -> &'static [(Op, u32)] {
     }
 }
 
+/// What an operation on a slot knows of it when it starts.
+#[derive(Clone, Copy)]
+struct Call {
+    /// The slot.
+    i: usize,
+    /// Its instance.
+    c: fmi2Component,
+    /// Its model (index into the fuzzer's models).
+    model: usize,
+    /// The oracle's mirror of the instance before the operation.
+    m: Mirror,
+    /// Between steps (step complete).
+    running: bool,
+}
+
 struct Fuzz {
     rng: Rng,
     seed: u64,
@@ -743,638 +758,704 @@ impl Fuzz {
     /// One operation on slot `i` (one or two FMI calls).
     fn op(&mut self, i: usize) {
         self.wild = self.rng.chance(0.2);
-        let c = self.slots[i].host.c;
-        let model = self.slots[i].model;
-        let m = self.slots[i].m;
+        let slot = &self.slots[i];
+        let m = slot.m;
+        let call = Call { i, c: slot.host.c, model: slot.model, m, running: m.state == State::StepComplete };
         let mut op = self.pick_op(m.state);
         if op == Op::DoStep && !self.wild && m.stop.is_some_and(|s| m.time + 1e-2 > s) {
             op = Op::Terminate; // a master ends at the stop time
         }
-        let running = m.state == State::StepComplete;
         match op {
-            Op::Setup => {
-                let (tol_on, stop_on) = (self.rng.below(2) as i32, self.rng.below(2) as i32);
-                let (tol, start, stop) = if self.wild {
-                    (self.rng.real(), if self.rng.chance(0.8) { 0.0 } else { self.rng.real() }, self.rng.real())
-                } else {
-                    (1e-6, 0.0, self.rng.uniform(1.0, 100.0))
-                };
-                let valid = start.is_finite()
-                    && (stop_on == 0 || (stop.is_finite() && stop >= start))
-                    && (tol_on == 0 || (tol.is_finite() && tol > 0.0));
-                let expect = if valid { Expect::ok() } else { Expect::refused("invalid tolerance, start or stop time") };
-                // SAFETY: c is slot i's live instance; no other pointer argument.
-                let s = self.checked(i, "SetupExperiment", expect, STATUS_WARNING, || unsafe {
-                    fmi2SetupExperiment(c, tol_on, tol, start, stop_on, stop)
-                });
-                if s == OK {
-                    let m = &mut self.slots[i].m;
-                    (m.start, m.stop) = (start, (stop_on != 0).then_some(stop));
-                }
-            }
-            Op::Enter => {
-                // SAFETY: c is slot i's live instance; no other pointer argument.
-                if self.checked(i, "EnterInitializationMode", Expect::ok(), STATUS_WARNING, || unsafe { fmi2EnterInitializationMode(c) })
-                    == OK
-                {
-                    self.slots[i].m.state = State::InitializationMode;
-                }
-            }
-            Op::Exit => {
-                let expect = if m.dirty { Expect::maybe("parameters were set: they may be invalid together") } else { Expect::ok() };
-                let in_init = m.state == State::InitializationMode;
-                // SAFETY: c is slot i's live instance; no other pointer argument.
-                let s = self.checked(i, "ExitInitializationMode", expect, STATUS_WARNING, || unsafe { fmi2ExitInitializationMode(c) });
-                let m = &mut self.slots[i].m;
-                if s == OK {
-                    (m.state, m.time, m.ready, m.tainted, m.last_h, m.prev, m.last) =
-                        (State::StepComplete, m.start, Some(true), false, 1e-3, None, None);
-                } else if in_init {
-                    (m.ready, m.tainted) = (Some(false), true);
-                }
-            }
-            Op::Terminate => {
-                // SAFETY: c is slot i's live instance; no other pointer argument.
-                if self.checked(i, "Terminate", Expect::ok(), STATUS_WARNING, || unsafe { fmi2Terminate(c) }) == OK {
-                    self.slots[i].m.state = State::Terminated;
-                }
-            }
-            Op::Reset => {
-                // SAFETY: c is slot i's live instance; no other pointer argument.
-                if self.checked(i, "Reset", Expect::ok(), STATUS_WARNING, || unsafe { fmi2Reset(c) }) == OK {
-                    self.slots[i].m = Mirror::instantiated();
-                }
-            }
-            Op::Logging => {
-                let names = [c"logAll", c"logEvents", c"nonsense", c"logStatusError", c"logStatusWarning", c"logStatusDiscard"];
-                let picks: Vec<usize> = (0..self.rng.below(3)).map(|_| self.rng.below(names.len())).collect();
-                let cats: Vec<fmi2String> = picks.iter().map(|&k| names[k].as_ptr()).collect();
-                let on = self.rng.chance(if self.wild { 0.5 } else { 0.9 });
-                let p = self.ptr(&cats);
-                // The FMU's rule: no categories = all; otherwise only the
-                // named ones (logAll: all), unknown names ignored with a warning.
-                let mut log_on = [false; 5];
-                let mut unknown = false;
-                if cats.is_empty() {
-                    log_on = [on; 5];
-                }
-                for &k in &picks {
-                    match names[k].to_str().unwrap() {
-                        "logAll" => log_on = [on; 5],
-                        name => match CATEGORIES.iter().position(|c| *c == name) {
-                            Some(j) => log_on[j] = on,
-                            None => unknown = true,
-                        },
-                    }
-                }
-                let null = p.is_null() && !cats.is_empty();
-                let expect = if null {
-                    Expect::refused("categories is NULL")
-                } else if unknown {
-                    Expect::only(WARNING, "unknown log category")
-                } else {
-                    Expect::ok()
-                };
-                // The FMU configures its logger, then warns under the new setting.
-                if !null && self.table.allows(m.state, "SetDebugLogging") {
-                    self.slots[i].log_on = log_on;
-                }
-                // SAFETY: c is slot i's live instance; p is cats (cats.len() pointers
-                // to static C strings) or, in a wild call, NULL on purpose, which the
-                // FMU must refuse without dereferencing.
-                self.checked(i, "SetDebugLogging", expect, STATUS_WARNING, || unsafe { fmi2SetDebugLogging(c, on as i32, cats.len(), p) });
-            }
-            Op::GetReal => {
-                let vrs = self.vrs_from(model, reals);
-                let mut out = vec![0.0; vrs.len()];
-                let (pv, po) = (self.ptr(&vrs), self.mptr(&mut out));
-                let vars = &self.vars[model];
-                let expect = if (pv.is_null() || po.is_null()) && !vrs.is_empty() {
-                    Expect::refused("NULL array")
-                } else if vrs.iter().any(|&vr| !vars.get(vr).is_some_and(is_real)) {
-                    Expect::refused("unknown value reference or not a Real")
-                } else if m.state == State::InitializationMode && m.dirty {
-                    Expect::maybe("initial unknowns: parameters were set, they may be invalid")
-                } else if m.tainted {
-                    Expect::maybe("a step or initialisation failed: values may be non-finite")
-                } else {
-                    Expect::ok()
-                };
-                let init = m.state == State::InitializationMode && ((!pv.is_null() && !po.is_null()) || vrs.is_empty());
-                // SAFETY: c is slot i's live instance; pv and po are vrs and out, both
-                // of vrs.len() elements, or in a wild call NULL on purpose, which the
-                // FMU must refuse without dereferencing.
-                let s = self.checked(i, "GetReal", expect, STATUS_WARNING, || unsafe { fmi2GetReal(c, pv, vrs.len(), po) });
-                if s == OK {
-                    assert!(
-                        out.iter().all(|x| x.is_finite()),
-                        "seed {} call {}: non-finite value with fmi2OK: {out:?}",
-                        self.seed,
-                        self.calls
-                    );
-                }
-                if init {
-                    self.slots[i].m.initialized_by(s);
-                }
-            }
-            Op::SetReal => {
-                let vars = &self.vars[model];
-                let (vrs, vals): (Vec<u32>, Vec<f64>) = if self.wild {
-                    let vrs = self.wild_vrs(model);
-                    let vals = vrs.iter().map(|_| self.rng.real()).collect();
-                    (vrs, vals)
-                } else {
-                    let pool: Vec<u32> = vars
-                        .reals
-                        .iter()
-                        .copied()
-                        .filter(|&vr| settable(&*vars.get(vr).expect("a known value reference"), running))
-                        .collect();
-                    let inputs: Vec<u32> = pool
-                        .iter()
-                        .copied()
-                        .filter(|&vr| vars.get(vr).expect("a known value reference").causality == Causality::Input)
-                        .collect();
-                    // Mostly inputs; a parameter now and then.
-                    let vrs = if self.rng.chance(0.95) { self.some_of(&inputs) } else { self.some_of(&pool) };
-                    let metas: Vec<Variable> = vrs.iter().map(|&vr| *self.vars[model].get(vr).expect("a known value reference")).collect();
-                    let vals = metas.iter().map(|v| self.legal_value(v, m.time)).collect();
-                    (vrs, vals)
-                };
-                let (pv, px) = (self.ptr(&vrs), self.ptr(&vals));
-                let vars = &self.vars[model];
-                let valid = |vr: u32, x: f64| {
-                    vars.get(vr).is_some_and(|v| {
-                        let (min, max) = v.bounds();
-                        is_real(v) && settable(v, running) && x.is_finite() && min <= x && x <= max
-                    })
-                };
-                let expect = if (pv.is_null() || px.is_null()) && !vrs.is_empty() {
-                    Expect::refused("NULL array")
-                } else if vrs.iter().zip(&vals).any(|(&vr, &x)| !valid(vr, x)) {
-                    Expect::refused("unknown, not a Real, not settable now, non-finite or out of range")
-                } else {
-                    Expect::ok()
-                };
-                // Values before a refused one are set: count them all.
-                let touched: Vec<(Variable, f64)> = if pv.is_null() || px.is_null() {
-                    Vec::new()
-                } else {
-                    vrs.iter()
-                        .zip(&vals)
-                        .take_while(|(&vr, &x)| valid(vr, x))
-                        .map(|(&vr, &x)| (*vars.get(vr).expect("a known value reference"), x))
-                        .collect()
-                };
-                // SAFETY: c is slot i's live instance; pv and px are vrs and vals, both
-                // of vrs.len() elements, or in a wild call NULL on purpose, which the
-                // FMU must refuse without dereferencing.
-                self.checked(i, "SetReal", expect, STATUS_WARNING, || unsafe { fmi2SetReal(c, pv, vrs.len(), px) });
-                let m = &mut self.slots[i].m;
-                for (v, x) in touched {
-                    if v.name == "v" {
-                        m.v = x;
-                    }
-                    if v.causality == Causality::Input || v.name == "R_load_compression" {
-                        m.wild |= !sane(&v, x);
-                    } else {
-                        m.dirty = true;
-                    }
-                }
-            }
-            Op::GetInteger | Op::GetBoolean | Op::GetString => {
-                let (name, pool): (&str, fn(&Vars) -> &Vec<u32>) = match op {
-                    Op::GetInteger => ("GetInteger", integers),
-                    Op::GetBoolean => ("GetBoolean", booleans),
-                    _ => ("GetString", strings),
-                };
-                let vrs = self.vrs_from(model, pool);
-                let pv = self.ptr(&vrs);
-                let mut ints = vec![0i32; vrs.len()];
-                let mut texts: Vec<fmi2String> = vec![std::ptr::null(); vrs.len()];
-                let (pi, pt) = (self.mptr(&mut ints), self.mptr(&mut texts));
-                let of_type = pool(&self.vars[model]);
-                let out_null = if op == Op::GetString { pt.is_null() } else { pi.is_null() };
-                let expect = if (pv.is_null() || out_null) && !vrs.is_empty() {
-                    Expect::refused("NULL array")
-                } else if vrs.iter().any(|vr| !of_type.contains(vr)) {
-                    Expect::refused("unknown value reference or not of this type")
-                } else {
-                    Expect::ok()
-                };
-                // SAFETY: c is slot i's live instance; pv, pi and pt are vrs, ints and
-                // texts, each of vrs.len() elements, or in a wild call NULL on
-                // purpose, which the FMU must refuse without dereferencing.
-                let s = self.checked(i, name, expect, STATUS_WARNING, || unsafe {
-                    match op {
-                        Op::GetInteger => fmi2GetInteger(c, pv, vrs.len(), pi),
-                        Op::GetBoolean => fmi2GetBoolean(c, pv, vrs.len(), pi),
-                        _ => fmi2GetString(c, pv, vrs.len(), pt),
-                    }
-                });
-                if s == OK && op == Op::GetString {
-                    for p in &texts {
-                        // SAFETY: non-null (checked first); fmi2GetString returned
-                        // fmi2OK, so p is a NUL-terminated string the instance
-                        // keeps until its next fmi2GetString (none in this loop).
-                        assert!(!p.is_null() && unsafe { std::ffi::CStr::from_ptr(*p) }.to_str().is_ok());
-                    }
-                }
-                if s == OK && op == Op::GetBoolean {
-                    assert!(ints.iter().all(|b| *b == fmi2True || *b == fmi2False), "{ints:?}");
-                }
-            }
-            Op::SetInteger | Op::SetString => {
-                let vrs = if self.wild { self.wild_vrs(model) } else { Vec::new() };
-                let pv = self.ptr(&vrs);
-                let ints: Vec<i32> = vrs.iter().map(|_| self.rng.next() as i32).collect();
-                let texts: Vec<CString> = vrs.iter().map(|_| CString::new("x").unwrap()).collect();
-                let ptrs: Vec<fmi2String> = texts.iter().map(|t| t.as_ptr()).collect();
-                let (pi, pt) = (self.ptr(&ints), self.ptr(&ptrs));
-                let name = if op == Op::SetInteger { "SetInteger" } else { "SetString" };
-                let expect = if vrs.is_empty() { Expect::ok() } else { Expect::refused("no Integer or String variable is settable") };
-                // SAFETY: c is slot i's live instance; pv, pi and pt are vrs, ints and
-                // ptrs (to the live CStrings in texts), each of vrs.len() elements, or
-                // in a wild call NULL on purpose, which the FMU must refuse without
-                // dereferencing.
-                self.checked(i, name, expect, STATUS_WARNING, || unsafe {
-                    if op == Op::SetInteger {
-                        fmi2SetInteger(c, pv, vrs.len(), pi)
-                    } else {
-                        fmi2SetString(c, pv, vrs.len(), pt)
-                    }
-                });
-            }
-            Op::SetBoolean => {
-                let vars = &self.vars[model];
-                let vrs = if self.wild {
-                    self.wild_vrs(model)
-                } else {
-                    let pool: Vec<u32> = vars
-                        .booleans
-                        .iter()
-                        .copied()
-                        .filter(|&vr| settable(&*vars.get(vr).expect("a known value reference"), running))
-                        .collect();
-                    self.some_of(&pool)
-                };
-                let vals: Vec<i32> = vrs.iter().map(|_| self.rng.below(2) as i32).collect();
-                let (pv, pb) = (self.ptr(&vrs), self.ptr(&vals));
-                let vars = &self.vars[model];
-                let valid = |vr: u32| vars.get(vr).is_some_and(|v| matches!(v.kind, Kind::Boolean { .. }) && settable(v, running));
-                let expect = if (pv.is_null() || pb.is_null()) && !vrs.is_empty() {
-                    Expect::refused("NULL array")
-                } else if !vrs.iter().all(|&vr| valid(vr)) {
-                    Expect::refused("unknown, not a Boolean or not settable now")
-                } else {
-                    Expect::ok()
-                };
-                let touched = !pv.is_null() && !pb.is_null() && vrs.first().is_some_and(|&vr| valid(vr));
-                // SAFETY: c is slot i's live instance; pv and pb are vrs and vals, both
-                // of vrs.len() elements, or in a wild call NULL on purpose, which the
-                // FMU must refuse without dereferencing.
-                self.checked(i, "SetBoolean", expect, STATUS_WARNING, || unsafe { fmi2SetBoolean(c, pv, vrs.len(), pb) });
-                if touched {
-                    self.slots[i].m.dirty = true; // a Boolean parameter changes the physics
-                }
-            }
-            Op::DoStep => {
-                let (t, h) = if self.wild {
-                    (if self.rng.chance(0.7) { m.time } else { self.rng.real() }, self.rng.step_size())
-                } else {
-                    (m.time, [1e-3, 1e-3, 1e-3, 1e-3, 1e-4, 2e-3, 1e-2][self.rng.below(7)])
-                };
-                let scale = |a: f64| 1e-6 * a.abs().max(h.abs());
-                let expect = if !(h > 0.0 && h.is_finite()) {
-                    Expect::refused("step size not > 0 and finite")
-                } else if t.is_nan() || (t - m.time).abs() > scale(m.time) {
-                    Expect::refused("currentCommunicationPoint is not the end of the previous step")
-                } else if m.stop.is_some_and(|s| t + h > s + scale(s)) {
-                    Expect::refused("the step passes the stop time")
-                } else if t != m.time || m.stop.is_some_and(|s| t + h > s) {
-                    Expect::maybe("within rounding of the expected time or the stop time").or(DISCARD)
-                } else {
-                    // A physical limit is no warning: the step is OK (its
-                    // event is logged with OK, which `checked` holds to the
-                    // status). A step the model can do only partly is a
-                    // Discard (documented), expected only where the model
-                    // was driven out of its range, and for the wild long
-                    // steps.
-                    let e = Expect::ok();
-                    if m.model_may_fail().is_some() || h > 1e-2 {
-                        e.or(DISCARD)
-                    } else {
-                        e
-                    }
-                };
-                // SAFETY: c is slot i's live instance; no other pointer argument.
-                let s = self.checked(i, "DoStep", expect, EVENTS, || unsafe { fmi2DoStep(c, t, h, fmi2False) });
-                let m = &mut self.slots[i].m;
-                match s {
-                    OK => {
-                        (m.time, m.last_h) = (t + h, h);
-                        m.stepped(h);
-                        self.stepped += 1;
-                    }
-                    DISCARD => (m.state, m.tainted, m.ramp) = (State::StepFailed, true, None),
-                    _ => {}
-                }
-            }
-            Op::GetState => {
-                // Into a new state, or now and then over one of ours (the
-                // standard lets the FMU reuse it).
-                let n = self.slots[i].states.len();
-                let reuse = (n > 0 && (n >= MAX_STATES || self.rng.chance(0.2))).then(|| self.rng.below(n));
-                let mut s: fmi2FMUstate = reuse.map_or(std::ptr::null_mut(), |k| self.slots[i].states[k].0);
-                let before = s;
-                // SAFETY: c is slot i's live instance; &mut s is a local slot holding
-                // NULL or one of the slot's live states, to overwrite.
-                let st = self.checked(i, "GetFMUstate", Expect::ok(), STATUS_WARNING, || unsafe { fmi2GetFMUstate(c, &mut s) });
-                let slot = &mut self.slots[i];
-                if st == OK {
-                    assert!(!s.is_null());
-                    match reuse {
-                        Some(k) => {
-                            assert_eq!(s, before, "the reused state was replaced");
-                            slot.states[k].1 = m;
-                        }
-                        None => slot.states.push((s, m)),
-                    }
-                } else {
-                    assert_eq!(s, before, "a refused fmi2GetFMUstate changed the pointer");
-                }
-            }
-            Op::SetState => {
-                let (s, meta) = self.any_state(if self.wild { None } else { Some(model) });
-                let expect = match meta {
-                    None => Expect::refused("the FMU state is NULL"),
-                    Some((other, _)) if other != model => Expect::refused("a state of another model"),
-                    Some(_) => Expect::ok(),
-                };
-                // SAFETY: c is slot i's live instance; s is NULL (refused without
-                // dereferencing) or a live state of some slot (every slot's list holds
-                // only states not yet freed).
-                if self.checked(i, "SetFMUstate", expect, STATUS_WARNING, || unsafe { fmi2SetFMUstate(c, s) }) == OK {
-                    self.slots[i].m = meta.expect("a state").1;
-                    self.restored += 1;
-                }
-            }
-            Op::FreeState => {
-                let n = self.slots[i].states.len();
-                let k = (n > 0).then(|| self.rng.below(n));
-                let mut s = k.map_or(std::ptr::null_mut(), |k| self.slots[i].states[k].0);
-                // Freeing NULL is a no-op (the standard).
-                // SAFETY: c is slot i's live instance; &mut s is a local slot holding
-                // NULL or one of the slot's live states, removed from its list when freed.
-                let st = self.checked(i, "FreeFMUstate", Expect::ok(), STATUS_WARNING, || unsafe { fmi2FreeFMUstate(c, &mut s) });
-                if let (OK, Some(k)) = (st, k) {
-                    assert!(s.is_null(), "fmi2FreeFMUstate left the pointer set");
-                    self.slots[i].states.swap_remove(k);
-                }
-            }
-            Op::Serialize => {
-                let (s, meta) = self.any_state(if self.wild { None } else { Some(model) });
-                let expect = match meta {
-                    None => Expect::refused("the FMU state is NULL"),
-                    // The standard leaves a state of another instance's
-                    // model undefined here; this FMU serializes it.
-                    Some((other, _)) if other != model => Expect::maybe("a state of another model"),
-                    Some(_) => Expect::ok(),
-                };
-                let mut n = 0usize;
-                // SAFETY: c is slot i's live instance; s is NULL (refused without
-                // dereferencing) or a live state of some slot; &mut n is a local.
-                let st = self
-                    .checked(i, "SerializedFMUstateSize", expect, STATUS_WARNING, || unsafe { fmi2SerializedFMUstateSize(c, s, &mut n) });
-                if st == OK {
-                    let short = self.wild && self.rng.chance(0.2);
-                    let size = if short { n - 1 } else { n };
-                    let mut buf = vec![0u8; size];
-                    let expect = if short {
-                        Expect::refused("size is not the serialized size")
-                    } else if meta.is_some_and(|(other, _)| other != model) {
-                        Expect::maybe("a state of another model")
-                    } else {
-                        Expect::ok()
-                    };
-                    // SAFETY: c and s as above (s non-null: its size was OK);
-                    // buf holds exactly the size bytes passed (one too few
-                    // when short, which the FMU must refuse without writing).
-                    let st = self.checked(i, "SerializeFMUstate", expect, STATUS_WARNING, || unsafe {
-                        fmi2SerializeFMUstate(c, s, buf.as_mut_ptr() as *mut fmi2Byte, size)
-                    });
-                    let slot = &mut self.slots[i];
-                    if let (OK, Some((other, sm))) = (st, meta) {
-                        if slot.bytes.len() < 8 {
-                            slot.bytes.push((buf, other, sm));
-                        } else {
-                            let k = self.rng.below(8);
-                            slot.bytes[k] = (buf, other, sm);
-                        }
-                    }
-                }
-            }
-            Op::Deserialize => {
-                let (b, meta) = self.bytes(model);
-                let pb = self.ptr(&b);
-                let n = self.slots[i].states.len();
-                let reuse = (n > 0 && (n >= MAX_STATES || self.rng.chance(0.2))).then(|| self.rng.below(n));
-                let mut s: fmi2FMUstate = reuse.map_or(std::ptr::null_mut(), |k| self.slots[i].states[k].0);
-                let before = s;
-                let expect = match meta {
-                    _ if pb.is_null() && !b.is_empty() => Expect::refused("serializedState is NULL"),
-                    None => Expect::refused("not a serialized state as written (random, truncated, extended or corrupted)"),
-                    Some((other, _)) if other != model => Expect::refused("a serialized state of another model"),
-                    Some(_) => Expect::ok(),
-                };
-                // SAFETY: c is slot i's live instance; pb is b (b.len() bytes) or in a
-                // wild call NULL on purpose, which the FMU must refuse without
-                // dereferencing; &mut s is a local slot holding NULL or one of the
-                // slot's live states, to overwrite.
-                let st = self.checked(i, "DeSerializeFMUstate", expect, STATUS_WARNING, || unsafe {
-                    fmi2DeSerializeFMUstate(c, pb as *const fmi2Byte, b.len(), &mut s)
-                });
-                let slot = &mut self.slots[i];
-                if st == OK {
-                    self.deserialized += 1;
-                    let sm = meta.expect("valid bytes").1;
-                    match reuse {
-                        Some(k) => {
-                            assert_eq!(s, before);
-                            slot.states[k].1 = sm;
-                        }
-                        None => slot.states.push((s, sm)),
-                    }
-                } else {
-                    assert_eq!(s, before, "a refused fmi2DeSerializeFMUstate changed the pointer");
-                }
-            }
-            Op::DirDerivative => {
-                let u = self.vrs_from(model, outputs);
-                let k = self.vrs_from(model, inputs);
-                let dv: Vec<f64> = k.iter().map(|_| if self.wild { self.rng.real() } else { self.rng.uniform(-1.0, 1.0) }).collect();
-                let mut out = vec![0.0; u.len()];
-                let (pu, pk, pd, po) = (self.ptr(&u), self.ptr(&k), self.ptr(&dv), self.mptr(&mut out));
-                let vars = &self.vars[model];
-                let init = m.state == State::InitializationMode;
-                let null = ((pu.is_null() || po.is_null()) && !u.is_empty()) || ((pk.is_null() || pd.is_null()) && !k.is_empty());
-                let expect = if null {
-                    Expect::refused("NULL array")
-                } else if let Some(unready) = m.unready().filter(|_| !init) {
-                    unready
-                } else if !u.iter().all(|vr| vars.outputs.contains(vr)) || !k.iter().all(|vr| vars.inputs.contains(vr)) {
-                    Expect::refused("an unknown that is not a Real output or a known that is not a Real input")
-                } else if dv.iter().any(|x| !x.is_finite()) {
-                    Expect::refused("dvKnown not finite")
-                } else if dv.iter().any(|x| x.abs() > 1e250) {
-                    Expect::maybe("dvKnown so large that the result overflows")
-                } else if let Some(why) = m.model_may_fail() {
-                    Expect::maybe(why)
-                } else {
-                    Expect::ok()
-                };
-                // SAFETY: c is slot i's live instance; pu and po are u and out (u.len()
-                // elements), pk and pd are k and dv (k.len() elements), any of them
-                // in a wild call NULL on purpose, which the FMU must refuse without
-                // dereferencing.
-                let s = self.checked(i, "GetDirectionalDerivative", expect, STATUS_WARNING, || unsafe {
-                    fmi2GetDirectionalDerivative(c, pu, u.len(), pk, k.len(), pd, po)
-                });
-                if s == OK {
-                    assert!(out.iter().all(|x| x.is_finite()), "seed {} call {}: {out:?}", self.seed, self.calls);
-                }
-                if init && !null {
-                    self.slots[i].m.initialized_by(s);
-                }
-            }
-            Op::InputDerivative => {
-                let (vrs, order, vals): (Vec<u32>, Vec<i32>, Vec<f64>) = if self.wild {
-                    let vrs = self.wild_vrs(model);
-                    let order = vrs.iter().map(|_| self.rng.below(4) as i32 - 1).collect();
-                    let vals = vrs.iter().map(|_| self.rng.real()).collect();
-                    (vrs, order, vals)
-                } else {
-                    let v = self.vars[model].inputs[0];
-                    (vec![v], vec![1], vec![self.rng.uniform(-10.0, 10.0)])
-                };
-                let (pv, po, px) = (self.ptr(&vrs), self.ptr(&order), self.ptr(&vals));
-                let vars = &self.vars[model];
-                let v_ref = vars.inputs[0]; // an absorber's v
-                let interpolates = self.entries[model].capabilities.can_interpolate_inputs;
-                let null = (pv.is_null() || po.is_null() || px.is_null()) && !vrs.is_empty();
-                let valid = |(&vr, (&o, &x)): (&u32, (&i32, &f64))| {
-                    vars.get(vr).is_some_and(|v| settable(v, running) && is_real(v) && v.causality == Causality::Input)
-                        && o >= 1
-                        && x.is_finite()
-                        && !(vr == v_ref && o == 1 && x.abs() > 1e6)
-                };
-                let all_valid = vrs.iter().zip(order.iter().zip(&vals)).all(valid);
-                let ignored = vrs.iter().zip(&order).any(|(&vr, &o)| vr != v_ref || o != 1);
-                let expect = if null {
-                    Expect::refused("NULL array")
-                } else if !interpolates {
-                    Expect::refused("canInterpolateInputs = false: no input derivatives")
-                } else if !all_valid {
-                    Expect::refused("not a settable Real input, order < 1, value not finite or |dv/dt| > 1e6")
-                } else if ignored {
-                    Expect::only(WARNING, "only dv/dt (order 1) is used: the others are ignored")
-                } else {
-                    Expect::ok()
-                };
-                let used: Vec<f64> = if null || !interpolates {
-                    Vec::new()
-                } else {
-                    vrs.iter()
-                        .zip(order.iter().zip(&vals))
-                        .take_while(|&e| valid(e))
-                        .filter(|(&vr, (&o, _))| vr == v_ref && o == 1)
-                        .map(|(_, (_, &x))| x)
-                        .collect()
-                };
-                // SAFETY: c is slot i's live instance; pv, po and px are vrs, order and
-                // vals, each of vrs.len() elements, or in a wild call NULL on purpose,
-                // which the FMU must refuse without dereferencing.
-                self.checked(i, "SetRealInputDerivatives", expect, STATUS_WARNING, || unsafe {
-                    fmi2SetRealInputDerivatives(c, pv, vrs.len(), po, px)
-                });
-                let m = &mut self.slots[i].m;
-                if let Some(&x) = used.last() {
-                    m.ramp = Some(x);
-                }
-                if used.iter().any(|x| x.abs() > 50.0) {
-                    m.wild = true;
-                }
-            }
-            Op::OutputDerivative => {
-                let vrs = self.vrs_from(model, outputs);
-                let order: Vec<i32> = vrs.iter().map(|_| if self.wild { self.rng.below(3) as i32 } else { 1 }).collect();
-                let mut out = vec![0.0; vrs.len()];
-                let (pv, po, px) = (self.ptr(&vrs), self.ptr(&order), self.mptr(&mut out));
-                let vars = &self.vars[model];
-                let expect = if (pv.is_null() || po.is_null() || px.is_null()) && !vrs.is_empty() {
-                    Expect::refused("NULL array")
-                } else if self.entries[model].capabilities.max_output_derivative_order == 0 {
-                    Expect::refused("maxOutputDerivativeOrder = 0: no output derivatives")
-                } else if let Some(unready) = m.unready() {
-                    unready
-                } else if !vrs.iter().zip(&order).all(|(vr, &o)| vars.outputs.contains(vr) && o == 1) {
-                    Expect::refused("not a Real output, or an order other than 1")
-                } else if let Some(why) = m.probes_may_fail() {
-                    Expect::maybe(why)
-                } else {
-                    Expect::ok()
-                };
-                // SAFETY: c is slot i's live instance; pv, po and px are vrs, order and
-                // out, each of vrs.len() elements, or in a wild call NULL on purpose,
-                // which the FMU must refuse without dereferencing.
-                let s = self.checked(i, "GetRealOutputDerivatives", expect, STATUS_WARNING, || unsafe {
-                    fmi2GetRealOutputDerivatives(c, pv, vrs.len(), po, px)
-                });
-                if s == OK {
-                    assert!(out.iter().all(|x| x.is_finite()), "seed {} call {}: {out:?}", self.seed, self.calls);
-                }
-            }
-            Op::StatusCall => {
-                let kind = self.rng.below(5) as u32;
-                let which = self.rng.below(5);
-                let (mut st, mut r, mut i_, mut b, mut s) = (0u32, f64::NAN, 0, 7, std::ptr::null());
-                // Only the last successful time and "terminated" are
-                // available; this FMU never returns fmi2Pending.
-                let available = (which == 1 && kind == fmi2LastSuccessfulTime) || (which == 3 && kind == fmi2Terminated);
-                let expect = if available { Expect::ok() } else { Expect::only(DISCARD, "status kind not available") };
-                let name = ["GetStatus", "GetRealStatus", "GetIntegerStatus", "GetBooleanStatus", "GetStringStatus"][which];
-                // SAFETY: c is slot i's live instance; each call writes one value to a
-                // local of its type (st, r, i_, b, s).
-                let status = self.checked(i, name, expect, STATUS_DISCARD, || unsafe {
-                    match which {
-                        0 => fmi2GetStatus(c, kind, &mut st),
-                        1 => fmi2GetRealStatus(c, kind, &mut r),
-                        2 => fmi2GetIntegerStatus(c, kind, &mut i_),
-                        3 => fmi2GetBooleanStatus(c, kind, &mut b),
-                        _ => fmi2GetStringStatus(c, kind, &mut s),
-                    }
-                });
-                if status == OK && which == 1 {
-                    // Between steps, the end of the last one (after a
-                    // Discard, the time up to which the step was done).
-                    assert!(r.is_finite() && (m.state != State::StepComplete || r == m.time), "last successful time {r}, mirror {m:?}");
-                }
-                if status == OK && which == 3 {
-                    assert_eq!(b, fmi2False);
-                }
-            }
-            Op::CancelStep => {
-                // Steps are synchronous: never in "step in progress", so
-                // the table refuses this everywhere.
-                // SAFETY: c is slot i's live instance; no other pointer argument.
-                self.checked(i, "CancelStep", Expect::ok(), STATUS_WARNING, || unsafe { fmi2CancelStep(c) });
-            }
+            Op::Setup => self.setup(&call),
+            Op::Enter => self.enter(&call),
+            Op::Exit => self.exit(&call),
+            Op::Terminate => self.terminate(&call),
+            Op::Reset => self.reset(&call),
+            Op::Logging => self.logging(&call),
+            Op::GetReal => self.get_real(&call),
+            Op::SetReal => self.set_real(&call),
+            Op::GetInteger | Op::GetBoolean | Op::GetString => self.get_other(&call, op),
+            Op::SetInteger | Op::SetString => self.set_read_only(&call, op),
+            Op::SetBoolean => self.set_boolean(&call),
+            Op::DoStep => self.do_step(&call),
+            Op::GetState => self.get_state(&call),
+            Op::SetState => self.set_state(&call),
+            Op::FreeState => self.free_state(&call),
+            Op::Serialize => self.serialize(&call),
+            Op::Deserialize => self.deserialize(&call),
+            Op::DirDerivative => self.directional_derivative(&call),
+            Op::InputDerivative => self.input_derivative(&call),
+            Op::OutputDerivative => self.output_derivative(&call),
+            Op::StatusCall => self.status_call(&call),
+            Op::CancelStep => self.cancel_step(&call),
             Op::Churn => {
                 self.churn(i);
                 return;
             }
         }
         self.check_state(i);
+    }
+
+    /// fmi2SetupExperiment with a valid experiment, or wild tolerance, start and stop times.
+    fn setup(&mut self, k: &Call) {
+        let Call { i, c, .. } = *k;
+        let (tol_on, stop_on) = (self.rng.below(2) as i32, self.rng.below(2) as i32);
+        let (tol, start, stop) = if self.wild {
+            (self.rng.real(), if self.rng.chance(0.8) { 0.0 } else { self.rng.real() }, self.rng.real())
+        } else {
+            (1e-6, 0.0, self.rng.uniform(1.0, 100.0))
+        };
+        let valid =
+            start.is_finite() && (stop_on == 0 || (stop.is_finite() && stop >= start)) && (tol_on == 0 || (tol.is_finite() && tol > 0.0));
+        let expect = if valid { Expect::ok() } else { Expect::refused("invalid tolerance, start or stop time") };
+        // SAFETY: c is slot i's live instance; no other pointer argument.
+        let s = self
+            .checked(i, "SetupExperiment", expect, STATUS_WARNING, || unsafe { fmi2SetupExperiment(c, tol_on, tol, start, stop_on, stop) });
+        if s == OK {
+            let m = &mut self.slots[i].m;
+            (m.start, m.stop) = (start, (stop_on != 0).then_some(stop));
+        }
+    }
+
+    /// fmi2EnterInitializationMode.
+    fn enter(&mut self, k: &Call) {
+        let Call { i, c, .. } = *k;
+        // SAFETY: c is slot i's live instance; no other pointer argument.
+        if self.checked(i, "EnterInitializationMode", Expect::ok(), STATUS_WARNING, || unsafe { fmi2EnterInitializationMode(c) }) == OK {
+            self.slots[i].m.state = State::InitializationMode;
+        }
+    }
+
+    /// fmi2ExitInitializationMode: the parameters set since may be invalid together.
+    fn exit(&mut self, k: &Call) {
+        let Call { i, c, m, .. } = *k;
+        let expect = if m.dirty { Expect::maybe("parameters were set: they may be invalid together") } else { Expect::ok() };
+        let in_init = m.state == State::InitializationMode;
+        // SAFETY: c is slot i's live instance; no other pointer argument.
+        let s = self.checked(i, "ExitInitializationMode", expect, STATUS_WARNING, || unsafe { fmi2ExitInitializationMode(c) });
+        let m = &mut self.slots[i].m;
+        if s == OK {
+            (m.state, m.time, m.ready, m.tainted, m.last_h, m.prev, m.last) =
+                (State::StepComplete, m.start, Some(true), false, 1e-3, None, None);
+        } else if in_init {
+            (m.ready, m.tainted) = (Some(false), true);
+        }
+    }
+
+    /// fmi2Terminate.
+    fn terminate(&mut self, k: &Call) {
+        let Call { i, c, .. } = *k;
+        // SAFETY: c is slot i's live instance; no other pointer argument.
+        if self.checked(i, "Terminate", Expect::ok(), STATUS_WARNING, || unsafe { fmi2Terminate(c) }) == OK {
+            self.slots[i].m.state = State::Terminated;
+        }
+    }
+
+    /// fmi2Reset: back to the start values, whatever the state.
+    fn reset(&mut self, k: &Call) {
+        let Call { i, c, .. } = *k;
+        // SAFETY: c is slot i's live instance; no other pointer argument.
+        if self.checked(i, "Reset", Expect::ok(), STATUS_WARNING, || unsafe { fmi2Reset(c) }) == OK {
+            self.slots[i].m = Mirror::instantiated();
+        }
+    }
+
+    /// fmi2SetDebugLogging with known, unknown and NULL categories.
+    fn logging(&mut self, k: &Call) {
+        let Call { i, c, m, .. } = *k;
+        let names = [c"logAll", c"logEvents", c"nonsense", c"logStatusError", c"logStatusWarning", c"logStatusDiscard"];
+        let picks: Vec<usize> = (0..self.rng.below(3)).map(|_| self.rng.below(names.len())).collect();
+        let cats: Vec<fmi2String> = picks.iter().map(|&k| names[k].as_ptr()).collect();
+        let on = self.rng.chance(if self.wild { 0.5 } else { 0.9 });
+        let p = self.ptr(&cats);
+        // The FMU's rule: no categories = all; otherwise only the
+        // named ones (logAll: all), unknown names ignored with a warning.
+        let mut log_on = [false; 5];
+        let mut unknown = false;
+        if cats.is_empty() {
+            log_on = [on; 5];
+        }
+        for &k in &picks {
+            match names[k].to_str().unwrap() {
+                "logAll" => log_on = [on; 5],
+                name => match CATEGORIES.iter().position(|c| *c == name) {
+                    Some(j) => log_on[j] = on,
+                    None => unknown = true,
+                },
+            }
+        }
+        let null = p.is_null() && !cats.is_empty();
+        let expect = if null {
+            Expect::refused("categories is NULL")
+        } else if unknown {
+            Expect::only(WARNING, "unknown log category")
+        } else {
+            Expect::ok()
+        };
+        // The FMU configures its logger, then warns under the new setting.
+        if !null && self.table.allows(m.state, "SetDebugLogging") {
+            self.slots[i].log_on = log_on;
+        }
+        // SAFETY: c is slot i's live instance; p is cats (cats.len() pointers
+        // to static C strings) or, in a wild call, NULL on purpose, which the
+        // FMU must refuse without dereferencing.
+        self.checked(i, "SetDebugLogging", expect, STATUS_WARNING, || unsafe { fmi2SetDebugLogging(c, on as i32, cats.len(), p) });
+    }
+
+    /// fmi2GetReal of Reals, or of wild value references and NULL arrays.
+    fn get_real(&mut self, k: &Call) {
+        let Call { i, c, model, m, .. } = *k;
+        let vrs = self.vrs_from(model, reals);
+        let mut out = vec![0.0; vrs.len()];
+        let (pv, po) = (self.ptr(&vrs), self.mptr(&mut out));
+        let vars = &self.vars[model];
+        let expect = if (pv.is_null() || po.is_null()) && !vrs.is_empty() {
+            Expect::refused("NULL array")
+        } else if vrs.iter().any(|&vr| !vars.get(vr).is_some_and(is_real)) {
+            Expect::refused("unknown value reference or not a Real")
+        } else if m.state == State::InitializationMode && m.dirty {
+            Expect::maybe("initial unknowns: parameters were set, they may be invalid")
+        } else if m.tainted {
+            Expect::maybe("a step or initialisation failed: values may be non-finite")
+        } else {
+            Expect::ok()
+        };
+        let init = m.state == State::InitializationMode && ((!pv.is_null() && !po.is_null()) || vrs.is_empty());
+        // SAFETY: c is slot i's live instance; pv and po are vrs and out, both
+        // of vrs.len() elements, or in a wild call NULL on purpose, which the
+        // FMU must refuse without dereferencing.
+        let s = self.checked(i, "GetReal", expect, STATUS_WARNING, || unsafe { fmi2GetReal(c, pv, vrs.len(), po) });
+        if s == OK {
+            assert!(out.iter().all(|x| x.is_finite()), "seed {} call {}: non-finite value with fmi2OK: {out:?}", self.seed, self.calls);
+        }
+        if init {
+            self.slots[i].m.initialized_by(s);
+        }
+    }
+
+    /// fmi2SetReal of values in range, or of wild, non-finite and out-of-range ones.
+    fn set_real(&mut self, k: &Call) {
+        let Call { i, c, model, m, running } = *k;
+        let vars = &self.vars[model];
+        let (vrs, vals): (Vec<u32>, Vec<f64>) = if self.wild {
+            let vrs = self.wild_vrs(model);
+            let vals = vrs.iter().map(|_| self.rng.real()).collect();
+            (vrs, vals)
+        } else {
+            let pool: Vec<u32> =
+                vars.reals.iter().copied().filter(|&vr| settable(&*vars.get(vr).expect("a known value reference"), running)).collect();
+            let inputs: Vec<u32> =
+                pool.iter().copied().filter(|&vr| vars.get(vr).expect("a known value reference").causality == Causality::Input).collect();
+            // Mostly inputs; a parameter now and then.
+            let vrs = if self.rng.chance(0.95) { self.some_of(&inputs) } else { self.some_of(&pool) };
+            let metas: Vec<Variable> = vrs.iter().map(|&vr| *self.vars[model].get(vr).expect("a known value reference")).collect();
+            let vals = metas.iter().map(|v| self.legal_value(v, m.time)).collect();
+            (vrs, vals)
+        };
+        let (pv, px) = (self.ptr(&vrs), self.ptr(&vals));
+        let vars = &self.vars[model];
+        let valid = |vr: u32, x: f64| {
+            vars.get(vr).is_some_and(|v| {
+                let (min, max) = v.bounds();
+                is_real(v) && settable(v, running) && x.is_finite() && min <= x && x <= max
+            })
+        };
+        let expect = if (pv.is_null() || px.is_null()) && !vrs.is_empty() {
+            Expect::refused("NULL array")
+        } else if vrs.iter().zip(&vals).any(|(&vr, &x)| !valid(vr, x)) {
+            Expect::refused("unknown, not a Real, not settable now, non-finite or out of range")
+        } else {
+            Expect::ok()
+        };
+        // Values before a refused one are set: count them all.
+        let touched: Vec<(Variable, f64)> = if pv.is_null() || px.is_null() {
+            Vec::new()
+        } else {
+            vrs.iter()
+                .zip(&vals)
+                .take_while(|(&vr, &x)| valid(vr, x))
+                .map(|(&vr, &x)| (*vars.get(vr).expect("a known value reference"), x))
+                .collect()
+        };
+        // SAFETY: c is slot i's live instance; pv and px are vrs and vals, both
+        // of vrs.len() elements, or in a wild call NULL on purpose, which the
+        // FMU must refuse without dereferencing.
+        self.checked(i, "SetReal", expect, STATUS_WARNING, || unsafe { fmi2SetReal(c, pv, vrs.len(), px) });
+        let m = &mut self.slots[i].m;
+        for (v, x) in touched {
+            if v.name == "v" {
+                m.v = x;
+            }
+            if v.causality == Causality::Input || v.name == "R_load_compression" {
+                m.wild |= !sane(&v, x);
+            } else {
+                m.dirty = true;
+            }
+        }
+    }
+
+    /// fmi2GetInteger, fmi2GetBoolean or fmi2GetString, of the variables of that type or others.
+    fn get_other(&mut self, k: &Call, op: Op) {
+        let Call { i, c, model, .. } = *k;
+        let (name, pool): (&str, fn(&Vars) -> &Vec<u32>) = match op {
+            Op::GetInteger => ("GetInteger", integers),
+            Op::GetBoolean => ("GetBoolean", booleans),
+            _ => ("GetString", strings),
+        };
+        let vrs = self.vrs_from(model, pool);
+        let pv = self.ptr(&vrs);
+        let mut ints = vec![0i32; vrs.len()];
+        let mut texts: Vec<fmi2String> = vec![std::ptr::null(); vrs.len()];
+        let (pi, pt) = (self.mptr(&mut ints), self.mptr(&mut texts));
+        let of_type = pool(&self.vars[model]);
+        let out_null = if op == Op::GetString { pt.is_null() } else { pi.is_null() };
+        let expect = if (pv.is_null() || out_null) && !vrs.is_empty() {
+            Expect::refused("NULL array")
+        } else if vrs.iter().any(|vr| !of_type.contains(vr)) {
+            Expect::refused("unknown value reference or not of this type")
+        } else {
+            Expect::ok()
+        };
+        // SAFETY: c is slot i's live instance; pv, pi and pt are vrs, ints and
+        // texts, each of vrs.len() elements, or in a wild call NULL on
+        // purpose, which the FMU must refuse without dereferencing.
+        let s = self.checked(i, name, expect, STATUS_WARNING, || unsafe {
+            match op {
+                Op::GetInteger => fmi2GetInteger(c, pv, vrs.len(), pi),
+                Op::GetBoolean => fmi2GetBoolean(c, pv, vrs.len(), pi),
+                _ => fmi2GetString(c, pv, vrs.len(), pt),
+            }
+        });
+        if s == OK && op == Op::GetString {
+            for p in &texts {
+                // SAFETY: non-null (checked first); fmi2GetString returned
+                // fmi2OK, so p is a NUL-terminated string the instance
+                // keeps until its next fmi2GetString (none in this loop).
+                assert!(!p.is_null() && unsafe { std::ffi::CStr::from_ptr(*p) }.to_str().is_ok());
+            }
+        }
+        if s == OK && op == Op::GetBoolean {
+            assert!(ints.iter().all(|b| *b == fmi2True || *b == fmi2False), "{ints:?}");
+        }
+    }
+
+    /// fmi2SetInteger or fmi2SetString: every such variable is read-only.
+    fn set_read_only(&mut self, k: &Call, op: Op) {
+        let Call { i, c, model, .. } = *k;
+        let vrs = if self.wild { self.wild_vrs(model) } else { Vec::new() };
+        let pv = self.ptr(&vrs);
+        let ints: Vec<i32> = vrs.iter().map(|_| self.rng.next() as i32).collect();
+        let texts: Vec<CString> = vrs.iter().map(|_| CString::new("x").unwrap()).collect();
+        let ptrs: Vec<fmi2String> = texts.iter().map(|t| t.as_ptr()).collect();
+        let (pi, pt) = (self.ptr(&ints), self.ptr(&ptrs));
+        let name = if op == Op::SetInteger { "SetInteger" } else { "SetString" };
+        let expect = if vrs.is_empty() { Expect::ok() } else { Expect::refused("no Integer or String variable is settable") };
+        // SAFETY: c is slot i's live instance; pv, pi and pt are vrs, ints and
+        // ptrs (to the live CStrings in texts), each of vrs.len() elements, or
+        // in a wild call NULL on purpose, which the FMU must refuse without
+        // dereferencing.
+        self.checked(i, name, expect, STATUS_WARNING, || unsafe {
+            if op == Op::SetInteger {
+                fmi2SetInteger(c, pv, vrs.len(), pi)
+            } else {
+                fmi2SetString(c, pv, vrs.len(), pt)
+            }
+        });
+    }
+
+    /// fmi2SetBoolean of Boolean parameters, settable now or not.
+    fn set_boolean(&mut self, k: &Call) {
+        let Call { i, c, model, running, .. } = *k;
+        let vars = &self.vars[model];
+        let vrs = if self.wild {
+            self.wild_vrs(model)
+        } else {
+            let pool: Vec<u32> =
+                vars.booleans.iter().copied().filter(|&vr| settable(&*vars.get(vr).expect("a known value reference"), running)).collect();
+            self.some_of(&pool)
+        };
+        let vals: Vec<i32> = vrs.iter().map(|_| self.rng.below(2) as i32).collect();
+        let (pv, pb) = (self.ptr(&vrs), self.ptr(&vals));
+        let vars = &self.vars[model];
+        let valid = |vr: u32| vars.get(vr).is_some_and(|v| matches!(v.kind, Kind::Boolean { .. }) && settable(v, running));
+        let expect = if (pv.is_null() || pb.is_null()) && !vrs.is_empty() {
+            Expect::refused("NULL array")
+        } else if !vrs.iter().all(|&vr| valid(vr)) {
+            Expect::refused("unknown, not a Boolean or not settable now")
+        } else {
+            Expect::ok()
+        };
+        let touched = !pv.is_null() && !pb.is_null() && vrs.first().is_some_and(|&vr| valid(vr));
+        // SAFETY: c is slot i's live instance; pv and pb are vrs and vals, both
+        // of vrs.len() elements, or in a wild call NULL on purpose, which the
+        // FMU must refuse without dereferencing.
+        self.checked(i, "SetBoolean", expect, STATUS_WARNING, || unsafe { fmi2SetBoolean(c, pv, vrs.len(), pb) });
+        if touched {
+            self.slots[i].m.dirty = true; // a Boolean parameter changes the physics
+        }
+    }
+
+    /// fmi2DoStep from the current point with a usual step size, or with wild ones.
+    fn do_step(&mut self, k: &Call) {
+        let Call { i, c, m, .. } = *k;
+        let (t, h) = if self.wild {
+            (if self.rng.chance(0.7) { m.time } else { self.rng.real() }, self.rng.step_size())
+        } else {
+            (m.time, [1e-3, 1e-3, 1e-3, 1e-3, 1e-4, 2e-3, 1e-2][self.rng.below(7)])
+        };
+        let scale = |a: f64| 1e-6 * a.abs().max(h.abs());
+        let expect = if !(h > 0.0 && h.is_finite()) {
+            Expect::refused("step size not > 0 and finite")
+        } else if t.is_nan() || (t - m.time).abs() > scale(m.time) {
+            Expect::refused("currentCommunicationPoint is not the end of the previous step")
+        } else if m.stop.is_some_and(|s| t + h > s + scale(s)) {
+            Expect::refused("the step passes the stop time")
+        } else if t != m.time || m.stop.is_some_and(|s| t + h > s) {
+            Expect::maybe("within rounding of the expected time or the stop time").or(DISCARD)
+        } else {
+            // A physical limit is no warning: the step is OK (its
+            // event is logged with OK, which `checked` holds to the
+            // status). A step the model can do only partly is a
+            // Discard (documented), expected only where the model
+            // was driven out of its range, and for the wild long
+            // steps.
+            let e = Expect::ok();
+            if m.model_may_fail().is_some() || h > 1e-2 {
+                e.or(DISCARD)
+            } else {
+                e
+            }
+        };
+        // SAFETY: c is slot i's live instance; no other pointer argument.
+        let s = self.checked(i, "DoStep", expect, EVENTS, || unsafe { fmi2DoStep(c, t, h, fmi2False) });
+        let m = &mut self.slots[i].m;
+        match s {
+            OK => {
+                (m.time, m.last_h) = (t + h, h);
+                m.stepped(h);
+                self.stepped += 1;
+            }
+            DISCARD => (m.state, m.tainted, m.ramp) = (State::StepFailed, true, None),
+            _ => {}
+        }
+    }
+
+    /// fmi2GetFMUstate into a new slot, or over a state the slot holds.
+    fn get_state(&mut self, k: &Call) {
+        let Call { i, c, m, .. } = *k;
+        // Into a new state, or now and then over one of ours (the
+        // standard lets the FMU reuse it).
+        let n = self.slots[i].states.len();
+        let reuse = (n > 0 && (n >= MAX_STATES || self.rng.chance(0.2))).then(|| self.rng.below(n));
+        let mut s: fmi2FMUstate = reuse.map_or(std::ptr::null_mut(), |k| self.slots[i].states[k].0);
+        let before = s;
+        // SAFETY: c is slot i's live instance; &mut s is a local slot holding
+        // NULL or one of the slot's live states, to overwrite.
+        let st = self.checked(i, "GetFMUstate", Expect::ok(), STATUS_WARNING, || unsafe { fmi2GetFMUstate(c, &mut s) });
+        let slot = &mut self.slots[i];
+        if st == OK {
+            assert!(!s.is_null());
+            match reuse {
+                Some(k) => {
+                    assert_eq!(s, before, "the reused state was replaced");
+                    slot.states[k].1 = m;
+                }
+                None => slot.states.push((s, m)),
+            }
+        } else {
+            assert_eq!(s, before, "a refused fmi2GetFMUstate changed the pointer");
+        }
+    }
+
+    /// fmi2SetFMUstate of a state of this slot, of another model or of none.
+    fn set_state(&mut self, k: &Call) {
+        let Call { i, c, model, .. } = *k;
+        let (s, meta) = self.any_state(if self.wild { None } else { Some(model) });
+        let expect = match meta {
+            None => Expect::refused("the FMU state is NULL"),
+            Some((other, _)) if other != model => Expect::refused("a state of another model"),
+            Some(_) => Expect::ok(),
+        };
+        // SAFETY: c is slot i's live instance; s is NULL (refused without
+        // dereferencing) or a live state of some slot (every slot's list holds
+        // only states not yet freed).
+        if self.checked(i, "SetFMUstate", expect, STATUS_WARNING, || unsafe { fmi2SetFMUstate(c, s) }) == OK {
+            self.slots[i].m = meta.expect("a state").1;
+            self.restored += 1;
+        }
+    }
+
+    /// fmi2FreeFMUstate of one of the slot's states.
+    fn free_state(&mut self, k: &Call) {
+        let Call { i, c, .. } = *k;
+        let n = self.slots[i].states.len();
+        let k = (n > 0).then(|| self.rng.below(n));
+        let mut s = k.map_or(std::ptr::null_mut(), |k| self.slots[i].states[k].0);
+        // Freeing NULL is a no-op (the standard).
+        // SAFETY: c is slot i's live instance; &mut s is a local slot holding
+        // NULL or one of the slot's live states, removed from its list when freed.
+        let st = self.checked(i, "FreeFMUstate", Expect::ok(), STATUS_WARNING, || unsafe { fmi2FreeFMUstate(c, &mut s) });
+        if let (OK, Some(k)) = (st, k) {
+            assert!(s.is_null(), "fmi2FreeFMUstate left the pointer set");
+            self.slots[i].states.swap_remove(k);
+        }
+    }
+
+    /// fmi2SerializedFMUstateSize and fmi2SerializeFMUstate, right or wrong sizes.
+    fn serialize(&mut self, k: &Call) {
+        let Call { i, c, model, .. } = *k;
+        let (s, meta) = self.any_state(if self.wild { None } else { Some(model) });
+        let expect = match meta {
+            None => Expect::refused("the FMU state is NULL"),
+            // The standard leaves a state of another instance's
+            // model undefined here; this FMU serializes it.
+            Some((other, _)) if other != model => Expect::maybe("a state of another model"),
+            Some(_) => Expect::ok(),
+        };
+        let mut n = 0usize;
+        // SAFETY: c is slot i's live instance; s is NULL (refused without
+        // dereferencing) or a live state of some slot; &mut n is a local.
+        let st = self.checked(i, "SerializedFMUstateSize", expect, STATUS_WARNING, || unsafe { fmi2SerializedFMUstateSize(c, s, &mut n) });
+        if st == OK {
+            let short = self.wild && self.rng.chance(0.2);
+            let size = if short { n - 1 } else { n };
+            let mut buf = vec![0u8; size];
+            let expect = if short {
+                Expect::refused("size is not the serialized size")
+            } else if meta.is_some_and(|(other, _)| other != model) {
+                Expect::maybe("a state of another model")
+            } else {
+                Expect::ok()
+            };
+            // SAFETY: c and s as above (s non-null: its size was OK);
+            // buf holds exactly the size bytes passed (one too few
+            // when short, which the FMU must refuse without writing).
+            let st = self.checked(i, "SerializeFMUstate", expect, STATUS_WARNING, || unsafe {
+                fmi2SerializeFMUstate(c, s, buf.as_mut_ptr() as *mut fmi2Byte, size)
+            });
+            let slot = &mut self.slots[i];
+            if let (OK, Some((other, sm))) = (st, meta) {
+                if slot.bytes.len() < 8 {
+                    slot.bytes.push((buf, other, sm));
+                } else {
+                    let k = self.rng.below(8);
+                    slot.bytes[k] = (buf, other, sm);
+                }
+            }
+        }
+    }
+
+    /// fmi2DeSerializeFMUstate of good, truncated, flipped or foreign bytes.
+    fn deserialize(&mut self, k: &Call) {
+        let Call { i, c, model, .. } = *k;
+        let (b, meta) = self.bytes(model);
+        let pb = self.ptr(&b);
+        let n = self.slots[i].states.len();
+        let reuse = (n > 0 && (n >= MAX_STATES || self.rng.chance(0.2))).then(|| self.rng.below(n));
+        let mut s: fmi2FMUstate = reuse.map_or(std::ptr::null_mut(), |k| self.slots[i].states[k].0);
+        let before = s;
+        let expect = match meta {
+            _ if pb.is_null() && !b.is_empty() => Expect::refused("serializedState is NULL"),
+            None => Expect::refused("not a serialized state as written (random, truncated, extended or corrupted)"),
+            Some((other, _)) if other != model => Expect::refused("a serialized state of another model"),
+            Some(_) => Expect::ok(),
+        };
+        // SAFETY: c is slot i's live instance; pb is b (b.len() bytes) or in a
+        // wild call NULL on purpose, which the FMU must refuse without
+        // dereferencing; &mut s is a local slot holding NULL or one of the
+        // slot's live states, to overwrite.
+        let st = self.checked(i, "DeSerializeFMUstate", expect, STATUS_WARNING, || unsafe {
+            fmi2DeSerializeFMUstate(c, pb as *const fmi2Byte, b.len(), &mut s)
+        });
+        let slot = &mut self.slots[i];
+        if st == OK {
+            self.deserialized += 1;
+            let sm = meta.expect("valid bytes").1;
+            match reuse {
+                Some(k) => {
+                    assert_eq!(s, before);
+                    slot.states[k].1 = sm;
+                }
+                None => slot.states.push((s, sm)),
+            }
+        } else {
+            assert_eq!(s, before, "a refused fmi2DeSerializeFMUstate changed the pointer");
+        }
+    }
+
+    /// fmi2GetDirectionalDerivative of outputs to inputs, or of wild references.
+    fn directional_derivative(&mut self, k: &Call) {
+        let Call { i, c, model, m, .. } = *k;
+        let u = self.vrs_from(model, outputs);
+        let k = self.vrs_from(model, inputs);
+        let dv: Vec<f64> = k.iter().map(|_| if self.wild { self.rng.real() } else { self.rng.uniform(-1.0, 1.0) }).collect();
+        let mut out = vec![0.0; u.len()];
+        let (pu, pk, pd, po) = (self.ptr(&u), self.ptr(&k), self.ptr(&dv), self.mptr(&mut out));
+        let vars = &self.vars[model];
+        let init = m.state == State::InitializationMode;
+        let null = ((pu.is_null() || po.is_null()) && !u.is_empty()) || ((pk.is_null() || pd.is_null()) && !k.is_empty());
+        let expect = if null {
+            Expect::refused("NULL array")
+        } else if let Some(unready) = m.unready().filter(|_| !init) {
+            unready
+        } else if !u.iter().all(|vr| vars.outputs.contains(vr)) || !k.iter().all(|vr| vars.inputs.contains(vr)) {
+            Expect::refused("an unknown that is not a Real output or a known that is not a Real input")
+        } else if dv.iter().any(|x| !x.is_finite()) {
+            Expect::refused("dvKnown not finite")
+        } else if dv.iter().any(|x| x.abs() > 1e250) {
+            Expect::maybe("dvKnown so large that the result overflows")
+        } else if let Some(why) = m.model_may_fail() {
+            Expect::maybe(why)
+        } else {
+            Expect::ok()
+        };
+        // SAFETY: c is slot i's live instance; pu and po are u and out (u.len()
+        // elements), pk and pd are k and dv (k.len() elements), any of them
+        // in a wild call NULL on purpose, which the FMU must refuse without
+        // dereferencing.
+        let s = self.checked(i, "GetDirectionalDerivative", expect, STATUS_WARNING, || unsafe {
+            fmi2GetDirectionalDerivative(c, pu, u.len(), pk, k.len(), pd, po)
+        });
+        if s == OK {
+            assert!(out.iter().all(|x| x.is_finite()), "seed {} call {}: {out:?}", self.seed, self.calls);
+        }
+        if init && !null {
+            self.slots[i].m.initialized_by(s);
+        }
+    }
+
+    /// fmi2SetRealInputDerivatives of dv/dt, other inputs and orders, or wild values.
+    fn input_derivative(&mut self, k: &Call) {
+        let Call { i, c, model, running, .. } = *k;
+        let (vrs, order, vals): (Vec<u32>, Vec<i32>, Vec<f64>) = if self.wild {
+            let vrs = self.wild_vrs(model);
+            let order = vrs.iter().map(|_| self.rng.below(4) as i32 - 1).collect();
+            let vals = vrs.iter().map(|_| self.rng.real()).collect();
+            (vrs, order, vals)
+        } else {
+            let v = self.vars[model].inputs[0];
+            (vec![v], vec![1], vec![self.rng.uniform(-10.0, 10.0)])
+        };
+        let (pv, po, px) = (self.ptr(&vrs), self.ptr(&order), self.ptr(&vals));
+        let vars = &self.vars[model];
+        let v_ref = vars.inputs[0]; // an absorber's v
+        let interpolates = self.entries[model].capabilities.can_interpolate_inputs;
+        let null = (pv.is_null() || po.is_null() || px.is_null()) && !vrs.is_empty();
+        let valid = |(&vr, (&o, &x)): (&u32, (&i32, &f64))| {
+            vars.get(vr).is_some_and(|v| settable(v, running) && is_real(v) && v.causality == Causality::Input)
+                && o >= 1
+                && x.is_finite()
+                && !(vr == v_ref && o == 1 && x.abs() > 1e6)
+        };
+        let all_valid = vrs.iter().zip(order.iter().zip(&vals)).all(valid);
+        let ignored = vrs.iter().zip(&order).any(|(&vr, &o)| vr != v_ref || o != 1);
+        let expect = if null {
+            Expect::refused("NULL array")
+        } else if !interpolates {
+            Expect::refused("canInterpolateInputs = false: no input derivatives")
+        } else if !all_valid {
+            Expect::refused("not a settable Real input, order < 1, value not finite or |dv/dt| > 1e6")
+        } else if ignored {
+            Expect::only(WARNING, "only dv/dt (order 1) is used: the others are ignored")
+        } else {
+            Expect::ok()
+        };
+        let used: Vec<f64> = if null || !interpolates {
+            Vec::new()
+        } else {
+            vrs.iter()
+                .zip(order.iter().zip(&vals))
+                .take_while(|&e| valid(e))
+                .filter(|(&vr, (&o, _))| vr == v_ref && o == 1)
+                .map(|(_, (_, &x))| x)
+                .collect()
+        };
+        // SAFETY: c is slot i's live instance; pv, po and px are vrs, order and
+        // vals, each of vrs.len() elements, or in a wild call NULL on purpose,
+        // which the FMU must refuse without dereferencing.
+        self.checked(i, "SetRealInputDerivatives", expect, STATUS_WARNING, || unsafe {
+            fmi2SetRealInputDerivatives(c, pv, vrs.len(), po, px)
+        });
+        let m = &mut self.slots[i].m;
+        if let Some(&x) = used.last() {
+            m.ramp = Some(x);
+        }
+        if used.iter().any(|x| x.abs() > 50.0) {
+            m.wild = true;
+        }
+    }
+
+    /// fmi2GetRealOutputDerivatives of outputs, order 1 or another.
+    fn output_derivative(&mut self, k: &Call) {
+        let Call { i, c, model, m, .. } = *k;
+        let vrs = self.vrs_from(model, outputs);
+        let order: Vec<i32> = vrs.iter().map(|_| if self.wild { self.rng.below(3) as i32 } else { 1 }).collect();
+        let mut out = vec![0.0; vrs.len()];
+        let (pv, po, px) = (self.ptr(&vrs), self.ptr(&order), self.mptr(&mut out));
+        let vars = &self.vars[model];
+        let expect = if (pv.is_null() || po.is_null() || px.is_null()) && !vrs.is_empty() {
+            Expect::refused("NULL array")
+        } else if self.entries[model].capabilities.max_output_derivative_order == 0 {
+            Expect::refused("maxOutputDerivativeOrder = 0: no output derivatives")
+        } else if let Some(unready) = m.unready() {
+            unready
+        } else if !vrs.iter().zip(&order).all(|(vr, &o)| vars.outputs.contains(vr) && o == 1) {
+            Expect::refused("not a Real output, or an order other than 1")
+        } else if let Some(why) = m.probes_may_fail() {
+            Expect::maybe(why)
+        } else {
+            Expect::ok()
+        };
+        // SAFETY: c is slot i's live instance; pv, po and px are vrs, order and
+        // out, each of vrs.len() elements, or in a wild call NULL on purpose,
+        // which the FMU must refuse without dereferencing.
+        let s = self.checked(i, "GetRealOutputDerivatives", expect, STATUS_WARNING, || unsafe {
+            fmi2GetRealOutputDerivatives(c, pv, vrs.len(), po, px)
+        });
+        if s == OK {
+            assert!(out.iter().all(|x| x.is_finite()), "seed {} call {}: {out:?}", self.seed, self.calls);
+        }
+    }
+
+    /// The fmi2Get*Status calls, each status kind.
+    fn status_call(&mut self, k: &Call) {
+        let Call { i, c, m, .. } = *k;
+        let kind = self.rng.below(5) as u32;
+        let which = self.rng.below(5);
+        let (mut st, mut r, mut i_, mut b, mut s) = (0u32, f64::NAN, 0, 7, std::ptr::null());
+        // Only the last successful time and "terminated" are
+        // available; this FMU never returns fmi2Pending.
+        let available = (which == 1 && kind == fmi2LastSuccessfulTime) || (which == 3 && kind == fmi2Terminated);
+        let expect = if available { Expect::ok() } else { Expect::only(DISCARD, "status kind not available") };
+        let name = ["GetStatus", "GetRealStatus", "GetIntegerStatus", "GetBooleanStatus", "GetStringStatus"][which];
+        // SAFETY: c is slot i's live instance; each call writes one value to a
+        // local of its type (st, r, i_, b, s).
+        let status = self.checked(i, name, expect, STATUS_DISCARD, || unsafe {
+            match which {
+                0 => fmi2GetStatus(c, kind, &mut st),
+                1 => fmi2GetRealStatus(c, kind, &mut r),
+                2 => fmi2GetIntegerStatus(c, kind, &mut i_),
+                3 => fmi2GetBooleanStatus(c, kind, &mut b),
+                _ => fmi2GetStringStatus(c, kind, &mut s),
+            }
+        });
+        if status == OK && which == 1 {
+            // Between steps, the end of the last one (after a
+            // Discard, the time up to which the step was done).
+            assert!(r.is_finite() && (m.state != State::StepComplete || r == m.time), "last successful time {r}, mirror {m:?}");
+        }
+        if status == OK && which == 3 {
+            assert_eq!(b, fmi2False);
+        }
+    }
+
+    /// fmi2CancelStep, which the state table refuses everywhere (steps are synchronous).
+    fn cancel_step(&mut self, k: &Call) {
+        let Call { i, c, .. } = *k;
+        // Steps are synchronous: never in "step in progress", so
+        // the table refuses this everywhere.
+        // SAFETY: c is slot i's live instance; no other pointer argument.
+        self.checked(i, "CancelStep", Expect::ok(), STATUS_WARNING, || unsafe { fmi2CancelStep(c) });
     }
 
     /// Instantiation with good and bad arguments, then a slot freed or added.

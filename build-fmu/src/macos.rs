@@ -6,24 +6,10 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use crate::toolchain::{find_program, BuildStd};
+use crate::toolchain::{BuildStd, ZigTools};
 
 /// The architectures of the universal binary, as Rust targets.
 const SLICES: [&str; 2] = ["x86_64-apple-darwin", "aarch64-apple-darwin"];
-
-/// Where the project's own set-up puts cargo-zigbuild and zig
-/// (`scripts/cross-toolchains.sh --macos`), when they are not on PATH.
-pub fn tool_dir(root: &Path) -> PathBuf {
-    root.join(".venv-zig").join("bin")
-}
-
-/// cargo-zigbuild and llvm-lipo, or why they are missing.
-pub fn tools(root: &Path) -> Result<(PathBuf, PathBuf), String> {
-    let hint = "bash scripts/cross-toolchains.sh --macos installs it";
-    let zigbuild = find_program("cargo-zigbuild", &[tool_dir(root)]).ok_or(format!("no cargo-zigbuild ({hint})"))?;
-    let lipo = find_program("llvm-lipo", &[]).or_else(|| find_program("llvm-lipo-14", &[]));
-    Ok((zigbuild, lipo.ok_or(format!("no llvm-lipo ({hint})"))?))
-}
 
 /// One slice's build: a cdylib only (an rlib beside it would export std's
 /// `__isOSVersionAtLeast` from the dylib too).
@@ -58,11 +44,11 @@ fn run(mut cmd: Command, what: &str) -> Result<(), String> {
 }
 
 /// Build both slices and join them; the universal dylib's path.
-pub fn build(root: &Path, target_dir: &Path, rust: &BuildStd) -> Result<PathBuf, String> {
-    let (zigbuild, lipo) = tools(root)?;
+pub fn build(root: &Path, target_dir: &Path, rust: &BuildStd, tools: &ZigTools) -> Result<PathBuf, String> {
+    let ZigTools { zigbuild, lipo } = tools;
     let mut slices = Vec::new();
     for triple in SLICES {
-        let mut cmd = slice_command(&zigbuild, triple, rust);
+        let mut cmd = slice_command(zigbuild, triple, rust);
         cmd.current_dir(root);
         run(cmd, &format!("the {triple} build"))?;
         slices.push(target_dir.join(triple).join("release").join("libehsa.dylib"));

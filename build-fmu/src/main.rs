@@ -98,7 +98,7 @@ fn parse(args: &[String]) -> Result<Option<Args>, String> {
                 std::process::exit(0);
             }
             "--platforms" => {
-                print!("{}", platform::table());
+                print!("{}", toolchain::platform_table());
                 std::process::exit(0);
             }
             "--cargo" => std::process::exit(cargo_for_platform(it.as_slice())),
@@ -158,8 +158,8 @@ fn cargo_for_platform(args: &[String]) -> i32 {
 
 /// Build the library for `p` and return where it is.
 fn build(p: &Platform, tc: &Toolchain) -> Result<PathBuf, String> {
-    if let Toolchain::Zig(rust) = tc {
-        return macos::build(&workspace_root(), &target_dir(), rust);
+    if let Toolchain::Zig(rust, tools) = tc {
+        return macos::build(&workspace_root(), &target_dir(), rust, tools);
     }
     let status = toolchain::build_command(p, tc)
         .current_dir(workspace_root())

@@ -1,8 +1,9 @@
 //! The platforms an FMU can carry a binary for: the one table of them.
 //! Which Rust target builds each, which C compiler links it, where its
 //! binary goes in the archives, and how this machine runs its programs.
-//! `build-fmu --platforms` prints it for the test scripts, and
-//! `build-fmu --cargo PLATFORM ...` runs cargo for it (`crate::toolchain`).
+//! `build-fmu --platforms` prints it for the test scripts, with how this
+//! machine runs each, and `build-fmu --cargo PLATFORM ...` runs cargo for
+//! it (both in `crate::toolchain`, which finds the tools).
 
 /// Which archive a platform's binary goes into.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -161,28 +162,6 @@ impl Platform {
     }
 }
 
-/// The table the test scripts read (`build-fmu --platforms`): a comment,
-/// then one tab-separated line per platform that is built by default,
-/// `name triple archive-folder fmi2-folder fmi3-tuple library-suffix
-/// exe-suffix c-compiler runner`, no field empty ("-" for none), where the
-/// runner is the command words that
-/// run its programs here, space-separated ("-" if it runs natively; the
-/// line says `unavailable: <why>` there if this machine cannot run it).
-pub fn table() -> String {
-    let mut text = String::from("# name\ttriple\tarchive\tfmi2\tfmi3\tlib\texe\tcc\trunner\n");
-    for p in PLATFORMS.iter().filter(|p| !p.opt_in) {
-        let runner = match crate::toolchain::run_prefix(p) {
-            Ok(words) if words.is_empty() => "-".to_string(),
-            Ok(words) => words.join(" "),
-            Err(why) => format!("unavailable: {why}"),
-        };
-        let exe = if p.exe_suffix().is_empty() { "-" } else { p.exe_suffix() };
-        let fields = [p.name, p.triple, p.archive_folder(), p.fmi2_folder(), p.fmi3_tuples()[0], p.suffix(), exe, p.c_compiler()];
-        text += &format!("{}\t{runner}\n", fields.join("\t"));
-    }
-    text
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -220,27 +199,23 @@ mod tests {
         assert_eq!(opt_in, ["darwin64"]);
     }
 
+    /// The scripts take every platform fact from this table: none of them
+    /// names a platform's target, C compiler or emulator itself.
     #[test]
-    fn the_table_lists_every_default_platform_once_with_its_folders() {
-        let table = table();
-        let rows: Vec<Vec<&str>> = table.lines().skip(1).map(|l| l.split('\t').collect()).collect();
-        let names: Vec<&str> = rows.iter().map(|r| r[0]).collect();
-        assert_eq!(names, ["linux64", "win64", "aarch64-linux"]);
-        assert!(rows.iter().all(|r| r.len() == 9), "{table}");
-        assert_eq!(
-            &rows[2][..8],
-            [
-                "aarch64-linux",
-                "aarch64-unknown-linux-gnu",
-                "aarch64-linux",
-                "linux64",
-                "aarch64-linux",
-                ".so",
-                "-",
-                "aarch64-linux-gnu-gcc"
-            ]
-        );
-        assert_eq!(&rows[1][2..8], [".", "win64", "x86_64-windows", ".dll", ".exe", "x86_64-w64-mingw32-gcc"]);
-        assert_eq!(rows[0][8], "-", "linux64 runs natively");
+    fn the_scripts_repeat_none_of_the_table() {
+        let scripts = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scripts");
+        for file in std::fs::read_dir(&scripts).unwrap() {
+            let path = file.unwrap().path();
+            let text = std::fs::read_to_string(&path).unwrap();
+            for p in PLATFORMS {
+                let qemu = match p.runner {
+                    Runner::Qemu(program) => Some(program),
+                    _ => None,
+                };
+                for fact in [Some(p.triple), p.linker, qemu].into_iter().flatten() {
+                    assert!(!text.contains(fact), "{} names {fact}: read it from `build-fmu --platforms`", path.display());
+                }
+            }
+        }
     }
 }

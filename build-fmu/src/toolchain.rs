@@ -19,7 +19,7 @@ pub enum Toolchain {
     /// source (`-Zbuild-std`): for targets rustup cannot provide here.
     BuildStd(BuildStd),
     /// cargo-zigbuild (zig as the Mach-O linker) over a [`BuildStd`] rustc.
-    Zig(BuildStd),
+    Zig(BuildStd, ZigTools),
 }
 
 impl Toolchain {
@@ -28,7 +28,7 @@ impl Toolchain {
             Toolchain::Host => "host toolchain",
             Toolchain::Rustup => "rustup target",
             Toolchain::BuildStd(_) => "std built from source",
-            Toolchain::Zig(_) => "cargo-zigbuild, std built from source, untested: no Mach-O can be loaded here",
+            Toolchain::Zig(..) => "cargo-zigbuild, std built from source, untested: no Mach-O can be loaded here",
         }
     }
 }
@@ -101,6 +101,28 @@ pub fn build_std() -> Option<BuildStd> {
     })
 }
 
+/// What the macOS build links and joins with: cargo-zigbuild (zig as the
+/// Mach-O linker) and llvm-lipo (one universal binary of two slices).
+#[derive(Clone, Debug)]
+pub struct ZigTools {
+    pub zigbuild: PathBuf,
+    pub lipo: PathBuf,
+}
+
+/// Where the project's own set-up puts cargo-zigbuild and zig
+/// (`scripts/cross-toolchains.sh --macos`), when they are not on PATH.
+fn zig_dir(root: &Path) -> PathBuf {
+    root.join(".venv-zig").join("bin")
+}
+
+/// cargo-zigbuild and llvm-lipo, or why they are missing.
+fn zig_tools(root: &Path) -> Result<ZigTools, String> {
+    let hint = "bash scripts/cross-toolchains.sh --macos installs it";
+    let zigbuild = find_program("cargo-zigbuild", &[zig_dir(root)]).ok_or(format!("no cargo-zigbuild ({hint})"))?;
+    let lipo = find_program("llvm-lipo", &[]).or_else(|| find_program("llvm-lipo-14", &[]));
+    Ok(ZigTools { zigbuild, lipo: lipo.ok_or(format!("no llvm-lipo ({hint})"))? })
+}
+
 fn on_path(program: &str) -> bool {
     find_program(program, &[]).is_some()
 }
@@ -115,8 +137,8 @@ pub fn toolchain(p: &Platform, host: &str, root: &Path) -> Result<Toolchain, Str
     }
     let no_std = || format!("no Rust std for {} (rustup target add {0}, or {SETUP_HINT})", p.triple);
     if p.is_apple() {
-        crate::macos::tools(root)?;
-        return build_std().map(Toolchain::Zig).ok_or_else(no_std);
+        let tools = zig_tools(root)?;
+        return build_std().map(|rust| Toolchain::Zig(rust, tools)).ok_or_else(no_std);
     }
     if rustup_has(p.triple) {
         Ok(Toolchain::Rustup)
@@ -129,7 +151,7 @@ pub fn toolchain(p: &Platform, host: &str, root: &Path) -> Result<Toolchain, Str
 /// subcommand and [`target_args`] follow).
 pub fn cargo_for(p: &Platform, tc: &Toolchain) -> Command {
     let mut cmd = match tc {
-        Toolchain::BuildStd(b) | Toolchain::Zig(b) => b.cargo(),
+        Toolchain::BuildStd(b) | Toolchain::Zig(b, _) => b.cargo(),
         _ => Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into())),
     };
     if let Some(linker) = p.linker {
@@ -232,6 +254,28 @@ fn clang_include() -> Option<PathBuf> {
     Path::new(path).parent().map(Path::to_path_buf)
 }
 
+/// The table the test scripts read (`build-fmu --platforms`): a comment,
+/// then one tab-separated line per platform that is built by default,
+/// `name triple archive-folder fmi2-folder fmi3-tuple library-suffix
+/// exe-suffix c-compiler runner`, no field empty ("-" for none), where the
+/// runner is the command words that
+/// run its programs here, space-separated ("-" if it runs natively; the
+/// line says `unavailable: <why>` there if this machine cannot run it).
+pub fn platform_table() -> String {
+    let mut text = String::from("# name\ttriple\tarchive\tfmi2\tfmi3\tlib\texe\tcc\trunner\n");
+    for p in crate::platform::PLATFORMS.iter().filter(|p| !p.opt_in) {
+        let runner = match run_prefix(p) {
+            Ok(words) if words.is_empty() => "-".to_string(),
+            Ok(words) => words.join(" "),
+            Err(why) => format!("unavailable: {why}"),
+        };
+        let exe = if p.exe_suffix().is_empty() { "-" } else { p.exe_suffix() };
+        let fields = [p.name, p.triple, p.archive_folder(), p.fmi2_folder(), p.fmi3_tuples()[0], p.suffix(), exe, p.c_compiler()];
+        text += &format!("{}\t{runner}\n", fields.join("\t"));
+    }
+    text
+}
+
 /// Where cargo leaves the library of `p` built by `tc`.
 pub fn artifact_path(target_dir: &Path, p: &Platform, tc: &Toolchain) -> PathBuf {
     let dir = match tc {
@@ -256,6 +300,30 @@ mod tests {
         assert!(args.iter().any(|a| a == "-Zbuild-std=std,panic_unwind"), "{args:?}");
         let linker = cmd.get_envs().find(|(k, _)| *k == "CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER");
         assert_eq!(linker.and_then(|(_, v)| v).and_then(|v| v.to_str()), Some("x86_64-w64-mingw32-gcc"));
+    }
+
+    #[test]
+    fn the_table_lists_every_default_platform_once_with_its_folders() {
+        let table = platform_table();
+        let rows: Vec<Vec<&str>> = table.lines().skip(1).map(|l| l.split('\t').collect()).collect();
+        let names: Vec<&str> = rows.iter().map(|r| r[0]).collect();
+        assert_eq!(names, ["linux64", "win64", "aarch64-linux"]);
+        assert!(rows.iter().all(|r| r.len() == 9), "{table}");
+        assert_eq!(
+            &rows[2][..8],
+            [
+                "aarch64-linux",
+                "aarch64-unknown-linux-gnu",
+                "aarch64-linux",
+                "linux64",
+                "aarch64-linux",
+                ".so",
+                "-",
+                "aarch64-linux-gnu-gcc"
+            ]
+        );
+        assert_eq!(&rows[1][2..8], [".", "win64", "x86_64-windows", ".dll", ".exe", "x86_64-w64-mingw32-gcc"]);
+        assert_eq!(rows[0][8], "-", "linux64 runs natively");
     }
 
     #[test]

@@ -439,7 +439,7 @@ mod beyond_tests {
 
     /// A torque constant no generator has (kt = 1e150 N·m/A) puts the drive
     /// beyond the exact step: the integrator takes the step instead, in
-    /// finite time (it used to hang in the matrix exponential), and its
+    /// finite time (not in the matrix exponential, which would not end), and its
     /// result is finite.
     #[test]
     fn an_absurd_generator_takes_the_integrator_not_forever() {

@@ -21,6 +21,23 @@ FIRST = PRESENT[0] if PRESENT else None
 needs_fmu = pytest.mark.skipif(not PRESENT, reason="no absorber FMU in dist/")
 
 
+# ---------------------------------------------------------------- presets
+def test_the_examples_and_the_fmu_take_the_car_presets_from_one_table(tmp_path):
+    """src/vehicle/presets.rs is the one table of car presets: build-fmu
+    writes it to dist/vehicles.json, which the examples read, and the
+    QuarterCar FMU's start values are its paper 002 car. A changed table
+    changes the examples' car."""
+    from fmpy import read_model_description
+    start = {v.name: float(v.start) for v in read_model_description(str(cosim.fmu_file("QuarterCar"))).modelVariables
+             if v.start is not None and v.name in ("m_s", "m_u", "k_s", "k_t", "c_t")}
+    car = vehicles.quarter_car("002").info
+    assert {k: car[k] for k in start} == start
+    table = vehicles.presets()
+    table["quarter_cars"]["002"]["m_s"] = 123.0
+    (tmp_path / "vehicles.json").write_text(__import__("json").dumps(table))
+    assert vehicles.quarter_car("002", dist=tmp_path).info["m_s"] == 123.0
+
+
 # ---------------------------------------------------------------- road
 @pytest.mark.parametrize("cls,speed_kmh", [("A", 20), ("B", 60), ("C", 90), ("D", 120)])
 def test_road_psd_matches_iso_8608_within_10_percent(cls, speed_kmh):

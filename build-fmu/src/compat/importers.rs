@@ -242,8 +242,19 @@ pub fn markdown(root: &Path) -> Result<String, String> {
             files.join(", ")
         );
     }
+    text += NOT_RUN;
     Ok(text)
 }
+
+/// The masters users load these FMUs in that cannot be run on the build
+/// machine, and what is known of each.
+const NOT_RUN: &str = "\n## Not run by the test command\n\n\
+| Tool | What is known |\n|---|---|\n\
+| OMSimulator (OpenModelica) 3.0 | Not installable here. It loads the FMI 2.0 FMUs and their SSP packages. It reads FMI 3.0 `dependencies`, \
+which are value references, as FMI 2.0's 1-based indices, and refused FMI 3.0 archives whose value references started at 0 \
+(\"Output F has bad dependency on variable with index 0\"). Every value reference is now the variable's 1-based position in \
+`ModelVariables`, in both standards, which is what it finds there; that it loads the FMI 3.0 archives since is not tested here. |\n\
+| Dymola, Simulink, OpenModelica's `importFMU` | Not available here; not tested. |\n";
 
 #[cfg(test)]
 mod tests {
@@ -254,9 +265,11 @@ mod tests {
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
     }
 
-    /// The cells of the rows of the rendered table (header and rule skipped).
+    /// The cells of the rows of the rendered table of tools the test
+    /// command runs (header and rule skipped; the tools not run follow it).
     fn rows(table: &str) -> Vec<Vec<String>> {
-        let lines = table.lines().filter(|l| l.starts_with("| ")).skip(1);
+        let run = table.split("## Not run").next().unwrap_or_default();
+        let lines = run.lines().filter(|l| l.starts_with("| ")).skip(1);
         lines.map(|l| l.trim_matches('|').split(" | ").map(|c| c.trim().to_string()).collect()).collect()
     }
 
