@@ -45,7 +45,7 @@ fn number(x: f64) -> String {
     let digits: Vec<char> = int.chars().collect();
     let mut grouped = String::new();
     for (k, ch) in digits.iter().enumerate() {
-        if k > 0 && (digits.len() - k) % 3 == 0 && digits.len() > 4 {
+        if k > 0 && (digits.len() - k).is_multiple_of(3) && digits.len() > 4 {
             grouped.push(' ');
         }
         grouped.push(*ch);
@@ -95,7 +95,7 @@ mod tests {
     fn numbers_print_as_the_tables_want_them() {
         assert_eq!(number(150_000.0), "150 000");
         assert_eq!(number(9669.36), "9669.36");
-        assert_eq!(number(24_118.7468), "24 118.747");
+        assert_eq!(number(24_118.746_8), "24 118.747");
         assert_eq!(number(95.675), "95.675");
         assert_eq!(number(40.0), "40");
     }
