@@ -943,7 +943,7 @@ impl Fuzz {
             (vrs, vals)
         } else {
             let pool: Vec<u32> =
-                vars.reals.iter().copied().filter(|&vr| settable(&*vars.get(vr).expect("a known value reference"), running)).collect();
+                vars.reals.iter().copied().filter(|&vr| settable(vars.get(vr).expect("a known value reference"), running)).collect();
             let inputs: Vec<u32> =
                 pool.iter().copied().filter(|&vr| vars.get(vr).expect("a known value reference").causality == Causality::Input).collect();
             // Mostly inputs; a parameter now and then.
@@ -1071,7 +1071,7 @@ impl Fuzz {
             self.wild_vrs(model)
         } else {
             let pool: Vec<u32> =
-                vars.booleans.iter().copied().filter(|&vr| settable(&*vars.get(vr).expect("a known value reference"), running)).collect();
+                vars.booleans.iter().copied().filter(|&vr| settable(vars.get(vr).expect("a known value reference"), running)).collect();
             self.some_of(&pool)
         };
         let vals: Vec<i32> = vrs.iter().map(|_| self.rng.below(2) as i32).collect();
