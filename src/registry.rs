@@ -185,8 +185,9 @@ impl Model {
         each!(self, a => a.initialize())
     }
 
-    pub fn do_step(&mut self, h: f64, notify: &mut dyn Notify) -> Result<(), StepFailure> {
-        each!(self, a => a.do_step(h, notify))
+    /// A communication step from time `t` [s] of `h` [s] (absorbers do not read `t`).
+    pub fn do_step(&mut self, t: f64, h: f64, notify: &mut dyn Notify) -> Result<(), StepFailure> {
+        each!(self, a => a.do_step(h, notify), systems s => s.do_step(t, h, notify))
     }
 
     /// See [`crate::model::Absorber::reference`].
@@ -219,6 +220,60 @@ impl Model {
     pub fn step_jacobian(&self, unknowns: &[u32], knowns: &[(u32, (f64, f64))], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
         each!(self, a => a.step_jacobian(unknowns, knowns, dv, out))
     }
+
+    /// J·dv of the equations now (Model Exchange); see `model::derivatives`.
+    pub fn partial(&self, unknowns: &[u32], knowns: &[(u32, (f64, f64), f64)], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
+        each!(self, a => a.partial(unknowns, knowns, dv, out))
+    }
+
+    /// Where its continuous states, their derivatives and its event
+    /// indicators are (Model Exchange).
+    pub fn layout(&self) -> &crate::model::Layout {
+        each!(self, a => a.layout())
+    }
+
+    /// The continuous states, in state order.
+    pub fn continuous_states(&self) -> Vec<f64> {
+        each!(self, a => a.continuous_states())
+    }
+
+    pub fn set_continuous_states(&mut self, x: &[f64]) {
+        each!(self, a => a.set_continuous_states(x))
+    }
+
+    /// The time of the equations (Model Exchange): what a system that
+    /// depends on time reads (absorbers do not).
+    pub fn set_time(&mut self, t: f64) {
+        each!(self, a => a.set_time(t))
+    }
+
+    /// The outputs at the present time, states and inputs.
+    pub fn refresh(&mut self) {
+        each!(self, a => a.refresh())
+    }
+
+    pub fn derivatives(&self) -> Vec<f64> {
+        each!(self, a => a.derivatives())
+    }
+
+    pub fn indicators(&self) -> Vec<f64> {
+        each!(self, a => a.indicators())
+    }
+
+    /// An event: the discrete states from the continuous ones.
+    pub fn event(&mut self, notify: &mut dyn Notify) {
+        each!(self, a => a.event(notify))
+    }
+
+    /// Whether Model Exchange can run the present parameters, or why not.
+    pub fn model_exchange(&self) -> Result<(), String> {
+        each!(self, a => a.model_exchange())
+    }
+
+    /// The host's relative tolerance for the steps; see [`crate::model::Absorber::tolerance`].
+    pub fn tolerance(&mut self, rtol: f64) -> Option<f64> {
+        each!(self, a => a.tolerance(rtol))
+    }
 }
 
 /// What a system answers to a call only absorbers have (the FMI layer
@@ -229,6 +284,7 @@ fn not_an_absorber() -> StepFailure {
 
 /// What the FMI layer implements, for the model description.
 pub const CAPABILITIES: Capabilities = Capabilities {
+    model_exchange: true,
     can_get_and_set_fmu_state: true,
     can_serialize_fmu_state: true,
     provides_directional_derivative: true,
@@ -319,9 +375,17 @@ mod tests {
             let variables = (entry.variables)();
             let value = |vr: usize| 1000.0 + vr as f64 / 8.0;
             let mut written = 0;
-            // The independent variable (time) is the FMI layer's clock, not the model's.
-            let of_model = |v: &&model_description::Variable| v.causality != Causality::Independent;
-            let rows = || variables.iter().enumerate().filter(|(_, v)| of_model(v)).map(|(i, v)| (value_reference(i), v));
+            // The independent variable (time) is the FMI layer's clock, not the
+            // model's; the derivatives and event indicators are computed.
+            let layout = model.layout().clone();
+            let computed =
+                |i: usize| (layout.first_derivative as usize..(layout.first_indicator + layout.indicators) as usize).contains(&i);
+            for (i, v) in variables.iter().enumerate().filter(|(i, _)| computed(*i)) {
+                let vr = value_reference(i);
+                assert!(!model.set_real(vr, 1.0) && model.get_real(vr).is_some(), "{}: {} is computed, and read", entry.identifier, v.name);
+            }
+            let of_model = |i: usize, v: &model_description::Variable| v.causality != Causality::Independent && !computed(i);
+            let rows = || variables.iter().enumerate().filter(|(i, v)| of_model(*i, v)).map(|(i, v)| (value_reference(i), v));
             for (vr, v) in rows() {
                 let vr_ = vr as usize;
                 match v.kind {
@@ -343,8 +407,14 @@ mod tests {
                     _ => assert!(model.get_real(vr).is_none() && !model.set_real(vr, 0.0), "{at}: not a Real"),
                 }
             }
-            assert_eq!(written, variables.len() - 3, "{}: all but steps, model_identifier and time", entry.identifier);
-            let time = value_reference(variables.iter().position(|v| !of_model(&v)).expect("declared"));
+            let n_computed = layout.states.len() + layout.indicators as usize;
+            assert_eq!(
+                written,
+                variables.len() - 3 - n_computed,
+                "{}: all but steps, model_identifier, time and the computed",
+                entry.identifier
+            );
+            let time = value_reference(variables.iter().position(|v| v.causality == Causality::Independent).expect("declared"));
             assert!(model.get_real(time).is_none() && !model.set_real(time, 0.0), "{}: time is not the model's", entry.identifier);
             let past = value_reference(variables.len());
             for vr in [0, past] {

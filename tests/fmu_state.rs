@@ -10,7 +10,7 @@ mod common;
 use common::{Host, Io};
 use ehsa::fmi::exports::*;
 use ehsa::fmi::snapshot::{checksum, Clock, Snapshot, FORMAT_VERSION};
-use ehsa::fmi::state::{State, Version};
+use ehsa::fmi::state::{Interface, State, Version};
 use ehsa::fmi::types::*;
 use ehsa::registry::{self, ModelEntry};
 
@@ -240,7 +240,7 @@ fn a_state_whose_model_is_not_of_its_entry_is_refused() {
     // that type, so SetFMUstate refuses a state whose model is another's.
     for (a, b) in neighbours() {
         let host = Host::started(a, "a");
-        let forged = Snapshot::new(a, Version::Fmi2, State::StepComplete, Clock::default(), (b.create)());
+        let forged = Snapshot::new(a, Version::Fmi2, Interface::CoSimulation, State::StepComplete, Clock::default(), (b.create)());
         let mut s = Box::into_raw(Box::new(forged)) as fmi2FMUstate;
         // SAFETY: host.c is a live instance; s is a boxed Snapshot, exactly what
         // fmi2GetFMUstate hands out (only its model is of the wrong type, which

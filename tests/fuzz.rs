@@ -475,7 +475,7 @@ fn legal_ops(state: State) -> &'static [(Op, u32)] {
         State::Error | State::StepCanceled => {
             &[(Reset, 10), (SetState, 8), (GetReal, 3), (GetState, 1), (Serialize, 1), (DirDerivative, 1)]
         }
-        State::StepInProgress | State::Fatal => &[(Reset, 1)],
+        State::StepInProgress | State::Fatal | State::EventMode | State::ContinuousTimeMode => &[(Reset, 1)],
     }
 }
 

@@ -106,7 +106,11 @@ fn types_platform_and_version_are_the_standard_strings() {
 
 #[test]
 fn derivatives_of_a_model_that_was_never_initialised_are_refused() {
-    let inst = Instance::new(half_way(), Logger::new(Sink::Fmi2(None), std::ptr::null_mut(), "t", true));
+    let inst = Instance::new(
+        half_way(),
+        Logger::new(Sink::Fmi2(None), std::ptr::null_mut(), "t", true),
+        ehsa::fmi::state::Interface::CoSimulation,
+    );
     let c = Box::into_raw(Box::new(inst)) as fmi2Component;
     let (f, v) = (common::vr(half_way(), "F"), common::vr(half_way(), "v"));
     let mut out = 0.0;
@@ -125,7 +129,11 @@ fn derivatives_of_a_model_that_was_never_initialised_are_refused() {
 /// An FMI 3.0 instance of the half-way model, initialised at t = 1 s.
 fn started3() -> ehsa::fmi::types3::fmi3Instance {
     use ehsa::fmi::exports3::*;
-    let inst = Instance::new(half_way(), Logger::new(Sink::Fmi3(None), std::ptr::null_mut(), "t", true));
+    let inst = Instance::new(
+        half_way(),
+        Logger::new(Sink::Fmi3(None), std::ptr::null_mut(), "t", true),
+        ehsa::fmi::state::Interface::CoSimulation,
+    );
     let c = Box::into_raw(Box::new(inst)) as ehsa::fmi::types3::fmi3Instance;
     // SAFETY: c is a boxed Instance, as fmi3InstantiateCoSimulation would
     // return it; these calls take no other pointer.

@@ -11,13 +11,16 @@ mod xml;
 
 pub use units::P_ATM;
 pub use units::{unit, DisplayUnit, Unit, UNITS};
-pub use variable::{Causality, Initial, Kind, Value, Variability, Variable};
+pub use variable::{Causality, Initial, Kind, State, Value, Variability, Variable};
 pub use xml::{write_xml, FmiVersion};
 
-/// Co-simulation capability flags: each must be true exactly where the
-/// feature works.
+/// Capability flags: each must be true exactly where the feature works.
+/// They hold for both interfaces where the standards define them for both;
+/// the Co-Simulation ones (input and output derivatives) only there.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Capabilities {
+    /// A `<ModelExchange>` interface beside `<CoSimulation>`.
+    pub model_exchange: bool,
     pub can_get_and_set_fmu_state: bool,
     pub can_serialize_fmu_state: bool,
     pub provides_directional_derivative: bool,

@@ -82,6 +82,10 @@ pub static UNITS: &[Unit] = &[
     u("m2/s", [0, 2, -1, 0, 0, 0, 0, 0], &[du("mm2/s", 1e6)]),
     u("N.m.s/rad", [1, 2, -1, 0, 0, 0, 0, -1], &[]),
     u("K", [0, 0, 0, 0, 1, 0, 0, 0], &[]),
+    // Rates of the continuous states (Model Exchange).
+    u("A/s", [0, 0, -1, 1, 0, 0, 0, 0], &[]),
+    u("Pa/s", [1, -1, -3, 0, 0, 0, 0, 0], &[du("bar/s", 1e-5)]),
+    u("rad/s2", [0, 0, -2, 0, 0, 0, 0, 1], &[]),
 ];
 
 /// Look a unit up by name.

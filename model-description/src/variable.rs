@@ -74,7 +74,18 @@ impl Value {
     }
 }
 
-/// A scalar variable. Its value reference is its position in the table.
+/// What makes a Real a continuous state (Model Exchange): its nominal
+/// magnitude, which a host's error control weighs it by, and the name and
+/// unit of its time derivative, a row of its own.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State {
+    pub nominal: f64,
+    pub derivative: &'static str,
+    pub derivative_unit: &'static str,
+}
+
+/// A scalar variable. Its value reference is [`crate::value_reference`] of
+/// its position in the table.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Variable {
     pub name: &'static str,
@@ -85,12 +96,29 @@ pub struct Variable {
     pub kind: Kind,
     /// Where the default comes from (paper table, calibration); documentation only.
     pub source: &'static str,
+    /// A continuous state: its nominal value and its derivative.
+    pub state: Option<State>,
+    /// This row is the time derivative of the state at this table index.
+    pub derivative_of: Option<usize>,
+    /// This row is an event indicator (Model Exchange).
+    pub indicator: bool,
 }
 
 impl Variable {
     /// A local variable of the given type (the builders below refine it).
     const fn local(name: &'static str, description: &'static str, variability: Variability, kind: Kind) -> Self {
-        Variable { name, description, causality: Causality::Local, variability, initial: None, kind, source: "" }
+        Variable {
+            name,
+            description,
+            causality: Causality::Local,
+            variability,
+            initial: None,
+            kind,
+            source: "",
+            state: None,
+            derivative_of: None,
+            indicator: false,
+        }
     }
 
     pub const fn real(name: &'static str, unit: &'static str, description: &'static str) -> Self {
@@ -137,6 +165,30 @@ impl Variable {
     pub const fn calculated(self) -> Self {
         let v = self.causality(Causality::CalculatedParameter);
         Variable { variability: Variability::Fixed, initial: Some(Initial::Calculated), ..v }
+    }
+
+    /// A continuous state of nominal magnitude `nominal`, whose time
+    /// derivative is the row `derivative` [`unit`] (written by the table's
+    /// owner after the model's rows).
+    pub const fn state(self, nominal: f64, derivative: &'static str, unit: &'static str) -> Self {
+        // A state's value comes from the model at initialisation.
+        let initial = match self.initial {
+            None => Some(Initial::Calculated),
+            given => given,
+        };
+        Variable { state: Some(State { nominal, derivative, derivative_unit: unit }), initial, ..self }
+    }
+
+    /// The row of the time derivative of `self` at table index `index`: a
+    /// local continuous Real computed from the states and inputs.
+    pub fn derivative_row(&self, index: usize) -> Option<Self> {
+        let s = self.state?;
+        let v = Variable::real(
+            s.derivative,
+            s.derivative_unit,
+            "Time derivative of a continuous state (the state it derives is named in parentheses)",
+        );
+        Some(Variable { initial: Some(Initial::Calculated), derivative_of: Some(index), ..v })
     }
 
     /// Make a parameter tunable (it may change between steps).

@@ -1,9 +1,10 @@
-//! `modelDescription.xml` writer (FMI 2.0 or 3.0, co-simulation only).
+//! `modelDescription.xml` writer (FMI 2.0 or 3.0; Co-Simulation, and Model
+//! Exchange where the capabilities say so).
 //!
 //! Both versions are written from the same table by the same functions:
-//! only what the standards spell differently (root and `CoSimulation`
+//! only what the standards spell differently (root and interface
 //! attributes, the variable element, how `ModelStructure` refers to a
-//! variable) depends on [`FmiVersion`].
+//! variable and lists event indicators) depends on [`FmiVersion`].
 
 use std::io;
 
@@ -68,10 +69,14 @@ fn root(w: &mut W, info: &ModelInfo, vars: &[Variable], version: FmiVersion) -> 
         ("generationTool", info.generation_tool),
         ("variableNamingConvention", "flat"),
     ];
+    let indicators = vars.iter().filter(|v| v.indicator).count().to_string();
     if version == FmiVersion::V2 {
-        attrs.push(("numberOfEventIndicators", "0"));
+        attrs.push(("numberOfEventIndicators", indicators.as_str()));
     }
     w.create_element("fmiModelDescription").with_attributes(attrs).write_inner_content(|w| {
+        if info.capabilities.model_exchange {
+            model_exchange(w, info, version)?;
+        }
         co_simulation(w, info, version)?;
         unit_definitions(w, vars)?;
         log_categories(w, info)?;
@@ -136,6 +141,39 @@ fn co_simulation(w: &mut W, info: &ModelInfo, version: FmiVersion) -> io::Result
         ],
     };
     w.create_element("CoSimulation").with_attributes(attrs).write_empty()?;
+    Ok(())
+}
+
+/// The Model Exchange flags in each standard's spelling and schema order:
+/// no step event is ever signalled through fmi2CompletedIntegratorStep
+/// (every switch has its event indicator), so hosts may skip that call.
+fn model_exchange(w: &mut W, info: &ModelInfo, version: FmiVersion) -> io::Result<()> {
+    let c = &info.capabilities;
+    let attrs = match version {
+        FmiVersion::V2 => vec![
+            ("modelIdentifier", info.model_identifier),
+            ("needsExecutionTool", "false"),
+            ("completedIntegratorStepNotNeeded", "true"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canNotUseMemoryManagementFunctions", "true"),
+            ("canGetAndSetFMUstate", flag(c.can_get_and_set_fmu_state)),
+            ("canSerializeFMUstate", flag(c.can_serialize_fmu_state)),
+            ("providesDirectionalDerivative", flag(c.provides_directional_derivative)),
+        ],
+        FmiVersion::V3 => vec![
+            ("modelIdentifier", info.model_identifier),
+            ("needsExecutionTool", "false"),
+            ("canBeInstantiatedOnlyOncePerProcess", "false"),
+            ("canGetAndSetFMUState", flag(c.can_get_and_set_fmu_state)),
+            ("canSerializeFMUState", flag(c.can_serialize_fmu_state)),
+            ("providesDirectionalDerivatives", flag(c.provides_directional_derivative)),
+            ("providesAdjointDerivatives", flag(c.provides_adjoint_derivatives)),
+            ("providesPerElementDependencies", "false"),
+            ("needsCompletedIntegratorStep", "false"),
+            ("providesEvaluateDiscreteStates", "false"),
+        ],
+    };
+    w.create_element("ModelExchange").with_attributes(attrs).write_empty()?;
     Ok(())
 }
 
@@ -261,7 +299,7 @@ fn as_str<'a>(attrs: &'a [(&'static str, String)]) -> impl Iterator<Item = (&'a 
 fn scalar_variable(w: &mut W, vr: u32, v: &Variable) -> io::Result<()> {
     let common = common_attributes(&vr.to_string(), v);
     w.create_element("ScalarVariable").with_attributes(as_str(&common)).write_inner_content(|w| {
-        let typed = type_attributes(&v.kind);
+        let typed = type_attributes(v);
         w.create_element(type_name(&v.kind, FmiVersion::V2)).with_attributes(as_str(&typed)).write_empty()?;
         Ok(())
     })?;
@@ -276,7 +314,7 @@ fn typed_variable(w: &mut W, vr: u32, v: &Variable) -> io::Result<()> {
     let string_start = match v.kind {
         Kind::String { start } => start,
         _ => {
-            attrs.extend(type_attributes(&v.kind));
+            attrs.extend(type_attributes(v));
             None
         }
     };
@@ -303,10 +341,12 @@ fn type_name(kind: &Kind, version: FmiVersion) -> &'static str {
 }
 
 /// The type-specific attributes, in schema order (unit, displayUnit, min,
-/// max, start), the same in both versions.
-fn type_attributes(kind: &Kind) -> Vec<(&'static str, String)> {
+/// max, nominal, start, derivative), the same in both versions: a state's
+/// nominal, and on a derivative the state it derives, by its 1-based
+/// position, which is its value reference too ([`value_reference`]).
+fn type_attributes(v: &Variable) -> Vec<(&'static str, String)> {
     let mut attrs: Vec<(&'static str, String)> = Vec::new();
-    match *kind {
+    match v.kind {
         Kind::Real { unit, display_unit, start, min, max } => {
             attrs.push(("unit", unit.to_string()));
             if let Some(d) = display_unit {
@@ -318,7 +358,9 @@ fn type_attributes(kind: &Kind) -> Vec<(&'static str, String)> {
             }
             attrs.extend(min.map(|x| ("min", num(x))));
             attrs.extend(max.map(|x| ("max", num(x))));
+            attrs.extend(v.state.map(|s| ("nominal", num(s.nominal))));
             attrs.extend(start.map(|x| ("start", num(x))));
+            attrs.extend(v.derivative_of.map(|i| ("derivative", value_reference(i).to_string())));
         }
         Kind::Integer { start, min, max } => {
             attrs.extend(min.map(|x| ("min", x.to_string())));
@@ -339,24 +381,38 @@ struct Unknown {
     dependencies: Option<Vec<usize>>,
 }
 
-/// Outputs are computed by `doStep` from the inputs held over the step:
-/// a Real output at the end of a step depends on every input held over it,
-/// and that step map is what the directional derivative differentiates,
-/// so each Real output lists every input. Other outputs (counters) depend on
-/// none.
+/// The outputs. A Real output depends on the inputs, and in Model Exchange
+/// on the states: its dependencies are left out, which says "on every
+/// known" and is true of the equations and of the co-simulation step map
+/// alike (every Real output after a step depends on every input held over
+/// it). Other outputs (counters) depend on none.
 fn outputs(vars: &[Variable]) -> Vec<Unknown> {
-    let inputs: Vec<usize> = positions(vars, |v| v.causality == Causality::Input).collect();
-    let depends = |i: usize| if matches!(vars[i].kind, Kind::Real { .. }) { inputs.clone() } else { Vec::new() };
-    positions(vars, |v| v.causality == Causality::Output).map(|var| Unknown { var, dependencies: Some(depends(var)) }).collect()
+    let depends = |i: usize| if matches!(vars[i].kind, Kind::Real { .. }) { None } else { Some(Vec::new()) };
+    positions(vars, |v| v.causality == Causality::Output).map(|var| Unknown { var, dependencies: depends(var) }).collect()
 }
 
-/// Initial unknowns (outputs and calculated parameters computed at
-/// initialisation; the same rule in FMI 2.0 §2.2.8 and 3.0 §2.4.8) depend on
-/// the start values and the inputs; their dependency list is left out.
+/// The derivatives of the continuous states, in state order (the order of
+/// their rows), each depending on every known.
+fn derivatives(vars: &[Variable]) -> Vec<Unknown> {
+    positions(vars, |v| v.derivative_of.is_some()).map(|var| Unknown { var, dependencies: None }).collect()
+}
+
+/// The event indicators (FMI 3.0 lists them; FMI 2.0 counts them).
+fn indicators(vars: &[Variable]) -> Vec<Unknown> {
+    positions(vars, |v| v.indicator).map(|var| Unknown { var, dependencies: None }).collect()
+}
+
+/// Initial unknowns (the same rule in FMI 2.0 §2.2.8 and 3.0 §2.4.8):
+/// outputs and calculated parameters computed at initialisation, and the
+/// continuous states and their derivatives whose initial is approx or
+/// calculated, once each, in table order; they depend on the start values
+/// and the inputs, their dependency lists are left out.
 fn initial_unknowns(vars: &[Variable]) -> Vec<Unknown> {
     positions(vars, |v| {
-        matches!(v.causality, Causality::Output | Causality::CalculatedParameter)
-            && matches!(v.initial, Some(Initial::Approx | Initial::Calculated))
+        let computed = matches!(v.initial, Some(Initial::Approx | Initial::Calculated));
+        let kind =
+            matches!(v.causality, Causality::Output | Causality::CalculatedParameter) || v.state.is_some() || v.derivative_of.is_some();
+        computed && kind && !v.indicator
     })
     .map(|var| Unknown { var, dependencies: None })
     .collect()
@@ -369,9 +425,18 @@ fn positions(vars: &[Variable], pred: fn(&Variable) -> bool) -> impl Iterator<It
 /// FMI 2.0 wraps each list (`<Outputs><Unknown index="…"/>`) and refers to a
 /// variable by its 1-based position in ModelVariables; FMI 3.0 names each
 /// entry (`<Output valueReference="…"/>`) and refers by value reference
-/// (which is that position too, [`value_reference`]).
+/// (which is that position too, [`value_reference`]). FMI 3.0 lists the
+/// event indicators last; FMI 2.0 only counts them (the root's
+/// numberOfEventIndicators).
 fn model_structure(w: &mut W, vars: &[Variable], version: FmiVersion) -> io::Result<()> {
-    let lists = [("Outputs", "Output", outputs(vars)), ("InitialUnknowns", "InitialUnknown", initial_unknowns(vars))];
+    let mut lists = vec![
+        ("Outputs", "Output", outputs(vars)),
+        ("Derivatives", "ContinuousStateDerivative", derivatives(vars)),
+        ("InitialUnknowns", "InitialUnknown", initial_unknowns(vars)),
+    ];
+    if version == FmiVersion::V3 {
+        lists.push(("", "EventIndicator", indicators(vars)));
+    }
     w.create_element("ModelStructure").write_inner_content(|w| {
         for (list, entry, unknowns) in &lists {
             match version {
@@ -430,19 +495,44 @@ mod tests {
     }
 
     #[test]
-    fn real_outputs_depend_on_every_input_and_counters_on_none() {
+    fn real_outputs_depend_on_every_known_and_counters_on_none() {
         let xml = write_xml(&info(Default::default()), &table(), FmiVersion::V2);
-        assert!(xml.contains(r#"<Unknown index="3" dependencies="1 2"/>"#), "{xml}");
+        assert!(xml.contains(r#"<Unknown index="3"/>"#), "{xml}");
         assert!(xml.contains(r#"<Unknown index="4" dependencies=""/>"#), "{xml}");
     }
 
-    /// FMI 3.0 refers by value reference, both to the unknown and to its
-    /// dependencies: the 1-based position, as FMI 2.0's indices.
+    /// A state, its derivative and an event indicator: the Model Exchange
+    /// element first, the derivative naming its state, the state's
+    /// nominal, the lists of each standard.
+    #[test]
+    fn model_exchange_declares_states_derivatives_and_indicators() {
+        let mut vars = vec![Variable::real("v", "m/s", "").input(0.0), Variable::real("i", "A", "").output().state(1.0, "der(i)", "A/s")];
+        let der = vars[1].derivative_row(1).unwrap();
+        vars.push(der);
+        vars.push(Variable { indicator: true, ..Variable::real("z", "A", "") });
+        let caps = crate::Capabilities { model_exchange: true, ..Default::default() };
+        let v2 = write_xml(&info(caps), &vars, FmiVersion::V2);
+        assert!(v2.contains(r#"numberOfEventIndicators="1""#) && v2.find("<ModelExchange") < v2.find("<CoSimulation"), "{v2}");
+        assert!(v2.contains(r#"<Real unit="A" nominal="1.0"/>"#) && v2.contains(r#"<Real unit="A/s" derivative="2"/>"#), "{v2}");
+        assert!(v2.contains("<Derivatives>\n      <Unknown index=\"3\"/>"), "{v2}");
+        assert!(
+            v2.contains("<InitialUnknowns>\n      <Unknown index=\"2\"/>\n      <Unknown index=\"3\"/>\n    </InitialUnknowns>"),
+            "{v2}"
+        );
+        let v3 = write_xml(&info(caps), &vars, FmiVersion::V3);
+        let order =
+            ["<Output ", "<ContinuousStateDerivative valueReference=\"3\"/>", "<InitialUnknown ", "<EventIndicator valueReference=\"4\"/>"];
+        let at: Vec<usize> = order.iter().map(|t| v3.find(t).unwrap_or_else(|| panic!("{t} in {v3}"))).collect();
+        assert!(at.windows(2).all(|w| w[0] < w[1]) && !v3.contains("numberOfEventIndicators"), "{v3}");
+    }
+
+    /// FMI 3.0 refers by value reference: the 1-based position, as FMI
+    /// 2.0's indices.
     #[test]
     fn fmi3_model_structure_uses_value_references() {
         let xml = write_xml(&info(Default::default()), &table(), FmiVersion::V3);
         assert!(xml.contains(r#"<Float64 name="v" valueReference="1""#), "{xml}");
-        assert!(xml.contains(r#"<Output valueReference="3" dependencies="1 2"/>"#), "{xml}");
+        assert!(xml.contains(r#"<Output valueReference="3"/>"#), "{xml}");
         assert!(xml.contains(r#"<Output valueReference="4" dependencies=""/>"#), "{xml}");
         assert!(xml.contains(r#"<InitialUnknown valueReference="3"/>"#), "{xml}");
         assert!(!xml.contains("index=") && !xml.contains("<Outputs>"), "{xml}");

@@ -4,17 +4,21 @@
 //! The nut turns the screw and the generator rotor rigidly: ω = G·v with
 //! G = 1/τ [rad/m] for a lead τ [m/rad] (eq. (4)). The energy balance
 //! eq. (2) with the generator eq. (3) gives, with the current as a state,
-//! `F = G²(J_m + J_s)/η_bs·a + (G/η_bs)·(kt·i + T_fr(ω)) + F_fr(v)`;
-//! eq. (5) is the mass term, eqs. (6)–(7) the steady response of the
-//! current. The paper's x and F_a are positive in extension: no sign change.
-//! With v and a held over a step the current's loop is linear: the shared
-//! rigid drive solves it exactly (diode switch included).
+//! `F = (G/η_bs)·(kt·i + T_fr(ω)) + F_fr(v)`, eqs. (6)–(7) the steady
+//! response of the current. Eq. (5)'s mass term G²(J_m + J_s)/η_bs·a is
+//! not in F: it is the calculated parameter `m_eq`, which the vehicle
+//! carries in its mass matrix. The paper's x and F_a are positive in
+//! extension: no sign change. With v held over a step the current's loop
+//! is linear: the shared rigid drive solves it exactly (diode switch
+//! included); in Model Exchange the host integrates the same loop, the
+//! diode's switch and the generator limits being events.
 
 use model_description::{Value, Variable as V};
 
-use super::electromagnetic::{Friction, Limits, Rigid, MAXON_136210, TABLE_5};
+use super::electromagnetic::{Friction, Limits, Rigid, LIMIT_INDICATORS, MAXON_136210, TABLE_5};
 use crate::model::{Absorber, Design, Io, Notify, StepFailure, Variables};
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
+use crate::physics::diode::{self, Side};
 use crate::physics::transmission::Transmission;
 use crate::validate::{non_negative, positive};
 
@@ -38,7 +42,7 @@ pub struct BallScrew {
     #[var(V::real("J_s", "kg.m2", "Screw inertia J_s (eq. 2)").parameter(1.8e-5, "paper 003 Table 2").display("g.cm2").min(0.0))]
     pub j_s: f64,
     /// Equivalent mass m_eq [kg], eq. (5); calculated.
-    #[var(V::real("m_eq", "kg", "Equivalent mass G^2 (J_m + J_s)/eta_bs (eq. 5)").calculated())]
+    #[var(V::real("m_eq", "kg", "Rigid inertia at the piston G^2 (J_m + J_s)/eta_bs (eq. 5): not in F, the vehicle carries it").calculated())]
     pub m_eq: f64,
     /// Generator (ke, kt, R_i, L), Maxon 218010, paper 003 Table 1.
     #[flatten(GeneratorSpec::MAXON_218010)]
@@ -51,16 +55,16 @@ pub struct BallScrew {
     pub friction: Friction,
     /// Screw as a transmission G = 1/τ, η_bs; derived.
     pub screw: Transmission,
-    /// Generator current i [A], the state.
-    pub i: f64,
+    /// The side of the diode circuit that conducts (Model Exchange).
+    side: Side,
 }
 
 impl BallScrew {
-    /// The shared exact rigid drive for this step's inputs: inertia and
-    /// friction depend on the held velocity and acceleration only.
+    /// The shared exact rigid drive for this step's inputs: its friction
+    /// depends on the held velocity only.
     fn drive(&self, io: &Io) -> Rigid {
         let friction = self.friction.force(io.v) + self.screw.force(self.friction.torque(self.screw.omega(io.v)));
-        Rigid { gen: self.gen, gear: self.screw, f_mech: self.m_eq * io.a + friction }
+        Rigid { gen: self.gen, gear: self.screw, f_mech: friction }
     }
 }
 
@@ -101,6 +105,8 @@ impl Absorber for BallScrew {
     const IDENTIFIER: &'static str = "BallScrewEHSA";
     const DESCRIPTION: &'static str = "Ball-screw electromagnetic energy-harvesting shock absorber BS-EHSA (Bowen et al., Energies 2020)";
     const DESIGNS: &'static [Design] = DESIGNS;
+    const CURRENT_STATE: bool = true;
+    const INDICATORS: &'static [model_description::Variable] = &[diode::INDICATOR, LIMIT_INDICATORS[0], LIMIT_INDICATORS[1]];
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.gen.check()?;
@@ -111,15 +117,35 @@ impl Absorber for BallScrew {
         self.screw = Transmission { ratio: 1.0 / self.tau, efficiency: self.eta_bs };
         self.screw.check()?;
         self.m_eq = self.screw.reflected_mass(self.j_m + self.j_s);
-        self.i = 0.0;
-        self.drive(io).write(io, self.i);
+        let drive = self.drive(io);
+        drive.write(io, 0.0);
+        self.side = drive.side(io);
         Ok(())
     }
 
     fn step(&mut self, h: f64, io: &mut Io, notify: &mut dyn Notify) -> Result<(), StepFailure> {
-        self.drive(io).step(h, io, &mut self.i);
-        self.limits.update(io.omega_gen, self.i, notify);
+        let drive = self.drive(io);
+        drive.step(h, io);
+        self.event(io, notify);
         Ok(())
+    }
+
+    fn outputs(&mut self, io: &mut Io) {
+        self.drive(io).write_on(io, self.side);
+    }
+
+    fn rates(&self, io: &Io, dx: &mut [f64]) {
+        dx[0] = self.drive(io).rate(io, self.side);
+    }
+
+    fn indicators(&self, io: &Io, z: &mut [f64]) {
+        let [speed, current] = self.limits.indicators(io.omega_gen, io.i_gen);
+        z.copy_from_slice(&[self.drive(io).indicator(io), speed, current]);
+    }
+
+    fn event(&mut self, io: &Io, notify: &mut dyn Notify) {
+        self.side = self.drive(io).side(io);
+        self.limits.update(io.omega_gen, io.i_gen, notify);
     }
 }
 

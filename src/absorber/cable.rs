@@ -22,11 +22,12 @@
 use model_description::{Value, Variable as V};
 use nalgebra::{SMatrix, SVector};
 
-use super::electromagnetic::{DiodeLoad, Friction, Limits, MAXON_136210, TABLE_5};
+use super::electromagnetic::{DiodeLoad, Friction, Limits, LIMIT_INDICATORS, MAXON_136210, TABLE_5};
 use crate::model::{Absorber, Alarm, Design, Io, Notify, StepFailure, Variables};
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
+use crate::physics::diode::{self, Side};
 use crate::physics::transmission::Transmission;
-use crate::solver::{integrate, Control, OdeSystem, Propagator, SolveError};
+use crate::solver::{integrate, kept_tolerance, Control, OdeSystem, Propagator, SolveError};
 use crate::validate::{non_negative, positive};
 
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize, Variables)]
@@ -98,7 +99,8 @@ pub struct Cable {
     #[var(V::real("T_pg", "N.m", "Torque the cable passes to the generator pulley F_cable R_pg").output())]
     pub t_pg: f64,
     /// Cable slipping on the pulley: |T_pg| > M_max.
-    #[var(on => V::boolean("cable_slip", "Cable torque above the no-slip limit M_max at the end of the step").output())]
+    #[var(on => V::boolean("cable_slip", "Cable torque above the no-slip limit M_max (at the end of the last step; Model Exchange: since the last event)")
+        .output())]
     pub slip: Alarm,
     /// Generator (ke, kt, R_i, L), Maxon 218010, paper 004 Table 1.
     #[flatten(CABLE_GEN)]
@@ -109,10 +111,14 @@ pub struct Cable {
     /// Skate-guide friction (translational) and pulley-shaft friction (rotational), eq. (33).
     #[flatten([0.02, 0.03])]
     pub friction: Friction,
-    /// States: cable stretch x − x₁ [m], core velocity v₁ [m/s], current i [A].
+    /// States: cable stretch x − x₁ [m] and core velocity v₁ [m/s] (and the
+    /// generator current, `I_gen`).
+    #[var(V::real("stretch", "m", "Cable stretch x - x1 (eqs. 6-7), a continuous state").display("mm").state(1e-3, "der(stretch)", "m/s"))]
     pub stretch: f64,
+    #[var(V::real("v_1", "m/s", "Pulley-side cable velocity v1 (eq. 11), a continuous state").state(0.1, "der(v_1)", "m/s2"))]
     pub v1: f64,
-    pub i: f64,
+    /// The side of the diode circuit that conducts (Model Exchange).
+    side: Side,
     ctrl: Control<N, 3>,
     /// Integrate with ROS34PW2 even where the step is exact (a reference run).
     reference: bool,
@@ -185,13 +191,33 @@ impl Cable {
         positive(&[("m* (all inertias zero)", self.core_mass())])
     }
 
-    /// Outputs at piston travel `x` [m] with the stored core state.
-    fn write(&mut self, io: &mut Io, x: f64) {
+    /// Outputs at piston travel `x` [m] with the stored core state, the
+    /// diode circuit on `side` (None: by the current's sign).
+    fn write(&mut self, io: &mut Io, x: f64, side: Option<Side>) {
         self.x1 = x - self.stretch;
         let f_cable = self.cable_force(self.stretch, io.v, self.v1);
         self.t_pg = f_cable * self.r_pg;
         io.f = f_cable + self.friction.force(io.v);
-        DiodeLoad::new(&self.gen, io).write(io, self.drive.omega(self.v1), self.i);
+        let circuit = match side {
+            Some(side) => DiodeLoad::on(&self.gen, io, side),
+            None => DiodeLoad::new(&self.gen, io),
+        };
+        circuit.write(io, self.drive.omega(self.v1), io.i_gen);
+    }
+
+    /// The ODE of the core and the generator at the present velocity, with
+    /// the load by the current's sign (a step) or on `side` (Model Exchange).
+    fn ode<'a>(&'a self, io: &Io, side: Option<Side>) -> Ode<'a> {
+        let circuit = match side {
+            Some(side) => DiodeLoad::on(&self.gen, io, side),
+            None => DiodeLoad::new(&self.gen, io),
+        };
+        Ode { m: self, circuit, v: io.v, f_skate: self.friction.force(io.v) }
+    }
+
+    /// The state of [`Ode`] now.
+    fn ode_state(&self, io: &Io) -> SVector<f64, N> {
+        SVector::<f64, N>::from([self.stretch, self.v1, io.i_gen, io.e_elec, io.e_mech])
     }
 }
 
@@ -254,8 +280,8 @@ impl Cable {
     /// system is beyond the exact step (`Propagator::new`).
     fn exact_step(&mut self, h: f64, io: &mut Io) -> bool {
         let circuit = DiodeLoad::new(&self.gen, io);
-        let r = circuit.load(self.i);
-        let y = Linear::new(self.stretch, self.v1, self.i, io.v);
+        let r = circuit.load(io.i_gen);
+        let y = Linear::new(self.stretch, self.v1, io.i_gen, io.v);
         let span = match self.exact.find(h, r) {
             Some(p) => p.span(&y),
             // The system matrix is needed only to build a propagator; a
@@ -268,7 +294,7 @@ impl Cable {
         if circuit.load(span.end[2]) != r {
             return false;
         }
-        (self.stretch, self.v1, self.i) = (span.end[0], span.end[1], span.end[2]);
+        (self.stretch, self.v1, io.i_gen) = (span.end[0], span.end[1], span.end[2]);
         io.e_elec += r * span.square_integral;
         // F·v with F = F_c + F_skate linear in the state: v times ∫F dt.
         let f_integral = self.k_c * span.integral[0] + self.c_c * (io.v * h - span.integral[1]) + self.friction.force(io.v) * h;
@@ -278,15 +304,18 @@ impl Cable {
 
     /// The ROS34PW2 step over `h` (friction on, a diode switch, a reference run).
     fn integrated_step(&mut self, h: f64, io: &mut Io) -> Result<(), SolveError> {
-        let mut y = SVector::<f64, N>::from([self.stretch, self.v1, self.i, io.e_elec, io.e_mech]);
+        let mut y = self.ode_state(io);
         let mut ctrl = self.ctrl;
-        let ode = Ode { m: self, circuit: DiodeLoad::new(&self.gen, io), v: io.v, f_skate: self.friction.force(io.v) };
-        let result = integrate(&ode, &mut y, h, &ATOL, &mut ctrl);
+        let result = integrate(&self.ode(io, None), &mut y, h, &ATOL, &mut ctrl);
         self.ctrl = ctrl;
-        (self.stretch, self.v1, self.i, io.e_elec, io.e_mech) = (y[0], y[1], y[2], y[3], y[4]);
+        (self.stretch, self.v1, io.i_gen, io.e_elec, io.e_mech) = (y[0], y[1], y[2], y[3], y[4]);
         result
     }
 }
+
+/// The row of the slip limit's event indicator.
+const SLIP_INDICATOR: model_description::Variable =
+    V::real("z_cable_slip", "N.m", "Event indicator: cable torque less the no-slip limit M_max (cable_slip switches at its zeros)");
 
 const MAXON: &str = "Maxon 218010, paper 004 Table 1";
 const CABLE_GEN: GeneratorSpec = GeneratorSpec { sources: [MAXON; 4], ..GeneratorSpec::MAXON_218010 };
@@ -328,6 +357,9 @@ impl Absorber for Cable {
     const DESCRIPTION: &'static str =
         "Cable-drive electromagnetic energy-harvesting shock absorber CD-EHSA (Bowen et al., paper 004 / Energies 2020)";
     const DESIGNS: &'static [Design] = DESIGNS;
+    const CURRENT_STATE: bool = true;
+    const INDICATORS: &'static [model_description::Variable] =
+        &[diode::INDICATOR, LIMIT_INDICATORS[0], LIMIT_INDICATORS[1], SLIP_INDICATOR];
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.check()?;
@@ -337,22 +369,48 @@ impl Absorber for Cable {
         self.m_star = self.core_mass();
         self.m_star_printed = self.core_mass_printed();
         self.m_max = self.no_slip_torque();
-        (self.stretch, self.v1, self.i) = (0.0, 0.0, 0.0);
+        (self.stretch, self.v1, io.i_gen) = (0.0, 0.0, 0.0);
         (self.ctrl, self.reference, self.exact) = (Control::default(), false, Propagators::default());
-        self.write(io, io.x);
+        self.write(io, io.x, None);
+        self.side = Side::of(io.i_gen, 0.0);
         Ok(())
     }
 
     fn step(&mut self, h: f64, io: &mut Io, notify: &mut dyn Notify) -> Result<(), StepFailure> {
         let linear = !(self.friction.on || self.reference);
         let result = if linear && self.exact_step(h, io) { Ok(()) } else { self.integrated_step(h, io) };
-        self.write(io, io.x + io.v * h);
-        self.limits.update(io.omega_gen, self.i, notify);
+        self.write(io, io.x + io.v * h, None);
+        self.event(io, notify);
+        result.map_err(|e: SolveError| StepFailure { done: e.done, reason: e.cause.to_string() })
+    }
+
+    fn outputs(&mut self, io: &mut Io) {
+        self.write(io, io.x, Some(self.side));
+    }
+
+    fn rates(&self, io: &Io, dx: &mut [f64]) {
+        let d = self.ode(io, Some(self.side)).rhs(&self.ode_state(io));
+        dx.copy_from_slice(&[d[2], d[0], d[1]]);
+    }
+
+    fn indicators(&self, io: &Io, z: &mut [f64]) {
+        let [speed, current] = self.limits.indicators(io.omega_gen, io.i_gen);
+        z.copy_from_slice(&[diode::indicator(io.i_gen, io.r_load_compression), speed, current, self.t_pg.abs() - self.m_max]);
+    }
+
+    fn event(&mut self, io: &Io, notify: &mut dyn Notify) {
+        self.side = Side::of(io.i_gen, self.gen.emf(self.drive.omega(self.v1)));
+        self.limits.update(io.omega_gen, io.i_gen, notify);
         let (t, t_max) = (self.t_pg, self.m_max);
         self.slip.update(t.abs() > t_max, notify, || {
             format!("cable torque {:.2} N.m exceeds the no-slip limit M_max = {t_max:.2} N.m (eq. 2): the cable would slip (reported once; flag cable_slip)", t.abs())
         });
-        result.map_err(|e: SolveError| StepFailure { done: e.done, reason: e.cause.to_string() })
+    }
+
+    fn tolerance(&mut self, rtol: f64) -> Option<f64> {
+        let kept = kept_tolerance(rtol);
+        self.ctrl = Control::default().tolerance(kept);
+        Some(kept)
     }
 
     fn reference(&mut self, rtol: f64) {

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::model::{Alarm, Io, Notify, Variables};
 use crate::physics::dc_generator::DcGenerator;
-use crate::physics::diode::load_for;
+use crate::physics::diode::{self, load_for, load_on, Side};
 use crate::physics::friction::Stribeck;
 use crate::physics::rl_circuit::{self, Span};
 use crate::physics::transmission::Transmission;
@@ -28,23 +28,39 @@ pub const MAXON_136210: &[(&str, Value)] = &[
 /// The source of the paper 003 Table 5 designs.
 pub const TABLE_5: &str = "paper 003 Table 5 (R_load: the extension load, R_load_compression: the compression load)";
 
-/// The generator and its diode load circuit over one communication step
-/// (R_load for positive current, R_load_compression for negative).
+/// The generator and its diode load circuit (R_load for positive current,
+/// R_load_compression for negative): over one communication step, the side
+/// by the current's sign; in Model Exchange, the side the last event chose.
 #[derive(Clone, Copy)]
 pub struct DiodeLoad<'a> {
     pub gen: &'a DcGenerator,
     r_pos: f64,
     r_neg: f64,
+    side: Option<Side>,
 }
 
 impl<'a> DiodeLoad<'a> {
+    /// The load by the current's sign (a communication step).
     pub fn new(gen: &'a DcGenerator, io: &Io) -> Self {
-        DiodeLoad { gen, r_pos: io.r_load, r_neg: io.r_load_compression }
+        DiodeLoad { gen, r_pos: io.r_load, r_neg: io.r_load_compression, side: None }
+    }
+
+    /// The load of `side` (Model Exchange, between events).
+    pub fn on(gen: &'a DcGenerator, io: &Io, side: Side) -> Self {
+        DiodeLoad { side: Some(side), ..Self::new(gen, io) }
     }
 
     /// External load [Ω] seen by current `i` [A].
     pub fn load(&self, i: f64) -> f64 {
-        load_for(i, self.r_pos, self.r_neg)
+        match self.side {
+            Some(side) => load_on(side, self.r_pos, self.r_neg),
+            None => load_for(i, self.r_pos, self.r_neg),
+        }
+    }
+
+    /// The diode's event indicator at current `i`.
+    pub fn indicator(&self, i: f64) -> f64 {
+        diode::indicator(i, self.r_neg)
     }
 
     /// di/dt [A/s] and the load power R·i² [W] at rotor speed ω [rad/s]:
@@ -86,15 +102,18 @@ impl<'a> DiodeLoad<'a> {
 
 /// A rigid converter ω = G·v driving the generator (paper 001 eq. (14),
 /// paper 003 eqs. (2)–(4)): `F = f_mech + (G/η)·kt·i`, where `f_mech` [N]
-/// is the current-independent part (inertia m_eq·a, viscous damping,
-/// friction) at the held v and a. Over a step the EMF is then constant and
-/// the loop equation linear: it is solved exactly, split at the one
-/// possible zero crossing of the current where the diode circuit switches
-/// the load. Exact at any h, no sub-steps.
+/// is the current-independent part (viscous damping, friction) at v. The
+/// converter's rigid inertia is not in F: it is the model's `m_eq`, which
+/// the vehicle carries in its mass matrix. The state is the generator
+/// current, `io.i_gen`: `L di/dt = ke·G·v − (R_i + R)·i` (paper 001
+/// eq. (8)). Over a step with v held the EMF is constant and this loop
+/// linear: it is solved exactly, split at the one possible zero crossing
+/// of the current where the diode circuit switches the load. Exact at any
+/// h, no sub-steps.
 pub struct Rigid {
     pub gen: DcGenerator,
     pub gear: Transmission,
-    /// Current-independent force [N], held over the step
+    /// Current-independent force [N] at the present velocity
     pub f_mech: f64,
 }
 
@@ -103,22 +122,42 @@ impl Rigid {
         self.f_mech + self.gear.force(self.gen.torque(i))
     }
 
-    /// Advance the current `i` [A] over `h`, add the energies and write
-    /// the outputs at the end.
-    pub fn step(&self, h: f64, io: &mut Io, i: &mut f64) {
+    /// Advance the current over `h`, add the energies and write the
+    /// outputs at the end.
+    pub fn step(&self, h: f64, io: &mut Io) {
         let emf = self.gen.emf(self.gear.omega(io.v));
-        let (span, e_load) = DiodeLoad::new(&self.gen, io).exact_span(*i, emf, h);
+        let (span, e_load) = DiodeLoad::new(&self.gen, io).exact_span(io.i_gen, emf, h);
         // F is linear in i, so ∫F·v dt is F at the mean current times v·h.
         io.e_mech += self.force(span.charge / h) * io.v * h;
         io.e_elec += e_load;
-        *i = span.i;
-        self.write(io, *i);
+        self.write(io, span.i);
     }
 
-    /// F and the electrical outputs for current `i`.
+    /// F and the electrical outputs for current `i`, by its sign.
     pub fn write(&self, io: &mut Io, i: f64) {
         io.f = self.force(i);
         DiodeLoad::new(&self.gen, io).write(io, self.gear.omega(io.v), i);
+    }
+
+    /// F and the electrical outputs at the present current, on `side`.
+    pub fn write_on(&self, io: &mut Io, side: Side) {
+        io.f = self.force(io.i_gen);
+        DiodeLoad::on(&self.gen, io, side).write(io, self.gear.omega(io.v), io.i_gen);
+    }
+
+    /// di/dt [A/s] at the present current and velocity, on `side`.
+    pub fn rate(&self, io: &Io, side: Side) -> f64 {
+        DiodeLoad::on(&self.gen, io, side).rates(self.gear.omega(io.v), io.i_gen).0
+    }
+
+    /// The side the current is on at the end of a step or at an event.
+    pub fn side(&self, io: &Io) -> Side {
+        Side::of(io.i_gen, self.gen.emf(self.gear.omega(io.v)))
+    }
+
+    /// The diode's event indicator.
+    pub fn indicator(&self, io: &Io) -> f64 {
+        DiodeLoad::new(&self.gen, io).indicator(io.i_gen)
     }
 }
 
@@ -135,15 +174,28 @@ pub struct Limits {
     /// Rated (maximum continuous) current [A]
     #[var(V::real("I_max", "A", "Rated/maximum generator current (alarm above)").parameter(1.38, spec))]
     pub i_max: f64,
-    #[var(on => V::boolean("over_speed", "Generator speed above omega_max at the end of the step").output())]
+    #[var(on => V::boolean("over_speed", "Generator speed above omega_max (at the end of the last step; Model Exchange: since the last event)")
+        .output())]
     pub over_speed: Alarm,
-    #[var(on => V::boolean("over_current", "Generator current above I_max at the end of the step").output())]
+    #[var(on => V::boolean("over_current", "Generator current above I_max (at the end of the last step; Model Exchange: since the last event)")
+        .output())]
     pub over_current: Alarm,
 }
+
+/// The rows of [`Limits::indicators`].
+pub const LIMIT_INDICATORS: [V; 2] = [
+    V::real("z_over_speed", "rad/s", "Event indicator: generator speed less omega_max (over_speed switches at its zeros)"),
+    V::real("z_over_current", "A", "Event indicator: generator current less I_max (over_current switches at its zeros)"),
+];
 
 impl Limits {
     pub fn check(&self) -> Result<(), String> {
         positive(&[("omega_max", self.omega_max), ("I_max", self.i_max)])
+    }
+
+    /// The event indicators of the two limits at speed ω [rad/s] and current i [A].
+    pub fn indicators(&self, omega: f64, i: f64) -> [f64; 2] {
+        [omega.abs() - self.omega_max, i.abs() - self.i_max]
     }
 
     /// Compare the end-of-step speed and current with the limits.

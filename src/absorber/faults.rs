@@ -28,6 +28,12 @@ impl Absorber for HalfWay {
         io.f = self.t;
         Ok(())
     }
+
+    fn outputs(&mut self, io: &mut Io) {
+        io.f = self.t;
+    }
+
+    fn rates(&self, _io: &Io, _dx: &mut [f64]) {}
 }
 
 /// Gives F = NaN in any step driven faster than 1 m/s.
@@ -43,7 +49,13 @@ impl Absorber for NanAbove {
     }
 
     fn step(&mut self, _h: f64, io: &mut Io, _notify: &mut dyn Notify) -> Result<(), StepFailure> {
-        io.f = if io.v > 1.0 { f64::NAN } else { io.v };
+        self.outputs(io);
         Ok(())
     }
+
+    fn outputs(&mut self, io: &mut Io) {
+        io.f = if io.v > 1.0 { f64::NAN } else { io.v };
+    }
+
+    fn rates(&self, _io: &Io, _dx: &mut [f64]) {}
 }

@@ -18,11 +18,11 @@ use nalgebra::SVector;
 
 use crate::model::{Absorber, Alarm, Io, Notify, StepFailure, Variables};
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
-use crate::physics::diode::load_for;
+use crate::physics::diode::{self, load_for, load_on, Side};
 use crate::physics::friction::smooth_sign;
 use crate::physics::gas::polytropic_pressure;
 use crate::physics::hydraulics::{laminar_line, smooth_max, CheckValve, Motor};
-use crate::solver::{integrate, Control, OdeSystem};
+use crate::solver::{integrate, kept_tolerance, Control, OdeSystem};
 use crate::validate::{non_negative, positive};
 
 /// Width [Pa] of the cavitation floor at 0 Pa absolute (vapour/air release).
@@ -118,19 +118,25 @@ pub struct Hydraulic {
     #[var(V::real("V_gas", "m3", "Accumulator gas volume (eq. 26)").output().display("l"))]
     pub v_gas: f64,
     /// Physical limits at the end of the last step, each told once.
-    #[var(on => V::boolean("gas_limit", "Accumulator gas volume at its limit stop (5 % of V0) at the end of the step").output())]
+    #[var(on => V::boolean("gas_limit", "Accumulator gas volume at its limit stop, 5 % of V0 (at the end of the last step; Model Exchange: since the last event)")
+        .output())]
     pub gas_limit: Alarm,
-    #[var(on => V::boolean("cavitation_rod", "Rod-end pressure held at the cavitation floor (0 Pa absolute) at the end of the step")
+    #[var(on => V::boolean("cavitation_rod", "Rod-end pressure held at the cavitation floor, 0 Pa absolute (at the end of the last step; Model Exchange: since the last event)")
         .output())]
     pub cavitation_rod: Alarm,
-    #[var(on => V::boolean("cavitation_cap", "Cap-end pressure held at the cavitation floor (0 Pa absolute) at the end of the step")
+    #[var(on => V::boolean("cavitation_cap", "Cap-end pressure held at the cavitation floor, 0 Pa absolute (at the end of the last step; Model Exchange: since the last event)")
         .output())]
     pub cavitation_cap: Alarm,
-    /// States: rod-volume pressure before the cavitation floor [Pa absolute],
-    /// rotor speed ω [rad/s], generator current i [A].
+    /// States: rod-volume pressure before the cavitation floor [Pa
+    /// absolute] and rotor speed ω [rad/s] (and the generator current, `I_gen`).
+    #[var(V::real("p_lin", "Pa", "Pressure of the compliant rod-end volume before the cavitation floor, absolute: a continuous state")
+        .display("bar")
+        .state(1e5, "der(p_lin)", "Pa/s"))]
     pub p_lin: f64,
+    #[var(V::real("omega", "rad/s", "Motor and generator speed (omega_gen): a continuous state").display("rpm").state(10.0, "der(omega)", "rad/s2"))]
     pub omega: f64,
-    pub i: f64,
+    /// The side of the diode circuit that conducts (Model Exchange).
+    side: Side,
     ctrl: Control<6, 4>,
 }
 
@@ -144,6 +150,8 @@ struct Areas {
 
 /// The circuit at one state and velocity.
 struct HydraulicPoint {
+    /// Rod-volume pressure before the cavitation floor [Pa absolute].
+    p_lin: f64,
     /// Gas volume before the limit stop [m³].
     v_raw: f64,
     v_gas: f64,
@@ -176,6 +184,8 @@ struct HydraulicOde<'a> {
     rectifier: &'a Rectifier,
     r_pos: f64,
     r_neg: f64,
+    /// The diode's side (Model Exchange, between events); None: by the current's sign.
+    side: Option<Side>,
 }
 
 impl Hydraulic {
@@ -227,7 +237,7 @@ impl Hydraulic {
         // F = A_c·P_down − A_g·P_up in gauge pressure (eq. 40's first line),
         // which is tension-positive; atmosphere acts on the rod's end.
         let force = a.c * p_rod - a.g * p_cap + a.r * P_ATM;
-        HydraulicPoint { v_raw, v_gas, p_acc, p_rod, p_cap_raw, p_cap, q_motor: self.motor.flow(omega), force }
+        HydraulicPoint { p_lin, v_raw, v_gas, p_acc, p_rod, p_cap_raw, p_cap, q_motor: self.motor.flow(omega), force }
     }
 }
 
@@ -240,7 +250,7 @@ impl OdeSystem<6, 4> for HydraulicOde<'_> {
         // accumulator node A: P_down = P_t + ΔP_pi + ΔP_pu (eqs. 36, 38).
         let dp_motor = c.p_rod - c.p_acc - m.k_pi * c.q_motor;
         let domega = (m.motor.torque(dp_motor, omega) - m.gen.torque(i)) / m.j_g;
-        let r = load_for(i, self.r_pos, self.r_neg);
+        let r = self.side.map_or_else(|| load_for(i, self.r_pos, self.r_neg), |side| load_on(side, self.r_pos, self.r_neg));
         let di = m.gen.di_dt(omega, i, r);
         let dp_lin = m.beta / m.v_h * (self.rectifier.displaced - c.q_motor);
         SVector::<f64, 6>::from([self.rectifier.v, dp_lin, domega, di, r * i * i, c.force * self.rectifier.v])
@@ -257,18 +267,24 @@ const RTOL: f64 = 1e-5;
 const ATOL: SVector<f64, 6> = SVector::<f64, 6>::new(1e-7, 1e3, 1e-1, 1e-4, 1e-2, 1e-2);
 
 impl Hydraulic {
-    /// Write the outputs at the stored state and piston travel `io.x`; the
-    /// circuit there, for the limit checks.
-    fn set_outputs(&mut self, io: &mut Io, rect: &Rectifier) -> HydraulicPoint {
+    /// Write the outputs at the stored state and piston travel `io.x`, the
+    /// diode circuit on `side` (None: by the current's sign); the circuit
+    /// there, for the limit checks.
+    fn set_outputs(&mut self, io: &mut Io, rect: &Rectifier, side: Option<Side>) -> HydraulicPoint {
         let c = self.circuit(io.x, self.p_lin, self.omega, rect);
         (self.p_acc, self.p_rod, self.p_cap, self.q_motor, self.v_gas) = (c.p_acc, c.p_rod, c.p_cap, c.q_motor, c.v_gas);
-        let r = load_for(self.i, io.r_load, io.r_load_compression);
+        let i = io.i_gen;
+        let r = side.map_or_else(|| load_for(i, io.r_load, io.r_load_compression), |side| load_on(side, io.r_load, io.r_load_compression));
         io.f = c.force;
-        io.i_gen = self.i;
-        io.u_gen = r * self.i;
-        io.p_elec = r * self.i * self.i;
+        io.u_gen = r * i;
+        io.p_elec = r * i * i;
         io.omega_gen = self.omega;
         c
+    }
+
+    /// The ODE at the present inputs, the diode on `side` (None: by sign).
+    fn ode<'a>(&'a self, io: &Io, rectifier: &'a Rectifier, side: Option<Side>) -> HydraulicOde<'a> {
+        HydraulicOde { m: self, rectifier, r_pos: io.r_load, r_neg: io.r_load_compression, side }
     }
 
     /// Follow each physical limit at the end-of-step circuit `c` (before
@@ -277,7 +293,7 @@ impl Hydraulic {
         self.gas_limit.update(c.v_raw < GAS_MIN * self.v0, notify, || {
             "accumulator gas volume reached its limit stop (5 % of V0): piston pushed too far into compression (reported once; flag gas_limit)".into()
         });
-        self.cavitation_rod.update(self.p_lin < 0.0, notify, || {
+        self.cavitation_rod.update(c.p_lin < 0.0, notify, || {
             "cavitation at the rod end: pressure held at 0 Pa absolute while the rotor overruns the oil flow (reported once; flag cavitation_rod)".into()
         });
         self.cavitation_cap.update(c.p_cap_raw < 0.0, notify, || {
@@ -312,6 +328,20 @@ impl Hydraulic {
     }
 }
 
+/// The rows of the limits' event indicators (each flag switches at its indicator's zeros).
+const GAS_INDICATOR: model_description::Variable =
+    V::real("z_gas_limit", "m3", "Event indicator: accumulator gas volume less its limit stop (gas_limit switches at its zeros)");
+const ROD_INDICATOR: model_description::Variable = V::real(
+    "z_cavitation_rod",
+    "Pa",
+    "Event indicator: rod-end pressure before the cavitation floor (cavitation_rod switches at its zeros)",
+);
+const CAP_INDICATOR: model_description::Variable = V::real(
+    "z_cavitation_cap",
+    "Pa",
+    "Event indicator: cap-end pressure before the cavitation floor (cavitation_cap switches at its zeros)",
+);
+
 const CAL: &str = "calibrated to paper 000 sections 4.1, 4.4 and conclusion 3 (docs/models/hydraulic.md, section 4.1)";
 /// Generator of paper 000: ke, kt and R_in calibrated, L_in assumed.
 const HYDRAULIC_GEN: GeneratorSpec =
@@ -321,34 +351,64 @@ impl Absorber for Hydraulic {
     const IDENTIFIER: &'static str = "HydraulicEHSA";
     const DESCRIPTION: &'static str =
         "Hydraulic energy-harvesting shock absorber with check-valve rectifier, accumulator, motor and generator (Wu & Xu, 2020)";
+    const CURRENT_STATE: bool = true;
+    const INDICATORS: &'static [model_description::Variable] = &[diode::INDICATOR, GAS_INDICATOR, ROD_INDICATOR, CAP_INDICATOR];
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.check()?;
         self.k_pi = laminar_line(self.rho, self.nu, self.l_pi, self.d_pi);
         // At rest every chamber is at the accumulator pressure.
-        (self.p_lin, self.omega, self.i) = (self.p0, 0.0, 0.0);
-        (self.gas_limit, self.cavitation_rod, self.cavitation_cap) = Default::default();
+        (self.p_lin, self.omega, io.i_gen) = (self.p0, 0.0, 0.0);
+        (self.gas_limit, self.cavitation_rod, self.cavitation_cap, self.side) = Default::default();
         self.ctrl = Control::with_rtol(RTOL);
-        self.set_outputs(io, &self.rectifier(io.v));
+        self.set_outputs(io, &self.rectifier(io.v), None);
         Ok(())
     }
 
     fn step(&mut self, h: f64, io: &mut Io, notify: &mut dyn Notify) -> Result<(), StepFailure> {
-        let mut y = SVector::<f64, 6>::from([io.x, self.p_lin, self.omega, self.i, io.e_elec, io.e_mech]);
+        let mut y = SVector::<f64, 6>::from([io.x, self.p_lin, self.omega, io.i_gen, io.e_elec, io.e_mech]);
         let mut ctrl = self.ctrl;
         let rectifier = self.rectifier(io.v);
-        let s = HydraulicOde { m: self, rectifier: &rectifier, r_pos: io.r_load, r_neg: io.r_load_compression };
-        let result = integrate(&s, &mut y, h, &ATOL, &mut ctrl);
+        let result = integrate(&self.ode(io, &rectifier, None), &mut y, h, &ATOL, &mut ctrl);
         self.ctrl = ctrl;
-        (self.p_lin, self.omega, self.i, io.e_elec, io.e_mech) = (y[1], y[2], y[3], y[4], y[5]);
+        (self.p_lin, self.omega, io.i_gen, io.e_elec, io.e_mech) = (y[1], y[2], y[3], y[4], y[5]);
         // Outputs at the end of the step: the adapter advances io.x afterwards.
         let x_start = io.x;
         io.x = y[0];
-        let c = self.set_outputs(io, &rectifier);
+        let c = self.set_outputs(io, &rectifier, None);
         self.report_limits(&c, notify);
+        self.side = Side::of(io.i_gen, self.gen.emf(self.omega));
         io.x = x_start;
         result.map_err(|e| StepFailure { done: e.done, reason: e.cause.to_string() })
     }
+
+    fn outputs(&mut self, io: &mut Io) {
+        self.set_outputs(io, &self.rectifier(io.v), Some(self.side));
+    }
+
+    fn rates(&self, io: &Io, dx: &mut [f64]) {
+        let rectifier = self.rectifier(io.v);
+        let y = SVector::<f64, 6>::from([io.x, self.p_lin, self.omega, io.i_gen, io.e_elec, io.e_mech]);
+        let d = self.ode(io, &rectifier, Some(self.side)).rhs(&y);
+        dx.copy_from_slice(&[d[3], d[1], d[2]]);
+    }
+
+    fn indicators(&self, io: &Io, z: &mut [f64]) {
+        let c = self.circuit(io.x, self.p_lin, self.omega, &self.rectifier(io.v));
+        z.copy_from_slice(&[diode::indicator(io.i_gen, io.r_load_compression), c.v_raw - GAS_MIN * self.v0, c.p_lin, c.p_cap_raw]);
+    }
+
+    fn event(&mut self, io: &Io, notify: &mut dyn Notify) {
+        let c = self.circuit(io.x, self.p_lin, self.omega, &self.rectifier(io.v));
+        self.report_limits(&c, notify);
+        self.side = Side::of(io.i_gen, self.gen.emf(self.omega));
+    }
+    fn tolerance(&mut self, rtol: f64) -> Option<f64> {
+        let kept = kept_tolerance(rtol);
+        self.ctrl = Control::with_rtol(RTOL).tolerance(kept);
+        Some(kept)
+    }
+
     fn reference(&mut self, rtol: f64) {
         self.ctrl = Control::with_rtol(RTOL).reference(rtol);
     }
@@ -402,7 +462,7 @@ mod tests {
         // V_h/β·dp/dt of the flow goes into the compliant volume (3e-4).
         let rel = |x: f64, y: f64| (x / y - 1.0).abs();
         assert!(rel(m.omega, m.motor.speed(q)) < 5e-4, "eq. (7): {}", rel(m.omega, m.motor.speed(q)));
-        assert!(rel(m.i, m.gen.ke * m.omega / (m.gen.r_i + 10.0)) < 1e-5, "eq. (11)");
+        assert!(rel(fmu.io.i_gen, m.gen.ke * m.omega / (m.gen.r_i + 10.0)) < 1e-5, "eq. (11)");
         let dp = m.p_rod - m.p_acc;
         assert!(rel(dp, (m.k_pi + k_pc) * q) < 5e-4, "eqs. (15), (23): {}", rel(dp, (m.k_pi + k_pc) * q));
         // Valve 2 feeds the cap end from the accumulator node, eq. (37).

@@ -17,10 +17,10 @@ use std::f64::consts::PI;
 use crate::model::{Absorber, Alarm, Io, Notify, StepFailure, Variables};
 use crate::physics::air_motor::VaneMotor;
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
-use crate::physics::diode::load_for;
+use crate::physics::diode::{self, load_for, load_on, Side};
 use crate::physics::friction::Stribeck;
 use crate::physics::pneumatic::{opening, Air, Iso6358, Polytrope, Regulator};
-use crate::solver::{integrate, Control, OdeSystem};
+use crate::solver::{integrate, kept_tolerance, Control, OdeSystem};
 use crate::validate::{non_negative, positive};
 
 /// Number of states: [p₁, p₂, p_r, ω, i, x, E_mech, E_elec, E_loss, m_del].
@@ -145,34 +145,43 @@ pub struct Pneumatic {
         .parameter(1.0, "user choice"))]
     pub start_charged: bool,
     /// Quantities reported at the end of the last step.
-    #[var(p1 => V::real("p_1", "Pa", "Cap-end chamber pressure").output().display("barg"))]
-    #[var(p2 => V::real("p_2", "Pa", "Rod-end chamber pressure").output().display("barg"))]
-    #[var(p_r => V::real("p_receiver", "Pa", "Receiver pressure").output().display("barg"))]
+    #[var(p1 => V::real("p_1", "Pa", "Cap-end chamber pressure").output().display("barg").state(1e5, "der(p_1)", "Pa/s"))]
+    #[var(p2 => V::real("p_2", "Pa", "Rod-end chamber pressure").output().display("barg").state(1e5, "der(p_2)", "Pa/s"))]
+    #[var(p_r => V::real("p_receiver", "Pa", "Receiver pressure").output().display("barg").state(1e5, "der(p_receiver)", "Pa/s"))]
     #[var(p_motor => V::real("p_motor", "Pa", "Regulated air-motor inlet pressure").output().display("barg"))]
-    #[var(omega => V::real("omega_motor", "rad/s", "Air-motor speed (coupled to the generator)").output().display("rpm"))]
+    #[var(omega => V::real("omega_motor", "rad/s", "Air-motor speed (coupled to the generator)")
+        .output()
+        .display("rpm")
+        .state(10.0, "der(omega_motor)", "rad/s2"))]
     #[var(p_shaft => V::real("P_shaft", "W", "Air-motor shaft power into the generator").output())]
     #[var(mdot_delivered => V::real("mdot_delivered", "kg/s", "Air mass flow delivered to the receiver").output().display("g/s"))]
     #[var(q_free => V::real("Q_free", "m3/s", "Delivered flow as free air (ambient density)").output().display("l/s"))]
     #[var(q_swept => V::real("Q_swept", "m3/s", "Swept volume rate of the compressing chamber (paper 002 Q = A v)")
         .output()
         .display("l/s"))]
-    #[var(m_delivered => V::real("m_delivered", "kg", "Air mass delivered to the receiver since start").output().display("g"))]
+    #[var(m_delivered => V::real("m_delivered", "kg", "Air mass delivered to the receiver since start")
+        .output()
+        .display("g")
+        .state(1e-3, "der(m_delivered)", "kg/s"))]
     #[var(e_stored => V::real("E_stored", "J", "Stored energy: available energy of chambers and receiver, rotor and inductor").output())]
     #[var(e_loss => V::real("E_loss", "J", "Energy lost since start (valves, regulator, motor, friction, windings, relief, damper, end stop)")
-        .output())]
+        .output()
+        .state(1.0, "der(E_loss)", "W"))]
     pub out: Report,
     /// The piston rests on an end stop at the end of the last step (told once).
-    #[var(on => V::boolean("end_stop", "Piston on an end stop (travel x at or beyond +-stroke/2) at the end of the step").output())]
+    #[var(on => V::boolean("end_stop", "Piston on an end stop, travel x at or beyond +-stroke/2 (at the end of the last step; Model Exchange: since the last event)")
+        .output())]
     pub end_stop: Alarm,
     /// Piston areas A₁ (cap end) and A₂ (rod end) [m²], from D and d.
     pub a1: f64,
     pub a2: f64,
-    /// State vector at the end of the last step.
-    y: [f64; N],
+    /// The side of the diode circuit that conducts (Model Exchange).
+    side: Side,
     ctrl: Control<N, DYNAMIC>,
 }
 
-/// Everything the model reports besides the states.
+/// What the model reports: its states (p₁, p₂, p_r, ω, the delivered mass
+/// and the lost energy) and what follows from them.
 #[derive(Clone, Copy, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct Report {
     pub p1: f64,
@@ -195,6 +204,8 @@ struct PneumaticOde<'a> {
     v: f64,
     r_pos: f64,
     r_neg: f64,
+    /// The diode's side (Model Exchange, between events); None: by the current's sign.
+    side: Option<Side>,
 }
 
 impl Pneumatic {
@@ -280,7 +291,7 @@ impl PneumaticOde<'_> {
             t_fric: m.motor_friction.force(omega),
             omega,
             i,
-            r: load_for(i, self.r_pos, self.r_neg),
+            r: self.side.map_or_else(|| load_for(i, self.r_pos, self.r_neg), |side| load_on(side, self.r_pos, self.r_neg)),
             f_gas,
             f_seal,
             force: f_gas + f_seal + m.c_p * self.v,
@@ -354,13 +365,21 @@ const ATOL: SVector<f64, N> =
     SVector::<f64, N>::from_array_storage(nalgebra::ArrayStorage([[0.1, 0.1, 0.1, 1e-4, 1e-5, 1e-9, 1e-5, 1e-5, 1e-5, 1e-10]]));
 
 impl Pneumatic {
-    fn step_system(&self, io: &Io) -> PneumaticOde<'_> {
-        PneumaticOde { m: self, v: io.v, r_pos: io.r_load, r_neg: io.r_load_compression }
+    /// The ODE at the present inputs, the diode on `side` (None: by sign).
+    fn step_system(&self, io: &Io, side: Option<Side>) -> PneumaticOde<'_> {
+        PneumaticOde { m: self, v: io.v, r_pos: io.r_load, r_neg: io.r_load_compression, side }
     }
 
-    fn set_outputs(&mut self, io: &mut Io) {
-        let y = SVector::<f64, N>::from(self.y);
-        let step = self.step_system(io);
+    /// The ODE's state with the piston at travel `x` [m].
+    fn state_vector(&self, io: &Io, x: f64) -> SVector<f64, N> {
+        let o = &self.out;
+        SVector::<f64, N>::from([o.p1, o.p2, o.p_r, o.omega, io.i_gen, x, io.e_mech, io.e_elec, o.e_loss, o.m_delivered])
+    }
+
+    /// The outputs with the piston at travel `x` [m], the diode on `side`.
+    fn set_outputs(&mut self, io: &mut Io, x: f64, side: Option<Side>) {
+        let y = self.state_vector(io, x);
+        let step = self.step_system(io, side);
         let c = step.circuit(&y);
         let delivered = c.delivery.0 + c.delivery.1;
         let report = Report {
@@ -426,6 +445,13 @@ impl Pneumatic {
     }
 }
 
+/// The row of the end stop's event indicator.
+const END_STOP_INDICATOR: model_description::Variable = V::real(
+    "z_end_stop",
+    "m",
+    "Event indicator: distance of the piston from the nearer end stop, stroke/2 - |x| (end_stop switches at its zeros)",
+);
+
 const P2: &str = "paper 002 section VIII";
 const CAL: &str =
     "calibrated to paper 002 section VIII (GAST 1AM at 4.2 barg: 1000 rpm, 40 W, 1.25 l/s; docs/models/pneumatic.md, section 3.1)";
@@ -439,31 +465,59 @@ impl Absorber for Pneumatic {
     const IDENTIFIER: &'static str = "PneumaticEHSA";
     const DESCRIPTION: &'static str =
         "Pneumatic energy-harvesting shock absorber: double-acting cylinder, receiver, regulator, vane air motor and DC generator (Zakaria & Sahari, IJSRET 2017)";
+    const CURRENT_STATE: bool = true;
+    const INDICATORS: &'static [model_description::Variable] = &[diode::INDICATOR, END_STOP_INDICATOR];
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.check()?;
         self.a1 = 0.25 * PI * self.bore * self.bore;
         self.a2 = 0.25 * PI * (self.bore * self.bore - self.rod * self.rod);
         let p_r = if self.start_charged { self.regulator.p_set } else { self.p_a };
-        self.y = [self.p_a, self.p_a, p_r, 0.0, 0.0, io.x, 0.0, 0.0, 0.0, 0.0];
-        self.end_stop = Alarm::default();
+        self.out = Report { p1: self.p_a, p2: self.p_a, p_r, ..Report::default() };
+        io.i_gen = 0.0;
+        (self.end_stop, self.side) = Default::default();
         self.ctrl = Control::default();
-        self.set_outputs(io);
+        self.set_outputs(io, io.x, None);
         Ok(())
     }
 
     fn step(&mut self, h: f64, io: &mut Io, notify: &mut dyn Notify) -> Result<(), StepFailure> {
-        let mut y = SVector::<f64, N>::from(self.y);
-        (y[5], y[6], y[7]) = (io.x, io.e_mech, io.e_elec);
+        let mut y = self.state_vector(io, io.x);
         let mut ctrl = self.ctrl;
-        let result = integrate(&self.step_system(io), &mut y, h, &ATOL, &mut ctrl);
+        let result = integrate(&self.step_system(io, None), &mut y, h, &ATOL, &mut ctrl);
         self.ctrl = ctrl;
-        (io.e_mech, io.e_elec) = (y[6], y[7]);
-        self.y = y.into();
+        let o = &mut self.out;
+        (o.p1, o.p2, o.p_r, o.omega, io.i_gen, io.e_mech, io.e_elec, o.e_loss, o.m_delivered) =
+            (y[0], y[1], y[2], y[3], y[4], y[6], y[7], y[8], y[9]);
         self.watch_end_stop(y[5], notify);
-        self.set_outputs(io);
+        self.set_outputs(io, y[5], None);
+        self.side = Side::of(io.i_gen, self.gen.emf(self.out.omega));
         result.map_err(|e| StepFailure { done: e.done, reason: e.cause.to_string() })
     }
+
+    fn outputs(&mut self, io: &mut Io) {
+        self.set_outputs(io, io.x, Some(self.side));
+    }
+
+    fn rates(&self, io: &Io, dx: &mut [f64]) {
+        let d = self.step_system(io, Some(self.side)).rhs(&self.state_vector(io, io.x));
+        dx.copy_from_slice(&[d[4], d[0], d[1], d[2], d[3], d[9], d[8]]);
+    }
+
+    fn indicators(&self, io: &Io, z: &mut [f64]) {
+        z.copy_from_slice(&[diode::indicator(io.i_gen, io.r_load_compression), 0.5 * self.stroke - io.x.abs()]);
+    }
+
+    fn event(&mut self, io: &Io, notify: &mut dyn Notify) {
+        self.watch_end_stop(io.x, notify);
+        self.side = Side::of(io.i_gen, self.gen.emf(self.out.omega));
+    }
+    fn tolerance(&mut self, rtol: f64) -> Option<f64> {
+        let kept = kept_tolerance(rtol);
+        self.ctrl = Control::default().tolerance(kept);
+        Some(kept)
+    }
+
     fn reference(&mut self, rtol: f64) {
         self.ctrl = Control::default().reference(rtol);
     }
@@ -549,7 +603,7 @@ mod tests {
             (seed >> 11) as f64 / (1u64 << 53) as f64
         };
         for _ in 0..20_000 {
-            let step = PneumaticOde { m: &fmu.model, v: 4.0 * rand() - 2.0, r_pos: 15.0, r_neg: 0.0 };
+            let step = PneumaticOde { m: &fmu.model, v: 4.0 * rand() - 2.0, r_pos: 15.0, r_neg: 0.0, side: None };
             let y = SVector::<f64, N>::from([
                 0.3e5 + 8e5 * rand(),
                 0.3e5 + 8e5 * rand(),

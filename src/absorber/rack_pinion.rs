@@ -3,24 +3,28 @@
 //!
 //! Kinematics are rigid: ω_gen = G·v with G = k_g/r. The generator current
 //! is the state (`L di/dt = ke·G·v − (R_i + R)·i`, eqs. (6)–(8)); the force
-//! is eq. (14) with the current instead of its steady value:
-//! `F = m_eq·a + (G/η_g)·kt·i + k_v·v + F_fr(v)`,
-//! `m_eq = (J_g + J_m·k_g²/η_g)/r² + m_rc` (eq. (15)).
-//! The paper's x > 0 is also extension; its force is the driving force on
-//! the absorber, which is our resisting force: no sign change.
+//! is eq. (14) with the current instead of its steady value and without its
+//! inertial term: `F = (G/η_g)·kt·i + k_v·v + F_fr(v)`. The inertia
+//! `m_eq = (J_g + J_m·k_g²/η_g)/r² + m_rc` (eq. (15)) is the calculated
+//! parameter `m_eq`, which the vehicle carries in its mass matrix (eq. (14)'s
+//! full force is F + m_eq·dv/dt). The paper's x > 0 is also extension; its
+//! force is the driving force on the absorber, which is our resisting
+//! force: no sign change.
 //!
-//! Over a communication step v and a are held, so the loop equation is
-//! linear with constant coefficients: the shared rigid drive
-//! ([`Rigid`], with [`crate::physics::rl_circuit`]) solves it exactly, split
-//! at the one possible zero crossing of the current where the diode circuit
-//! switches the load. Exact at any h, and ~3000×
-//! fewer instructions than ROS2 sub-stepping at rtol 1e-6 (docs/speed.md).
+//! Over a communication step v is held, so the loop equation is linear
+//! with constant coefficients: the shared rigid drive ([`Rigid`], with
+//! [`crate::physics::rl_circuit`]) solves it exactly, split at the one
+//! possible zero crossing of the current where the diode circuit switches
+//! the load. Exact at any h, and ~3000× fewer instructions than ROS2
+//! sub-stepping at rtol 1e-6 (docs/speed.md). In Model Exchange the host
+//! integrates the same loop equation; the diode's switch is an event.
 
 use model_description::Variable as V;
 
 use super::electromagnetic::Rigid;
 use crate::model::{Absorber, Io, Notify, StepFailure, Variables};
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
+use crate::physics::diode::{self, Side};
 use crate::physics::friction::Stribeck;
 use crate::physics::transmission::Transmission;
 use crate::validate::{non_negative, positive};
@@ -64,18 +68,19 @@ pub struct RackPinion {
     #[var(v_t => V::real("v_t", "m/s", "Width of the friction's smooth sign").parameter(1e-3, "numerical choice").min(0.0))]
     pub friction: Stribeck,
     /// Equivalent mass m_eq [kg], eq. (15); calculated.
-    #[var(V::real("m_eq", "kg", "Equivalent mass (J_g + J_m k_g^2/eta_g)/r^2 + m_rc (eq. 15)").calculated())]
+    #[var(V::real("m_eq", "kg", "Rigid inertia at the piston (J_g + J_m k_g^2/eta_g)/r^2 + m_rc (eq. 15): not in F, the vehicle carries it")
+        .calculated())]
     pub m_eq: f64,
-    /// Generator current i [A], the state.
-    pub i: f64,
+    /// The side of the diode circuit that conducts (Model Exchange).
+    side: Side,
 }
 
 impl RackPinion {
     /// The part of the force [N] of eq. (14) that does not depend on the
-    /// current: inertia, viscous damping, friction. Held over a step, so
-    /// computed once per step.
+    /// current: viscous damping and friction (the inertia is the
+    /// vehicle's). Held over a step, so computed once per step.
     fn mechanical_force(&self, io: &Io) -> f64 {
-        self.m_eq * io.a + self.k_v * io.v + self.friction.force(io.v)
+        self.k_v * io.v + self.friction.force(io.v)
     }
 
     /// The shared exact rigid drive for this step's inputs.
@@ -87,6 +92,8 @@ impl RackPinion {
 impl Absorber for RackPinion {
     const IDENTIFIER: &'static str = "RackPinionEHSA";
     const DESCRIPTION: &'static str = "Rack-pinion electromagnetic energy-harvesting shock absorber (Li, Zuo et al., IEEE TVT 2013)";
+    const CURRENT_STATE: bool = true;
+    const INDICATORS: &'static [model_description::Variable] = &[diode::INDICATOR];
 
     fn initialize(&mut self, io: &mut Io) -> Result<(), String> {
         self.gen.check()?;
@@ -95,14 +102,33 @@ impl Absorber for RackPinion {
         non_negative(&[("J_g", self.j_g), ("J_m", self.j_m), ("m_rc", self.m_rc), ("k_v", self.k_v)])?;
         let r = self.k_g / self.gear.ratio;
         self.m_eq = (self.j_g + self.j_m * self.k_g * self.k_g / self.gear.efficiency) / (r * r) + self.m_rc;
-        self.i = 0.0;
-        self.drive(io).write(io, self.i);
+        let drive = self.drive(io);
+        drive.write(io, 0.0);
+        self.side = drive.side(io);
         Ok(())
     }
 
     fn step(&mut self, h: f64, io: &mut Io, _notify: &mut dyn Notify) -> Result<(), StepFailure> {
-        self.drive(io).step(h, io, &mut self.i);
+        let drive = self.drive(io);
+        drive.step(h, io);
+        self.side = drive.side(io);
         Ok(())
+    }
+
+    fn outputs(&mut self, io: &mut Io) {
+        self.drive(io).write_on(io, self.side);
+    }
+
+    fn rates(&self, io: &Io, dx: &mut [f64]) {
+        dx[0] = self.drive(io).rate(io, self.side);
+    }
+
+    fn indicators(&self, io: &Io, z: &mut [f64]) {
+        z[0] = self.drive(io).indicator(io);
+    }
+
+    fn event(&mut self, io: &Io, _notify: &mut dyn Notify) {
+        self.side = self.drive(io).side(io);
     }
 }
 
@@ -129,13 +155,14 @@ mod tests {
         fmu.initialize().unwrap();
         let mut crossings = 0;
         for k in 0..3000 {
-            let i_before = fmu.model.i;
+            let i_before = fmu.io.i_gen;
             fmu.io.v = 0.2 * libm::sin(k as f64 * 0.013) + 0.05 * libm::sin(k as f64 * 0.21);
             fmu.do_step(1e-3, &mut Heard::default()).unwrap();
-            crossings += (i_before * fmu.model.i < 0.0) as usize;
+            crossings += (i_before * fmu.io.i_gen < 0.0) as usize;
         }
         let m = &fmu.model;
-        let balance = m.gear.efficiency * fmu.io.e_mech - fmu.io.e_elec - 0.5 * m.gen.l * m.i * m.i;
+        let i = fmu.io.i_gen;
+        let balance = m.gear.efficiency * fmu.io.e_mech - fmu.io.e_elec - 0.5 * m.gen.l * i * i;
         assert!(crossings > 10, "the test must exercise the diode switch ({crossings} crossings)");
         assert!(balance.abs() < 1e-9 * fmu.io.e_elec, "{balance} J of {} J", fmu.io.e_elec);
     }

@@ -36,6 +36,13 @@ impl Absorber for Viscous {
         io.e_elec += io.p_elec * h;
         Ok(())
     }
+
+    fn outputs(&mut self, io: &mut Io) {
+        self.write(io);
+    }
+
+    /// No state of its own: x and the energies are the adapter's.
+    fn rates(&self, _io: &Io, _dx: &mut [f64]) {}
 }
 
 impl Viscous {

@@ -1,5 +1,6 @@
-//! The 34 exported `fmi2*` symbols. Each turns C arguments into Rust ones
-//! and runs through [`guarded`]; the semantics live in [`Instance`].
+//! The 44 exported `fmi2*` symbols, Co-Simulation and Model Exchange. Each
+//! turns C arguments into Rust ones and runs through [`guarded`]; the
+//! semantics live in [`Instance`].
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
 use std::ffi::CStr;
@@ -10,7 +11,7 @@ use super::ffi::{self, slice, slice_mut, text};
 use super::guard::{guarded, guarded_static};
 use super::instance::{FmiResult, Instance};
 use super::logger::{Category, Logger, Sink};
-use super::state::Func;
+use super::state::{Func, Interface};
 use super::types::*;
 use crate::registry::{self, ModelEntry};
 
@@ -45,17 +46,22 @@ pub unsafe extern "C" fn fmi2Instantiate(
         // NUL-terminated strings or NULL (FMI 2.0 §2.1.5).
         let (cb, name, guid) = unsafe { (*functions, text(instanceName).unwrap_or("?"), guid(fmuGUID, "fmuGUID")) };
         let logger = Logger::new(Sink::Fmi2(cb.logger), cb.componentEnvironment, name, loggingOn != fmi2False);
-        let fmu_type = (fmuType == fmi2CoSimulation)
-            .then_some(())
-            .ok_or_else(|| format!("fmuType {fmuType} is not supported: this FMU is co-simulation only"));
-        new_instance("fmi2Instantiate", fmu_type.and_then(|()| entry(name, guid)), logger)
+        let interface = if fmuType == fmi2CoSimulation {
+            Ok(Interface::CoSimulation)
+        } else if fmuType == fmi2ModelExchange {
+            Ok(Interface::ModelExchange)
+        } else {
+            Err(format!("fmuType {fmuType} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"))
+        };
+        new_instance("fmi2Instantiate", interface.and_then(|i| Ok((entry(name, guid)?, i))), logger)
     })
 }
 
-/// The boxed instance of `entry`, or NULL with the reason logged under `func`.
-pub(super) fn new_instance(func: &str, entry: Result<&'static ModelEntry, String>, logger: Logger) -> *mut std::ffi::c_void {
+/// The boxed instance of `entry` for `interface`, or NULL with the reason
+/// logged under `func`.
+pub(super) fn new_instance(func: &str, entry: Result<(&'static ModelEntry, Interface), String>, logger: Logger) -> *mut std::ffi::c_void {
     match entry {
-        Ok(entry) => Box::into_raw(Box::new(Instance::new(entry, logger))) as *mut std::ffi::c_void,
+        Ok((entry, interface)) => Box::into_raw(Box::new(Instance::new(entry, logger, interface))) as *mut std::ffi::c_void,
         Err(message) => {
             logger.log(Status::Error, Category::StatusError, &format!("{func}: {message}"));
             std::ptr::null_mut()
@@ -434,4 +440,81 @@ pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind
         slice_mut(value, 1, "value")?;
         not_available(inst, Func::GetStringStatus, s)
     })
+}
+
+// ---- Model Exchange (FMI 2.0 §3.2)
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    guarded(c, Func::EnterEventMode, Instance::enter_event_mode)
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, eventInfo: *mut fmi2EventInfo) -> fmi2Status {
+    // SAFETY: eventInfo is NULL (refused) or one struct the host owns for the call.
+    guarded(c, Func::NewDiscreteStates, |inst| unsafe {
+        let info = &mut slice_mut(eventInfo, 1, "eventInfo")?[0];
+        let status = inst.update_discrete_states(Func::NewDiscreteStates)?;
+        // The discrete states settle in one call; no continuous state is
+        // re-initialised and no time event is scheduled.
+        *info = fmi2EventInfo::default();
+        Ok(status)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    guarded(c, Func::EnterContinuousTimeMode, Instance::enter_continuous_time_mode)
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    enterEventMode: *mut fmi2Boolean,
+    terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: each output NULL (refused) or one element the host owns for the call.
+    guarded(c, Func::CompletedIntegratorStep, |inst| unsafe {
+        let (event, terminate) =
+            (slice_mut(enterEventMode, 1, "enterEventMode")?, slice_mut(terminateSimulation, 1, "terminateSimulation")?);
+        let status = inst.completed_integrator_step()?;
+        (event[0], terminate[0]) = (fmi2False, fmi2False);
+        Ok(status)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    guarded(c, Func::SetTime, |inst| inst.set_time(time))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+    // SAFETY: x is NULL (refused) or nx elements valid for the call (FMI 2.0 §3.2.2).
+    guarded(c, Func::SetContinuousStates, |inst| unsafe { inst.set_continuous_states(slice(x, nx, "x[]")?) })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
+    // SAFETY: derivatives is NULL (refused) or nx writable elements (FMI 2.0 §3.2.2).
+    guarded(c, Func::GetDerivatives, |inst| unsafe { inst.get_derivatives(slice_mut(derivatives, nx, "derivatives[]")?) })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetEventIndicators(c: fmi2Component, eventIndicators: *mut fmi2Real, ni: usize) -> fmi2Status {
+    // SAFETY: eventIndicators is NULL (refused) or ni writable elements.
+    guarded(c, Func::GetEventIndicators, |inst| unsafe { inst.get_event_indicators(slice_mut(eventIndicators, ni, "eventIndicators[]")?) })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+    // SAFETY: x is NULL (refused) or nx writable elements.
+    guarded(c, Func::GetContinuousStates, |inst| unsafe { inst.get_continuous_states(slice_mut(x, nx, "x[]")?) })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: fmi2Component, x_nominal: *mut fmi2Real, nx: usize) -> fmi2Status {
+    // SAFETY: x_nominal is NULL (refused) or nx writable elements.
+    guarded(c, Func::GetNominalsOfContinuousStates, |inst| unsafe { inst.get_nominals(slice_mut(x_nominal, nx, "x_nominal[]")?) })
 }

@@ -1,9 +1,10 @@
 //! The 75 exported `fmi3*` symbols of `fmi3Functions.h`. The same
 //! [`Instance`] serves them as serves the `fmi2*` ones: each export turns C
 //! arguments into Rust ones and runs through [`guarded`]. The functions of
-//! interfaces this FMU does not offer (Model Exchange, Scheduled Execution,
-//! clocks, event and configuration mode) are exported as the standard
-//! requires and refuse every call with the reason.
+//! features this FMU does not offer (Scheduled Execution, clocks,
+//! configuration mode, event mode in Co-Simulation, evaluating discrete
+//! states apart) are exported as the standard requires and refuse every
+//! call with the reason.
 #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
 use std::ffi::CStr;
@@ -15,7 +16,7 @@ use super::ffi::{self, slice, slice_mut, text};
 use super::guard::{guarded, guarded_static};
 use super::instance::{Failure, FmiResult, Instance};
 use super::logger::{Logger, Sink};
-use super::state::Func;
+use super::state::{Func, Interface};
 use super::types::Status;
 use super::types3::*;
 
@@ -80,34 +81,29 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         let (name, token) = unsafe { (text(instanceName).unwrap_or("?"), guid(instantiationToken, "instantiationToken")) };
         let logger = Logger::new(Sink::Fmi3(logMessage), instanceEnvironment, name, loggingOn);
         let entry = entry(name, token).and_then(|e| match eventModeUsed {
-            false => Ok(e),
-            true => Err("eventModeUsed = true, but this FMU has no event mode (hasEventMode = false)".to_string()),
+            false => Ok((e, Interface::CoSimulation)),
+            true => Err("eventModeUsed = true, but this FMU's Co-Simulation has no event mode (hasEventMode = false)".to_string()),
         });
         new_instance("fmi3InstantiateCoSimulation", entry, logger)
-    })
-}
-
-/// Instantiation for an interface this FMU does not offer: NULL, and why.
-fn not_co_simulation(func: &str, name: fmi3String, environment: fmi3InstanceEnvironment, log: fmi3LogMessageCallback) -> fmi3Instance {
-    guarded_static(std::ptr::null_mut(), || {
-        // SAFETY: NUL-terminated or NULL (FMI 3.0 §2.2.1).
-        let name = unsafe { text(name) }.unwrap_or("?");
-        let logger = Logger::new(Sink::Fmi3(log), environment, name, true);
-        new_instance(func, Err("this FMU is Co-Simulation only (use fmi3InstantiateCoSimulation)".into()), logger)
     })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instanceName: fmi3String,
-    _instantiationToken: fmi3String,
+    instantiationToken: fmi3String,
     _resourcePath: fmi3String,
     _visible: fmi3Boolean,
-    _loggingOn: fmi3Boolean,
+    loggingOn: fmi3Boolean,
     instanceEnvironment: fmi3InstanceEnvironment,
     logMessage: fmi3LogMessageCallback,
 ) -> fmi3Instance {
-    not_co_simulation("fmi3InstantiateModelExchange", instanceName, instanceEnvironment, logMessage)
+    guarded_static(std::ptr::null_mut(), || {
+        // SAFETY: NUL-terminated strings or NULL (FMI 3.0 §2.2.1).
+        let (name, token) = unsafe { (text(instanceName).unwrap_or("?"), guid(instantiationToken, "instantiationToken")) };
+        let logger = Logger::new(Sink::Fmi3(logMessage), instanceEnvironment, name, loggingOn);
+        new_instance("fmi3InstantiateModelExchange", entry(name, token).map(|e| (e, Interface::ModelExchange)), logger)
+    })
 }
 
 #[no_mangle]
@@ -123,7 +119,13 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     _lockPreemption: fmi3LockPreemptionCallback,
     _unlockPreemption: fmi3UnlockPreemptionCallback,
 ) -> fmi3Instance {
-    not_co_simulation("fmi3InstantiateScheduledExecution", instanceName, instanceEnvironment, logMessage)
+    guarded_static(std::ptr::null_mut(), || {
+        // SAFETY: NUL-terminated or NULL (FMI 3.0 §2.2.1).
+        let name = unsafe { text(instanceName) }.unwrap_or("?");
+        let logger = Logger::new(Sink::Fmi3(logMessage), instanceEnvironment, name, true);
+        let why = "this FMU offers Co-Simulation and Model Exchange, not Scheduled Execution";
+        new_instance("fmi3InstantiateScheduledExecution", Err(why.into()), logger)
+    })
 }
 
 #[no_mangle]
@@ -579,12 +581,13 @@ pub unsafe extern "C" fn fmi3DoStep(
     })
 }
 
-const NO_EVENT_MODE: &str = "this FMU has no event mode (hasEventMode = false): after fmi3ExitInitializationMode it is in step mode, and fmi3DoStep never asks for event handling";
+const NO_EVENT_MODE: &str = "this FMU's Co-Simulation has no event mode (hasEventMode = false): after fmi3ExitInitializationMode it is in step mode, and fmi3DoStep never asks for event handling";
+const NO_EVALUATE: &str =
+    "providesEvaluateDiscreteStates = false: fmi3UpdateDiscreteStates evaluates and updates the discrete states at once";
 const NO_CONFIGURATION: &str = "this FMU declares no structural parameters, so it has no configuration or reconfiguration mode";
 const NO_DEPENDENCIES: &str = "providesPerElementDependencies = false: the dependencies are the ModelStructure's in modelDescription.xml";
 const NO_CLOCKS: &str = "this FMU declares no clocks";
-const NOT_ME: &str = "a Model Exchange function: this FMU is Co-Simulation only";
-const NOT_SE: &str = "a Scheduled Execution function: this FMU is Co-Simulation only";
+const NOT_SE: &str = "a Scheduled Execution function: this FMU offers Co-Simulation and Model Exchange";
 
 /// Exports that refuse every call, with the reason: their signatures are
 /// the header's, their arguments unused.
@@ -599,10 +602,10 @@ macro_rules! refused {
 
 refused! {
     NO_EVENT_MODE => {
-        fn fmi3EnterEventMode();
         fn fmi3EnterStepMode();
+    }
+    NO_EVALUATE => {
         fn fmi3EvaluateDiscreteStates();
-        fn fmi3UpdateDiscreteStates(_a: *mut fmi3Boolean, _b: *mut fmi3Boolean, _c: *mut fmi3Boolean, _d: *mut fmi3Boolean, _e: *mut fmi3Boolean, _f: *mut fmi3Float64);
     }
     NO_CONFIGURATION => {
         fn fmi3EnterConfigurationMode();
@@ -622,19 +625,129 @@ refused! {
         fn fmi3SetShiftDecimal(_vr: *const fmi3ValueReference, _n: usize, _a: *const fmi3Float64);
         fn fmi3SetShiftFraction(_vr: *const fmi3ValueReference, _n: usize, _a: *const fmi3UInt64, _b: *const fmi3UInt64);
     }
-    NOT_ME => {
-        fn fmi3EnterContinuousTimeMode();
-        fn fmi3CompletedIntegratorStep(_no_set: fmi3Boolean, _a: *mut fmi3Boolean, _b: *mut fmi3Boolean);
-        fn fmi3SetTime(_t: fmi3Float64);
-        fn fmi3SetContinuousStates(_x: *const fmi3Float64, _n: usize);
-        fn fmi3GetContinuousStateDerivatives(_x: *mut fmi3Float64, _n: usize);
-        fn fmi3GetEventIndicators(_x: *mut fmi3Float64, _n: usize);
-        fn fmi3GetContinuousStates(_x: *mut fmi3Float64, _n: usize);
-        fn fmi3GetNominalsOfContinuousStates(_x: *mut fmi3Float64, _n: usize);
-        fn fmi3GetNumberOfEventIndicators(_n: *mut usize);
-        fn fmi3GetNumberOfContinuousStates(_n: *mut usize);
-    }
     NOT_SE => {
         fn fmi3ActivateModelPartition(_clock: fmi3ValueReference, _t: fmi3Float64);
     }
+}
+
+// ---- Model Exchange (FMI 3.0 §3.2)
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
+    guarded(instance, Func::EnterEventMode, Instance::enter_event_mode)
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+    instance: fmi3Instance,
+    discreteStatesNeedUpdate: *mut fmi3Boolean,
+    terminateSimulation: *mut fmi3Boolean,
+    nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
+    valuesOfContinuousStatesChanged: *mut fmi3Boolean,
+    nextEventTimeDefined: *mut fmi3Boolean,
+    nextEventTime: *mut fmi3Float64,
+) -> fmi3Status {
+    // SAFETY: each output NULL (refused, before the update) or one element.
+    guarded(instance, Func::NewDiscreteStates, |inst| unsafe {
+        let flags = [
+            discreteStatesNeedUpdate,
+            terminateSimulation,
+            nominalsOfContinuousStatesChanged,
+            valuesOfContinuousStatesChanged,
+            nextEventTimeDefined,
+        ];
+        let names = [
+            "discreteStatesNeedUpdate",
+            "terminateSimulation",
+            "nominalsOfContinuousStatesChanged",
+            "valuesOfContinuousStatesChanged",
+            "nextEventTimeDefined",
+        ];
+        let mut outs = Vec::with_capacity(flags.len());
+        for (p, name) in flags.into_iter().zip(names) {
+            outs.push(slice_mut(p, 1, name)?);
+        }
+        let time = slice_mut(nextEventTime, 1, "nextEventTime")?;
+        let status = inst.update_discrete_states(Func::NewDiscreteStates)?;
+        // The discrete states settle in one call; no continuous state is
+        // re-initialised and no time event is scheduled.
+        outs.iter_mut().for_each(|o| o[0] = false);
+        time[0] = 0.0;
+        Ok(status)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
+    guarded(instance, Func::EnterContinuousTimeMode, Instance::enter_continuous_time_mode)
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+    instance: fmi3Instance,
+    _noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+    enterEventMode: *mut fmi3Boolean,
+    terminateSimulation: *mut fmi3Boolean,
+) -> fmi3Status {
+    // SAFETY: each output NULL (refused) or one element the host owns for the call.
+    guarded(instance, Func::CompletedIntegratorStep, |inst| unsafe {
+        let (event, terminate) =
+            (slice_mut(enterEventMode, 1, "enterEventMode")?, slice_mut(terminateSimulation, 1, "terminateSimulation")?);
+        let status = inst.completed_integrator_step()?;
+        (event[0], terminate[0]) = (false, false);
+        Ok(status)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
+    guarded(instance, Func::SetTime, |inst| inst.set_time(time))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetContinuousStates(
+    instance: fmi3Instance,
+    continuousStates: *const fmi3Float64,
+    nContinuousStates: usize,
+) -> fmi3Status {
+    // SAFETY: NULL (refused) or nContinuousStates elements valid for the call (FMI 3.0 §3.2.3).
+    guarded(instance, Func::SetContinuousStates, |inst| unsafe {
+        inst.set_continuous_states(slice(continuousStates, nContinuousStates, "continuousStates[]")?)
+    })
+}
+
+/// The four ME getters of a vector: one signature (the header's), the call apart.
+macro_rules! vector_getters {
+    ($($name:ident: $func:ident, $method:ident, $arg:literal;)+) => {$(
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(instance: fmi3Instance, values: *mut fmi3Float64, n: usize) -> fmi3Status {
+            // SAFETY: NULL (refused) or n writable elements (FMI 3.0 §3.2.3).
+            guarded(instance, Func::$func, |inst| unsafe { inst.$method(slice_mut(values, n, $arg)?) })
+        }
+    )+};
+}
+
+vector_getters! {
+    fmi3GetContinuousStateDerivatives: GetDerivatives, get_derivatives, "derivatives[]";
+    fmi3GetEventIndicators: GetEventIndicators, get_event_indicators, "eventIndicators[]";
+    fmi3GetContinuousStates: GetContinuousStates, get_continuous_states, "continuousStates[]";
+    fmi3GetNominalsOfContinuousStates: GetNominalsOfContinuousStates, get_nominals, "nominals[]";
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: fmi3Instance, nEventIndicators: *mut usize) -> fmi3Status {
+    // SAFETY: NULL (refused) or one element.
+    guarded(instance, Func::GetNumberOfEventIndicators, |inst| unsafe {
+        slice_mut(nEventIndicators, 1, "nEventIndicators")?[0] = inst.number_of_indicators();
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(instance: fmi3Instance, nContinuousStates: *mut usize) -> fmi3Status {
+    // SAFETY: NULL (refused) or one element.
+    guarded(instance, Func::GetNumberOfContinuousStates, |inst| unsafe {
+        slice_mut(nContinuousStates, 1, "nContinuousStates")?[0] = inst.number_of_states();
+        Ok(Status::Ok)
+    })
 }

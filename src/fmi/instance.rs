@@ -6,9 +6,9 @@ use std::ffi::CString;
 use model_description::{index_of, value_reference, Causality, Kind, Variable};
 
 use super::logger::{Category, Logger};
-use super::settable::{settable, writable, RealSet};
+use super::settable::{settable, writable, RealSet, When};
 use super::snapshot::{Clock, Snapshot};
-use super::state::{Func, State, Version};
+use super::state::{Func, Interface, State, Version};
 use super::types::{fmi2String, Status};
 use crate::model::{Notify, StepFailure};
 use crate::registry::{Model, ModelEntry};
@@ -30,19 +30,24 @@ pub type FmiResult = Result<Status, Failure>;
 
 pub struct Instance {
     pub state: State,
+    /// The interface it was instantiated for.
+    pub interface: Interface,
     pub logger: Logger,
     pub entry: &'static ModelEntry,
     /// The entry's variables, by table index (`index_of` a value reference).
-    variables: Vec<Variable>,
+    pub(super) variables: Vec<Variable>,
     /// The set rule of each variable, by table index.
     sets: Vec<RealSet>,
-    model: Model,
-    clock: Clock,
+    pub(super) model: Model,
+    pub(super) clock: Clock,
     /// Strings handed out by the last fmi2GetString (valid until the next call).
     strings: Vec<CString>,
     /// In initialization mode: values were set since the model last
     /// initialised, so the initial unknowns must be worked out again.
     stale: bool,
+    /// Model Exchange: the time, a state or an input changed since the
+    /// outputs were last worked out.
+    pub(super) dirty: bool,
     /// Value reference of the independent variable (time), which the
     /// clock answers rather than the model.
     time_vr: Option<u32>,
@@ -80,8 +85,8 @@ fn time_slack(t: f64, h: f64) -> f64 {
 /// Passes the model's events during a step to the logger: information
 /// (fmi2OK, category logEvents), since reaching a physical limit is not a
 /// numerical problem and the step still succeeds.
-struct Events<'a> {
-    logger: &'a Logger,
+pub(super) struct Events<'a> {
+    pub(super) logger: &'a Logger,
 }
 
 impl Notify for Events<'_> {
@@ -91,12 +96,14 @@ impl Notify for Events<'_> {
 }
 
 impl Instance {
-    pub fn new(entry: &'static ModelEntry, logger: Logger) -> Self {
+    pub fn new(entry: &'static ModelEntry, logger: Logger, interface: Interface) -> Self {
         let variables = (entry.variables)();
         let time_vr = variables.iter().position(|v| v.causality == Causality::Independent).map(value_reference);
         Instance {
             time_vr,
             state: State::Instantiated,
+            interface,
+            dirty: true,
             logger,
             entry,
             sets: variables.iter().map(RealSet::of).collect(),
@@ -112,10 +119,11 @@ impl Instance {
         self.variables.get(index_of(vr)?)
     }
 
-    /// Check the state table and tell the user which call, in which state.
+    /// Check the state table and tell the user which call, in which state
+    /// (or which interface the call belongs to).
     #[inline]
     pub fn check_state(&self, func: Func) -> Result<(), Failure> {
-        if func.allowed_in(self.state) {
+        if func.serves(self.interface) && func.allowed_in(self.state, self.version()) {
             Ok(())
         } else {
             Err(self.not_allowed(func))
@@ -125,7 +133,15 @@ impl Instance {
     #[cold]
     fn not_allowed(&self, func: Func) -> Failure {
         let version = self.version();
-        Failure::error(format!("{} is not allowed in state '{}'", func.name_in(version), self.state.name_in(version)))
+        let name = func.name_in(version);
+        match func.interface().filter(|&i| i != self.interface) {
+            Some(other) => Failure::error(format!(
+                "{name} is a {} function: this instance was instantiated for {}",
+                other.text(),
+                self.interface.text()
+            )),
+            None => Failure::error(format!("{name} is not allowed in state '{}'", self.state.name_in(version))),
+        }
     }
 
     /// The standard the host called through.
@@ -160,12 +176,43 @@ impl Instance {
         Ok(Status::Ok)
     }
 
+    /// Co-Simulation goes to step mode, Model Exchange to event mode.
     pub fn exit_initialization_mode(&mut self) -> FmiResult {
         self.initialize()?;
-        self.clock.time = self.clock.start_time;
-        self.clock.last_successful_time = self.clock.start_time;
-        self.state = State::StepComplete;
-        Ok(Status::Ok)
+        let start = self.clock.start_time;
+        (self.clock.time, self.clock.last_successful_time) = (start, start);
+        self.model.set_time(start);
+        match self.interface {
+            Interface::CoSimulation => {
+                self.state = State::StepComplete;
+                Ok(self.apply_tolerance())
+            }
+            Interface::ModelExchange => {
+                let offered = self.model.model_exchange();
+                offered
+                    .map_err(|why| self.fail(Func::ExitInitializationMode, format!("Model Exchange cannot run these parameters: {why}")))?;
+                (self.state, self.dirty) = (State::EventMode, true);
+                Ok(Status::Ok)
+            }
+        }
+    }
+
+    /// The host's relative tolerance (fmi2SetupExperiment, fmi3EnterInitializationMode)
+    /// for the integration of the steps; Warning, with the reason, where
+    /// the model keeps another.
+    fn apply_tolerance(&mut self) -> Status {
+        let Some(asked) = self.clock.rtol else { return Status::Ok };
+        match self.model.tolerance(asked) {
+            Some(kept) if kept != asked => {
+                let message = format!(
+                    "{}: the model integrates its steps at relative tolerance {kept:e}, the nearest it offers to the {asked:e} asked for",
+                    self.name(Func::ExitInitializationMode)
+                );
+                self.logger.log(Status::Warning, Category::StatusWarning, &message);
+                Status::Warning
+            }
+            _ => Status::Ok,
+        }
     }
 
     fn initialize(&mut self) -> Result<(), Failure> {
@@ -176,7 +223,7 @@ impl Instance {
 
     /// In initialization mode the initial unknowns reflect the values set
     /// so far: initialise again if any were set since the last time.
-    fn refresh(&mut self) -> Result<(), Failure> {
+    pub(super) fn refresh_initial(&mut self) -> Result<(), Failure> {
         if self.state == State::InitializationMode && self.stale {
             self.initialize()?;
         }
@@ -184,9 +231,18 @@ impl Instance {
     }
 
     /// A set changed the model: in initialization mode, the initial
-    /// unknowns must be worked out again.
-    fn changed(&mut self) {
-        self.stale = true;
+    /// unknowns must be worked out again; in Model Exchange, the outputs.
+    pub(super) fn changed(&mut self) {
+        (self.stale, self.dirty) = (true, true);
+    }
+
+    /// Model Exchange: the outputs at the present time, states and inputs
+    /// (worked out only when one of them changed).
+    pub(super) fn fresh(&mut self) {
+        if self.interface == Interface::ModelExchange && self.dirty && matches!(self.state, State::EventMode | State::ContinuousTimeMode) {
+            self.model.refresh();
+            self.dirty = false;
+        }
     }
 
     pub fn terminate(&mut self) -> FmiResult {
@@ -203,7 +259,8 @@ impl Instance {
     }
 
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> FmiResult {
-        self.refresh()?;
+        self.refresh_initial()?;
+        self.fresh();
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
             match self.model.get_real(vr) {
                 Some(x) if x.is_finite() => *out = x,
@@ -247,21 +304,26 @@ impl Instance {
         }
     }
 
-    /// Which variables may be set now (standard §4.2.4, notes on the table).
+    /// Which variables may be set now (the notes on the standards' tables).
     fn check_settable(&self, func: Func, vr: u32) -> Result<(), Failure> {
         let Some(meta) = self.variable(vr) else {
             return Err(self.fail(func, format!("unknown value reference {vr}")));
         };
-        if settable(meta, self.running()) {
+        if settable(meta, self.when()) {
             Ok(())
         } else {
             Err(self.not_settable_now(func, meta))
         }
     }
 
-    /// Between steps (rather than before initialisation ends).
-    fn running(&self) -> bool {
-        self.state == State::StepComplete
+    /// Which rule of settable variables holds in the present state.
+    fn when(&self) -> When {
+        match (self.state, self.version()) {
+            (State::StepComplete, _) | (State::EventMode, Version::Fmi2) => When::Running,
+            (State::EventMode, Version::Fmi3) => When::Event3,
+            (State::ContinuousTimeMode, _) => When::Continuous,
+            _ => When::Setup,
+        }
     }
 
     fn not_settable_now(&self, func: Func, meta: &Variable) -> Failure {
@@ -271,10 +333,10 @@ impl Instance {
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
-        let running = self.running();
+        let when = self.when();
         for (&vr, &x) in vrs.iter().zip(values) {
             match index_of(vr).and_then(|i| self.sets.get(i)) {
-                Some(rule) if rule.admits(x, running) => {
+                Some(rule) if rule.admits(x, when) => {
                     self.model.set_real(vr, x);
                 }
                 _ => return Err(self.set_refused(vr, x)),
@@ -295,10 +357,10 @@ impl Instance {
         if !matches!(meta.kind, Kind::Real { .. }) {
             return self.fail(Func::SetReal, format!("variable '{name}' is not of type Real"));
         }
-        if !writable(meta) {
+        if !writable(meta) && meta.state.is_none() {
             return self.fail(Func::SetReal, format!("variable '{name}' cannot be set"));
         }
-        if !settable(meta, self.running()) {
+        if !settable(meta, self.when()) {
             return self.not_settable_now(Func::SetReal, meta);
         }
         if !x.is_finite() {
@@ -361,7 +423,7 @@ impl Instance {
     }
 
     pub fn snapshot(&self) -> Snapshot {
-        Snapshot::new(self.entry, self.version(), self.state, self.clock, self.model.clone())
+        Snapshot::new(self.entry, self.version(), self.interface, self.state, self.clock, self.model.clone())
     }
 
     /// fmi2SetFMUstate: the snapshot must be of this model, taken through
@@ -376,6 +438,10 @@ impl Instance {
             let why = format!("the FMU state was taken through {}, this instance is {}", s.version.text(), self.version().text());
             return Err(self.fail(func, why));
         }
+        if s.interface != self.interface {
+            let why = format!("the FMU state is of a {} instance, this one is {}", s.interface.text(), self.interface.text());
+            return Err(self.fail(func, why));
+        }
         if s.model.identifier() != self.entry.identifier {
             return Err(self.fail(func, "internal error: the FMU state holds a model of another type"));
         }
@@ -385,7 +451,7 @@ impl Instance {
     }
 
     pub fn deserialize(&self, bytes: &[u8]) -> Result<Snapshot, Failure> {
-        Snapshot::deserialize(bytes, self.entry, self.version(), &self.model)
+        Snapshot::deserialize(bytes, self.entry, self.version(), self.interface, &self.model)
             .map_err(|e| self.fail(Func::DeSerializeFMUstate, format!("refused: {e}")))
     }
 
@@ -447,14 +513,43 @@ impl Instance {
         self.derivative(Func::GetDirectionalDerivative, unknowns, knowns, dv, out)
     }
 
-    /// J·dv for the call `func`, J the step map's Jacobian of the Real
-    /// outputs `unknowns` to the Real inputs `knowns`.
+    /// J·dv for the call `func`. Co-Simulation: J is the step map's
+    /// Jacobian of the Real outputs `unknowns` to the Real inputs `knowns`
+    /// held over the next step. Model Exchange: J is the Jacobian of the
+    /// equations now, of outputs and state derivatives to inputs and states.
     fn derivative(&mut self, func: Func, unknowns: &[u32], knowns: &[u32], dv: &[f64], out: &mut [f64]) -> FmiResult {
-        self.refresh()?;
+        self.refresh_initial()?;
+        if self.interface == Interface::ModelExchange {
+            return self.partial_derivative(func, unknowns, knowns, dv, out);
+        }
         unknowns.iter().try_for_each(|&vr| self.real_with(func, vr, Causality::Output).map(drop))?;
         let knowns: Vec<(u32, (f64, f64))> =
             knowns.iter().map(|&vr| self.real_with(func, vr, Causality::Input).map(|v| (vr, v.bounds()))).collect::<Result<_, _>>()?;
         self.model.step_jacobian(unknowns, &knowns, dv, out).map_err(|e| self.fail(func, e))?;
+        Ok(Status::Ok)
+    }
+
+    /// Model Exchange's J·dv: outputs and state derivatives to inputs and
+    /// states, at the present time.
+    fn partial_derivative(&mut self, func: Func, unknowns: &[u32], knowns: &[u32], dv: &[f64], out: &mut [f64]) -> FmiResult {
+        self.fresh();
+        let role = |vr: u32, what: &str, ok: fn(&Variable) -> bool| match self.variable(vr) {
+            Some(v) if ok(v) => Ok(v),
+            Some(v) => Err(self.fail(func, format!("variable '{}' (value reference {vr}) is not {what}", v.name))),
+            None => Err(self.fail(func, format!("unknown value reference {vr}"))),
+        };
+        fn real(v: &Variable) -> bool {
+            matches!(v.kind, Kind::Real { .. })
+        }
+        for &vr in unknowns {
+            role(vr, "a Real output or state derivative", |v| real(v) && (v.causality == Causality::Output || v.derivative_of.is_some()))?;
+        }
+        let mut scaled = Vec::with_capacity(knowns.len());
+        for &vr in knowns {
+            let v = role(vr, "a Real input or continuous state", |v| real(v) && (v.causality == Causality::Input || v.state.is_some()))?;
+            scaled.push((vr, v.bounds(), v.state.map_or(1.0, |s| s.nominal)));
+        }
+        self.model.partial(unknowns, &scaled, dv, out).map_err(|e| self.fail(func, e))?;
         Ok(Status::Ok)
     }
 
@@ -471,7 +566,7 @@ impl Instance {
 
     pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult {
         self.check_step(t, h)?;
-        match self.model.do_step(on_nanosecond_grid(h), &mut Events { logger: &self.logger }) {
+        match self.model.do_step(t, on_nanosecond_grid(h), &mut Events { logger: &self.logger }) {
             Ok(()) => {
                 self.clock.time = t + h;
                 self.clock.last_successful_time = self.clock.time;

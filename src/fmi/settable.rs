@@ -1,19 +1,38 @@
-//! Which variable a host may set, and when (standard §4.2.4, the notes on
-//! the state table): the FMI rule, decided here from each variable's
-//! declared causality, variability and initial.
+//! Which variable a host may set, and when (FMI 2.0 §3.2.3 and §4.2.4, FMI
+//! 3.0 §3.2 and §4.2, the notes on the state tables): the FMI rule, decided
+//! here from each variable's declared causality, variability and initial,
+//! and whether it is a continuous state.
 
 use model_description::{Causality, Initial, Kind, Variability, Variable};
 
-/// Whether a variable may be set now: before initialisation ends
-/// (`running == false`) or between steps: exact/approx start values early,
-/// then inputs and tunable parameters only.
-pub fn settable(meta: &Variable, running: bool) -> bool {
-    let now = if running {
-        meta.causality == Causality::Input || meta.variability == Variability::Tunable
-    } else {
-        meta.causality == Causality::Input || matches!(meta.initial, Some(Initial::Exact | Initial::Approx))
+/// When a set happens, as far as the rules tell them apart.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum When {
+    /// Before initialisation ends (instantiated, initialization mode).
+    Setup,
+    /// Between communication steps, and in FMI 2.0's event mode.
+    Running,
+    /// FMI 3.0's event mode: also the continuous states (none is re-initialised).
+    Event3,
+    /// Model Exchange's continuous-time mode.
+    Continuous,
+}
+
+const ALL: [When; 4] = [When::Setup, When::Running, When::Event3, When::Continuous];
+
+/// Whether a variable may be set `when`: early, the exact/approx start
+/// values and the inputs; then inputs and tunable parameters; in
+/// continuous-time mode only continuous inputs and the continuous states.
+pub fn settable(meta: &Variable, when: When) -> bool {
+    let input = meta.causality == Causality::Input;
+    let state = meta.state.is_some();
+    let now = match when {
+        When::Setup => input || matches!(meta.initial, Some(Initial::Exact | Initial::Approx)),
+        When::Running => input || meta.variability == Variability::Tunable,
+        When::Event3 => input || meta.variability == Variability::Tunable || state,
+        When::Continuous => (input && meta.variability == Variability::Continuous) || state,
     };
-    writable(meta) && now
+    (writable(meta) || state) && now
 }
 
 /// Settable in some state: parameters and inputs that are not constant.
@@ -25,9 +44,8 @@ pub fn writable(meta: &Variable) -> bool {
 /// host's per-step set is an index and three compares.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RealSet {
-    /// Settable, by `running` (between steps rather than before
-    /// initialisation ends); false for a variable that is not a Real.
-    settable: [bool; 2],
+    /// Settable, by [`When`]; false for a variable that is not a Real.
+    settable: [bool; 4],
     /// Declared bounds, made finite so that the range test also refuses ±inf.
     min: f64,
     max: f64,
@@ -37,14 +55,14 @@ impl RealSet {
     pub fn of(meta: &Variable) -> Self {
         let real = matches!(meta.kind, Kind::Real { .. });
         let (min, max) = meta.bounds();
-        let settable = [false, true].map(|running| real && settable(meta, running));
+        let settable = ALL.map(|when| real && settable(meta, when));
         RealSet { settable, min: min.max(-f64::MAX), max: max.min(f64::MAX) }
     }
 
     /// Whether `x` may be set now: false for NaN, ±inf, out of range.
     #[inline(always)]
-    pub fn admits(&self, x: f64, running: bool) -> bool {
-        self.settable[running as usize] && self.min <= x && x <= self.max
+    pub fn admits(&self, x: f64, when: When) -> bool {
+        self.settable[when as usize] && self.min <= x && x <= self.max
     }
 }
 
@@ -59,19 +77,22 @@ mod tests {
 
     #[test]
     fn the_state_rule_of_the_standard() {
-        assert_eq!(of("v").settable, [true, true], "input: always");
-        assert_eq!(of("R_load_compression").settable, [true, true], "tunable parameter");
-        assert_eq!(of("ke").settable, [true, false], "fixed parameter: only before initialisation ends");
-        assert_eq!(of("F").settable, [false, false], "output");
-        assert_eq!(of("m_eq").settable, [false, false], "calculated parameter");
+        // Setup, Running, Event3, Continuous
+        assert_eq!(of("v").settable, [true, true, true, true], "continuous input: always");
+        assert_eq!(of("R_load_compression").settable, [true, true, true, false], "tunable parameter: not in continuous time");
+        assert_eq!(of("ke").settable, [true, false, false, false], "fixed parameter: only before initialisation ends");
+        assert_eq!(of("F").settable, [false, false, false, false], "output");
+        assert_eq!(of("m_eq").settable, [false, false, false, false], "calculated parameter");
+        assert_eq!(of("I_gen").settable, [false, false, true, true], "continuous state: FMI 3.0 event mode and continuous time");
+        assert_eq!(of("der(I_gen)").settable, [false, false, false, false], "a derivative is computed");
     }
 
     #[test]
     fn sets_refuse_non_finite_and_out_of_range_values_even_without_bounds() {
         let r_load = of("R_load"); // min 0, no max
-        assert!(r_load.admits(12.5, true));
+        assert!(r_load.admits(12.5, When::Running));
         for bad in [f64::INFINITY, f64::NAN, -1.0] {
-            assert!(!r_load.admits(bad, true), "{bad}");
+            assert!(!r_load.admits(bad, When::Running), "{bad}");
         }
     }
 }

@@ -14,20 +14,21 @@
 //! | n | model GUID (UTF-8) |
 //! | 8 | payload length (u64 LE) |
 //! | 4 | CRC-32 (IEEE) of every other byte, header and payload |
-//! | … | payload: postcard of (state, clock), then of the model adapter |
+//! | … | payload: postcard of (interface, state, clock), then of the model adapter |
 //!
 //! Every field is checked before the payload is decoded; the GUID changes
 //! with the model's interface and the crate version, so a state of another
 //! model or another build is refused, and so is a state taken through the
-//! other FMI version (its instance states are that standard's).
+//! other FMI version (its instance states are that standard's) or by an
+//! instance of the other interface (Co-Simulation, Model Exchange).
 
 use serde::{Deserialize, Serialize};
 
-use super::state::{Func, State, Version};
+use super::state::{Func, Interface, State, Version};
 use crate::registry::{Model, ModelEntry};
 
 pub const MAGIC: [u8; 8] = *b"EHSAstat";
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 /// Marks memory as a live [`Snapshot`] of this library.
 const TAG: u64 = 0x4548_5341_5354_4154;
 
@@ -55,14 +56,15 @@ pub struct Snapshot {
     tag: u64,
     pub entry: &'static ModelEntry,
     pub version: Version,
+    pub interface: Interface,
     pub state: State,
     pub clock: Clock,
     pub model: Model,
 }
 
 impl Snapshot {
-    pub fn new(entry: &'static ModelEntry, version: Version, state: State, clock: Clock, model: Model) -> Self {
-        Snapshot { tag: TAG, entry, version, state, clock, model }
+    pub fn new(entry: &'static ModelEntry, version: Version, interface: Interface, state: State, clock: Clock, model: Model) -> Self {
+        Snapshot { tag: TAG, entry, version, interface, state, clock, model }
     }
 
     /// The snapshot behind a non-null state pointer.
@@ -82,7 +84,7 @@ impl Snapshot {
     }
 
     pub fn serialize(&self) -> Vec<u8> {
-        let mut payload = postcard::to_stdvec(&(self.state, self.clock)).expect("serializing to a Vec cannot fail");
+        let mut payload = postcard::to_stdvec(&(self.interface, self.state, self.clock)).expect("serializing to a Vec cannot fail");
         self.model.save(&mut payload);
         let guid = self.entry.guid();
         let mut out = Vec::with_capacity(32 + guid.len() + payload.len());
@@ -99,9 +101,15 @@ impl Snapshot {
     }
 
     /// Decode bytes that [`Snapshot::serialize`] wrote for the model of
-    /// `entry` through FMI `version`; `model` is an instance of that model
-    /// (it knows the type).
-    pub fn deserialize(bytes: &[u8], entry: &'static ModelEntry, version: Version, model: &Model) -> Result<Snapshot, String> {
+    /// `entry` through FMI `version` by an instance of `interface`; `model`
+    /// is an instance of that model (it knows the type).
+    pub fn deserialize(
+        bytes: &[u8],
+        entry: &'static ModelEntry,
+        version: Version,
+        interface: Interface,
+        model: &Model,
+    ) -> Result<Snapshot, String> {
         let mut r = Reader { bytes, at: 0 };
         if r.take(8)? != MAGIC {
             return Err("not a serialized FMU state of this library (wrong magic)".into());
@@ -132,14 +140,17 @@ impl Snapshot {
         if checksum(&bytes[..header_end], payload) != crc {
             return Err("checksum mismatch: the serialized state is corrupted".into());
         }
-        let ((state, clock), rest) =
-            postcard::take_from_bytes::<(State, Clock)>(payload).map_err(|e| format!("instance state does not decode: {e}"))?;
-        if !Func::GetFMUstate.allowed_in(state) || !clock.is_finite() {
+        let ((taken_by, state, clock), rest) =
+            postcard::take_from_bytes::<(Interface, State, Clock)>(payload).map_err(|e| format!("instance state does not decode: {e}"))?;
+        if taken_by != interface {
+            return Err(format!("the state is of a {} instance, this one is {}", taken_by.text(), interface.text()));
+        }
+        if !Func::GetFMUstate.allowed_in(state, version) || !State::of(interface).contains(&state) || !clock.is_finite() {
             return Err("instance state out of range".into());
         }
         let model = model.load(rest)?;
         check_finite(&model)?;
-        Ok(Snapshot::new(entry, version, state, clock, model))
+        Ok(Snapshot::new(entry, version, interface, state, clock, model))
     }
 }
 

@@ -1,8 +1,13 @@
-//! The co-simulation state machine: which call is allowed in which state
-//! (FMI 2.0 §4.2.4, FMI 3.0 §4.2). One table serves both versions: the
-//! FMI 3.0 states this FMU can be in (no event, configuration or
-//! intermediate-update mode) are the FMI 2.0 ones under other names, and
-//! the asynchronous-step states are never entered by either.
+//! The state machines of Co-Simulation (FMI 2.0 §4.2.4, FMI 3.0 §4.2) and
+//! Model Exchange (FMI 2.0 §3.2.3, FMI 3.0 §3.2): which call is allowed in
+//! which state. One table serves both interfaces and both versions: an
+//! instance of one interface only ever enters that interface's states (and
+//! the shared ones), each call names the interface it belongs to, and a row
+//! carries its FMI 3.0 states where FMI 3.0 allows other ones. The FMI 3.0
+//! states this FMU can be in are the FMI 2.0 ones under other names (no
+//! configuration or intermediate-update mode; its error state is FMI 3.0's
+//! Terminated after an error), and the asynchronous-step states are never
+//! entered.
 
 /// Which FMI standard a caller uses: it names the functions and states in
 /// messages and marks serialized states.
@@ -21,6 +26,23 @@ impl Version {
     }
 }
 
+/// Which interface an instance serves (`fmuType`, or the FMI 3.0
+/// instantiation function it was made by).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
+impl Interface {
+    pub fn text(self) -> &'static str {
+        match self {
+            Interface::CoSimulation => "Co-Simulation",
+            Interface::ModelExchange => "Model Exchange",
+        }
+    }
+}
+
 /// Instance states, as bits so that a call's allowed set is a mask.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[repr(u16)]
@@ -34,9 +56,11 @@ pub enum State {
     Terminated = 1 << 6,
     Error = 1 << 7,
     Fatal = 1 << 8,
+    EventMode = 1 << 9,
+    ContinuousTimeMode = 1 << 10,
 }
 
-pub const ALL_STATES: [State; 9] = [
+pub const ALL_STATES: [State; 11] = [
     State::Instantiated,
     State::InitializationMode,
     State::StepComplete,
@@ -46,7 +70,37 @@ pub const ALL_STATES: [State; 9] = [
     State::Terminated,
     State::Error,
     State::Fatal,
+    State::EventMode,
+    State::ContinuousTimeMode,
 ];
+
+impl State {
+    /// The states an instance of `interface` can be in.
+    pub fn of(interface: Interface) -> &'static [State] {
+        match interface {
+            Interface::CoSimulation => &[
+                State::Instantiated,
+                State::InitializationMode,
+                State::StepComplete,
+                State::StepInProgress,
+                State::StepFailed,
+                State::StepCanceled,
+                State::Terminated,
+                State::Error,
+                State::Fatal,
+            ],
+            Interface::ModelExchange => &[
+                State::Instantiated,
+                State::InitializationMode,
+                State::EventMode,
+                State::ContinuousTimeMode,
+                State::Terminated,
+                State::Error,
+                State::Fatal,
+            ],
+        }
+    }
+}
 
 impl State {
     /// The state's name in the standard of `version`.
@@ -70,20 +124,30 @@ impl State {
             State::Terminated => "terminated",
             State::Error => "error",
             State::Fatal => "fatal",
+            State::EventMode => "event mode",
+            State::ContinuousTimeMode => "continuous-time mode",
         }
     }
 }
 
 macro_rules! funcs {
-    ($($f:ident $(/ $fmi3:ident)? => $($s:ident)|+;)+) => {
+    ($($f:ident $(/ $fmi3:ident)? [$interface:ident] => $($s:ident)|+ $([fmi3: $($s3:ident)|+])?;)+) => {
         /// The FMI functions that take an instance.
         #[derive(Clone, Copy, Debug, PartialEq, Eq)]
         pub enum Func { $($f),+ }
 
         impl Func {
-            /// States in which the standard allows the call.
-            pub fn mask(self) -> u16 {
-                match self { $(Func::$f => 0 $(| State::$s as u16)+),+ }
+            /// States in which the standard `version` allows the call.
+            pub fn mask(self, version: Version) -> u16 {
+                match (self, version) {
+                    $((Func::$f, Version::Fmi3) => mask3!($($s)|+ $(; $($s3)|+)?),
+                      (Func::$f, Version::Fmi2) => 0 $(| State::$s as u16)+,)+
+                }
+            }
+
+            /// The interface the call belongs to (None: both).
+            pub fn interface(self) -> Option<Interface> {
+                match self { $(Func::$f => interface!($interface)),+ }
             }
 
             /// The FMI 2.0 name.
@@ -102,6 +166,24 @@ macro_rules! funcs {
     };
 }
 
+/// A row's FMI 3.0 states: its own list if it has one, else FMI 2.0's.
+macro_rules! mask3 {
+    ($($s:ident)|+) => { 0 $(| State::$s as u16)+ };
+    ($($s:ident)|+ ; $($s3:ident)|+) => { 0 $(| State::$s3 as u16)+ };
+}
+
+macro_rules! interface {
+    (cs) => {
+        Some(Interface::CoSimulation)
+    };
+    (me) => {
+        Some(Interface::ModelExchange)
+    };
+    (both) => {
+        None
+    };
+}
+
 macro_rules! fmi3_name {
     ($f:ident) => {
         concat!("fmi3", stringify!($f))
@@ -111,51 +193,73 @@ macro_rules! fmi3_name {
     };
 }
 
-// Rows of the standard's co-simulation state table, with the FMI 3.0 name
-// where it differs. FMI 3.0 has no SetupExperiment (its arguments go to
-// EnterInitializationMode), no input derivatives, no asynchronous steps
-// and no status functions: those rows are FMI 2.0 only. `Unsupported`
-// stands for the FMI 3.0 functions of interfaces this FMU does not offer
-// (Model Exchange, Scheduled Execution, clocks, event and configuration
-// mode): they reach their body, which refuses them with the reason.
+// Rows of the standards' state tables, with the FMI 3.0 name where it
+// differs, the interface ([cs], [me], or [both]), the states, and FMI 3.0's
+// states where they differ ([fmi3: ...]). A call of both interfaces lists the states of
+// both: an instance is only ever in its own interface's states. FMI 3.0 has
+// no SetupExperiment (its arguments go to EnterInitializationMode), no
+// input derivatives, no asynchronous steps and no status functions: those
+// rows are FMI 2.0 only; GetNumberOfContinuousStates and
+// GetNumberOfEventIndicators are FMI 3.0 only. `Unsupported` stands for the
+// FMI 3.0 functions of features this FMU does not offer (Scheduled
+// Execution, clocks, configuration mode, event mode in Co-Simulation): they
+// reach their body, which refuses them with the reason.
 funcs! {
-    SetDebugLogging => Instantiated | InitializationMode | StepComplete | StepInProgress | StepFailed | StepCanceled | Terminated | Error;
-    FreeInstance => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    SetupExperiment / EnterInitializationMode => Instantiated;
-    EnterInitializationMode => Instantiated;
-    ExitInitializationMode => InitializationMode;
-    Terminate => StepComplete | StepFailed;
-    Reset => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    GetReal / GetFloat64 => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    GetInteger / GetInt32 => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    GetBoolean => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    GetString => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    SetReal / SetFloat64 => Instantiated | InitializationMode | StepComplete;
-    SetInteger / SetInt32 => Instantiated | InitializationMode | StepComplete;
-    SetBoolean => Instantiated | InitializationMode | StepComplete;
-    SetString => Instantiated | InitializationMode | StepComplete;
-    GetFMUstate / GetFMUState => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    SetFMUstate / SetFMUState => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    FreeFMUstate / FreeFMUState => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    SerializedFMUstateSize / SerializedFMUStateSize => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    SerializeFMUstate / SerializeFMUState => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    DeSerializeFMUstate / DeserializeFMUState => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    GetDirectionalDerivative => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    SetRealInputDerivatives => Instantiated | InitializationMode | StepComplete;
-    GetRealOutputDerivatives / GetOutputDerivatives => StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    DoStep => StepComplete;
-    CancelStep => StepInProgress;
-    GetStatus => StepComplete | StepInProgress | StepFailed | Terminated;
-    GetRealStatus => StepComplete | StepInProgress | StepFailed | Terminated;
-    GetIntegerStatus => StepComplete | StepInProgress | StepFailed | Terminated;
-    GetBooleanStatus => StepComplete | StepInProgress | StepFailed | Terminated;
-    GetStringStatus => StepComplete | StepInProgress | StepFailed | Terminated;
-    GetAdjointDerivative => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error;
-    Unsupported => Instantiated | InitializationMode | StepComplete | StepInProgress | StepFailed | StepCanceled | Terminated | Error;
+    SetDebugLogging [both] => Instantiated | InitializationMode | StepComplete | StepInProgress | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    FreeInstance [both] => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    SetupExperiment / EnterInitializationMode [both] => Instantiated;
+    EnterInitializationMode [both] => Instantiated;
+    ExitInitializationMode [both] => InitializationMode;
+    Terminate [both] => StepComplete | StepFailed | EventMode | ContinuousTimeMode;
+    Reset [both] => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    GetReal / GetFloat64 [both] => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    GetInteger / GetInt32 [both] => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    GetBoolean [both] => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    GetString [both] => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    SetReal / SetFloat64 [both] => Instantiated | InitializationMode | StepComplete | EventMode | ContinuousTimeMode;
+    SetInteger / SetInt32 [both] => Instantiated | InitializationMode | StepComplete | EventMode;
+    SetBoolean [both] => Instantiated | InitializationMode | StepComplete | EventMode;
+    SetString [both] => Instantiated | InitializationMode | StepComplete | EventMode;
+    GetFMUstate / GetFMUState [both] => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    SetFMUstate / SetFMUState [both] => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    FreeFMUstate / FreeFMUState [both] => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    SerializedFMUstateSize / SerializedFMUStateSize [both] => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    SerializeFMUstate / SerializeFMUState [both] => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    DeSerializeFMUstate / DeserializeFMUState [both] => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    GetDirectionalDerivative [both] => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    GetAdjointDerivative [both] => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    SetRealInputDerivatives [cs] => Instantiated | InitializationMode | StepComplete;
+    GetRealOutputDerivatives / GetOutputDerivatives [cs] => StepComplete | StepFailed | StepCanceled | Terminated | Error;
+    DoStep [cs] => StepComplete;
+    CancelStep [cs] => StepInProgress;
+    GetStatus [cs] => StepComplete | StepInProgress | StepFailed | Terminated;
+    GetRealStatus [cs] => StepComplete | StepInProgress | StepFailed | Terminated;
+    GetIntegerStatus [cs] => StepComplete | StepInProgress | StepFailed | Terminated;
+    GetBooleanStatus [cs] => StepComplete | StepInProgress | StepFailed | Terminated;
+    GetStringStatus [cs] => StepComplete | StepInProgress | StepFailed | Terminated;
+    EnterEventMode [me] => EventMode | ContinuousTimeMode [fmi3: ContinuousTimeMode];
+    NewDiscreteStates / UpdateDiscreteStates [me] => EventMode;
+    EnterContinuousTimeMode [me] => EventMode;
+    CompletedIntegratorStep [me] => ContinuousTimeMode;
+    SetTime [me] => ContinuousTimeMode;
+    SetContinuousStates [me] => ContinuousTimeMode;
+    GetEventIndicators [me] => InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error;
+    GetContinuousStates [me] => InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error;
+    GetDerivatives / GetContinuousStateDerivatives [me] => InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error;
+    GetNominalsOfContinuousStates [me] => Instantiated | InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error [fmi3: InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error];
+    GetNumberOfContinuousStates [me] => Instantiated | EventMode;
+    GetNumberOfEventIndicators [me] => Instantiated | EventMode;
+    Unsupported [both] => Instantiated | InitializationMode | StepComplete | StepInProgress | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
 }
 
 impl Func {
-    pub fn allowed_in(self, state: State) -> bool {
-        self.mask() & state as u16 != 0
+    /// Whether standard `version` allows the call in `state`.
+    pub fn allowed_in(self, state: State, version: Version) -> bool {
+        self.mask(version) & state as u16 != 0
+    }
+
+    /// Whether the call belongs to `interface`.
+    pub fn serves(self, interface: Interface) -> bool {
+        self.interface().is_none_or(|i| i == interface)
     }
 }

@@ -5,7 +5,8 @@
 
 use model_description::{index_of, value_reference, Causality, Kind, Value, Variable};
 
-use super::common::V_MAX;
+use super::common::{E_ELEC_ROW, E_MECH_ROW, I_GEN_ROW, V_MAX, X_ROW};
+use super::continuous::{append_derivatives_and_indicators, Layout, Row};
 use super::{Absorber, Io, Notify, StepFailure, Variables};
 
 /// The last completed step, for output derivatives and directional
@@ -107,6 +108,15 @@ pub struct Adapter<A: Absorber> {
     /// parameters. Derived from the rows, so never serialized.
     #[serde(skip, default = "computed::<A>")]
     computed: Vec<u32>,
+    /// Where the continuous states, their derivatives and the event
+    /// indicators sit (Model Exchange); derived from the rows.
+    #[serde(skip, default = "layout::<A>")]
+    layout: Layout,
+}
+
+/// The continuous-time layout of `A`'s table.
+fn layout<A: Absorber>() -> Layout {
+    Layout::of(&Adapter::<A>::variables(), (Io::COUNT + A::COUNT) as usize, A::INDICATORS.len())
 }
 
 /// The model's output and local rows.
@@ -121,7 +131,7 @@ fn computed<A: Absorber>() -> Vec<u32> {
 enum Place {
     Io(u32),
     Model(u32),
-    Own(u32),
+    Past(Row),
     None,
 }
 
@@ -137,6 +147,7 @@ impl<A: Absorber> Default for Adapter<A> {
             last: None,
             ready: false,
             computed: computed::<A>(),
+            layout: layout::<A>(),
         };
         adapter.apply_start_values(&Self::variables());
         adapter
@@ -148,7 +159,12 @@ impl<A: Absorber> Adapter<A> {
     pub fn variables() -> Vec<Variable> {
         let mut rows = Vec::new();
         Io::rows(&(), &mut rows);
+        if A::CURRENT_STATE {
+            let i_gen = &mut rows[I_GEN_ROW as usize];
+            *i_gen = i_gen.state(1.0, "der(I_gen)", "A/s");
+        }
         A::rows(&(), &mut rows);
+        append_derivatives_and_indicators(&mut rows, A::INDICATORS);
         common_tail(&mut rows, "FMI model identifier of this absorber type");
         rows
     }
@@ -158,7 +174,7 @@ impl<A: Absorber> Adapter<A> {
     }
 
     #[inline(always)]
-    fn place(vr: u32) -> Place {
+    fn place(&self, vr: u32) -> Place {
         let Some(k) = index_of(vr) else { return Place::None };
         let k = k as u32;
         if k < Io::COUNT {
@@ -166,50 +182,121 @@ impl<A: Absorber> Adapter<A> {
         } else if k - Io::COUNT < A::COUNT {
             Place::Model(k - Io::COUNT)
         } else {
-            Place::Own(k - Io::COUNT - A::COUNT)
+            Place::Past(self.layout.row(k))
         }
     }
 
     #[inline(always)]
     pub fn get_real(&self, vr: u32) -> Option<f64> {
-        match Self::place(vr) {
+        match self.place(vr) {
             Place::Io(k) => self.io.get_real(k),
             Place::Model(k) => self.model.get_real(k),
-            Place::Own(_) | Place::None => None,
+            Place::Past(Row::Derivative(d)) => Some(self.derivatives()[d]),
+            Place::Past(Row::Indicator(z)) => Some(self.indicators()[z]),
+            Place::Past(Row::Tail(_)) | Place::None => None,
         }
     }
 
     /// Write a Real without checks (the FMI layer checks); false if `vr`
-    /// is not a Real.
+    /// is not a Real that can be written (derivatives and indicators are
+    /// computed).
     #[inline(always)]
     pub fn set_real(&mut self, vr: u32, x: f64) -> bool {
-        match Self::place(vr) {
+        match self.place(vr) {
             Place::Io(k) => self.io.set_real(k, x),
             Place::Model(k) => self.model.set_real(k, x),
-            Place::Own(_) | Place::None => false,
+            Place::Past(_) | Place::None => false,
         }
     }
 
     pub fn get_boolean(&self, vr: u32) -> Option<bool> {
-        match Self::place(vr) {
+        match self.place(vr) {
             Place::Model(k) => self.model.get_boolean(k),
             _ => None,
         }
     }
 
     pub fn set_boolean(&mut self, vr: u32, b: bool) -> bool {
-        match Self::place(vr) {
+        match self.place(vr) {
             Place::Model(k) => self.model.set_boolean(k, b),
             _ => false,
         }
     }
 
     pub fn get_integer(&self, vr: u32) -> Option<i32> {
-        matches!(Self::place(vr), Place::Own(STEPS)).then_some(self.steps)
+        matches!(self.place(vr), Place::Past(Row::Tail(STEPS))).then_some(self.steps)
     }
 
     pub fn get_string(&self, vr: u32) -> Option<&'static str> {
-        matches!(Self::place(vr), Place::Own(IDENTIFIER)).then_some(A::IDENTIFIER)
+        matches!(self.place(vr), Place::Past(Row::Tail(IDENTIFIER))).then_some(A::IDENTIFIER)
+    }
+
+    /// The continuous-time layout (Model Exchange).
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// The continuous states, in state order.
+    pub fn continuous_states(&self) -> Vec<f64> {
+        self.layout.states.iter().map(|&vr| self.get_real(vr).expect("a state is a Real")).collect()
+    }
+
+    /// Write the continuous states (the caller checks their number and
+    /// that they are finite).
+    pub fn set_continuous_states(&mut self, x: &[f64]) {
+        for (&vr, &value) in self.layout.states.clone().iter().zip(x) {
+            self.set_real(vr, value);
+        }
+    }
+
+    /// The outputs at the present states and inputs (Model Exchange reads
+    /// them there, not at the end of a step).
+    pub fn refresh(&mut self) {
+        self.model.outputs(&mut self.io);
+        self.io.p_mech = self.io.f * self.io.v;
+    }
+
+    /// The time derivatives of the states, in state order, at the present
+    /// states and inputs (after [`Self::refresh`]): the integrals of [`Io`]
+    /// (x, E_elec, E_mech) from the outputs, the model's own from its rates.
+    pub fn derivatives(&self) -> Vec<f64> {
+        let integral = |vr: u32| -> Option<f64> {
+            match index_of(vr)? as u32 {
+                X_ROW => Some(self.io.v),
+                E_ELEC_ROW => Some(self.io.p_elec),
+                E_MECH_ROW => Some(self.io.f * self.io.v),
+                _ => None,
+            }
+        };
+        let mut own = vec![0.0; self.layout.states.iter().filter(|&&vr| integral(vr).is_none()).count()];
+        self.model.rates(&self.io, &mut own);
+        let mut own = own.into_iter();
+        self.layout.states.iter().map(|&vr| integral(vr).unwrap_or_else(|| own.next().expect("one rate per own state"))).collect()
+    }
+
+    /// The event indicators at the present states and inputs.
+    pub fn indicators(&self) -> Vec<f64> {
+        let mut z = vec![0.0; A::INDICATORS.len()];
+        self.model.indicators(&self.io, &mut z);
+        z
+    }
+
+    /// An event: the discrete states from the present continuous ones.
+    pub fn event(&mut self, notify: &mut dyn Notify) {
+        self.model.event(&self.io, notify);
+    }
+
+    /// The host's relative tolerance for the integration of the steps.
+    pub fn tolerance(&mut self, rtol: f64) -> Option<f64> {
+        self.model.tolerance(rtol)
+    }
+
+    /// An absorber's equations do not depend on time.
+    pub fn set_time(&mut self, _t: f64) {}
+
+    /// An absorber offers Model Exchange with any valid parameters.
+    pub fn model_exchange(&self) -> Result<(), String> {
+        Ok(())
     }
 
     /// Outputs are not written: they are computed.

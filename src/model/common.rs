@@ -35,7 +35,7 @@ pub struct Io {
     pub p_elec: f64,
     /// Piston displacement since start x [m] (start of the step while the
     /// model steps; the adapter advances it).
-    #[var(V::real("x", "m", "Piston displacement since start, > 0 extended").display("mm").output())]
+    #[var(V::real("x", "m", "Piston displacement since start, > 0 extended").display("mm").output().state(0.01, "der(x)", "m/s"))]
     pub x: f64,
     /// Generator terminal voltage U_gen [V].
     #[var(V::real("U_gen", "V", "Generator terminal voltage (across the load)").output())]
@@ -50,10 +50,10 @@ pub struct Io {
     #[var(V::real("P_mech", "W", "Mechanical power absorbed, F*v").output())]
     pub p_mech: f64,
     /// Electrical energy into the load since start E_elec [J].
-    #[var(V::real("E_elec", "J", "Electrical energy delivered to the load since start").output())]
+    #[var(V::real("E_elec", "J", "Electrical energy delivered to the load since start").output().state(1.0, "der(E_elec)", "W"))]
     pub e_elec: f64,
     /// Mechanical energy absorbed since start E_mech [J].
-    #[var(V::real("E_mech", "J", "Mechanical energy absorbed since start").output())]
+    #[var(V::real("E_mech", "J", "Mechanical energy absorbed since start").output().state(1.0, "der(E_mech)", "W"))]
     pub e_mech: f64,
 }
 
@@ -69,6 +69,27 @@ impl Io {
     }
 }
 
+/// Rows of [`Io`] the adapter gives continuous-time meaning: the piston
+/// travel x and the energies (integrals of v, P_elec and F·v), and the
+/// generator current of the models whose state it is.
+pub const X_ROW: u32 = 5;
+pub const I_GEN_ROW: u32 = 7;
+pub const E_ELEC_ROW: u32 = 10;
+pub const E_MECH_ROW: u32 = 11;
+
 /// Largest piston speed an absorber may be driven at [m/s]: well above any
 /// suspension (crash-level rates are ~10 m/s), so 1e6 m/s is refused.
 pub const V_MAX: f64 = 50.0;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rows_named_by_constants_are_those_rows() {
+        let mut rows = Vec::new();
+        Io::rows(&(), &mut rows);
+        let name = |k: u32| rows[k as usize].name;
+        assert_eq!([name(X_ROW), name(I_GEN_ROW), name(E_ELEC_ROW), name(E_MECH_ROW)], ["x", "I_gen", "E_elec", "E_mech"]);
+    }
+}

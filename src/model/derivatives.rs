@@ -1,6 +1,7 @@
 //! Input derivatives, output derivatives and directional derivatives, for
-//! any absorber, by stepping clones of the adapter (the models stay pure
-//! "step with held inputs" code).
+//! any model: in Co-Simulation by stepping clones of the adapter (the
+//! models stay pure "step with held inputs" code), in Model Exchange by
+//! evaluating clones of the equations.
 
 use super::adapter::LastStep;
 use super::{Absorber, Adapter, Silent, System, SystemAdapter};
@@ -18,6 +19,12 @@ const H_DEFAULT: f64 = 1e-3;
 /// well above that: 1e-4 gives ~1e-5 relative noise and, for the
 /// near-linear absorbers, a truncation error far below it.
 const PERTURB: f64 = 1e-4;
+
+/// Size of an input or state perturbation for the Jacobian of the
+/// equations (Model Exchange), relative to max(|u|, its nominal): the
+/// equations are smooth to rounding, so central differences with 1e-6 err
+/// by ~1e-10 relative from rounding and far less from truncation.
+const PARTIAL: f64 = 1e-6;
 
 /// Value reference of `v` (the first row of [`super::Io`]).
 const V_REF: u32 = model_description::value_reference(0);
@@ -90,6 +97,11 @@ impl<A: Absorber> Adapter<A> {
     pub fn step_jacobian(&self, unknowns: &[u32], knowns: &[(u32, (f64, f64))], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
         step_jacobian(self, unknowns, knowns, dv, out)
     }
+
+    /// See [`partial`].
+    pub fn partial(&self, unknowns: &[u32], knowns: &[(u32, (f64, f64), f64)], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
+        partial(self, unknowns, knowns, dv, out)
+    }
 }
 
 impl<A: Absorber> Trial for Adapter<A> {
@@ -108,6 +120,11 @@ impl<A: Absorber> Trial for Adapter<A> {
     fn real(&self, vr: u32) -> Option<f64> {
         self.get_real(vr)
     }
+
+    fn now(&mut self, vr: u32, u: f64) {
+        self.set_real(vr, u);
+        self.refresh();
+    }
 }
 
 impl<S: System> Trial for SystemAdapter<S> {
@@ -117,11 +134,16 @@ impl<S: System> Trial for SystemAdapter<S> {
 
     fn trial_step(&mut self, vr: u32, u: f64) -> Result<(), String> {
         self.set_real(vr, u);
-        self.do_step(self.last_h.unwrap_or(H_DEFAULT), &mut Silent).map_err(|e| format!("trial step failed: {}", e.reason))
+        self.do_step(self.time, self.last_h.unwrap_or(H_DEFAULT), &mut Silent).map_err(|e| format!("trial step failed: {}", e.reason))
     }
 
     fn real(&self, vr: u32) -> Option<f64> {
         self.get_real(vr)
+    }
+
+    fn now(&mut self, vr: u32, u: f64) {
+        self.set_real(vr, u);
+        self.refresh();
     }
 }
 
@@ -130,21 +152,28 @@ impl<S: System> SystemAdapter<S> {
     pub fn step_jacobian(&self, unknowns: &[u32], knowns: &[(u32, (f64, f64))], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
         step_jacobian(self, unknowns, knowns, dv, out)
     }
+
+    /// See [`partial`].
+    pub fn partial(&self, unknowns: &[u32], knowns: &[(u32, (f64, f64), f64)], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
+        partial(self, unknowns, knowns, dv, out)
+    }
 }
 
-/// What the directional derivative needs of an adapter: trial steps of
-/// the last step size, on clones, from the present state.
+/// What the directional derivatives need of an adapter: trial steps of
+/// the last step size, or evaluations of the equations now, on clones.
 trait Trial: Clone {
     fn check_ready(&self) -> Result<(), String>;
     /// Set Real input `vr` to `u`, then step.
     fn trial_step(&mut self, vr: u32, u: f64) -> Result<(), String>;
     fn real(&self, vr: u32) -> Option<f64>;
+    /// Set Real input or state `vr` to `u`, then work out the outputs now.
+    fn now(&mut self, vr: u32, u: f64);
 }
 
-/// The outputs `unknowns` after a trial step with input `vr` set to `u`.
-fn outputs_after_step<T: Trial>(model: &T, vr: u32, u: f64, unknowns: &[u32]) -> Result<Vec<f64>, String> {
+/// The unknowns of `model` after `change` on a clone.
+fn unknowns_after<T: Trial>(model: &T, unknowns: &[u32], change: impl FnOnce(&mut T) -> Result<(), String>) -> Result<Vec<f64>, String> {
     let mut c = model.clone();
-    c.trial_step(vr, u)?;
+    change(&mut c)?;
     unknowns.iter().map(|&u| c.real(u).ok_or_else(|| format!("value reference {u} is not a Real"))).collect()
 }
 
@@ -155,22 +184,52 @@ fn outputs_after_step<T: Trial>(model: &T, vr: u32, u: f64, unknowns: &[u32]) ->
 /// same state and solver sub-step as the real next step would. Each known
 /// comes with its declared [min, max].
 fn step_jacobian<T: Trial>(model: &T, unknowns: &[u32], knowns: &[(u32, (f64, f64))], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
+    let knowns: Vec<(u32, (f64, f64), f64)> = knowns.iter().map(|&(vr, bounds)| (vr, bounds, 1.0)).collect();
+    product(model, unknowns, &knowns, dv, out, PERTURB, |m, vr, x| unknowns_after(m, unknowns, |c| c.trial_step(vr, x)))
+}
+
+/// J·dv, J the Jacobian of the equations now (Model Exchange): of the Real
+/// outputs and state derivatives `unknowns` to the Real inputs and states
+/// `knowns` (each with its declared [min, max] and its scale, a state's
+/// nominal), by central differences with perturbation
+/// [`PARTIAL`]·max(|u|, scale).
+fn partial<T: Trial>(model: &T, unknowns: &[u32], knowns: &[(u32, (f64, f64), f64)], dv: &[f64], out: &mut [f64]) -> Result<(), String> {
+    product(model, unknowns, knowns, dv, out, PARTIAL, |m, vr, x| {
+        unknowns_after(m, unknowns, |c| {
+            c.now(vr, x);
+            Ok(())
+        })
+    })
+}
+
+/// Σ_j column_j·dv_j over the knowns with dv_j ≠ 0, each column by
+/// differences of `y` (the unknowns with known `vr` at `x`), perturbation
+/// `relative`·max(|u|, scale).
+fn product<T: Trial>(
+    model: &T,
+    unknowns: &[u32],
+    knowns: &[(u32, (f64, f64), f64)],
+    dv: &[f64],
+    out: &mut [f64],
+    relative: f64,
+    y: impl Fn(&T, u32, f64) -> Result<Vec<f64>, String>,
+) -> Result<(), String> {
     model.check_ready()?;
     if let Some(bad) = dv.iter().find(|x| !x.is_finite()) {
         return Err(format!("dvKnown {bad} is not finite"));
     }
-    out.iter_mut().for_each(|x| *x = 0.0);
-    for (&(vr, bounds), &d) in knowns.iter().zip(dv).filter(|(_, &d)| d != 0.0) {
-        let column = jacobian_column(model, vr, bounds, unknowns)?;
+    out.iter_mut().take(unknowns.len()).for_each(|x| *x = 0.0);
+    for (&(vr, bounds, scale), &d) in knowns.iter().zip(dv).filter(|(_, &d)| d != 0.0) {
+        let u = model.real(vr).ok_or_else(|| format!("value reference {vr} is not a Real"))?;
+        let column = difference(u, relative * u.abs().max(scale), bounds, |x| y(model, vr, x))?;
         out.iter_mut().zip(column).for_each(|(o, j)| *o += j * d);
     }
     finite(out)
 }
 
-fn jacobian_column<T: Trial>(model: &T, vr: u32, (min, max): (f64, f64), unknowns: &[u32]) -> Result<Vec<f64>, String> {
-    let u = model.real(vr).ok_or_else(|| format!("value reference {vr} is not a Real"))?;
-    let h = PERTURB * u.abs().max(1.0);
-    let y = |x: f64| outputs_after_step(model, vr, x, unknowns);
+/// The derivative of `y` at `u` by central differences of step `h`, or
+/// one-sided second-order ones where the range [min, max] ends.
+fn difference(u: f64, h: f64, (min, max): (f64, f64), y: impl Fn(f64) -> Result<Vec<f64>, String>) -> Result<Vec<f64>, String> {
     if u - h >= min && u + h <= max {
         let (lo, hi) = (y(u - h)?, y(u + h)?);
         return Ok(lo.iter().zip(&hi).map(|(lo, hi)| (hi - lo) / (2.0 * h)).collect());

@@ -1,44 +1,82 @@
-//! ISO 8608 random road profile in the time domain (paper 003 §5.2,
-//! eq. (30)): white noise shaped by G(s) = 2π·n₀·√(G_q·u) / (s + 2π·f₀),
-//! discretised exactly (an Ornstein–Uhlenbeck process sampled at each
-//! step), so the samples have the continuous process's statistics at any
-//! step size. The white noise has a one-sided PSD of 1, which makes the
-//! level ISO 8608's G_d(n) = G_q·(n/n₀)⁻² above f₀.
+//! ISO 8608 random road profile as a height over distance, z(s) (paper 003
+//! §5.2 gives the displacement PSD G_d(n) = G_d(n₀)·(n/n₀)^(−w), eq. (30)):
+//! a sum of cosines over the standard's band of spatial frequencies, each
+//! with the power of the PSD over its share of the band and a random phase
+//! (harmonic superposition, Shinozuka's spectral representation).
 //!
-//! The noise is a counter-based stream (SplitMix64 of the sample index,
-//! Box–Muller), so that any sample can be made again from (seed, index)
-//! alone: in a restored FMU state, on another platform (libm gives the same
-//! bits everywhere) and in a few lines of numpy (`examples/road.py`).
+//! A height depends on (seed, s) alone: the same at any step, any speed,
+//! after an FMU state restore and on every platform (libm gives the same
+//! bits everywhere), and any point can be made again with no memory of the
+//! path. `examples/road.py` makes the same road in numpy.
+//!
+//! The band [`N_LO`, `N_HI`] is split into [`TERMS`] bins of equal width in
+//! log n; bin k holds one cosine at a frequency drawn inside it (so the
+//! profile repeats nowhere) with amplitude √(2·G_d(n_k)·Δn_k), so the power
+//! per bin is the PSD's, and the profile's mean is 0 and its variance
+//! Σ A_k²/2 ≈ ∫ G_d dn over the band.
+
+use std::f64::consts::PI;
 
 /// Reference spatial frequency n₀ [1/m], ISO 8608 and paper 003 eq. (30).
 pub const N0: f64 = 0.1;
-/// Cut-off of the shaping filter f₀ [Hz], paper 003 eq. (30) as printed.
-pub const F0: f64 = 0.0628;
+/// ISO 8608's band of spatial frequencies [1/m] (wavelengths 90 m to 0.35 m).
+pub const N_LO: f64 = 0.011;
+pub const N_HI: f64 = 2.83;
+/// Cosines in the band (log-spaced bins): about 106 per decade.
+pub const TERMS: usize = 256;
 
 /// ISO 8608 road classes and the geometric mean of each class's range of
 /// G_d(n₀) [m³] (A: 16·10⁻⁶, each class 4 times the one before).
 pub const CLASSES: [(char, f64); 8] =
     [('A', 16e-6), ('B', 64e-6), ('C', 256e-6), ('D', 1024e-6), ('E', 4096e-6), ('F', 16384e-6), ('G', 65536e-6), ('H', 262144e-6)];
 
-/// The road height after a step of `h` [s] from `z` [m], for roughness
-/// `g_q` [m³] at speed `u` [m/s], with `xi` a standard normal number:
-/// z' = φ·z + σ·ξ, φ = e^{−2πf₀h}, σ² = g²·(1 − φ²)/(4·2πf₀) (the
-/// one-step variance of dz = −2πf₀·z dt + g dW with E[dW²] = dt/2).
-pub fn next(z: f64, h: f64, g_q: f64, u: f64, xi: f64) -> f64 {
-    let a = 2.0 * std::f64::consts::PI * F0;
-    let g = 2.0 * std::f64::consts::PI * N0 * (g_q * u).sqrt();
-    let phi = libm::exp(-a * h);
-    phi * z + g * (0.5 * (1.0 - phi * phi) / (2.0 * a)).sqrt() * xi
+/// One track of road: its cosines.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Profile {
+    /// Spatial frequency [1/m], amplitude [m] and phase [rad] of each cosine.
+    terms: Vec<(f64, f64, f64)>,
 }
 
-/// Standard normal number `k` of the stream `seed`: Box–Muller on the
-/// uniforms 2k and 2k + 1 (the cosine branch only, so each number depends
-/// on its own index alone).
-pub fn normal(seed: u64, k: u64) -> f64 {
-    const ULP: f64 = 1.0 / (1u64 << 53) as f64;
-    let u1 = ((splitmix(seed, 2 * k) >> 11) + 1) as f64 * ULP; // (0, 1]: ln is finite
-    let u2 = (splitmix(seed, 2 * k + 1) >> 11) as f64 * ULP;
-    (-2.0 * libm::log(u1)).sqrt() * libm::cos(2.0 * std::f64::consts::PI * u2)
+impl Profile {
+    /// The track `seed` of roughness `g_q` = G_d(n₀) [m³] and waviness `w` [-].
+    pub fn new(g_q: f64, w: f64, seed: u64) -> Self {
+        let ratio = libm::log(N_HI / N_LO) / TERMS as f64;
+        let terms = (0..TERMS as u64)
+            .map(|k| {
+                let (lo, hi) = (N_LO * libm::exp(ratio * k as f64), N_LO * libm::exp(ratio * (k + 1) as f64));
+                let n = lo * libm::exp(ratio * uniform(seed, 2 * k));
+                let g_d = g_q * libm::pow(n / N0, -w);
+                (n, (2.0 * g_d * (hi - lo)).sqrt(), 2.0 * PI * uniform(seed, 2 * k + 1))
+            })
+            .collect();
+        Profile { terms }
+    }
+
+    /// Height z [m] (> 0 up) and slope dz/ds [-] at distance `s` [m].
+    pub fn at(&self, s: f64) -> (f64, f64) {
+        self.terms.iter().fold((0.0, 0.0), |(z, dz), &(n, a, phi)| {
+            let k = 2.0 * PI * n;
+            let (sin, cos) = libm::sincos(k * s + phi);
+            (z + a * cos, dz - a * k * sin)
+        })
+    }
+
+    /// The expected displacement PSD G_d(n) of a road of roughness `g_q`
+    /// and waviness `w` [m³].
+    pub fn psd(n: f64, g_q: f64, w: f64) -> f64 {
+        g_q * libm::pow(n / N0, -w)
+    }
+}
+
+/// The seed of track `track` (0 left, 1 right, …) of the road `seed`: its
+/// own stream, so the tracks are independent.
+pub fn track_seed(seed: u64, track: u64) -> u64 {
+    splitmix(seed, u64::MAX - track)
+}
+
+/// Uniform number `k` in [0, 1) of the stream `seed`.
+fn uniform(seed: u64, k: u64) -> f64 {
+    (splitmix(seed, k) >> 11) as f64 / (1u64 << 53) as f64
 }
 
 /// Output `j` of SplitMix64 (Steele, Lea, Flood 2014) started at `seed`.
@@ -53,46 +91,38 @@ fn splitmix(seed: u64, j: u64) -> u64 {
 mod tests {
     use super::*;
 
+    /// The variance is the PSD's integral over the band (the profile's
+    /// own, Σ A²/2, within 1 % of the closed form ∫ G_q·(n/n₀)^−w dn), and
+    /// the profile's measured variance over 20 km approaches it.
     #[test]
-    fn the_noise_is_standard_normal() {
+    fn the_variance_is_the_psd_s_integral() {
+        let (g_q, w) = (256e-6, 2.0);
+        let p = Profile::new(g_q, w, 4);
+        let sum: f64 = p.terms.iter().map(|t| t.1 * t.1 / 2.0).sum();
+        let closed = g_q * N0 * N0 * (1.0 / N_LO - 1.0 / N_HI);
+        assert!((sum / closed - 1.0).abs() < 0.01, "{sum} vs {closed}");
         let n = 200_000;
-        let xs: Vec<f64> = (0..n).map(|k| normal(7, k)).collect();
-        let mean = xs.iter().sum::<f64>() / n as f64;
-        let var = xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / n as f64;
-        let kurt = xs
-            .iter()
-            .map(|x| {
-                let d2 = (x - mean) * (x - mean);
-                d2 * d2
-            })
-            .sum::<f64>()
-            / n as f64
-            / (var * var);
-        assert!(mean.abs() < 0.01 && (var - 1.0).abs() < 0.01 && (kurt - 3.0).abs() < 0.05, "{mean} {var} {kurt}");
-        // neighbours and seeds are uncorrelated
-        let lag1 = xs.windows(2).map(|w| w[0] * w[1]).sum::<f64>() / n as f64;
-        let cross = (0..n).map(|k| normal(7, k) * normal(8, k)).sum::<f64>() / n as f64;
-        assert!(lag1.abs() < 0.01 && cross.abs() < 0.01, "{lag1} {cross}");
+        let measured = (0..n).map(|k| p.at(0.1 * k as f64).0).map(|z| z * z).sum::<f64>() / n as f64;
+        assert!((measured / sum - 1.0).abs() < 0.1, "{measured} vs {sum}");
+    }
+
+    /// The slope is the height's derivative (central differences).
+    #[test]
+    fn the_slope_is_the_derivative_of_the_height() {
+        let p = Profile::new(1024e-6, 2.0, 9);
+        for s in [0.0, 3.7, 1234.5] {
+            let d = 1e-5;
+            let fd = (p.at(s + d).0 - p.at(s - d).0) / (2.0 * d);
+            assert!((p.at(s).1 - fd).abs() < 1e-6, "s = {s}: {} vs {fd}", p.at(s).1);
+        }
     }
 
     #[test]
-    fn the_process_has_the_ornstein_uhlenbeck_variance() {
-        // Stationary variance g²/(4a) at any step size.
-        let (g_q, u): (f64, f64) = (256e-6, 60.0 / 3.6);
-        let a = 2.0 * std::f64::consts::PI * F0;
-        let g = 2.0 * std::f64::consts::PI * N0 * (g_q * u).sqrt();
-        for h in [1e-3, 0.5] {
-            let mut z = 0.0;
-            let (mut sum2, n) = (0.0, 400_000u64);
-            for k in 0..n {
-                z = next(z, h, g_q, u, normal(3, k));
-                sum2 += z * z;
-            }
-            let var = sum2 / n as f64;
-            let expected = g * g / (4.0 * a);
-            // the samples are correlated over 1/a = 2.5 s: n·h/2.5 s independent ones
-            let rel = 4.0 / ((n as f64 * h / 2.5).sqrt());
-            assert!((var / expected - 1.0).abs() < rel.max(0.05), "h = {h}: {var} vs {expected}");
-        }
+    fn seeds_and_tracks_give_other_roads_and_the_same_seed_the_same_bits() {
+        let (a, b) = (Profile::new(256e-6, 2.0, 1), Profile::new(256e-6, 2.0, 1));
+        assert_eq!(a.at(17.3).0.to_bits(), b.at(17.3).0.to_bits());
+        let (left, right) = (Profile::new(256e-6, 2.0, track_seed(1, 0)), Profile::new(256e-6, 2.0, track_seed(1, 1)));
+        assert_ne!(left.at(17.3).0, right.at(17.3).0);
+        assert_ne!(a.at(17.3).0, Profile::new(256e-6, 2.0, 2).at(17.3).0);
     }
 }

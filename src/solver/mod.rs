@@ -10,4 +10,4 @@ mod linear;
 mod rosenbrock;
 
 pub use linear::{Propagator, Span};
-pub use rosenbrock::{integrate, Control, OdeSystem, SolveError};
+pub use rosenbrock::{integrate, kept_tolerance, Control, OdeSystem, SolveError};

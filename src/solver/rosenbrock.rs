@@ -95,7 +95,14 @@ impl<const N: usize, const D: usize> Control<N, D> {
     /// The settings of a reference run at relative tolerance `rtol`: the
     /// absolute tolerances shrink by the same factor as the relative one.
     pub fn reference(&self, rtol: f64) -> Self {
-        Control { rtol, atol_factor: rtol / self.rtol, max_substeps: 100_000_000, ..Self::default() }
+        Control { max_substeps: 100_000_000, ..self.tolerance(rtol) }
+    }
+
+    /// These settings at a host's relative tolerance `rtol` instead, with
+    /// the absolute tolerances scaled by the same factor (the model's
+    /// choice of scale kept), afresh.
+    pub fn tolerance(&self, rtol: f64) -> Self {
+        Control { rtol, atol_factor: rtol / self.rtol, ..Self::default() }
     }
 }
 
@@ -103,6 +110,16 @@ impl<const N: usize, const D: usize> Default for Control<N, D> {
     fn default() -> Self {
         Control { rtol: 1e-6, h_sub: 0.0, max_substeps: 200_000, atol_factor: 1.0, lin: None }
     }
+}
+
+/// The relative tolerances a host may ask of the integrator: tighter than
+/// 1e-12 its own rounding is the error; looser than 1e-3 its step-size
+/// control no longer follows the stiff modes.
+pub const RTOL_RANGE: (f64, f64) = (1e-12, 1e-3);
+
+/// The tolerance the integrator keeps when a host asks for `rtol`.
+pub fn kept_tolerance(rtol: f64) -> f64 {
+    rtol.clamp(RTOL_RANGE.0, RTOL_RANGE.1)
 }
 
 /// Integration stopped early; the state is valid up to `done` [s].

@@ -1,20 +1,26 @@
 //! Quarter car (2 DOF): sprung mass on the suspension spring and the
 //! absorber, unsprung mass on a linear tyre, driven by the road. It is
-//! linear, so each step is exact: the state and the held inputs move by
-//! the matrix exponential of the system matrix (`solver::Propagator`),
-//! which is stable and exact at any step for any tyre stiffness.
+//! linear, so each communication step is exact: the state and the held
+//! inputs move by the matrix exponential of the system matrix
+//! (`solver::Propagator`), stable and exact at any step for any tyre
+//! stiffness. In Model Exchange the host integrates the same system matrix.
 //!
 //! Coordinates: heights z_s (body) and z_u (wheel) > 0 up, from static
 //! equilibrium (gravity drops out). The absorber input F_absorber is our
 //! absorbers' force, > 0 in tension: it pulls body and wheel together.
-//! v_piston = ż_s − ż_u > 0 is extension, as the absorbers' v.
-
+//! v_piston = ż_s − ż_u > 0 is extension, as the absorbers' v. The
+//! absorber's rigid inertia m_absorber (its `m_eq`, not part of its F) is
+//! carried in this model's mass matrix.
+//!
+//! The road is a profile of distance (`physics::road`): the car at time t
+//! is at s = speed·t, on the same heights at any step and any speed; or,
+//! for a measured road, the input z_road.
 use model_description::Variable as V;
 use nalgebra::{SMatrix, SVector};
 
 use super::presets::PAPER_002;
 use crate::model::{Notify, StepFailure, System, Variables};
-use crate::physics::road;
+use crate::physics::road::Profile;
 use crate::solver::Propagator;
 use crate::validate::{non_negative, positive};
 
@@ -32,7 +38,7 @@ pub struct QuarterCar {
         .range(-F_MAX, F_MAX))]
     pub f_absorber: f64,
     /// Road height z_road [m] (used when road_input is true), input.
-    #[var(V::real("z_road", "m", "Road height under the tyre, > 0 up (used when road_input = true; held over each step)")
+    #[var(V::real("z_road", "m", "Road height under the tyre, > 0 up (used when road_input = true; co-simulation holds it over each step)")
         .input(0.0)
         .range(-Z_MAX, Z_MAX))]
     pub z_road: f64,
@@ -57,7 +63,7 @@ pub struct QuarterCar {
         .range(0.0, 1e7))]
     pub c_p: f64,
     /// Rigid inertia of the absorber at the piston m_absorber [kg].
-    #[var(V::real("m_absorber", "kg", "Rigid inertia of the connected absorber: carried in this model's mass matrix, its force removed from F_absorber (see the documentation)")
+    #[var(V::real("m_absorber", "kg", "Rigid inertia of the connected absorber (its m_eq, which its F leaves out): carried in this model's mass matrix between body and wheel")
         .parameter(0.0, "set per absorber")
         .range(0.0, 1e5))]
     pub m_absorber: f64,
@@ -67,18 +73,21 @@ pub struct QuarterCar {
         .range(-F_MAX, F_MAX))]
     pub f_static: f64,
     /// Road from the input z_road (true) or generated (false).
-    #[var(V::boolean("road_input", "Road from the input z_road (true) or generated inside from G_q, speed and road_seed (false)")
+    #[var(V::boolean("road_input", "Road from the input z_road (true) or generated inside as a profile of distance from G_q, waviness and road_seed (false)")
         .parameter(0.0, "user choice"))]
     pub road_input: bool,
-    /// ISO 8608 roughness G_q(n₀) [m³], paper 003 eq. (30).
-    #[var(V::real("G_q", "m3", "ISO 8608 roughness G_q(n0) of the generated road (class mean: A 16e-6, B 64e-6, C 256e-6, D 1024e-6)")
+    /// ISO 8608 roughness G_d(n₀) [m³], paper 003 eq. (30).
+    #[var(V::real("G_q", "m3", "ISO 8608 roughness G_d(n0) of the generated road (class mean: A 16e-6, B 64e-6, C 256e-6, D 1024e-6)")
         .parameter(256e-6, "ISO 8608 class C")
         .range(0.0, 1.0))]
     pub g_q: f64,
+    /// ISO 8608 waviness w [-]: G_d(n) = G_q·(n/n₀)^(−w).
+    #[var(V::real("waviness", "1", "ISO 8608 waviness w of the generated road: G_d(n) = G_q (n/n0)^-w").parameter(2.0, "ISO 8608").range(1.0, 3.0))]
+    pub waviness: f64,
     /// Vehicle speed u [m/s].
-    #[var(V::real("speed", "m/s", "Vehicle speed over the generated road").parameter(60.0 / 3.6, "60 km/h").range(0.0, 100.0))]
+    #[var(V::real("speed", "m/s", "Vehicle speed over the generated road: the car is at distance speed*time").parameter(60.0 / 3.6, "60 km/h").range(0.0, 100.0))]
     pub speed: f64,
-    /// Seed of the generated road's noise (a whole number).
+    /// Seed of the generated road (a whole number).
     #[var(V::real("road_seed", "1", "Seed of the generated road (a whole number, 0 to 2^53)").parameter(0.0, "user choice").range(0.0, SEED_MAX))]
     pub road_seed: f64,
     /// Outputs at the end of the last step.
@@ -86,26 +95,28 @@ pub struct QuarterCar {
     pub v_piston: f64,
     #[var(V::real("travel", "m", "Suspension travel from static equilibrium (body minus wheel), > 0 extension").display("mm").output())]
     pub travel: f64,
-    #[var(V::real("a_body", "m/s2", "Body (sprung mass) heave acceleration, mean over the last step").output())]
+    #[var(V::real("a_body", "m/s2", "Body (sprung mass) heave acceleration (co-simulation: the mean over the last step)").output())]
     pub a_body: f64,
     #[var(V::real("F_tyre", "N", "Dynamic tyre load: road contact force minus its static value, > 0 more load").output())]
     pub f_tyre: f64,
-    #[var(V::real("z_body", "m", "Body height from static equilibrium, > 0 up").display("mm").output())]
+    #[var(V::real("z_body", "m", "Body height from static equilibrium, > 0 up").display("mm").output().state(0.01, "der(z_body)", "m/s"))]
     pub z_body: f64,
-    #[var(V::real("z_wheel", "m", "Wheel height from static equilibrium, > 0 up").display("mm").output())]
+    #[var(V::real("z_wheel", "m", "Wheel height from static equilibrium, > 0 up").display("mm").output().state(0.01, "der(z_wheel)", "m/s"))]
     pub z_wheel: f64,
-    #[var(V::real("v_body", "m/s", "Body heave velocity, > 0 up").output())]
+    #[var(V::real("v_body", "m/s", "Body heave velocity, > 0 up").output().state(0.1, "der(v_body)", "m/s2"))]
     pub v_body: f64,
-    #[var(V::real("v_wheel", "m/s", "Wheel vertical velocity, > 0 up").output())]
+    #[var(V::real("v_wheel", "m/s", "Wheel vertical velocity, > 0 up").output().state(0.1, "der(v_wheel)", "m/s2"))]
     pub v_wheel: f64,
-    #[var(V::real("z_r", "m", "Road height under the tyre at the end of the step, > 0 up").display("mm").output())]
+    #[var(V::real("z_r", "m", "Road height under the tyre, > 0 up").display("mm").output())]
     pub z_r: f64,
-    /// The road sample count since the start (the generated road's index).
-    samples: u64,
-    /// v_piston at the last two communication points before this one, and
-    /// the step that ended at the older one: the absorber's lagged estimate
-    /// of its acceleration is formed from them.
-    history: [Option<(f64, f64)>; 2],
+    /// No step taken since initialisation: the first takes the absorber at rest.
+    at_rest: bool,
+    /// The time of the equations (Model Exchange) [s].
+    time: f64,
+    /// The generated road (rebuilt from G_q, waviness and road_seed when
+    /// missing, after a restored state too).
+    #[serde(skip)]
+    profile: Option<Profile>,
     /// The exact steps for the last two step sizes (rebuilt after a
     /// restore): libcosim's steps alternate between two sizes around h.
     #[serde(skip)]
@@ -137,39 +148,95 @@ impl System for QuarterCar {
         if !self.road_input && self.speed <= 0.0 {
             return Err(format!("speed = {} m/s must be > 0 for the generated road", self.speed));
         }
-        let z0 = if self.road_input { self.z_road } else { 0.0 };
-        *self = QuarterCar { samples: 0, history: [None; 2], exact: [None, None], ..self.clone() };
-        (self.z_body, self.z_wheel, self.v_body, self.v_wheel, self.z_r) = (0.0, 0.0, 0.0, 0.0, z0);
+        *self = QuarterCar { at_rest: true, time: 0.0, profile: None, exact: [None, None], ..self.clone() };
+        (self.z_body, self.z_wheel, self.v_body, self.v_wheel) = (0.0, 0.0, 0.0, 0.0);
+        self.z_r = self.road_at(0.0).0;
         (self.v_piston, self.travel, self.a_body, self.f_tyre) = (0.0, 0.0, 0.0, 0.0);
         Ok(())
     }
 
-    fn step(&mut self, h: f64, _notify: &mut dyn Notify) -> Result<(), StepFailure> {
+    fn step(&mut self, t: f64, h: f64, _notify: &mut dyn Notify) -> Result<(), StepFailure> {
         // What can fail comes first: a refused step changes nothing.
         let mass_inverse = self.mass_inverse()?;
         self.propagator(h, &mass_inverse)?;
-        let (z0, z1) = self.road(h, &mass_inverse);
-        let y =
-            State::from([self.z_body, self.z_wheel, self.v_body, self.v_wheel, self.suspension_force(), 0.5 * (z0 + z1), (z1 - z0) / h]);
+        let (z0, z1) = self.road_over(t, h, &mass_inverse);
+        let force = if self.at_rest { 0.0 } else { self.suspension_force() };
+        let y = State::from([self.z_body, self.z_wheel, self.v_body, self.v_wheel, force, 0.5 * (z0 + z1), (z1 - z0) / h]);
         let end = self.propagator(h, &mass_inverse)?.span(&y).end;
-        self.history = [Some((self.v_piston, h)), self.history[0]];
         self.write(&end, z1, (z1 - z0) / h, h);
-        self.samples += 1;
+        self.at_rest = false;
         Ok(())
+    }
+
+    fn model_exchange(&self) -> Result<(), String> {
+        if self.road_input && self.c_t > 0.0 {
+            return Err(format!(
+                "road_input = true with c_t = {} N.s/m: the tyre damper needs the road's rate, which an input height does not give; \
+                 use the generated road, or c_t = 0, in Model Exchange",
+                self.c_t
+            ));
+        }
+        Ok(())
+    }
+
+    fn set_time(&mut self, t: f64) {
+        self.time = t;
+    }
+
+    fn outputs(&mut self) {
+        if !self.road_input {
+            self.profile();
+        }
+        let (z_r, rate) = self.road_at(self.time);
+        let d = self.rates_at(z_r, rate);
+        self.z_r = z_r;
+        self.a_body = d[2];
+        self.travel = self.z_body - self.z_wheel;
+        self.v_piston = self.v_body - self.v_wheel;
+        self.f_tyre = -(self.k_t * (self.z_wheel - z_r) + self.c_t * (self.v_wheel - rate));
+    }
+
+    fn rates(&self, dx: &mut [f64]) {
+        let (z_r, rate) = self.road_at(self.time);
+        dx.copy_from_slice(&self.rates_at(z_r, rate));
     }
 }
 
 impl QuarterCar {
-    /// The road at the start and end of the step [m]: the input held (its
-    /// jump since the last step is the tyre damper's impulse, see
-    /// [`Self::road_jump`]), or the next sample of the generated road.
-    fn road(&mut self, h: f64, mass_inverse: &nalgebra::Matrix2<f64>) -> (f64, f64) {
+    /// The generated road (built on first use).
+    fn profile(&mut self) -> &Profile {
+        let (g_q, w, seed) = (self.g_q, self.waviness, self.road_seed as u64);
+        self.profile.get_or_insert_with(|| Profile::new(g_q, w, seed))
+    }
+
+    /// The road height [m] and its rate [m/s] at time `t` [s]: the input
+    /// held, or the generated profile at distance speed·t.
+    fn road_at(&self, t: f64) -> (f64, f64) {
+        if self.road_input {
+            return (self.z_road, 0.0);
+        }
+        let profile = match &self.profile {
+            Some(p) => p.at(self.speed * t),
+            None => Profile::new(self.g_q, self.waviness, self.road_seed as u64).at(self.speed * t),
+        };
+        (profile.0, self.speed * profile.1)
+    }
+
+    /// The road at the start and end of a step of `h` from `t` [m]: the
+    /// input held (its jump since the last step is the tyre damper's
+    /// impulse, see [`Self::road_jump`]), or the generated profile at the
+    /// distances of the two instants, each taken on the grid of whole
+    /// nanoseconds, so that every step size and every master's sum of
+    /// steps meets the same heights.
+    fn road_over(&mut self, t: f64, h: f64, mass_inverse: &nalgebra::Matrix2<f64>) -> (f64, f64) {
         if self.road_input {
             self.road_jump(mass_inverse);
             return (self.z_road, self.z_road);
         }
-        let xi = road::normal(self.road_seed as u64, self.samples + 1);
-        (self.z_r, road::next(self.z_r, h, self.g_q, self.speed, xi))
+        let on_grid = |t: f64| (t * 1e9).round() / 1e9;
+        let speed = self.speed;
+        let profile = self.profile();
+        (profile.at(speed * on_grid(t)).0, profile.at(speed * on_grid(t + h)).0)
     }
 
     /// A held road input moves in steps; the tyre damper turns each step of
@@ -182,30 +249,23 @@ impl QuarterCar {
         self.v_wheel += kick[1];
     }
 
-    /// The force on the suspension the step holds [N]: the absorber's
-    /// force less its rest value and less the part of its inertial force
-    /// this model carries itself in its mass matrix.
-    ///
-    /// The absorber FMUs add m_eq·a to F, with a = (v_k − v_{k−1})/h from
-    /// their successive inputs (0 on their first step). A master that
-    /// exchanges values once per step (fmpy's and libcosim's SSP masters)
-    /// hands this step the absorber's output of the step before, which
-    /// used v at the two communication points before this one: that
-    /// estimate, times m_absorber, is taken off. Fed back as it is, the
-    /// inertial force is an added mass one step late, which diverges once
-    /// it exceeds the wheel's mass. At the first step the system is at
-    /// rest in static equilibrium, where the absorber's force is F_static:
-    /// masters differ in what they pass before the absorber has stepped
-    /// (fmpy's passes 0), so the first step takes F_static.
+    /// The force on the suspension [N]: the absorber's force less its rest
+    /// value, carried by the static equilibrium the coordinates start from.
+    /// At the first step the system is at rest in that equilibrium (masters
+    /// differ in what they pass before the absorber has stepped: fmpy's
+    /// passes 0), so the step takes F_static whatever the input.
     fn suspension_force(&self) -> f64 {
-        if self.samples == 0 {
-            return 0.0;
-        }
-        let lagged = match self.history {
-            [Some((v1, _)), Some((v2, h2))] => (v1 - v2) / h2,
-            _ => 0.0,
-        };
-        self.f_absorber - self.f_static - self.m_absorber * lagged
+        self.f_absorber - self.f_static
+    }
+
+    /// The time derivatives of (z_s, z_u, ż_s, ż_u) at the present state and
+    /// inputs, on the road `z_r` [m] rising at `rate` [m/s]: the first rows
+    /// of the system matrix the step exponentiates.
+    fn rates_at(&self, z_r: f64, rate: f64) -> [f64; 4] {
+        let Ok(mass_inverse) = self.mass_inverse() else { return [f64::NAN; 4] };
+        let y = State::from([self.z_body, self.z_wheel, self.v_body, self.v_wheel, self.suspension_force(), z_r, rate]);
+        let d = self.system_matrix(&mass_inverse) * y;
+        [d[0], d[1], d[2], d[3]]
     }
 
     /// Inverse of the mass matrix on (z_s, z_u) (the absorber's inertia
@@ -217,7 +277,6 @@ impl QuarterCar {
             .try_inverse()
             .ok_or_else(|| beyond(format!("the mass matrix of m_s = {}, m_u = {}, m_absorber = {m} is singular", self.m_s, self.m_u)))
     }
-
     /// The exact step over `h`, built once per step size (the newest in
     /// the first slot).
     fn propagator(&mut self, h: f64, mass_inverse: &nalgebra::Matrix2<f64>) -> Result<&Propagator<7>, StepFailure> {
@@ -288,6 +347,13 @@ mod tests {
         [c.z_body, c.z_wheel, c.v_body, c.v_wheel]
     }
 
+    /// `n` steps of `h` from time `t0`.
+    fn steps(c: &mut QuarterCar, t0: f64, h: f64, n: usize) {
+        for k in 0..n {
+            c.step(t0 + k as f64 * h, h, &mut Silent).unwrap();
+        }
+    }
+
     /// Exact: one 20 ms step lands where twenty 1 ms steps do (a stiff
     /// tyre, 61 rad/s, and a damped suspension, from a road step).
     #[test]
@@ -295,11 +361,8 @@ mod tests {
         let setup = |c: &mut QuarterCar| (c.road_input, c.c_p, c.z_road) = (true, 1500.0, 0.0);
         let (mut a, mut b) = (car(setup), car(setup));
         (a.z_road, b.z_road) = (0.01, 0.01);
-        a.step(0.02, &mut Silent).unwrap();
-        b.step(0.001, &mut Silent).unwrap();
-        for _ in 1..20 {
-            b.step(0.001, &mut Silent).unwrap();
-        }
+        steps(&mut a, 0.0, 0.02, 1);
+        steps(&mut b, 0.0, 0.001, 20);
         for (x, y) in state(&a).iter().zip(state(&b)) {
             assert!((x - y).abs() <= 1e-12 * (1.0 + y.abs()), "{:?} vs {:?}", state(&a), state(&b));
         }
@@ -311,28 +374,24 @@ mod tests {
     fn it_settles_on_a_raised_road() {
         let mut c = car(|c| (c.road_input, c.c_p) = (true, 1500.0));
         c.z_road = 0.02;
-        for _ in 0..20 {
-            c.step(0.5, &mut Silent).unwrap();
-        }
+        steps(&mut c, 0.0, 0.5, 20);
         assert!((c.z_body - 0.02).abs() < 1e-9 && (c.z_wheel - 0.02).abs() < 1e-9 && c.travel.abs() < 1e-9, "{:?}", state(&c));
         assert!(c.f_tyre.abs() < 1e-6 && c.v_piston.abs() < 1e-9);
     }
 
-    /// Power balance of the passive parallel damper: the energy the
-    /// suspension and the tyre dissipate equals the road's work, up to the
-    /// energy still stored (here compared through the absorber side: a
-    /// tension force F against v > 0 takes energy out).
+    /// A tension force F against v > 0 takes energy out: it pulls body and
+    /// wheel together; the first step after initialisation takes the
+    /// absorber at rest whatever its input.
     #[test]
     fn the_absorber_force_pulls_body_and_wheel_together() {
         let mut c = car(|c| c.road_input = true);
-        c.step(1e-3, &mut Silent).unwrap(); // the first step takes the absorber at rest
+        steps(&mut c, 0.0, 1e-3, 1);
         c.f_absorber = 100.0;
-        c.step(1e-3, &mut Silent).unwrap();
+        steps(&mut c, 1e-3, 1e-3, 1);
         assert!(c.v_body < 0.0 && c.v_wheel > 0.0 && c.v_piston < 0.0, "{:?}", state(&c));
-        // and the first step after initialisation ignores the input (rest)
         let mut d = car(|c| c.road_input = true);
         d.f_absorber = 100.0;
-        d.step(1e-3, &mut Silent).unwrap();
+        steps(&mut d, 0.0, 1e-3, 1);
         assert_eq!(state(&d), [0.0; 4]);
     }
 
@@ -343,49 +402,40 @@ mod tests {
         let mut c = car(|c| c.road_input = true);
         c.z_road = 0.01;
         let before = state(&c);
-        assert!(c.step(1e30, &mut Silent).is_err());
-        assert_eq!((state(&c), c.samples), (before, 0));
-        assert!(c.step(1e-3, &mut Silent).is_ok());
+        assert!(c.step(0.0, 1e30, &mut Silent).is_err());
+        assert_eq!((state(&c), c.at_rest), (before, true));
+        assert!(c.step(0.0, 1e-3, &mut Silent).is_ok());
     }
 
-    /// The generated road is the process of `physics::road`, from z = 0,
-    /// noise index 1 first (the same sequence as examples/road.py).
+    /// The generated road is the profile of `physics::road` at distance
+    /// speed·t: the same heights at the same times whatever the step.
     #[test]
-    fn the_generated_road_follows_the_seed() {
-        let mut c = car(|c| c.road_seed = 5.0);
-        let mut z = 0.0;
-        for k in 1..=100u64 {
-            c.step(1e-3, &mut Silent).unwrap();
-            z = road::next(z, 1e-3, 256e-6, 60.0 / 3.6, road::normal(5, k));
-            assert_eq!(c.z_r, z);
+    fn the_generated_road_is_the_profile_at_speed_times_time() {
+        let profile = Profile::new(256e-6, 2.0, 5);
+        let (mut a, mut b) = (car(|c| c.road_seed = 5.0), car(|c| c.road_seed = 5.0));
+        steps(&mut a, 0.0, 1e-3, 100);
+        steps(&mut b, 0.0, 1e-2, 10);
+        assert_eq!(a.z_r.to_bits(), b.z_r.to_bits());
+        assert_eq!(a.z_r, profile.at(60.0 / 3.6 * 0.1).0);
+        assert!(a.z_r != 0.0);
+    }
+
+    /// The continuous-time equations are the step's: over a step of 1 µs
+    /// the state moves by the rates, to first order.
+    #[test]
+    fn the_rates_are_the_equations_the_step_integrates() {
+        let mut c = car(|c| (c.c_p, c.m_absorber) = (800.0, 50.0));
+        steps(&mut c, 0.0, 1e-3, 200);
+        c.f_absorber = 300.0;
+        c.set_time(0.2);
+        c.outputs();
+        let mut dx = [0.0; 4];
+        c.rates(&mut dx);
+        let (before, h) = (state(&c), 1e-6);
+        c.step(0.2, h, &mut Silent).unwrap();
+        for k in 0..4 {
+            let moved = (state(&c)[k] - before[k]) / h;
+            assert!((moved - dx[k]).abs() <= 1e-3 * dx[k].abs().max(1e-3), "state {k}: {moved} vs {}", dx[k]);
         }
-        assert!(z != 0.0);
-    }
-
-    /// The absorber's inertia: an absorber that is a pure inertia m (its
-    /// force m·a with the absorber FMUs' lagged estimate of a) diverges
-    /// fed back as it is when m exceeds the wheel's mass; with
-    /// m_absorber = m its force is taken off exactly and the inertia is
-    /// carried in the mass matrix instead, and the run stays bounded.
-    #[test]
-    fn the_lagged_inertial_force_is_removed() {
-        let run = |m_absorber: f64| {
-            let mut c = car(|c| (c.road_input, c.m_absorber, c.c_p) = (true, m_absorber, 800.0));
-            c.z_road = 0.01;
-            let (m, mut v) = (119.0, [0.0f64; 3]); // v at t_k, t_k-1, t_k-2
-            let mut peak = 0.0f64;
-            for k in 0..400 {
-                c.f_absorber = if k >= 2 { m * ((v[1] - v[2]) / 1e-3) } else { 0.0 };
-                if m_absorber == m {
-                    assert_eq!(c.suspension_force(), 0.0, "step {k}");
-                }
-                c.step(1e-3, &mut Silent).unwrap();
-                v = [c.v_piston, v[0], v[1]];
-                peak = peak.max(c.v_piston.abs());
-            }
-            peak
-        };
-        assert!(run(119.0) < 0.5, "{}", run(119.0));
-        assert!(run(0.0) > 1e3, "{}", run(0.0));
     }
 }

@@ -300,7 +300,8 @@ pub fn unit_scale(unit: &str) -> f64 {
 /// An instance of a test model (an entry no GUID reaches), without a
 /// logger, set up at `start` and initialised: ready for fmi2DoStep.
 pub fn started_test_model(entry: &'static ModelEntry, start: f64) -> fmi2Component {
-    let inst = Instance::new(entry, Logger::new(Sink::Fmi2(None), std::ptr::null_mut(), "t", true));
+    let inst =
+        Instance::new(entry, Logger::new(Sink::Fmi2(None), std::ptr::null_mut(), "t", true), ehsa::fmi::state::Interface::CoSimulation);
     let c = Box::into_raw(Box::new(inst)) as fmi2Component;
     // SAFETY: c is a boxed Instance, as fmi2Instantiate would return it;
     // these calls take no other pointer.

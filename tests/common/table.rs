@@ -94,14 +94,15 @@ pub fn expected_allowed(state: State) -> Vec<&'static str> {
             v.extend(GET);
             v.extend(STATUS);
         }
-        State::Fatal => {}
+        // Model Exchange's: a co-simulation instance never enters them.
+        State::Fatal | State::EventMode | State::ContinuousTimeMode => {}
     }
     v
 }
 
 /// The whole table, for lookups per call: `allowed[state][function]`, in
 /// the order of [`ehsa::fmi::state::ALL_STATES`] and [`ALL`].
-pub struct Table([[bool; 31]; 9]);
+pub struct Table([[bool; 31]; 11]);
 
 impl Default for Table {
     fn default() -> Self {
@@ -111,7 +112,7 @@ impl Default for Table {
 
 impl Table {
     pub fn new() -> Table {
-        let mut t = [[false; 31]; 9];
+        let mut t = [[false; 31]; 11];
         for (row, state) in t.iter_mut().zip(ehsa::fmi::state::ALL_STATES) {
             let allowed = expected_allowed(state);
             for (cell, name) in row.iter_mut().zip(ALL) {

@@ -11,11 +11,13 @@ pub struct Run {
     model: Model,
     variables: Vec<Variable>,
     identifier: &'static str,
+    /// Where the next step starts [s].
+    time: f64,
 }
 
 impl Run {
     pub fn new(entry: &ModelEntry, parameters: &[(&str, f64)]) -> Result<Run, String> {
-        let mut run = Run { model: (entry.create)(), variables: (entry.variables)(), identifier: entry.identifier };
+        let mut run = Run { model: (entry.create)(), variables: (entry.variables)(), identifier: entry.identifier, time: 0.0 };
         for &(name, x) in parameters {
             run.set(name, x)?;
         }
@@ -43,6 +45,9 @@ impl Run {
 
     /// One step of `h` [s] with the inputs as set; no one watches its events.
     pub fn step(&mut self, h: f64) -> Result<(), String> {
-        self.model.do_step(h, &mut Silent).map_err(|e| format!("{}: {}", self.identifier, e.reason))
+        let t = self.time;
+        self.model.do_step(t, h, &mut Silent).map_err(|e| format!("{}: {}", self.identifier, e.reason))?;
+        self.time = t + h;
+        Ok(())
     }
 }

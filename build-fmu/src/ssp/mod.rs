@@ -50,8 +50,6 @@ pub(super) const STEP: f64 = 1e-4;
 
 /// Stop time of the default experiment [s].
 pub(super) const STOP: f64 = 10.0;
-/// Velocity step of the inertia probe [m/s] (`examples/cosim.py`).
-pub(super) const DV: f64 = 1e-3;
 
 /// The quarter car's connectors: the coupling pair, then outputs declared
 /// only so that a master records them (fmpy's results hold connectors only).

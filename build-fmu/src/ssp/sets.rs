@@ -1,7 +1,6 @@
 //! The parameter sets of an archive: the cars, the roads, the paper 003
 //! Table 5 designs, and the absorber quantities measured in-process for them.
 
-use ehsa::model::Silent;
 use ehsa::physics::road;
 use ehsa::registry::{Model, ModelEntry};
 use ehsa::vehicle::presets::{self, Corner};
@@ -89,29 +88,16 @@ pub(super) fn initialised(entry: &ModelEntry, vars: &[Variable], values: &[(&str
     Ok(m)
 }
 
-/// The absorber's force at rest F_static [N] and its rigid inertia at the
-/// piston m_absorber [kg] with these parameters, measured exactly as
-/// `examples/cosim.py` does (`simulate`'s preload: F after initialisation;
-/// `Absorber.probe_inertia`: on a fresh instance a step at v = 0, then
-/// v = dv for two steps, F₁ and F₂; m = max(0, (F₁ − F₂)·h/dv)). The
-/// QuarterCar takes both off F_absorber and carries the inertia in its
-/// mass matrix.
-pub(super) fn measure(entry: &ModelEntry, vars: &[Variable], values: &[(&str, Value)], h: f64) -> Result<(f64, f64), String> {
-    let force = |m: &Model| m.get_real(vr(vars, "F")?);
-    let no_force = || format!("{} has no output F", entry.identifier);
-    let f_static = force(&initialised(entry, vars, values)?).ok_or_else(no_force)?;
-    let mut probe = initialised(entry, vars, values)?;
-    let v = vr(vars, "v").ok_or_else(|| format!("{} has no input v", entry.identifier))?;
-    let mut step = |x: f64| -> Result<f64, String> {
-        probe.set_real(v, x);
-        probe.do_step(h, &mut Silent).map_err(|e| format!("{}: inertia probe: {}", entry.identifier, e.reason))?;
-        force(&probe).ok_or_else(no_force)
-    };
-    step(0.0)?;
-    let (f1, f2) = (step(DV)?, step(DV)?);
-    let m = (f1 - f2) * h / DV;
-    // Python's max(0.0, m): 0.0 unless m > 0 (also for −0.0 and NaN).
-    Ok((f_static, if m > 0.0 { m } else { 0.0 }))
+/// The absorber's force at rest F_static [N] (F after initialisation) and
+/// its rigid inertia at the piston m_absorber [kg] (its calculated `m_eq`,
+/// which its F leaves out; 0 for an absorber without one) with these
+/// parameters: the QuarterCar carries the preload in its equilibrium and
+/// the inertia in its mass matrix.
+pub(super) fn measure(entry: &ModelEntry, vars: &[Variable], values: &[(&str, Value)]) -> Result<(f64, f64), String> {
+    let model = initialised(entry, vars, values)?;
+    let read = |name: &str| vr(vars, name).and_then(|vr| model.get_real(vr));
+    let f_static = read("F").ok_or_else(|| format!("{} has no output F", entry.identifier))?;
+    Ok((f_static, read("m_eq").unwrap_or(0.0)))
 }
 
 /// The sets as written: every set lists the same parameters (each set is
@@ -134,7 +120,7 @@ pub(super) fn parameter_sets(absorber: &ModelEntry, vars: &[Variable]) -> Result
         if let Some((n, _)) = spec.absorber.iter().find(|(n, _)| vr(vars, n).is_none()) {
             return Err(format!("{} has no parameter {n} (set {})", absorber.identifier, spec.name));
         }
-        let (f_static, m_absorber) = measure(absorber, vars, &values, STEP)?;
+        let (f_static, m_absorber) = measure(absorber, vars, &values)?;
         let c = spec.chassis;
         let car = vec![
             ("m_s", Value::Real(c.m_s)),
