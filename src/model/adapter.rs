@@ -191,6 +191,9 @@ impl<A: Absorber> Adapter<A> {
         match self.place(vr) {
             Place::Io(k) => self.io.get_real(k),
             Place::Model(k) => self.model.get_real(k),
+            // Before a successful initialisation the equations are not
+            // defined (their parameters are not checked): they read 0.
+            Place::Past(Row::Derivative(_) | Row::Indicator(_)) if !self.ready => Some(0.0),
             Place::Past(Row::Derivative(d)) => Some(self.derivatives()[d]),
             Place::Past(Row::Indicator(z)) => Some(self.indicators()[z]),
             Place::Past(Row::Tail(_)) | Place::None => None,

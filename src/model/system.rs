@@ -125,6 +125,8 @@ impl<S: System> SystemAdapter<S> {
     pub fn get_real(&self, vr: u32) -> Option<f64> {
         match self.past(vr) {
             None => self.model.get_real(Self::row(vr)?),
+            // Before a successful initialisation the equations are not defined: they read 0.
+            Some(Row::Derivative(_) | Row::Indicator(_)) if !self.ready => Some(0.0),
             Some(Row::Derivative(d)) => Some(self.derivatives()[d]),
             Some(Row::Indicator(z)) => Some(self.indicators()[z]),
             Some(Row::Tail(_)) => None,
