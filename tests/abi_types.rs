@@ -45,6 +45,34 @@ fn exported_functions_have_the_header_signatures() {
     let _: sys::fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
     let _: sys::fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
     let _: sys::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
+    // Model Exchange (fmi2NewDiscreteStates: below, with its struct).
+    let _: sys::fmi2EnterEventModeTYPE = Some(fmi2EnterEventMode);
+    let _: sys::fmi2EnterContinuousTimeModeTYPE = Some(fmi2EnterContinuousTimeMode);
+    let _: sys::fmi2CompletedIntegratorStepTYPE = Some(fmi2CompletedIntegratorStep);
+    let _: sys::fmi2SetTimeTYPE = Some(fmi2SetTime);
+    let _: sys::fmi2SetContinuousStatesTYPE = Some(fmi2SetContinuousStates);
+    let _: sys::fmi2GetDerivativesTYPE = Some(fmi2GetDerivatives);
+    let _: sys::fmi2GetEventIndicatorsTYPE = Some(fmi2GetEventIndicators);
+    let _: sys::fmi2GetContinuousStatesTYPE = Some(fmi2GetContinuousStates);
+    let _: sys::fmi2GetNominalsOfContinuousStatesTYPE = Some(fmi2GetNominalsOfContinuousStates);
+}
+
+#[test]
+fn new_discrete_states_matches_the_header_given_the_same_event_info_layout() {
+    use ours::fmi2EventInfo as Ours;
+    use sys::fmi2EventInfo as Sys;
+    assert_eq!((size_of::<Ours>(), align_of::<Ours>()), (size_of::<Sys>(), align_of::<Sys>()));
+    assert_eq!(offset_of!(Ours, newDiscreteStatesNeeded), offset_of!(Sys, newDiscreteStatesNeeded));
+    assert_eq!(offset_of!(Ours, terminateSimulation), offset_of!(Sys, terminateSimulation));
+    assert_eq!(offset_of!(Ours, nominalsOfContinuousStatesChanged), offset_of!(Sys, nominalsOfContinuousStatesChanged));
+    assert_eq!(offset_of!(Ours, valuesOfContinuousStatesChanged), offset_of!(Sys, valuesOfContinuousStatesChanged));
+    assert_eq!(offset_of!(Ours, nextEventTimeDefined), offset_of!(Sys, nextEventTimeDefined));
+    assert_eq!(offset_of!(Ours, nextEventTime), offset_of!(Sys, nextEventTime));
+    type OurNewDiscreteStates = unsafe extern "C" fn(ours::fmi2Component, *mut Ours) -> ours::fmi2Status;
+    let f: OurNewDiscreteStates = fmi2NewDiscreteStates;
+    // SAFETY: identical argument layouts, checked above.
+    let _: sys::fmi2NewDiscreteStatesTYPE =
+        unsafe { std::mem::transmute::<Option<OurNewDiscreteStates>, sys::fmi2NewDiscreteStatesTYPE>(Some(f)) };
 }
 
 #[test]
@@ -83,6 +111,7 @@ fn constants_match_the_header() {
     assert_eq!(Status::Error as u32, sys::fmi2Status_fmi2Error);
     assert_eq!(Status::Fatal as u32, sys::fmi2Status_fmi2Fatal);
     assert_eq!(ours::fmi2CoSimulation, sys::fmi2Type_fmi2CoSimulation);
+    assert_eq!(ours::fmi2ModelExchange, sys::fmi2Type_fmi2ModelExchange);
     assert_eq!(ours::fmi2DoStepStatus, sys::fmi2StatusKind_fmi2DoStepStatus);
     assert_eq!(ours::fmi2PendingStatus, sys::fmi2StatusKind_fmi2PendingStatus);
     assert_eq!(ours::fmi2LastSuccessfulTime, sys::fmi2StatusKind_fmi2LastSuccessfulTime);

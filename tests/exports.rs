@@ -1,5 +1,5 @@
 //! Every binary inside every built FMU (dist/*.fmu, the separate aarch64
-//! archives and the FMI 3.0 archives in dist/fmi3) exports exactly the 34
+//! archives and the FMI 3.0 archives in dist/fmi3) exports exactly the 44
 //! FMI 2.0 and the 75 FMI 3.0 functions (one library serves both
 //! standards, whose function names differ) and imports only system
 //! libraries. Each format is read with its own tool: `readelf`
@@ -15,8 +15,9 @@ use std::process::Command;
 
 use ehsa::registry;
 
-/// The 34 functions of fmi2Functions.h.
-const FMI2_FUNCTIONS: [&str; 34] = [
+/// The 44 functions of fmi2Functions.h: 25 common, 10 Model Exchange, 9
+/// Co-Simulation.
+const FMI2_FUNCTIONS: [&str; 44] = [
     "fmi2GetTypesPlatform",
     "fmi2GetVersion",
     "fmi2SetDebugLogging",
@@ -42,6 +43,16 @@ const FMI2_FUNCTIONS: [&str; 34] = [
     "fmi2SerializeFMUstate",
     "fmi2DeSerializeFMUstate",
     "fmi2GetDirectionalDerivative",
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
     "fmi2SetRealInputDerivatives",
     "fmi2GetRealOutputDerivatives",
     "fmi2DoStep",

@@ -7,7 +7,7 @@
 
 mod common;
 
-use common::{Host, Io};
+use common::{euler_run, Host, Io};
 use ehsa::fmi::exports::*;
 use ehsa::fmi::snapshot::{checksum, Clock, Snapshot, FORMAT_VERSION};
 use ehsa::fmi::state::{Interface, State, Version};
@@ -82,6 +82,50 @@ fn a_serialized_state_replays_bit_identically_in_a_fresh_instance() {
         assert_eq!(last, b.time);
         b.free_state(s);
     }
+}
+
+/// Model Exchange: a state taken in continuous-time mode carries the
+/// continuous states, the time and the discrete states (the diode's side,
+/// the limit flags), so restoring it, in the instance or serialized into a
+/// fresh one, replays an integration bit for bit; an instance of the other
+/// interface refuses it.
+#[test]
+fn a_model_exchange_state_replays_bit_identically_and_keeps_to_its_interface() {
+    const H_ME: f64 = 1e-6;
+    for entry in registry::all() {
+        let mut a = Host::started_as(entry, "a", Interface::ModelExchange);
+        a.settle_events();
+        euler_run(&mut a, entry, 300, H_ME);
+        let (state, t0) = (a.get_state(), a.time);
+        let bytes = a.serialize(state);
+        let expected = euler_run(&mut a, entry, 200, H_ME);
+        // SAFETY: a.c is the Host's live instance; state is its live state.
+        assert_eq!(unsafe { fmi2SetFMUstate(a.c, state) }, 0);
+        a.time = t0;
+        assert_eq!(euler_run(&mut a, entry, 200, H_ME), expected, "{}: replay differs", entry.identifier);
+        a.free_state(state);
+
+        let mut b = Host::new_as(entry, "b", Interface::ModelExchange);
+        let s = deserialized(&b, &bytes).expect("an instance of the same interface takes the state");
+        // SAFETY: b.c is the Host's live instance; s is the live state just deserialized.
+        assert_eq!(unsafe { fmi2SetFMUstate(b.c, s) }, 0);
+        b.time = t0;
+        assert_eq!(euler_run(&mut b, entry, 200, H_ME), expected, "{}: the serialized state differs", entry.identifier);
+        b.free_state(s);
+
+        let cs = Host::new(entry, "cs");
+        assert!(deserialized(&cs, &bytes).is_none(), "{}: a Co-Simulation instance took a Model Exchange state", entry.identifier);
+        assert!(cs.messages().iter().any(|(s, m)| *s == 3 && m.contains("Model Exchange")), "{:?}", cs.messages());
+    }
+}
+
+/// `bytes` deserialized by `host` into a new FMU state, if it takes them.
+fn deserialized(host: &Host, bytes: &[u8]) -> Option<fmi2FMUstate> {
+    let mut s: fmi2FMUstate = std::ptr::null_mut();
+    // SAFETY: host.c is the Host's live instance; bytes holds bytes.len()
+    // bytes; &mut s is a local slot holding NULL, so the FMU allocates into it.
+    let status = unsafe { fmi2DeSerializeFMUstate(host.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut s) };
+    (status == 0).then_some(s)
 }
 
 #[test]

@@ -1,22 +1,25 @@
 //! Seeded random-sequence fuzzing of the C ABI against every model (the
-//! absorbers and the quarter car), with an oracle. Most calls are legal ones (chosen among the calls the state table
+//! absorbers and the quarter car), instantiated for Co-Simulation and for
+//! Model Exchange, with an oracle. Most calls are legal ones (chosen among the calls the state table
 //! allows in the instance's state, with valid arguments) so that runs go
 //! deep: thousands of steps, with FMU states saved, serialized and restored
 //! in between. The rest are wild: any call in any state with random
 //! arguments (NULL arrays, unknown value references, NaN/inf/huge values,
 //! random and mutated bytes for fmi2DeSerializeFMUstate, states of other
-//! instances and models, bad instantiations).
+//! instances, models and interfaces, bad instantiations, wrong state-vector
+//! lengths, non-finite and far-off continuous states).
 //!
 //! The oracle mirrors each instance from the calls alone: its state in the
-//! FMI 2.0 co-simulation state table (`common/table.rs`, the table
+//! FMI 2.0 state table of its interface (`common/table.rs`, the tables
 //! state_table.rs walks), its clock, and what makes a call fail. Every
 //! call's status is checked against it:
 //! - a call the table forbids is refused: fmi2Error with a message naming
-//!   the call and the state;
+//!   the call and the state (or the interface the call belongs to);
 //! - an allowed call returns fmi2OK, or the status documented for it
 //!   (fmi2Warning for ignored log categories and input derivatives,
 //!   fmi2Discard for a step done only partly and for status kinds that are
-//!   not available, fmi2Error for the input and output derivatives of a
+//!   not available, fmi2Discard for Model Exchange values the equations
+//!   cannot give at states the generator drove out of range, fmi2Error for the input and output derivatives of a
 //!   model that declares it has none; a step that reaches a physical limit is fmi2OK and its
 //!   event message is logged with fmi2OK), or fmi2Error for a reason the
 //!   generator states (an invalid argument it knows it produced, or a model
@@ -26,7 +29,10 @@
 //! - every Error has a message, and every Warning and Discard one where its
 //!   log category is on; no call logs a status worse than it returns;
 //! - the instance's state after the call is the mirrored one; every Real
-//!   read with fmi2OK is finite; no panic reached the guard.
+//!   read with fmi2OK is finite; no panic reached the guard;
+//! - Model Exchange: an event iteration settles at once (no further
+//!   iteration asked, no state re-initialised, no time event), a completed
+//!   integrator step asks for no event, the nominals are positive.
 //!
 //! Bounded run: EHSA_FUZZ_CALLS (default 100 000) calls from seed
 //! EHSA_FUZZ_SEED (default 1); a value that is not a number fails the test.
@@ -43,7 +49,7 @@ use common::table::{refusal, Table};
 use common::Host;
 use ehsa::fmi::exports::*;
 use ehsa::fmi::instance::Instance;
-use ehsa::fmi::state::State;
+use ehsa::fmi::state::{Interface, State};
 use ehsa::fmi::types::*;
 use ehsa::registry::{self, ModelEntry};
 use model_description::{index_of, value_reference, Causality, Initial, Kind, Variability, Variable};
@@ -96,18 +102,41 @@ impl Rng {
     }
 }
 
-/// The standard's rule for which variables may be set (§4.2.4, the notes on
-/// the state table): inputs always; before initialisation ends, variables
-/// with an exact or approx start value; between steps (`running`), tunable
-/// parameters. Never a constant or a computed variable.
-fn settable(v: &Variable, running: bool) -> bool {
+/// When a set happens, as the standard's set rules tell them apart.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Phase {
+    /// Before initialisation ends.
+    Setup,
+    /// Between steps, and in Model Exchange's event mode.
+    Running,
+    /// Model Exchange's continuous-time mode.
+    Continuous,
+}
+
+impl Phase {
+    fn of(state: State) -> Phase {
+        match state {
+            State::StepComplete | State::EventMode => Phase::Running,
+            State::ContinuousTimeMode => Phase::Continuous,
+            _ => Phase::Setup,
+        }
+    }
+}
+
+/// The standard's rule for which variables may be set (FMI 2.0 §3.2.3 and
+/// §4.2.4, the notes on the state tables): inputs always (in continuous
+/// time, continuous ones); before initialisation ends, variables with an
+/// exact or approx start value; between steps and in event mode, tunable
+/// parameters; in continuous time, the continuous states too (note 5).
+/// Never a constant or a computed variable.
+fn settable(v: &Variable, phase: Phase) -> bool {
     let writable = matches!(v.causality, Causality::Parameter | Causality::Input) && v.variability != Variability::Constant;
-    let now = if running {
-        v.causality == Causality::Input || v.variability == Variability::Tunable
-    } else {
-        v.causality == Causality::Input || matches!(v.initial, Some(Initial::Exact | Initial::Approx))
-    };
-    writable && now
+    let input = v.causality == Causality::Input;
+    match phase {
+        Phase::Setup => writable && (input || matches!(v.initial, Some(Initial::Exact | Initial::Approx))),
+        Phase::Running => writable && (input || v.variability == Variability::Tunable),
+        Phase::Continuous => (writable && input && v.variability == Variability::Continuous) || v.state.is_some(),
+    }
 }
 
 fn reals(v: &Vars) -> &Vec<u32> {
@@ -128,6 +157,12 @@ fn inputs(v: &Vars) -> &Vec<u32> {
 fn outputs(v: &Vars) -> &Vec<u32> {
     &v.outputs
 }
+fn states(v: &Vars) -> &Vec<u32> {
+    &v.states
+}
+fn derivatives(v: &Vars) -> &Vec<u32> {
+    &v.derivatives
+}
 
 fn is_real(v: &Variable) -> bool {
     matches!(v.kind, Kind::Real { .. })
@@ -137,9 +172,13 @@ fn is_real(v: &Variable) -> bool {
 /// it: a state restores all of it).
 #[derive(Clone, Copy, Debug)]
 struct Mirror {
+    /// The interface of the instance (kept by a reset, refused across by a restore).
+    interface: Interface,
     state: State,
     start: f64,
     stop: Option<f64>,
+    /// The relative tolerance of fmi2SetupExperiment, if defined.
+    rtol: Option<f64>,
     /// The current communication point.
     time: f64,
     /// The model's last initialisation succeeded (derivatives need it);
@@ -166,11 +205,13 @@ struct Mirror {
 }
 
 impl Mirror {
-    fn instantiated() -> Mirror {
+    fn instantiated(interface: Interface) -> Mirror {
         Mirror {
+            interface,
             state: State::Instantiated,
             start: 0.0,
             stop: None,
+            rtol: None,
             time: 0.0,
             ready: Some(false),
             dirty: false,
@@ -184,8 +225,8 @@ impl Mirror {
         }
     }
 
-    fn started() -> Mirror {
-        Mirror { state: State::StepComplete, ready: Some(true), ..Mirror::instantiated() }
+    fn started(interface: Interface) -> Mirror {
+        Mirror { state: after_initialization(interface), ready: Some(true), ..Mirror::instantiated(interface) }
     }
 
     /// After a call in initialization mode that initialises the model
@@ -257,6 +298,15 @@ impl Mirror {
     }
 }
 
+/// The state fmi2ExitInitializationMode enters: step complete, or Model
+/// Exchange's event mode (FMI 2.0 §3.2.3).
+fn after_initialization(interface: Interface) -> State {
+    match interface {
+        Interface::CoSimulation => State::StepComplete,
+        Interface::ModelExchange => State::EventMode,
+    }
+}
+
 /// The statuses a call may return, and why an Error would be right.
 struct Expect {
     /// Bit s set: status s is acceptable.
@@ -297,6 +347,11 @@ struct Vars {
     strings: Vec<u32>,
     inputs: Vec<u32>,
     outputs: Vec<u32>,
+    /// Model Exchange: the continuous states and their derivatives, in
+    /// state order, and the number of event indicators.
+    states: Vec<u32>,
+    derivatives: Vec<u32>,
+    indicators: usize,
 }
 
 impl Vars {
@@ -310,6 +365,9 @@ impl Vars {
             strings: pick(&|v| matches!(v.kind, Kind::String { .. })),
             inputs: pick(&|v| is_real(v) && v.causality == Causality::Input),
             outputs: pick(&|v| is_real(v) && v.causality == Causality::Output),
+            states: pick(&|v| v.state.is_some()),
+            derivatives: pick(&|v| v.derivative_of.is_some()),
+            indicators: all.iter().filter(|v| v.indicator).count(),
             all: all.to_vec(),
         }
     }
@@ -375,9 +433,30 @@ enum Op {
     StatusCall,
     CancelStep,
     Churn,
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    /// One of the vector reads: states, derivatives, event indicators, nominals.
+    GetVector,
 }
 
-const ALL_OPS: [Op; 26] = [
+/// The operations of Co-Simulation calls only (a Model Exchange instance
+/// refuses them), and of Model Exchange calls only.
+const CS_OPS: [Op; 5] = [Op::DoStep, Op::InputDerivative, Op::OutputDerivative, Op::StatusCall, Op::CancelStep];
+const ME_OPS: [Op; 7] = [
+    Op::EnterEventMode,
+    Op::NewDiscreteStates,
+    Op::EnterContinuousTimeMode,
+    Op::CompletedIntegratorStep,
+    Op::SetTime,
+    Op::SetContinuousStates,
+    Op::GetVector,
+];
+
+const ALL_OPS: [Op; 33] = [
     Op::Setup,
     Op::Enter,
     Op::Exit,
@@ -404,15 +483,33 @@ const ALL_OPS: [Op; 26] = [
     Op::StatusCall,
     Op::CancelStep,
     Op::Churn,
+    Op::EnterEventMode,
+    Op::NewDiscreteStates,
+    Op::EnterContinuousTimeMode,
+    Op::CompletedIntegratorStep,
+    Op::SetTime,
+    Op::SetContinuousStates,
+    Op::GetVector,
 ];
 
-/// Weights of the legal calls in each state: what a master does, so that
-/// runs go deep (steps between set/get, states saved and restored, resets
-/// out of the error and terminated states).
+/// Whether a legal call of `op` exists in an instance of `interface`.
+fn serves(op: Op, interface: Interface) -> bool {
+    match interface {
+        Interface::CoSimulation => !ME_OPS.contains(&op),
+        Interface::ModelExchange => !CS_OPS.contains(&op),
+    }
+}
+
+/// Weights of the legal calls in each state: what a master or an
+/// integrator does, so that runs go deep (steps between set/get, state
+/// derivatives between new times and states, states saved and restored,
+/// resets out of the error and terminated states). The calls of the other
+/// interface are left out where an instance of one picks ([`serves`]).
 fn legal_ops(state: State) -> &'static [(Op, u32)] {
     use Op::*;
     match state {
         State::Instantiated => &[
+            (GetVector, 2),
             (Setup, 20),
             (Enter, 40),
             (SetReal, 15),
@@ -431,6 +528,7 @@ fn legal_ops(state: State) -> &'static [(Op, u32)] {
         ],
         State::InitializationMode => &[
             (Exit, 40),
+            (GetVector, 4),
             (SetReal, 15),
             (GetReal, 8),
             (SetBoolean, 2),
@@ -471,11 +569,54 @@ fn legal_ops(state: State) -> &'static [(Op, u32)] {
         State::StepFailed => {
             &[(SetState, 10), (Reset, 8), (GetReal, 4), (StatusCall, 3), (Terminate, 2), (GetState, 1), (OutputDerivative, 1)]
         }
-        State::Terminated => &[(Reset, 10), (SetState, 6), (GetReal, 3), (StatusCall, 2), (GetState, 1), (Serialize, 1), (Churn, 1)],
-        State::Error | State::StepCanceled => {
-            &[(Reset, 10), (SetState, 8), (GetReal, 3), (GetState, 1), (Serialize, 1), (DirDerivative, 1)]
+        State::Terminated => {
+            &[(Reset, 10), (SetState, 6), (GetReal, 3), (StatusCall, 2), (GetVector, 2), (GetState, 1), (Serialize, 1), (Churn, 1)]
         }
-        State::StepInProgress | State::Fatal | State::EventMode | State::ContinuousTimeMode => &[(Reset, 1)],
+        State::Error | State::StepCanceled => {
+            &[(Reset, 10), (SetState, 8), (GetReal, 3), (GetVector, 1), (GetState, 1), (Serialize, 1), (DirDerivative, 1)]
+        }
+        State::EventMode => &[
+            (NewDiscreteStates, 40),
+            (EnterContinuousTimeMode, 30),
+            (SetReal, 12),
+            (GetReal, 8),
+            (GetVector, 8),
+            (EnterEventMode, 2),
+            (SetBoolean, 1),
+            (GetInteger, 1),
+            (GetBoolean, 1),
+            (GetString, 1),
+            (GetState, 3),
+            (SetState, 3),
+            (FreeState, 2),
+            (Serialize, 2),
+            (Deserialize, 2),
+            (DirDerivative, 2),
+            (Logging, 1),
+            (Terminate, 1),
+            (Reset, 1),
+            (Churn, 1),
+        ],
+        State::ContinuousTimeMode => &[
+            (SetTime, 50),
+            (SetContinuousStates, 40),
+            (GetVector, 80),
+            (SetReal, 30),
+            (GetReal, 20),
+            (CompletedIntegratorStep, 20),
+            (EnterEventMode, 10),
+            (DirDerivative, 3),
+            (GetState, 3),
+            (SetState, 3),
+            (FreeState, 2),
+            (Serialize, 2),
+            (Deserialize, 2),
+            (Logging, 1),
+            (Terminate, 1),
+            (Reset, 1),
+            (Churn, 1),
+        ],
+        State::StepInProgress | State::Fatal => &[(Reset, 1)],
     }
 }
 
@@ -490,8 +631,8 @@ struct Call {
     model: usize,
     /// The oracle's mirror of the instance before the operation.
     m: Mirror,
-    /// Between steps (step complete).
-    running: bool,
+    /// Which set rule applies now.
+    phase: Phase,
 }
 
 struct Fuzz {
@@ -512,6 +653,9 @@ struct Fuzz {
     deserialized: usize,
     restored: usize,
     stepped: usize,
+    /// Model Exchange: state derivatives read, event iterations settled.
+    evaluations: usize,
+    events: usize,
     /// The current call draws wild arguments.
     wild: bool,
 }
@@ -532,6 +676,8 @@ impl Fuzz {
             deserialized: 0,
             restored: 0,
             stepped: 0,
+            evaluations: 0,
+            events: 0,
             wild: false,
         };
         for _ in 0..3 {
@@ -543,10 +689,11 @@ impl Fuzz {
     fn new_slot(&mut self) {
         let model = self.rng.below(self.entries.len());
         let entry = self.entries[model];
+        let interface = if self.rng.chance(0.4) { Interface::ModelExchange } else { Interface::CoSimulation };
         let (host, m) = if self.rng.chance(0.5) {
-            (Host::started(entry, "fuzz"), Mirror::started())
+            (Host::started_as(entry, "fuzz", interface), Mirror::started(interface))
         } else {
-            (Host::new(entry, "fuzz"), Mirror::instantiated())
+            (Host::new_as(entry, "fuzz", interface), Mirror::instantiated(interface))
         };
         self.slots.push(Slot { host, entry, model, m, log_on: [true; 5], states: Vec::new(), bytes: Vec::new() });
     }
@@ -554,7 +701,7 @@ impl Fuzz {
     fn free_slot(&mut self, i: usize) {
         let mut slot = self.slots.swap_remove(i);
         for (mut s, _) in slot.states.drain(..) {
-            assert!(self.table.allows(slot.m.state, "FreeFMUstate"));
+            assert!(self.table.allows(slot.m.interface, slot.m.state, "FreeFMUstate"));
             // SAFETY: slot.host.c is the slot's live instance (its Host is
             // dropped after this loop); &mut s is a local slot holding one of
             // its live states, each freed once, here.
@@ -684,14 +831,14 @@ impl Fuzz {
         (b, meta)
     }
 
-    fn pick_op(&mut self, state: State) -> Op {
+    fn pick_op(&mut self, interface: Interface, state: State) -> Op {
         if self.wild {
             return ALL_OPS[self.rng.below(ALL_OPS.len())];
         }
-        let ops = legal_ops(state);
+        let ops: Vec<(Op, u32)> = legal_ops(state).iter().copied().filter(|&(op, _)| serves(op, interface)).collect();
         let total: u32 = ops.iter().map(|(_, w)| w).sum();
         let mut x = self.rng.below(total as usize) as u32;
-        for &(op, w) in ops {
+        for (op, w) in ops {
             if x < w {
                 return op;
             }
@@ -705,13 +852,13 @@ impl Fuzz {
     /// a Warning or Discard is logged). Returns the status; on Error the
     /// mirror is in the error state.
     fn checked(&mut self, i: usize, name: &str, expect: Expect, log_category: usize, call: impl FnOnce() -> u32) -> u32 {
-        let state = self.slots[i].m.state;
-        let allowed = self.table.allows(state, name);
+        let (interface, state) = (self.slots[i].m.interface, self.slots[i].m.state);
+        let allowed = self.table.allows(interface, state, name);
         let expect = if allowed { expect } else { Expect::refused("forbidden by the state table") };
         let status = call();
         self.calls += 1;
         let (seed, calls) = (self.seed, self.calls);
-        let at = || format!("seed {seed} call {calls}: fmi2{name} in {state:?}");
+        let at = || format!("seed {seed} call {calls}: fmi2{name} in {state:?} ({})", interface.text());
         assert!(status <= FATAL, "{}: invalid status {status}", at());
         self.statuses[status as usize] += 1;
         assert_ne!(status, FATAL, "{}: fmi2Fatal", at());
@@ -736,7 +883,7 @@ impl Fuzz {
         }
         if !allowed {
             self.forbidden += 1;
-            let text = refusal(name, state);
+            let text = refusal(interface, name, state);
             assert!(log.iter().any(|(_, m)| m.contains(&text)), "{}: refusal without '{text}': {log:?}", at());
         }
         if status == ERROR {
@@ -760,8 +907,8 @@ impl Fuzz {
         self.wild = self.rng.chance(0.2);
         let slot = &self.slots[i];
         let m = slot.m;
-        let call = Call { i, c: slot.host.c, model: slot.model, m, running: m.state == State::StepComplete };
-        let mut op = self.pick_op(m.state);
+        let call = Call { i, c: slot.host.c, model: slot.model, m, phase: Phase::of(m.state) };
+        let mut op = self.pick_op(m.interface, m.state);
         if op == Op::DoStep && !self.wild && m.stop.is_some_and(|s| m.time + 1e-2 > s) {
             op = Op::Terminate; // a master ends at the stop time
         }
@@ -792,6 +939,12 @@ impl Fuzz {
                 self.churn(i);
                 return;
             }
+            Op::EnterEventMode | Op::EnterContinuousTimeMode => self.mode_change(&call, op),
+            Op::NewDiscreteStates => self.new_discrete_states(&call),
+            Op::CompletedIntegratorStep => self.completed_integrator_step(&call),
+            Op::SetTime => self.set_time(&call),
+            Op::SetContinuousStates => self.set_continuous_states(&call),
+            Op::GetVector => self.get_vector(&call),
         }
         self.check_state(i);
     }
@@ -813,7 +966,7 @@ impl Fuzz {
             .checked(i, "SetupExperiment", expect, STATUS_WARNING, || unsafe { fmi2SetupExperiment(c, tol_on, tol, start, stop_on, stop) });
         if s == OK {
             let m = &mut self.slots[i].m;
-            (m.start, m.stop) = (start, (stop_on != 0).then_some(stop));
+            (m.start, m.stop, m.rtol) = (start, (stop_on != 0).then_some(stop), (tol_on != 0).then_some(tol));
         }
     }
 
@@ -830,15 +983,22 @@ impl Fuzz {
     fn exit(&mut self, k: &Call) {
         let Call { i, c, m, .. } = *k;
         let expect = if m.dirty { Expect::maybe("parameters were set: they may be invalid together") } else { Expect::ok() };
+        // The integrated models keep the host's tolerance within
+        // [1e-12, 1e-3] and warn (Co-Simulation) where they clamp it.
+        let clamped = m.rtol.is_some_and(|r| !(1e-12..=1e-3).contains(&r)) && m.interface == Interface::CoSimulation;
+        let expect = if clamped { expect.or(WARNING) } else { expect };
         let in_init = m.state == State::InitializationMode;
         // SAFETY: c is slot i's live instance; no other pointer argument.
         let s = self.checked(i, "ExitInitializationMode", expect, STATUS_WARNING, || unsafe { fmi2ExitInitializationMode(c) });
         let m = &mut self.slots[i].m;
-        if s == OK {
+        if s == OK || s == WARNING {
             (m.state, m.time, m.ready, m.tainted, m.last_h, m.prev, m.last) =
-                (State::StepComplete, m.start, Some(true), false, 1e-3, None, None);
+                (after_initialization(m.interface), m.start, Some(true), false, 1e-3, None, None);
         } else if in_init {
-            (m.ready, m.tainted) = (Some(false), true);
+            // Model Exchange checks the parameters for continuous time
+            // after initialising: a refusal may leave a valid model.
+            let ready = if m.interface == Interface::ModelExchange { None } else { Some(false) };
+            (m.ready, m.tainted) = (ready, true);
         }
     }
 
@@ -856,7 +1016,8 @@ impl Fuzz {
         let Call { i, c, .. } = *k;
         // SAFETY: c is slot i's live instance; no other pointer argument.
         if self.checked(i, "Reset", Expect::ok(), STATUS_WARNING, || unsafe { fmi2Reset(c) }) == OK {
-            self.slots[i].m = Mirror::instantiated();
+            let m = &mut self.slots[i].m;
+            *m = Mirror::instantiated(m.interface);
         }
     }
 
@@ -893,7 +1054,7 @@ impl Fuzz {
             Expect::ok()
         };
         // The FMU configures its logger, then warns under the new setting.
-        if !null && self.table.allows(m.state, "SetDebugLogging") {
+        if !null && self.table.allows(m.interface, m.state, "SetDebugLogging") {
             self.slots[i].log_on = log_on;
         }
         // SAFETY: c is slot i's live instance; p is cats (cats.len() pointers
@@ -920,6 +1081,12 @@ impl Fuzz {
         } else {
             Expect::ok()
         };
+        // Model Exchange: the equations at far-off states may give no value.
+        let expect = if m.interface == Interface::ModelExchange && (m.tainted || m.model_may_fail().is_some()) {
+            expect.or(DISCARD)
+        } else {
+            expect
+        };
         let init = m.state == State::InitializationMode && ((!pv.is_null() && !po.is_null()) || vrs.is_empty());
         // SAFETY: c is slot i's live instance; pv and po are vrs and out, both
         // of vrs.len() elements, or in a wild call NULL on purpose, which the
@@ -935,15 +1102,17 @@ impl Fuzz {
 
     /// fmi2SetReal of values in range, or of wild, non-finite and out-of-range ones.
     fn set_real(&mut self, k: &Call) {
-        let Call { i, c, model, m, running } = *k;
+        let Call { i, c, model, m, phase } = *k;
         let vars = &self.vars[model];
         let (vrs, vals): (Vec<u32>, Vec<f64>) = if self.wild {
             let vrs = self.wild_vrs(model);
             let vals = vrs.iter().map(|_| self.rng.real()).collect();
             (vrs, vals)
         } else {
+            // A master sets inputs and parameters; a state it sets through
+            // fmi2SetContinuousStates.
             let pool: Vec<u32> =
-                vars.reals.iter().copied().filter(|&vr| settable(vars.get(vr).expect("a known value reference"), running)).collect();
+                vars.reals.iter().copied().filter(|&vr| vars.get(vr).is_some_and(|v| settable(v, phase) && v.state.is_none())).collect();
             let inputs: Vec<u32> =
                 pool.iter().copied().filter(|&vr| vars.get(vr).expect("a known value reference").causality == Causality::Input).collect();
             // Mostly inputs; a parameter now and then.
@@ -957,7 +1126,7 @@ impl Fuzz {
         let valid = |vr: u32, x: f64| {
             vars.get(vr).is_some_and(|v| {
                 let (min, max) = v.bounds();
-                is_real(v) && settable(v, running) && x.is_finite() && min <= x && x <= max
+                is_real(v) && settable(v, phase) && x.is_finite() && min <= x && x <= max
             })
         };
         let expect = if (pv.is_null() || px.is_null()) && !vrs.is_empty() {
@@ -986,7 +1155,9 @@ impl Fuzz {
             if v.name == "v" {
                 m.v = x;
             }
-            if v.causality == Causality::Input || v.name == "R_load_compression" {
+            if v.state.is_some() {
+                m.wild = true; // any value: the equations may leave their range
+            } else if v.causality == Causality::Input || v.name == "R_load_compression" {
                 m.wild |= !sane(&v, x);
             } else {
                 m.dirty = true;
@@ -1065,19 +1236,19 @@ impl Fuzz {
 
     /// fmi2SetBoolean of Boolean parameters, settable now or not.
     fn set_boolean(&mut self, k: &Call) {
-        let Call { i, c, model, running, .. } = *k;
+        let Call { i, c, model, phase, .. } = *k;
         let vars = &self.vars[model];
         let vrs = if self.wild {
             self.wild_vrs(model)
         } else {
             let pool: Vec<u32> =
-                vars.booleans.iter().copied().filter(|&vr| settable(vars.get(vr).expect("a known value reference"), running)).collect();
+                vars.booleans.iter().copied().filter(|&vr| settable(vars.get(vr).expect("a known value reference"), phase)).collect();
             self.some_of(&pool)
         };
         let vals: Vec<i32> = vrs.iter().map(|_| self.rng.below(2) as i32).collect();
         let (pv, pb) = (self.ptr(&vrs), self.ptr(&vals));
         let vars = &self.vars[model];
-        let valid = |vr: u32| vars.get(vr).is_some_and(|v| matches!(v.kind, Kind::Boolean { .. }) && settable(v, running));
+        let valid = |vr: u32| vars.get(vr).is_some_and(|v| matches!(v.kind, Kind::Boolean { .. }) && settable(v, phase));
         let expect = if (pv.is_null() || pb.is_null()) && !vrs.is_empty() {
             Expect::refused("NULL array")
         } else if !vrs.iter().all(|&vr| valid(vr)) {
@@ -1169,11 +1340,12 @@ impl Fuzz {
 
     /// fmi2SetFMUstate of a state of this slot, of another model or of none.
     fn set_state(&mut self, k: &Call) {
-        let Call { i, c, model, .. } = *k;
+        let Call { i, c, model, m, .. } = *k;
         let (s, meta) = self.any_state(if self.wild { None } else { Some(model) });
         let expect = match meta {
             None => Expect::refused("the FMU state is NULL"),
             Some((other, _)) if other != model => Expect::refused("a state of another model"),
+            Some((_, sm)) if sm.interface != m.interface => Expect::refused("a state of an instance of the other interface"),
             Some(_) => Expect::ok(),
         };
         // SAFETY: c is slot i's live instance; s is NULL (refused without
@@ -1203,13 +1375,13 @@ impl Fuzz {
 
     /// fmi2SerializedFMUstateSize and fmi2SerializeFMUstate, right or wrong sizes.
     fn serialize(&mut self, k: &Call) {
-        let Call { i, c, model, .. } = *k;
+        let Call { i, c, model, m, .. } = *k;
         let (s, meta) = self.any_state(if self.wild { None } else { Some(model) });
         let expect = match meta {
             None => Expect::refused("the FMU state is NULL"),
             // The standard leaves a state of another instance's
             // model undefined here; this FMU serializes it.
-            Some((other, _)) if other != model => Expect::maybe("a state of another model"),
+            Some((other, sm)) if other != model || sm.interface != m.interface => Expect::maybe("a state of another model or interface"),
             Some(_) => Expect::ok(),
         };
         let mut n = 0usize;
@@ -1222,8 +1394,8 @@ impl Fuzz {
             let mut buf = vec![0u8; size];
             let expect = if short {
                 Expect::refused("size is not the serialized size")
-            } else if meta.is_some_and(|(other, _)| other != model) {
-                Expect::maybe("a state of another model")
+            } else if meta.is_some_and(|(other, sm)| other != model || sm.interface != m.interface) {
+                Expect::maybe("a state of another model or interface")
             } else {
                 Expect::ok()
             };
@@ -1247,7 +1419,7 @@ impl Fuzz {
 
     /// fmi2DeSerializeFMUstate of good, truncated, flipped or foreign bytes.
     fn deserialize(&mut self, k: &Call) {
-        let Call { i, c, model, .. } = *k;
+        let Call { i, c, model, m, .. } = *k;
         let (b, meta) = self.bytes(model);
         let pb = self.ptr(&b);
         let n = self.slots[i].states.len();
@@ -1258,6 +1430,7 @@ impl Fuzz {
             _ if pb.is_null() && !b.is_empty() => Expect::refused("serializedState is NULL"),
             None => Expect::refused("not a serialized state as written (random, truncated, extended or corrupted)"),
             Some((other, _)) if other != model => Expect::refused("a serialized state of another model"),
+            Some((_, sm)) if sm.interface != m.interface => Expect::refused("a serialized state of the other interface"),
             Some(_) => Expect::ok(),
         };
         // SAFETY: c is slot i's live instance; pb is b (b.len() bytes) or in a
@@ -1283,11 +1456,16 @@ impl Fuzz {
         }
     }
 
-    /// fmi2GetDirectionalDerivative of outputs to inputs, or of wild references.
+    /// fmi2GetDirectionalDerivative of outputs to inputs (Model Exchange:
+    /// also of state derivatives, to states), or of wild references.
     fn directional_derivative(&mut self, k: &Call) {
         let Call { i, c, model, m, .. } = *k;
-        let u = self.vrs_from(model, outputs);
-        let k = self.vrs_from(model, inputs);
+        let me = m.interface == Interface::ModelExchange;
+        let (u, k) = if me && self.rng.chance(0.5) {
+            (self.vrs_from(model, derivatives), self.vrs_from(model, states))
+        } else {
+            (self.vrs_from(model, outputs), self.vrs_from(model, inputs))
+        };
         let dv: Vec<f64> = k.iter().map(|_| if self.wild { self.rng.real() } else { self.rng.uniform(-1.0, 1.0) }).collect();
         let mut out = vec![0.0; u.len()];
         let (pu, pk, pd, po) = (self.ptr(&u), self.ptr(&k), self.ptr(&dv), self.mptr(&mut out));
@@ -1298,8 +1476,10 @@ impl Fuzz {
             Expect::refused("NULL array")
         } else if let Some(unready) = m.unready().filter(|_| !init) {
             unready
-        } else if !u.iter().all(|vr| vars.outputs.contains(vr)) || !k.iter().all(|vr| vars.inputs.contains(vr)) {
-            Expect::refused("an unknown that is not a Real output or a known that is not a Real input")
+        } else if !u.iter().all(|vr| vars.outputs.contains(vr) || (me && vars.derivatives.contains(vr)))
+            || !k.iter().all(|vr| vars.inputs.contains(vr) || (me && vars.states.contains(vr)))
+        {
+            Expect::refused("an unknown that is not a Real output (or state derivative) or a known that is not a Real input (or state)")
         } else if dv.iter().any(|x| !x.is_finite()) {
             Expect::refused("dvKnown not finite")
         } else if dv.iter().any(|x| x.abs() > 1e250) {
@@ -1326,7 +1506,7 @@ impl Fuzz {
 
     /// fmi2SetRealInputDerivatives of dv/dt, other inputs and orders, or wild values.
     fn input_derivative(&mut self, k: &Call) {
-        let Call { i, c, model, running, .. } = *k;
+        let Call { i, c, model, phase, .. } = *k;
         let (vrs, order, vals): (Vec<u32>, Vec<i32>, Vec<f64>) = if self.wild {
             let vrs = self.wild_vrs(model);
             let order = vrs.iter().map(|_| self.rng.below(4) as i32 - 1).collect();
@@ -1342,7 +1522,7 @@ impl Fuzz {
         let interpolates = self.entries[model].capabilities.can_interpolate_inputs;
         let null = (pv.is_null() || po.is_null() || px.is_null()) && !vrs.is_empty();
         let valid = |(&vr, (&o, &x)): (&u32, (&i32, &f64))| {
-            vars.get(vr).is_some_and(|v| settable(v, running) && is_real(v) && v.causality == Causality::Input)
+            vars.get(vr).is_some_and(|v| settable(v, phase) && is_real(v) && v.causality == Causality::Input)
                 && o >= 1
                 && x.is_finite()
                 && !(vr == v_ref && o == 1 && x.abs() > 1e6)
@@ -1458,17 +1638,177 @@ impl Fuzz {
         self.checked(i, "CancelStep", Expect::ok(), STATUS_WARNING, || unsafe { fmi2CancelStep(c) });
     }
 
+    /// fmi2EnterEventMode or fmi2EnterContinuousTimeMode.
+    fn mode_change(&mut self, k: &Call, op: Op) {
+        let Call { i, c, .. } = *k;
+        let (name, to) = if op == Op::EnterEventMode {
+            ("EnterEventMode", State::EventMode)
+        } else {
+            ("EnterContinuousTimeMode", State::ContinuousTimeMode)
+        };
+        // SAFETY: c is slot i's live instance; no other pointer argument.
+        let s = self.checked(i, name, Expect::ok(), STATUS_WARNING, || unsafe {
+            if op == Op::EnterEventMode {
+                fmi2EnterEventMode(c)
+            } else {
+                fmi2EnterContinuousTimeMode(c)
+            }
+        });
+        if s == OK {
+            self.slots[i].m.state = to;
+        }
+    }
+
+    /// fmi2NewDiscreteStates: every discrete state is a function of the
+    /// continuous ones, so one update settles the event, re-initialises no
+    /// state and defines no time event.
+    fn new_discrete_states(&mut self, k: &Call) {
+        let Call { i, c, .. } = *k;
+        let mut info = fmi2EventInfo { newDiscreteStatesNeeded: 7, nextEventTime: f64::NAN, ..Default::default() };
+        let p = if self.wild && self.rng.chance(0.2) { std::ptr::null_mut() } else { &mut info as *mut fmi2EventInfo };
+        let expect = if p.is_null() { Expect::refused("eventInfo is NULL") } else { Expect::ok() };
+        // SAFETY: c is slot i's live instance; p is a local's address or, in
+        // a wild call, NULL on purpose, which the FMU must refuse without writing.
+        if self.checked(i, "NewDiscreteStates", expect, STATUS_WARNING, || unsafe { fmi2NewDiscreteStates(c, p) }) == OK {
+            let flags = [
+                info.newDiscreteStatesNeeded,
+                info.terminateSimulation,
+                info.nominalsOfContinuousStatesChanged,
+                info.valuesOfContinuousStatesChanged,
+                info.nextEventTimeDefined,
+            ];
+            assert_eq!(flags, [fmi2False; 5], "seed {} call {}: {info:?}", self.seed, self.calls);
+            self.events += 1;
+        }
+    }
+
+    /// fmi2CompletedIntegratorStep: no step event, no termination.
+    fn completed_integrator_step(&mut self, k: &Call) {
+        let Call { i, c, .. } = *k;
+        let (mut enter, mut terminate) = (7, 7);
+        let null = self.wild && self.rng.chance(0.2);
+        let (pe, pt) =
+            if null { (std::ptr::null_mut(), &mut terminate as *mut i32) } else { (&mut enter as *mut i32, &mut terminate as *mut i32) };
+        let expect = if null { Expect::refused("enterEventMode is NULL") } else { Expect::ok() };
+        // SAFETY: c is slot i's live instance; pe and pt are locals' addresses
+        // or, in a wild call, pe NULL on purpose, which the FMU must refuse
+        // without writing.
+        if self.checked(i, "CompletedIntegratorStep", expect, STATUS_WARNING, || unsafe { fmi2CompletedIntegratorStep(c, 1, pe, pt) }) == OK
+        {
+            assert_eq!((enter, terminate), (fmi2False, fmi2False), "seed {} call {}", self.seed, self.calls);
+        }
+    }
+
+    /// fmi2SetTime a little ahead, or at a wild time.
+    fn set_time(&mut self, k: &Call) {
+        let Call { i, c, m, .. } = *k;
+        let t = if self.wild { self.rng.real() } else { m.time + self.rng.uniform(0.0, 1e-3) };
+        let expect = if t.is_finite() { Expect::ok() } else { Expect::refused("time not finite") };
+        // SAFETY: c is slot i's live instance; no other pointer argument.
+        if self.checked(i, "SetTime", expect, STATUS_WARNING, || unsafe { fmi2SetTime(c, t) }) == OK {
+            let m = &mut self.slots[i].m;
+            m.time = t;
+            m.wild |= t.abs() > 1e6;
+        }
+    }
+
+    /// fmi2SetContinuousStates: the states as read, nudged by a millionth
+    /// of their nominals (an integrator's trial), or wild ones: wrong
+    /// lengths, NULL, non-finite and far-off values.
+    fn set_continuous_states(&mut self, k: &Call) {
+        let Call { i, c, model, m, .. } = *k;
+        let nx = self.vars[model].states.len();
+        let (x, legal) = if self.wild {
+            let n = [nx, nx, nx + 1, nx.saturating_sub(1), 0][self.rng.below(5)];
+            ((0..n).map(|_| self.rng.real()).collect::<Vec<f64>>(), false)
+        } else {
+            let Some(mut x) = self.read_vector(k, 0) else { return };
+            let nominals = self.read_vector(&Call { m: self.slots[i].m, ..*k }, 3).unwrap_or_else(|| vec![1.0; nx]);
+            for (x, n) in x.iter_mut().zip(nominals) {
+                *x += n * 1e-6 * self.rng.uniform(-1.0, 1.0);
+            }
+            (x, true)
+        };
+        let p = self.ptr(&x);
+        let expect = if p.is_null() && !x.is_empty() {
+            Expect::refused("x is NULL")
+        } else if x.len() != nx {
+            Expect::refused("nx is not the number of states")
+        } else if x.iter().any(|v| !v.is_finite()) {
+            Expect::refused("a state is not finite")
+        } else {
+            Expect::ok()
+        };
+        // SAFETY: c is slot i's live instance; p is x (x.len() elements) or,
+        // in a wild call, NULL on purpose, which the FMU must refuse without
+        // dereferencing.
+        if self.checked(i, "SetContinuousStates", expect, STATUS_WARNING, || unsafe { fmi2SetContinuousStates(c, p, x.len()) }) == OK {
+            self.slots[i].m.wild |= !legal || m.wild;
+        }
+    }
+
+    /// One of the vector reads, checked; the values if it returned fmi2OK.
+    /// `which`: 0 the states, 1 their derivatives, 2 the event indicators,
+    /// 3 the nominals. Wild: wrong lengths and NULL.
+    fn read_vector(&mut self, k: &Call, which: usize) -> Option<Vec<f64>> {
+        let Call { i, c, model, m, .. } = *k;
+        let vars = &self.vars[model];
+        let expected = if which == 2 { vars.indicators } else { vars.states.len() };
+        let n = if self.wild { [expected, expected, expected + 1, expected.saturating_sub(1), 0][self.rng.below(5)] } else { expected };
+        let mut out = vec![f64::NAN; n];
+        let p = self.mptr(&mut out);
+        let name = ["GetContinuousStates", "GetDerivatives", "GetEventIndicators", "GetNominalsOfContinuousStates"][which];
+        let init = m.interface == Interface::ModelExchange
+            && m.state == State::InitializationMode
+            && which != 3
+            && n == expected
+            && !(p.is_null() && n > 0);
+        let expect = if p.is_null() && n > 0 {
+            Expect::refused("NULL array")
+        } else if n != expected {
+            Expect::refused("the length is not the model's")
+        } else if which == 3 {
+            Expect::ok()
+        } else if init && m.dirty {
+            Expect::maybe("initial values: parameters were set, they may be invalid").or(DISCARD)
+        } else if m.tainted || m.model_may_fail().is_some() {
+            Expect::ok().or(DISCARD)
+        } else {
+            Expect::ok()
+        };
+        let export = [fmi2GetContinuousStates, fmi2GetDerivatives, fmi2GetEventIndicators, fmi2GetNominalsOfContinuousStates][which];
+        // SAFETY: c is slot i's live instance; p is out (n elements) or, in a
+        // wild call, NULL on purpose, which the FMU must refuse without writing.
+        let s = self.checked(i, name, expect, STATUS_DISCARD, || unsafe { export(c, p, n) });
+        if init {
+            self.slots[i].m.initialized_by(s);
+        }
+        if s != OK {
+            return None;
+        }
+        assert!(out.iter().all(|x| x.is_finite()), "seed {} call {}: {name} gave {out:?}", self.seed, self.calls);
+        if which == 3 {
+            assert!(out.iter().all(|&x| x > 0.0), "seed {} call {}: nominals {out:?}", self.seed, self.calls);
+        }
+        if which == 1 {
+            self.evaluations += 1;
+        }
+        Some(out)
+    }
+
+    /// Mostly the derivatives, as an integrator reads them.
+    fn get_vector(&mut self, k: &Call) {
+        let which = [0, 1, 1, 1, 1, 2, 2, 3][self.rng.below(8)];
+        self.read_vector(k, which);
+    }
+
     /// Instantiation with good and bad arguments, then a slot freed or added.
     fn churn(&mut self, i: usize) {
         let entry = self.slots[i].entry;
         let good_guid = !self.wild || self.rng.chance(0.5);
         let guid = CString::new(if good_guid { entry.guid() } else { "{nope}".into() }).unwrap();
         let good_kind = !self.wild || self.rng.chance(0.5);
-        let kind = if good_kind {
-            fmi2CoSimulation
-        } else {
-            0 /* fmi2ModelExchange */
-        };
+        let kind = if good_kind { [fmi2CoSimulation, fmi2ModelExchange][self.rng.below(2)] } else { [2, 7, u32::MAX][self.rng.below(3)] };
         let names = [c"x", c""];
         let good_name = !self.wild || self.rng.chance(0.8);
         let name = if good_name {
@@ -1547,7 +1887,8 @@ fn random_call_sequences_follow_the_state_table_and_the_oracle() {
     let pct = |k: usize| 100.0 * k as f64 / n as f64;
     eprintln!(
         "fuzz seed {seed}: {n} calls in {:.1} s; OK {} ({:.1} %), Warning {} ({:.1} %), Discard {} ({:.1} %), Error {} ({:.1} %), Fatal {}; \
-         {} refused by the state table, {} bad instantiations; {} steps, {} restores, {} deserializations",
+         {} refused by the state table, {} bad instantiations; {} steps, {} restores, {} deserializations; \
+         Model Exchange: {} derivative reads, {} event iterations",
         started.elapsed().as_secs_f64(),
         s[0],
         pct(s[0]),
@@ -1562,7 +1903,9 @@ fn random_call_sequences_follow_the_state_table_and_the_oracle() {
         f.bad_instantiations,
         f.stepped,
         f.restored,
-        f.deserialized
+        f.deserialized,
+        f.evaluations,
+        f.events
     );
     assert_eq!(s[4], 0);
     // Deep runs that still explore the refused paths.
@@ -1570,5 +1913,6 @@ fn random_call_sequences_follow_the_state_table_and_the_oracle() {
     assert!(f.forbidden > n / 100 && s[3] > n / 50, "{} forbidden calls, {} Errors: too few refusals", f.forbidden, s[3]);
     assert!(f.stepped >= n / 50, "{} steps in {n} calls: not deep", f.stepped);
     assert!(f.restored > n / 1000 && f.deserialized > n / 1000, "{} restores, {} deserializations", f.restored, f.deserialized);
+    assert!(f.evaluations >= n / 100 && f.events >= n / 200, "Model Exchange: {} derivative reads, {} events", f.evaluations, f.events);
     assert!(s[1] > 0 && s[2] > 0, "no Warning or no Discard: {s:?}");
 }

@@ -7,6 +7,10 @@
 //! cross-platform comparison with linux64. Its FMI 3.0 importer does the
 //! same with dist/fmi3/<model>.fmu, loading the binary of this platform's
 //! tuple (`<model>-fmi3.txt`; the crate has no FMU-state calls for FMI 3.0).
+//! Through its FMI 2.0 Model Exchange importer it integrates every model
+//! with explicit Euler steps (`common::euler_run`'s calls, events
+//! included) and must get the library's bits; an absorber's der(x) is the
+//! velocity it was given, exactly.
 //! Each model is driven through its own first input and read at its first
 //! two outputs (`common::Io`: an absorber's v -> F, P_elec; the quarter
 //! car's F_absorber -> v_piston, travel).
@@ -19,7 +23,7 @@ use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::traits::{FmiImport, FmiStatus};
 
-use common::{Host, Io};
+use common::{continuous_sizes, euler_run, Host, Io};
 use ehsa::registry::{self, by_identifier, ModelEntry};
 
 const H: f64 = 1e-3;
@@ -106,7 +110,7 @@ fn in_process_run(entry: &ModelEntry) -> Vec<(f64, f64)> {
 /// crate's parser) can read. It departs from the FMI 3.0 schema twice and
 /// refuses what the schema allows: it spells the `BaseUnit` attributes `A`
 /// (ampere) and `K` (kelvin) `a` and `k`, and its `Float64` element has no
-/// `unit` or `displayUnit` attribute. The copy spells the first its way and
+/// `unit`, `displayUnit` or `nominal` attribute. The copy spells the first its way and
 /// leaves out the second (metadata the run does not read); everything else,
 /// the binaries above all, is the archive's own bytes.
 fn readable_by_fmi_schema(path: &std::path::Path, out: &std::path::Path) -> PathBuf {
@@ -138,7 +142,7 @@ fn as_fmi_schema_reads_it(line: &str) -> String {
     if element.starts_with("<BaseUnit") {
         line.replace(" A=\"", " a=\"").replace(" K=\"", " k=\"")
     } else if element.starts_with("<Float64") {
-        ["unit", "displayUnit"].iter().fold(line.to_string(), |l, attr| without_attribute(&l, attr))
+        ["unit", "displayUnit", "nominal"].iter().fold(line.to_string(), |l, attr| without_attribute(&l, attr))
     } else {
         line.to_string()
     }
@@ -186,6 +190,75 @@ fn imported_run3(entry: &ModelEntry) -> Vec<(f64, f64)> {
     }
     inst.terminate().expect("terminate");
     out
+}
+
+/// Euler steps of Model Exchange, for `entry`'s FMU through the fmi crate.
+const ME_STEPS: usize = 300;
+const ME_H: f64 = 1e-6;
+
+/// [`common::euler_run`]'s calls through the fmi crate's FMI 2.0 Model
+/// Exchange importer, from initialisation on.
+fn imported_me_run(entry: &ModelEntry) -> Vec<u64> {
+    use fmi::fmi2::instance::ModelExchange;
+    use fmi::EventFlags;
+    let import: Fmi2Import = fmi::import::from_path(dist().join(format!("{}.fmu", entry.identifier))).expect("the fmi crate reads the FMU");
+    let (io, (nx, nz)) = (Io::of(entry), continuous_sizes(entry));
+    assert_eq!((import.model_description().num_states(), import.model_description().num_event_indicators()), (nx, nz));
+    let x_row = (entry.variables)().iter().filter(|v| v.state.is_some()).position(|v| v.name == "x");
+    let mut inst = import.instantiate_me("rust-me", false, true).expect("instantiate for Model Exchange");
+    inst.setup_experiment(None, 0.0, None).expect("setup");
+    Common::enter_initialization_mode(&mut inst).expect("enter init");
+    Common::exit_initialization_mode(&mut inst).expect("exit init");
+    let settle = |inst: &mut fmi::fmi2::instance::InstanceME| {
+        let mut flags = EventFlags::default();
+        inst.new_discrete_states(&mut flags).expect("new discrete states");
+        assert!(!flags.discrete_states_need_update && !flags.terminate_simulation, "{}", entry.identifier);
+        inst.enter_continuous_time_mode().expect("continuous-time mode");
+    };
+    settle(&mut inst);
+    let (mut x, mut dx, mut z, mut crossed) = (vec![0.0; nx], vec![0.0; nx], vec![0.0; nz], vec![0.0; nz]);
+    inst.get_event_indicators(&mut z).expect("indicators");
+    let (mut bits, mut t) = (Vec::new(), 0.0);
+    for _ in 0..ME_STEPS {
+        let v = io.drive_at(t);
+        inst.set_real(&[io.drive], &[v]).expect("set the drive");
+        inst.get_continuous_states(&mut x).expect("states");
+        inst.get_derivatives(&mut dx).expect("derivatives");
+        if let Some(i) = x_row {
+            assert_eq!(dx[i], v, "{}: der(x) is the velocity", entry.identifier);
+        }
+        let next: Vec<f64> = x.iter().zip(&dx).map(|(x, d)| x + ME_H * d).collect();
+        t += ME_H; // as the library run's clock adds up
+        inst.set_time(t).expect("set time");
+        inst.set_continuous_states(&next).expect("set states");
+        let (mut enter, mut terminate) = (true, true);
+        inst.completed_integrator_step(true, &mut enter, &mut terminate).expect("completed step");
+        assert!(!enter && !terminate, "{}: a step event", entry.identifier);
+        inst.get_event_indicators(&mut crossed).expect("indicators");
+        if crossed.iter().zip(&z).any(|(a, b)| (*a > 0.0) != (*b > 0.0)) {
+            inst.enter_event_mode().expect("event mode");
+            settle(&mut inst);
+        }
+        inst.get_event_indicators(&mut z).expect("indicators");
+        inst.get_derivatives(&mut dx).expect("derivatives");
+        let mut y = [0.0; 2];
+        inst.get_real(&io.outputs, &mut y).expect("get");
+        bits.extend(dx.iter().chain(&y).map(|x| x.to_bits()));
+    }
+    bits
+}
+
+#[test]
+fn the_fmi_crate_model_exchange_importer_integrates_every_built_fmu_like_the_library() {
+    for entry in registry::all() {
+        let mut host = Host::started_as(entry, "lib-me", ehsa::fmi::state::Interface::ModelExchange);
+        host.settle_events();
+        let expected = euler_run(&mut host, entry, ME_STEPS, ME_H);
+        let imported = imported_me_run(entry);
+        assert_eq!(imported.len(), expected.len(), "{}", entry.identifier);
+        let first = imported.iter().zip(&expected).position(|(a, b)| a != b);
+        assert!(first.is_none(), "{}: differs from the library at value {first:?}", entry.identifier);
+    }
 }
 
 #[test]

@@ -1,7 +1,9 @@
-//! Walks every cell of the FMI 2.0 co-simulation state table (standard
-//! §4.2.4) for every model: each function is called in each state with
+//! Walks every cell of the FMI 2.0 state tables of Co-Simulation (standard
+//! §4.2.4) and Model Exchange (§3.2.3) for every model: each function is
+//! called in each state of an instance of each interface with
 //! valid arguments, and must be refused (fmi2Error plus a message naming the
-//! call and the state) exactly where the standard forbids it, and elsewhere
+//! call and the state, or the interface it belongs to) exactly where the
+//! standard forbids it, and elsewhere
 //! return the status it documents (fmi2OK, or fmi2Discard with a message
 //! for the status kinds this FMU never has, or fmi2Error with a message
 //! naming the capability for the input and output derivatives of a model
@@ -11,11 +13,11 @@
 
 mod common;
 
-use common::table::{expected_allowed, refusal, ALL};
+use common::table::{expected_allowed, refusal, states, ALL};
 use common::*;
 use ehsa::fmi::exports::*;
 use ehsa::fmi::instance::Instance;
-use ehsa::fmi::state::{State, ALL_STATES};
+use ehsa::fmi::state::{Interface, State};
 use ehsa::fmi::types::*;
 use ehsa::registry::{self, ModelEntry};
 
@@ -45,6 +47,10 @@ struct Args {
     boolean: Option<u32>,
     saved: fmi2FMUstate,
     bytes: Vec<u8>,
+    /// The continuous states after initialisation, and a buffer for
+    /// the event indicators (Model Exchange).
+    x: Vec<f64>,
+    z: Vec<f64>,
 }
 
 /// Call `name` on `c`; returns its status (FreeInstance: 0) and any FMU
@@ -59,6 +65,9 @@ unsafe fn call(c: fmi2Component, name: &str, a: &mut Args) -> (u32, fmi2FMUstate
     let mut made: fmi2FMUstate = std::ptr::null_mut();
     let mut size = 0usize;
     let order = 1i32;
+    let (nx, nz) = (a.x.len(), a.z.len());
+    let mut info = fmi2EventInfo::default();
+    let (mut enter, mut terminate) = (0, 0);
     let null_vr = std::ptr::null::<u32>();
     let (nb, pb) = match &a.boolean {
         Some(vr) => (1, vr as *const u32),
@@ -67,8 +76,8 @@ unsafe fn call(c: fmi2Component, name: &str, a: &mut Args) -> (u32, fmi2FMUstate
     // SAFETY: c and a.saved are as this function's contract requires; every
     // other pointer is to a local of this function, a field of `a` or a
     // constant, each outliving its call and holding as many elements as the
-    // count passed with it (1 for the value arrays; buf and a.bytes go with
-    // their own lengths); the NULL arrays (categories, null_vr, pb without a
+    // count passed with it (1 for the value arrays; buf, a.bytes, a.x and
+    // a.z go with their own lengths); the NULL arrays (categories, null_vr, pb without a
     // Boolean) go only with a count of 0.
     let status = unsafe {
         match name {
@@ -127,6 +136,16 @@ unsafe fn call(c: fmi2Component, name: &str, a: &mut Args) -> (u32, fmi2FMUstate
             "GetIntegerStatus" => fmi2GetIntegerStatus(c, fmi2DoStepStatus, &mut i),
             "GetBooleanStatus" => fmi2GetBooleanStatus(c, fmi2Terminated, &mut b),
             "GetStringStatus" => fmi2GetStringStatus(c, fmi2PendingStatus, &mut s),
+            "EnterEventMode" => fmi2EnterEventMode(c),
+            "NewDiscreteStates" => fmi2NewDiscreteStates(c, &mut info),
+            "EnterContinuousTimeMode" => fmi2EnterContinuousTimeMode(c),
+            "CompletedIntegratorStep" => fmi2CompletedIntegratorStep(c, 1, &mut enter, &mut terminate),
+            "SetTime" => fmi2SetTime(c, 0.0),
+            "SetContinuousStates" => fmi2SetContinuousStates(c, a.x.as_ptr(), nx),
+            "GetEventIndicators" => fmi2GetEventIndicators(c, a.z.as_mut_ptr(), nz),
+            "GetContinuousStates" => fmi2GetContinuousStates(c, a.x.as_mut_ptr(), nx),
+            "GetDerivatives" => fmi2GetDerivatives(c, a.x.clone().as_mut_ptr(), nx),
+            "GetNominalsOfContinuousStates" => fmi2GetNominalsOfContinuousStates(c, a.x.clone().as_mut_ptr(), nx),
             other => panic!("no call for {other}"),
         }
     };
@@ -136,26 +155,32 @@ unsafe fn call(c: fmi2Component, name: &str, a: &mut Args) -> (u32, fmi2FMUstate
     (status, made)
 }
 
-fn walk(entry: &'static ModelEntry) -> usize {
+fn walk(entry: &'static ModelEntry, interface: Interface) -> usize {
     let model = entry.identifier;
     let boolean = (entry.variables)().iter().position(|v| matches!(v.kind, model_description::Kind::Boolean { .. }));
+    let (nx, nz) = continuous_sizes(entry);
     let mut checked = 0;
-    for state in ALL_STATES {
-        let allowed = expected_allowed(state);
+    for &state in states(interface) {
+        let allowed = expected_allowed(interface, state);
         for name in ALL {
             // Initialised first, so the values behind each state are valid.
-            let c = initialized(entry);
+            let c = initialized_as(entry, interface);
+            let mut x = vec![0.0; nx];
             let mut saved: fmi2FMUstate = std::ptr::null_mut();
             let mut bytes = Vec::new();
-            // SAFETY: c is a live instance from initialized; &mut saved is a
-            // local slot, NULL for the first call, then the live state it
-            // made; &mut n is a local; bytes holds the n bytes passed.
+            // SAFETY: c is a live instance from initialized_as; &mut saved is
+            // a local slot, NULL for the first call, then the live state it
+            // made; &mut n is a local; bytes holds the n bytes passed, x the
+            // nx states.
             unsafe {
                 assert_eq!(fmi2GetFMUstate(c, &mut saved), 0);
                 let mut n = 0;
                 assert_eq!(fmi2SerializedFMUstateSize(c, saved, &mut n), 0);
                 bytes.resize(n, 0u8);
                 assert_eq!(fmi2SerializeFMUstate(c, saved, bytes.as_mut_ptr() as *mut fmi2Byte, n), 0);
+                if interface == Interface::ModelExchange {
+                    assert_eq!(fmi2GetContinuousStates(c, x.as_mut_ptr(), nx), 0);
+                }
                 if name == "FreeInstance" {
                     assert_eq!(fmi2FreeFMUstate(c, &mut saved), 0);
                 }
@@ -169,6 +194,8 @@ fn walk(entry: &'static ModelEntry) -> usize {
                 boolean: boolean.map(model_description::value_reference),
                 saved,
                 bytes,
+                x,
+                z: vec![0.0; nz],
             };
             // SAFETY: c is a live instance from fmi2Instantiate (an Instance
             // this crate boxed); no FMI call is running, so nothing else
@@ -179,8 +206,8 @@ fn walk(entry: &'static ModelEntry) -> usize {
             // above for FreeInstance) or the live state made above.
             let (status, made) = unsafe { call(c, name, &mut args) };
             let log = take_log();
-            let refused = log.iter().any(|(s, _, m)| *s == Status::Error as u32 && m.contains(&refusal(name, state)));
-            let at = format!("{model}: {name} in {state:?}");
+            let refused = log.iter().any(|(s, _, m)| *s == Status::Error as u32 && m.contains(&refusal(interface, name, state)));
+            let at = format!("{model} ({}): {name} in {state:?}", interface.text());
             if allowed.contains(&name) {
                 assert!(!refused, "{at} was refused: {log:?}");
                 let (expected, why) = documented(entry, name);
@@ -221,7 +248,8 @@ fn walk(entry: &'static ModelEntry) -> usize {
 fn every_state_function_cell_follows_the_standard_in_every_model() {
     assert!(registry::all().next().is_some());
     for entry in registry::all() {
-        assert_eq!(walk(entry), 9 * 31, "{}", entry.identifier);
+        assert_eq!(walk(entry, Interface::CoSimulation), 9 * ALL.len(), "{}", entry.identifier);
+        assert_eq!(walk(entry, Interface::ModelExchange), 7 * ALL.len(), "{}", entry.identifier);
     }
 }
 

@@ -33,8 +33,31 @@ fn every_table_is_well_formed() {
                 }
                 _ => {}
             }
+            if let Some(k) = v.derivative_of {
+                derivative_is_of_its_state(&at, &vars[k], v);
+            }
+            if v.indicator {
+                assert!(matches!(v.kind, Kind::Real { .. }) && v.causality == Causality::Local, "{at}: indicator kind");
+            }
         }
+        let states = vars.iter().filter(|v| v.state.is_some()).count();
+        assert_eq!(states, vars.iter().filter(|v| v.derivative_of.is_some()).count(), "{}: derivatives", entry.identifier);
     }
+}
+
+/// A derivative row names its state as der(state), and its unit is the
+/// state's per second (compared by SI exponents, seconds third).
+fn derivative_is_of_its_state(at: &str, state: &Variable, derivative: &Variable) {
+    assert!(state.state.is_some(), "{at}: derives {}, which is no state", state.name);
+    assert_eq!(derivative.name, format!("der({})", state.name), "{at}");
+    let exponents = |v: &Variable| match v.kind {
+        Kind::Real { unit: u, .. } => unit(u).and_then(|u| u.exponents).expect("whole exponents"),
+        _ => panic!("{at}: a state and its derivative are Reals"),
+    };
+    let mut per_second = exponents(state);
+    per_second[2] -= 1;
+    assert_eq!(exponents(derivative), per_second, "{at}: unit is not {}'s per second", state.name);
+    assert!(state.causality != Causality::Input && state.causality != Causality::Parameter, "{at}: state causality");
 }
 
 /// Every served model has its reference document, and what the FMU says
@@ -83,6 +106,24 @@ fn model_description_reads_back_in_value_reference_order() {
         }
         let outputs = md.model_structure.outputs.unknowns.len();
         assert_eq!(outputs, vars.iter().filter(|v| v.causality == Causality::Output).count());
+        // Model Exchange: one Derivatives unknown per derivative row (FMI 2.0
+        // names them by 1-based index), each pointing back at its state.
+        let derivatives: Vec<(u32, Option<u32>)> =
+            vars.iter().enumerate().filter_map(|(i, v)| Some((i as u32 + 1, Some(v.derivative_of? as u32 + 1)))).collect();
+        let listed: Vec<(u32, Option<u32>)> = md
+            .model_structure
+            .derivatives
+            .unknowns
+            .iter()
+            .map(|u| match &parsed[u.index as usize - 1].elem {
+                ScalarVariableElement::Real(r) => (u.index, r.derivative),
+                _ => panic!("{}: a derivative is a Real", entry.identifier),
+            })
+            .collect();
+        assert!(!listed.is_empty() && listed == derivatives, "{}: {listed:?}", entry.identifier);
+        let indicators = vars.iter().filter(|v| v.indicator).count();
+        assert_eq!(md.num_event_indicators(), indicators, "{}", entry.identifier);
+        assert!(md.model_exchange.is_some(), "{}", entry.identifier);
     }
 }
 
@@ -111,15 +152,14 @@ fn fmi3_model_description_keeps_the_value_references() {
             let element = format!(r#"<{tag} name="{}" valueReference="{vr}" "#, v.name);
             assert!(xml.contains(&element), "{}: no {element}", entry.identifier);
         }
-        let outputs: Vec<String> = vars
-            .iter()
-            .enumerate()
-            .filter(|(_, v)| v.causality == Causality::Output)
-            .map(|(i, _)| format!(r#"<Output valueReference="{}" "#, value_reference(i)))
+        let outputs: Vec<u32> =
+            vars.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).map(|(i, _)| value_reference(i)).collect();
+        let written: Vec<u32> = xml
+            .lines()
+            .filter_map(|l| l.trim_start().strip_prefix(r#"<Output valueReference=""#))
+            .map(|rest| rest[..rest.find('"').expect("closing quote")].parse().expect("a number"))
             .collect();
-        let written: Vec<&str> = xml.lines().map(str::trim_start).filter(|l| l.starts_with("<Output ")).collect();
-        assert_eq!(written.len(), outputs.len(), "{}", entry.identifier);
-        assert!(written.iter().zip(&outputs).all(|(w, o)| w.starts_with(o.as_str())), "{}: {written:?}", entry.identifier);
+        assert_eq!(written, outputs, "{}", entry.identifier);
     }
 }
 
@@ -128,12 +168,12 @@ fn fmi3_model_description_keeps_the_value_references() {
 /// fails, the change must be deliberate, and then these literals are
 /// updated with it (an FMU of the old GUID no longer loads this binary).
 const PINNED_GUIDS: [(&str, &str); 6] = [
-    ("RackPinionEHSA", "{4824f603-f25f-f1e0-c6ae-27b07e9ef043}"),
-    ("HydraulicEHSA", "{89356ca1-1254-3437-ba10-757fa769ca7c}"),
-    ("PneumaticEHSA", "{e2a457a5-2986-ebc8-42be-aed293299dd7}"),
-    ("BallScrewEHSA", "{0246b506-9994-1f48-1d91-71c86fff47c1}"),
-    ("CableEHSA", "{8881d0ab-8849-ab7a-292d-22ecf5aab15f}"),
-    ("QuarterCar", "{ffbe99aa-0f39-446e-6757-3d8c9aa7a3a9}"),
+    ("RackPinionEHSA", "{3e61ad30-8e4e-eae0-7c81-58d1c71ef6df}"),
+    ("HydraulicEHSA", "{4d88b500-7940-230a-2768-a02df08c14e3}"),
+    ("PneumaticEHSA", "{1f1518d3-cf83-36cb-9858-3833b66bc1b2}"),
+    ("BallScrewEHSA", "{cd787129-f791-0f86-348b-52bb4f7e9e57}"),
+    ("CableEHSA", "{a401af2e-b888-27fc-8176-4c41b547b06f}"),
+    ("QuarterCar", "{e6239361-9a78-74a7-a4f1-1b6f51316e20}"),
 ];
 
 #[test]

@@ -265,6 +265,10 @@ impl Instance {
             match self.model.get_real(vr) {
                 Some(x) if x.is_finite() => *out = x,
                 _ if Some(vr) == self.time_vr => *out = self.clock.time,
+                // Model Exchange: the equations at states the host set.
+                Some(x) if self.interface == Interface::ModelExchange => {
+                    return Ok(self.out_of_range(Func::GetReal, self.variable(vr).map_or("a variable", |v| v.name), x));
+                }
                 _ => return Err(self.get_refused(vr)),
             }
         }

@@ -71,10 +71,13 @@ impl Instance {
         Ok(Status::Ok)
     }
 
+    /// The continuous states (in initialization mode, the initial ones of
+    /// the parameters set); Discard if one is not finite (a failed
+    /// initialisation left it so).
     pub fn get_continuous_states(&mut self, out: &mut [f64]) -> FmiResult {
-        self.count(Func::GetContinuousStates, out.len(), self.number_of_states(), "nx")?;
-        out.copy_from_slice(&self.model.continuous_states());
-        Ok(Status::Ok)
+        let func = Func::GetContinuousStates;
+        self.count(func, out.len(), self.number_of_states(), "nx")?;
+        self.evaluated(func, out, |model| model.continuous_states(), |inst, k| inst.state_name(k))
     }
 
     pub fn get_nominals(&mut self, out: &mut [f64]) -> FmiResult {
@@ -89,7 +92,7 @@ impl Instance {
     pub fn get_derivatives(&mut self, out: &mut [f64]) -> FmiResult {
         let func = Func::GetDerivatives;
         self.count(func, out.len(), self.number_of_states(), "nx")?;
-        self.evaluated(func, out, |model| model.derivatives(), |inst, k| inst.state_name(k))
+        self.evaluated(func, out, |model| model.derivatives(), |inst, k| format!("der({})", inst.state_name(k)))
     }
 
     pub fn get_event_indicators(&mut self, out: &mut [f64]) -> FmiResult {
@@ -118,17 +121,20 @@ impl Instance {
         self.fresh();
         let values = values(&self.model);
         if let Some((k, bad)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-            let message = format!(
-                "{}: {} = {bad} at t = {} s: the equations are out of their range",
-                self.name(func),
-                name(self, k),
-                self.clock.time
-            );
-            self.logger.log(Status::Discard, Category::StatusDiscard, &message);
-            return Ok(Status::Discard);
+            return Ok(self.out_of_range(func, &name(self, k), *bad));
         }
         out.copy_from_slice(&values);
         Ok(Status::Ok)
+    }
+
+    /// Discard, with a message, for `what` = `bad` (not finite): the host's
+    /// integrator tried states or a time where the equations fail, and
+    /// tries a shorter step (the instance's state is unchanged).
+    #[cold]
+    pub(super) fn out_of_range(&self, func: Func, what: &str, bad: f64) -> Status {
+        let message = format!("{}: {what} = {bad} at t = {} s: the equations are out of their range", self.name(func), self.clock.time);
+        self.logger.log(Status::Discard, Category::StatusDiscard, &message);
+        Status::Discard
     }
 
     /// The name of state `k`.

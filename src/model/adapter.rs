@@ -191,9 +191,6 @@ impl<A: Absorber> Adapter<A> {
         match self.place(vr) {
             Place::Io(k) => self.io.get_real(k),
             Place::Model(k) => self.model.get_real(k),
-            // Before a successful initialisation the equations are not
-            // defined (their parameters are not checked): they read 0.
-            Place::Past(Row::Derivative(_) | Row::Indicator(_)) if !self.ready => Some(0.0),
             Place::Past(Row::Derivative(d)) => Some(self.derivatives()[d]),
             Place::Past(Row::Indicator(z)) => Some(self.indicators()[z]),
             Place::Past(Row::Tail(_)) | Place::None => None,
@@ -262,7 +259,12 @@ impl<A: Absorber> Adapter<A> {
     /// The time derivatives of the states, in state order, at the present
     /// states and inputs (after [`Self::refresh`]): the integrals of [`Io`]
     /// (x, E_elec, E_mech) from the outputs, the model's own from its rates.
+    /// Before a successful initialisation the equations are not defined
+    /// (their parameters are not checked): the derivatives read 0.
     pub fn derivatives(&self) -> Vec<f64> {
+        if !self.ready {
+            return vec![0.0; self.layout.states.len()];
+        }
         let integral = |vr: u32| -> Option<f64> {
             match index_of(vr)? as u32 {
                 X_ROW => Some(self.io.v),
@@ -277,10 +279,13 @@ impl<A: Absorber> Adapter<A> {
         self.layout.states.iter().map(|&vr| integral(vr).unwrap_or_else(|| own.next().expect("one rate per own state"))).collect()
     }
 
-    /// The event indicators at the present states and inputs.
+    /// The event indicators at the present states and inputs (0 before a
+    /// successful initialisation, as the derivatives).
     pub fn indicators(&self) -> Vec<f64> {
         let mut z = vec![0.0; A::INDICATORS.len()];
-        self.model.indicators(&self.io, &mut z);
+        if self.ready {
+            self.model.indicators(&self.io, &mut z);
+        }
         z
     }
 

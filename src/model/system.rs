@@ -125,8 +125,6 @@ impl<S: System> SystemAdapter<S> {
     pub fn get_real(&self, vr: u32) -> Option<f64> {
         match self.past(vr) {
             None => self.model.get_real(Self::row(vr)?),
-            // Before a successful initialisation the equations are not defined: they read 0.
-            Some(Row::Derivative(_) | Row::Indicator(_)) if !self.ready => Some(0.0),
             Some(Row::Derivative(d)) => Some(self.derivatives()[d]),
             Some(Row::Indicator(z)) => Some(self.indicators()[z]),
             Some(Row::Tail(_)) => None,
@@ -185,16 +183,22 @@ impl<S: System> SystemAdapter<S> {
         self.model.outputs();
     }
 
-    /// The time derivatives of the states, in state order.
+    /// The time derivatives of the states, in state order; 0 before a
+    /// successful initialisation (the equations are not defined then).
     pub fn derivatives(&self) -> Vec<f64> {
         let mut dx = vec![0.0; self.layout.states.len()];
-        self.model.rates(&mut dx);
+        if self.ready {
+            self.model.rates(&mut dx);
+        }
         dx
     }
 
+    /// The event indicators (0 before a successful initialisation).
     pub fn indicators(&self) -> Vec<f64> {
         let mut z = vec![0.0; S::INDICATORS.len()];
-        self.model.indicators(&mut z);
+        if self.ready {
+            self.model.indicators(&mut z);
+        }
         z
     }
 

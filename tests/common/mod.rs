@@ -14,6 +14,7 @@ use std::sync::Mutex;
 use ehsa::fmi::exports::*;
 use ehsa::fmi::instance::Instance;
 use ehsa::fmi::logger::{Logger, Sink};
+use ehsa::fmi::state::Interface;
 use ehsa::fmi::types::*;
 use ehsa::registry::ModelEntry;
 
@@ -55,19 +56,37 @@ pub fn take_log() -> Vec<Message> {
 }
 
 pub fn instantiate(entry: &ModelEntry) -> fmi2Component {
+    instantiate_as(entry, Interface::CoSimulation)
+}
+
+/// The `fmuType` of `interface`.
+pub fn fmu_type(interface: Interface) -> fmi2Type {
+    match interface {
+        Interface::CoSimulation => fmi2CoSimulation,
+        Interface::ModelExchange => fmi2ModelExchange,
+    }
+}
+
+pub fn instantiate_as(entry: &ModelEntry, interface: Interface) -> fmi2Component {
     let name = CString::new("test").unwrap();
     let guid = CString::new(entry.guid()).unwrap();
     let cb = callbacks();
     // SAFETY: name and guid are NUL-terminated CStrings and cb a local, all
     // outliving the call; the resource location may be NULL (the FMU ignores it).
-    let c = unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &cb, 0, 1) };
+    let c = unsafe { fmi2Instantiate(name.as_ptr(), fmu_type(interface), guid.as_ptr(), std::ptr::null(), &cb, 0, 1) };
     assert!(!c.is_null(), "instantiate {}", entry.identifier);
     c
 }
 
 /// Instantiate, set up at t = 0, initialise: ready for fmi2DoStep.
 pub fn initialized(entry: &ModelEntry) -> fmi2Component {
-    let c = instantiate(entry);
+    initialized_as(entry, Interface::CoSimulation)
+}
+
+/// Instantiate for `interface`, set up at t = 0, initialise: ready for
+/// fmi2DoStep, or in Model Exchange's event mode.
+pub fn initialized_as(entry: &ModelEntry, interface: Interface) -> fmi2Component {
+    let c = instantiate_as(entry, interface);
     // SAFETY: c is a live instance from fmi2Instantiate (checked non-null);
     // these calls take no other pointer.
     unsafe {
@@ -126,6 +145,10 @@ unsafe impl Send for Host {}
 
 impl Host {
     pub fn new(entry: &ModelEntry, name: &str) -> Host {
+        Host::new_as(entry, name, Interface::CoSimulation)
+    }
+
+    pub fn new_as(entry: &ModelEntry, name: &str, interface: Interface) -> Host {
         let log: Box<Log> = Box::default();
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: env_logger(),
@@ -138,15 +161,22 @@ impl Host {
         // SAFETY: name and guid are NUL-terminated CStrings that outlive the
         // call; callbacks is boxed and kept in the Host as long as the
         // instance; the resource location may be NULL (the FMU ignores it).
-        let c =
-            unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &*callbacks, fmi2False, fmi2True) };
+        let c = unsafe {
+            fmi2Instantiate(name.as_ptr(), fmu_type(interface), guid.as_ptr(), std::ptr::null(), &*callbacks, fmi2False, fmi2True)
+        };
         assert!(!c.is_null(), "fmi2Instantiate failed for {}", entry.identifier);
         Host { c, log, _callbacks: callbacks, time: 0.0 }
     }
 
     /// Instantiated and initialised at t = 0.
     pub fn started(entry: &ModelEntry, name: &str) -> Host {
-        let h = Host::new(entry, name);
+        Host::started_as(entry, name, Interface::CoSimulation)
+    }
+
+    /// Instantiated for `interface` and initialised at t = 0 (Model
+    /// Exchange: in event mode).
+    pub fn started_as(entry: &ModelEntry, name: &str, interface: Interface) -> Host {
+        let h = Host::new_as(entry, name, interface);
         // SAFETY: h.c is a live instance from fmi2Instantiate (Host::new
         // checked it non-null); these calls take no other pointer.
         unsafe {
@@ -210,6 +240,77 @@ impl Host {
     pub fn messages(&self) -> Vec<(u32, String)> {
         self.log.lock().unwrap().clone()
     }
+
+    /// Model Exchange: event iterations until no new discrete states are
+    /// needed (at most 16), then continuous-time mode; the last event info.
+    pub fn settle_events(&self) -> fmi2EventInfo {
+        let mut info = fmi2EventInfo::default();
+        for _ in 0..16 {
+            // SAFETY: self.c is the Host's live instance; &mut info is a local.
+            assert_eq!(unsafe { fmi2NewDiscreteStates(self.c, &mut info) }, 0, "{:?}", self.messages());
+            if info.newDiscreteStatesNeeded == fmi2False {
+                // SAFETY: self.c is the Host's live instance; no other pointer.
+                assert_eq!(unsafe { fmi2EnterContinuousTimeMode(self.c) }, 0);
+                return info;
+            }
+        }
+        panic!("the event iteration does not converge: {:?}", self.messages())
+    }
+
+    /// Model Exchange: the `n` continuous states, their derivatives, their
+    /// nominals, or `n` event indicators (`which`: the export to call).
+    pub fn vector(&self, which: unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status, n: usize) -> Vec<f64> {
+        let mut out = vec![0.0; n.max(1)];
+        // SAFETY: self.c is the Host's live instance; out holds at least n elements.
+        assert_eq!(unsafe { which(self.c, out.as_mut_ptr(), n) }, 0, "{:?}", self.messages());
+        out.truncate(n);
+        out
+    }
+
+    /// Model Exchange: set time and the continuous states.
+    pub fn set_continuous(&mut self, t: f64, x: &[f64]) {
+        self.time = t;
+        // SAFETY: self.c is the Host's live instance; x holds x.len() elements.
+        unsafe {
+            assert_eq!(fmi2SetTime(self.c, t), 0);
+            assert_eq!(fmi2SetContinuousStates(self.c, x.as_ptr(), x.len()), 0, "{:?}", self.messages());
+        }
+    }
+}
+
+/// Model Exchange: `n` explicit Euler steps of `h` from the host's time
+/// (in continuous-time mode), the drive input at each step's start, an
+/// event iteration wherever an event indicator changes sign; the bits of
+/// the derivatives and the first two outputs after each step.
+pub fn euler_run(host: &mut Host, entry: &ModelEntry, n: usize, h: f64) -> Vec<u64> {
+    let (io, (nx, nz)) = (Io::of(entry), continuous_sizes(entry));
+    let mut bits = Vec::new();
+    let mut z = host.vector(fmi2GetEventIndicators, nz);
+    for _ in 0..n {
+        assert_eq!(host.set(io.drive, io.drive_at(host.time)), 0);
+        let x = host.vector(fmi2GetContinuousStates, nx);
+        let dx = host.vector(fmi2GetDerivatives, nx);
+        let next: Vec<f64> = x.iter().zip(&dx).map(|(x, d)| x + h * d).collect();
+        host.set_continuous(host.time + h, &next);
+        let (mut enter, mut terminate) = (0, 0);
+        // SAFETY: host.c is the Host's live instance; enter and terminate are locals.
+        assert_eq!(unsafe { fmi2CompletedIntegratorStep(host.c, fmi2True, &mut enter, &mut terminate) }, 0);
+        let crossed = host.vector(fmi2GetEventIndicators, nz);
+        if crossed.iter().zip(&z).any(|(a, b)| (*a > 0.0) != (*b > 0.0)) {
+            // SAFETY: host.c is the Host's live instance; no other pointer.
+            assert_eq!(unsafe { fmi2EnterEventMode(host.c) }, 0);
+            host.settle_events();
+        }
+        z = host.vector(fmi2GetEventIndicators, nz);
+        bits.extend(host.vector(fmi2GetDerivatives, nx).iter().chain(&host.get(&io.outputs)).map(|x| x.to_bits()));
+    }
+    bits
+}
+
+/// The numbers of continuous states and event indicators `entry` declares.
+pub fn continuous_sizes(entry: &ModelEntry) -> (usize, usize) {
+    let vars = (entry.variables)();
+    (vars.iter().filter(|v| v.state.is_some()).count(), vars.iter().filter(|v| v.indicator).count())
 }
 
 impl Drop for Host {
@@ -300,8 +401,7 @@ pub fn unit_scale(unit: &str) -> f64 {
 /// An instance of a test model (an entry no GUID reaches), without a
 /// logger, set up at `start` and initialised: ready for fmi2DoStep.
 pub fn started_test_model(entry: &'static ModelEntry, start: f64) -> fmi2Component {
-    let inst =
-        Instance::new(entry, Logger::new(Sink::Fmi2(None), std::ptr::null_mut(), "t", true), ehsa::fmi::state::Interface::CoSimulation);
+    let inst = Instance::new(entry, Logger::new(Sink::Fmi2(None), std::ptr::null_mut(), "t", true), Interface::CoSimulation);
     let c = Box::into_raw(Box::new(inst)) as fmi2Component;
     // SAFETY: c is a boxed Instance, as fmi2Instantiate would return it;
     // these calls take no other pointer.

@@ -1,10 +1,10 @@
-//! The FMI 2.0 co-simulation state table (standard §4.2.4), transcribed per
-//! state from the standard, independently of `src/fmi/state.rs`: which
-//! function the standard allows in which state. One definition for the
-//! tests that use it (state_table.rs walks every cell, fuzz.rs checks every
-//! random call against it).
+//! The FMI 2.0 state tables of Co-Simulation (standard §4.2.4) and Model
+//! Exchange (§3.2.3), transcribed per state from the standard,
+//! independently of `src/fmi/state.rs`: which function the standard allows
+//! in which state. One definition for the tests that use it (state_table.rs
+//! walks every cell, fuzz.rs checks every random call against it).
 
-use ehsa::fmi::state::State;
+use ehsa::fmi::state::{Interface, State};
 
 pub const GET: [&str; 4] = ["GetReal", "GetInteger", "GetBoolean", "GetString"];
 pub const SET: [&str; 4] = ["SetReal", "SetInteger", "SetBoolean", "SetString"];
@@ -12,8 +12,33 @@ pub const FMU_STATE: [&str; 6] =
     ["GetFMUstate", "SetFMUstate", "FreeFMUstate", "SerializedFMUstateSize", "SerializeFMUstate", "DeSerializeFMUstate"];
 pub const STATUS: [&str; 5] = ["GetStatus", "GetRealStatus", "GetIntegerStatus", "GetBooleanStatus", "GetStringStatus"];
 
+/// The functions of one interface only (fmi2Functions.h's groups).
+pub const CS_ONLY: [&str; 9] = [
+    "SetRealInputDerivatives",
+    "GetRealOutputDerivatives",
+    "DoStep",
+    "CancelStep",
+    "GetStatus",
+    "GetRealStatus",
+    "GetIntegerStatus",
+    "GetBooleanStatus",
+    "GetStringStatus",
+];
+pub const ME_ONLY: [&str; 10] = [
+    "EnterEventMode",
+    "NewDiscreteStates",
+    "EnterContinuousTimeMode",
+    "CompletedIntegratorStep",
+    "SetTime",
+    "SetContinuousStates",
+    "GetEventIndicators",
+    "GetContinuousStates",
+    "GetDerivatives",
+    "GetNominalsOfContinuousStates",
+];
+
 /// Every function that takes an instance (fmi2 prefix dropped).
-pub const ALL: [&str; 31] = [
+pub const ALL: [&str; 41] = [
     "SetDebugLogging",
     "FreeInstance",
     "SetupExperiment",
@@ -45,15 +70,62 @@ pub const ALL: [&str; 31] = [
     "GetIntegerStatus",
     "GetBooleanStatus",
     "GetStringStatus",
+    "EnterEventMode",
+    "NewDiscreteStates",
+    "EnterContinuousTimeMode",
+    "CompletedIntegratorStep",
+    "SetTime",
+    "SetContinuousStates",
+    "GetEventIndicators",
+    "GetContinuousStates",
+    "GetDerivatives",
+    "GetNominalsOfContinuousStates",
 ];
 
-/// The functions the standard allows in `state`.
-pub fn expected_allowed(state: State) -> Vec<&'static str> {
+/// The states an instance of `interface` can be in (the standard's columns).
+pub fn states(interface: Interface) -> &'static [State] {
+    match interface {
+        Interface::CoSimulation => &[
+            State::Instantiated,
+            State::InitializationMode,
+            State::StepComplete,
+            State::StepInProgress,
+            State::StepFailed,
+            State::StepCanceled,
+            State::Terminated,
+            State::Error,
+            State::Fatal,
+        ],
+        Interface::ModelExchange => &[
+            State::Instantiated,
+            State::InitializationMode,
+            State::EventMode,
+            State::ContinuousTimeMode,
+            State::Terminated,
+            State::Error,
+            State::Fatal,
+        ],
+    }
+}
+
+/// The functions the standard allows in `state` of `interface`.
+pub fn expected_allowed(interface: Interface, state: State) -> Vec<&'static str> {
+    match interface {
+        Interface::CoSimulation => co_simulation(state),
+        Interface::ModelExchange => model_exchange(state),
+    }
+}
+
+/// SetDebugLogging, FreeInstance, Reset and the FMU-state functions: every
+/// state but fatal (and, in Co-Simulation, step in progress).
+fn common_tail(v: &mut Vec<&str>) {
+    v.extend(["SetDebugLogging", "FreeInstance", "Reset"]);
+    v.extend(FMU_STATE);
+}
+
+/// §4.2.4's table.
+fn co_simulation(state: State) -> Vec<&'static str> {
     let mut v: Vec<&str> = Vec::new();
-    let common_tail = |v: &mut Vec<&str>| {
-        v.extend(["SetDebugLogging", "FreeInstance", "Reset"]);
-        v.extend(FMU_STATE);
-    };
     match state {
         State::Instantiated => {
             common_tail(&mut v);
@@ -94,15 +166,59 @@ pub fn expected_allowed(state: State) -> Vec<&'static str> {
             v.extend(GET);
             v.extend(STATUS);
         }
-        // Model Exchange's: a co-simulation instance never enters them.
         State::Fatal | State::EventMode | State::ContinuousTimeMode => {}
     }
     v
 }
 
-/// The whole table, for lookups per call: `allowed[state][function]`, in
-/// the order of [`ehsa::fmi::state::ALL_STATES`] and [`ALL`].
-pub struct Table([[bool; 31]; 11]);
+/// §3.2.3's table. The numbered conditions the arguments of the tests meet:
+/// Get in initialization mode for outputs and states (2), Set of a
+/// continuous input in continuous-time mode (5); SetTime in event mode is
+/// for pure discrete-time FMUs only (8), and every model here has states.
+fn model_exchange(state: State) -> Vec<&'static str> {
+    let mut v: Vec<&str> = Vec::new();
+    let inquiries =
+        ["GetDirectionalDerivative", "GetEventIndicators", "GetContinuousStates", "GetDerivatives", "GetNominalsOfContinuousStates"];
+    match state {
+        State::Instantiated => {
+            common_tail(&mut v);
+            v.extend(["SetupExperiment", "EnterInitializationMode", "GetNominalsOfContinuousStates"]);
+            v.extend(SET);
+        }
+        State::InitializationMode => {
+            common_tail(&mut v);
+            v.push("ExitInitializationMode");
+            v.extend(inquiries);
+            v.extend(GET);
+            v.extend(SET);
+        }
+        State::EventMode => {
+            common_tail(&mut v);
+            v.extend(["Terminate", "EnterEventMode", "NewDiscreteStates", "EnterContinuousTimeMode"]);
+            v.extend(inquiries);
+            v.extend(GET);
+            v.extend(SET);
+        }
+        State::ContinuousTimeMode => {
+            common_tail(&mut v);
+            v.extend(["Terminate", "EnterEventMode", "CompletedIntegratorStep", "SetTime", "SetContinuousStates", "SetReal"]);
+            v.extend(inquiries);
+            v.extend(GET);
+        }
+        State::Terminated | State::Error => {
+            common_tail(&mut v);
+            v.extend(inquiries);
+            v.extend(GET);
+        }
+        State::Fatal => {}
+        _ => panic!("{state:?} is not a Model Exchange state"),
+    }
+    v
+}
+
+/// The whole table, for lookups per call: `allowed[interface][state][function]`,
+/// states in the order of [`ehsa::fmi::state::ALL_STATES`], functions in that of [`ALL`].
+pub struct Table([[[bool; 41]; 11]; 2]);
 
 impl Default for Table {
     fn default() -> Self {
@@ -110,26 +226,43 @@ impl Default for Table {
     }
 }
 
+const INTERFACES: [Interface; 2] = [Interface::CoSimulation, Interface::ModelExchange];
+
 impl Table {
     pub fn new() -> Table {
-        let mut t = [[false; 31]; 11];
-        for (row, state) in t.iter_mut().zip(ehsa::fmi::state::ALL_STATES) {
-            let allowed = expected_allowed(state);
-            for (cell, name) in row.iter_mut().zip(ALL) {
-                *cell = allowed.contains(&name);
+        let mut t = [[[false; 41]; 11]; 2];
+        for (rows, interface) in t.iter_mut().zip(INTERFACES) {
+            for (row, state) in rows.iter_mut().zip(ehsa::fmi::state::ALL_STATES) {
+                if !states(interface).contains(&state) {
+                    continue;
+                }
+                let allowed = expected_allowed(interface, state);
+                for (cell, name) in row.iter_mut().zip(ALL) {
+                    *cell = allowed.contains(&name);
+                }
             }
         }
         Table(t)
     }
 
-    pub fn allows(&self, state: State, name: &str) -> bool {
+    pub fn allows(&self, interface: Interface, state: State, name: &str) -> bool {
+        let i = INTERFACES.iter().position(|&x| x == interface).expect("an interface");
         let s = ehsa::fmi::state::ALL_STATES.iter().position(|&x| x == state).expect("a state");
         let f = ALL.iter().position(|&x| x == name).unwrap_or_else(|| panic!("no function {name}"));
-        self.0[s][f]
+        self.0[i][s][f]
     }
 }
 
-/// The message of a refusal by the state table: it names the call and the state.
-pub fn refusal(name: &str, state: State) -> String {
-    format!("fmi2{name} is not allowed in state '{}'", state.name())
+/// The message of a refusal by the state table: it names the call, and the
+/// state, or the interface the call belongs to when it is the other one's.
+pub fn refusal(interface: Interface, name: &str, state: State) -> String {
+    match interface {
+        Interface::ModelExchange if CS_ONLY.contains(&name) => {
+            format!("fmi2{name} is a Co-Simulation function: this instance was instantiated for Model Exchange")
+        }
+        Interface::CoSimulation if ME_ONLY.contains(&name) => {
+            format!("fmi2{name} is a Model Exchange function: this instance was instantiated for Co-Simulation")
+        }
+        _ => format!("fmi2{name} is not allowed in state '{}'", state.name()),
+    }
 }

@@ -167,35 +167,37 @@ mod tests {
         registry::by_identifier("RackPinionEHSA").expect("registered")
     }
 
-    /// The rack-pinion model's own values with `parameters` set: (c_eq by
-    /// paper 001 eq. (16) [N·s/m] at `r` [Ω], m_eq of its output [kg]).
-    fn damping_and_mass(parameters: &[(&str, f64)], r: f64) -> (f64, f64) {
+    /// c_eq of the rack-pinion by paper 001 eq. (16) [N·s/m] at `r` [Ω],
+    /// from the model's own parameters with `parameters` set.
+    fn damping(parameters: &[(&str, f64)], r: f64) -> f64 {
         let mut run = Run::new(rack_pinion(), parameters).unwrap();
         run.initialize().unwrap();
         let p = |name| run.get(name).unwrap();
-        let c = p("G") * p("G") * p("ke") * p("kt") / (p("eta_g") * (p("R_i") + r)) + p("k_v");
-        (c, p("m_eq"))
+        p("G") * p("G") * p("ke") * p("kt") / (p("eta_g") * (p("R_i") + r)) + p("k_v")
     }
 
-    /// The plotted loops of the rack-pinion are F = m_eq·a + c_eq·v: each
-    /// loop's peak force is V·√(c_eq² + (m_eq·ω)²) of the closed forms, at
-    /// the default G and at twice it, where both c_eq and the reflected
-    /// rotor inertia grow as G², so the peak force nearly quadruples.
+    /// The plotted loops of the rack-pinion are F = c_eq·v (its rigid
+    /// inertia m_eq is the vehicle's to carry, not in F): each loop's peak
+    /// force is V·c_eq of the closed form, at the default G and at twice
+    /// it, where c_eq grows as G² (but for the viscous k_v), so the peak
+    /// force grows by the closed form's ratio c_eq(2G)/c_eq(G) ≈ 4.
     #[test]
     fn the_plotted_loops_follow_the_closed_form_and_grow_with_the_gear_ratio() {
         let g = Run::new(rack_pinion(), &[]).unwrap().get("G").unwrap();
-        let mut peaks = Vec::new();
+        let (mut peaks, mut dampings) = (Vec::new(), Vec::new());
         for parameters in [vec![("G", g)], vec![("G", 2.0 * g)]] {
             let figures = Figures::compute(rack_pinion(), &parameters).unwrap();
-            let (c, m) = damping_and_mass(&parameters, figures.r_load);
+            let c = damping(&parameters, figures.r_load);
+            dampings.push(c);
             let chart = figures.loops_chart();
             let mut at = Vec::new();
             for (f, series) in FREQUENCIES.iter().zip(&chart.series) {
-                let w = 2.0 * PI * f;
-                let expected = AMPLITUDE * w * (c * c + (m * w) * (m * w)).sqrt();
+                let expected = AMPLITUDE * 2.0 * PI * f * c;
                 let plotted = series.points.iter().fold(0.0_f64, |m, p| m.max(p.1.abs()));
+                // The 1 ms samples miss the crest by up to half a step:
+                // 1 − cos(ω·h/2) = 2·10⁻⁵ at 2 Hz.
                 assert!(
-                    (plotted / expected - 1.0).abs() < 2e-3,
+                    (plotted / expected - 1.0).abs() < 4e-5,
                     "G = {}, {f} Hz: plotted {plotted} N, closed form {expected} N",
                     parameters[0].1
                 );
@@ -204,8 +206,11 @@ mod tests {
             peaks.push(at);
         }
         for (k, f) in FREQUENCIES.iter().enumerate() {
-            let ratio = peaks[1][k] / peaks[0][k];
-            assert!(ratio > 3.95 && ratio < 4.0, "{f} Hz: twice G multiplies the peak force by {ratio}");
+            let (ratio, expected) = (peaks[1][k] / peaks[0][k], dampings[1] / dampings[0]);
+            assert!(
+                expected > 3.9 && (ratio / expected - 1.0).abs() < 4e-5,
+                "{f} Hz: twice G multiplies the peak force by {ratio}, the closed form by {expected}"
+            );
         }
     }
 
