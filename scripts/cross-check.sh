@@ -1,17 +1,21 @@
 #!/usr/bin/env bash
-# FMI cross-check files of every FMU (cross-check/<id>/, format of the FMI
-# cross-check rules) and the check of a platform's binaries against them,
-# with a plain C host (tests/c/crosscheck.c).
+# FMI cross-check files of every FMU (cross-check/<id>/ for Co-Simulation,
+# cross-check/me/<id>/ for Model Exchange, format of the FMI cross-check
+# rules) and the check of a platform's binaries against them, with a plain
+# C host (tests/c/crosscheck.c; for Model Exchange it integrates with its
+# own ROS2, tests/c/me_host.h).
 #
 #   bash scripts/cross-check.sh generate
 #       builds the host with gcc, writes <id>_in.csv and <id>_ref.opt, and
-#       <id>_ref.csv from the linux64 binary of every dist/*.fmu.
+#       <id>_ref.csv from the linux64 binary of every dist/*.fmu, for each
+#       interface.
 #   bash scripts/cross-check.sh check PLATFORM [LIB]
 #       PLATFORM is a name of build-fmu's platform table (`cargo run -q
 #       --release -p build-fmu -- --platforms`: linux64, win64 under Wine,
 #       aarch64-linux under qemu), which gives its C compiler, archive
 #       folder and binary, and how to run it. Runs every
-#       model of cross-check/ on that binary and compares with <id>_ref.csv.
+#       model of cross-check/ and cross-check/me/ on that binary and
+#       compares with <id>_ref.csv.
 #       LIB: use this bare library (ehsa.dll / libehsa.so) for every model
 #       instead of the FMUs' binaries (model descriptions from dist/<id>.fmu).
 #
@@ -66,6 +70,7 @@ esac
 [ -z "$lib_override" ] || [ -f "$lib_override" ] || { echo "no such library: $lib_override" >&2; exit 1; }
 
 source scripts/cross-env.sh
+source scripts/fmu-roles.sh
 platform_info "$platform"
 cc=$P_CC exe=crosscheck$P_EXE dist=dist/$P_ARCHIVE ext=${P_LIB#.} dir=$P_FMI2 run=("${P_RUN[@]}")
 command -v "$cc" >/dev/null || { echo "$cc not found" >&2; exit 1; }
@@ -74,7 +79,7 @@ command -v "$cc" >/dev/null || { echo "$cc not found" >&2; exit 1; }
 cache="target/cross-check/$platform"
 mkdir -p "$cache/out"
 host="$cache/$exe"
-if [ ! -x "$host" ] || [ tests/c/crosscheck.c -nt "$host" ] || [ tests/c/fmu_lib.h -nt "$host" ]; then
+if [ ! -x "$host" ] || [ tests/c/crosscheck.c -nt "$host" ] || [ tests/c/fmu_lib.h -nt "$host" ] || [ tests/c/me_host.h -nt "$host" ]; then
   libs=()
   [ "$P_EXE" = .exe ] || libs=(-ldl -lm)
   "$cc" -std=c11 -D_GNU_SOURCE -O1 -Wall -Wextra -Werror -o "$host" tests/c/crosscheck.c "${libs[@]}"
@@ -104,26 +109,34 @@ unpack() {
   [ -f "$lib" ] || { why="missing binaries/$dir/$id.$ext in $fmu"; return 1; }
   guid="$(sed -n 's/.* guid="\([^"]*\)".*/\1/p' "$work/$id/modelDescription.xml" | head -1)"
   mapfile -t vars < <(variables "$work/$id/modelDescription.xml")
+  read -r -a me_layout <<<"$(me_roles "$work/$id/modelDescription.xml")"
 }
 
-simulate() {  # ID IN OPT OUT
-  local l="$lib"
+simulate() {  # ID IN OPT OUT [me]
+  local l="$lib" interface=()
   [ "$P_EXE" != .exe ] || l="$(to_winpath "$lib")"
-  "${run[@]}" "$host" "$l" "$guid" "$2" "$3" "$4" "${vars[@]}" || { why="the host failed (its message above)"; return 1; }
+  [ "${5:-}" != me ] || interface=(--me "${me_layout[@]}")
+  "${run[@]}" "$host" "${interface[@]}" "$l" "$guid" "$2" "$3" "$4" "${vars[@]}" || { why="the host failed (its message above)"; return 1; }
 }
+
+# The folder of model ID's references for INTERFACE (cs or me).
+refs() { if [ "$2" = me ]; then echo "cross-check/me/$1"; else echo "cross-check/$1"; fi; }
 
 if [ "$mode" = generate ]; then
   shopt -s nullglob
   fmus=(dist/*.fmu)
   [ ${#fmus[@]} -gt 0 ] || { echo "no dist/*.fmu: build first (cargo run --release -p build-fmu)" >&2; exit 1; }
   for fmu in "${fmus[@]}"; do
-    id="$(basename "$fmu" .fmu)" ref="cross-check/$id"
+    id="$(basename "$fmu" .fmu)"
     unpack "$id" || { echo "$id: $why" >&2; exit 1; }
-    mkdir -p "$ref"
-    write_input "$id" "$ref/${id}_in.csv"
-    printf 'StartTime, %s\nStopTime, %s\nStepSize, %s\nRelTol, %s\n' "$START" "$STOP" "$STEP" "$RELTOL" >"$ref/${id}_ref.opt"
-    simulate "$id" "$ref/${id}_in.csv" "$ref/${id}_ref.opt" "$ref/${id}_ref.csv" || { echo "$id: $why" >&2; exit 1; }
-    echo "wrote $ref/: $(($(wc -l <"$ref/${id}_ref.csv") - 1)) steps, $(head -1 "$ref/${id}_ref.csv" | tr ',' '\n' | tail -n +2 | wc -l) outputs"
+    for interface in cs me; do
+      ref="$(refs "$id" "$interface")"
+      mkdir -p "$ref"
+      write_input "$id" "$ref/${id}_in.csv"
+      printf 'StartTime, %s\nStopTime, %s\nStepSize, %s\nRelTol, %s\n' "$START" "$STOP" "$STEP" "$RELTOL" >"$ref/${id}_ref.opt"
+      simulate "$id" "$ref/${id}_in.csv" "$ref/${id}_ref.opt" "$ref/${id}_ref.csv" "$interface" || { echo "$id: $why" >&2; exit 1; }
+      echo "wrote $ref/: $(($(wc -l <"$ref/${id}_ref.csv") - 1)) steps, $(head -1 "$ref/${id}_ref.csv" | tr ',' '\n' | tail -n +2 | wc -l) outputs"
+    done
   done
   exit 0
 fi
@@ -131,14 +144,15 @@ fi
 echo "== cross-check on $platform (tolerance max|Δ|/max|y| <= $CROSS_CHECK_TOL per column)"
 [ -d cross-check ] || { echo "no cross-check/: run 'generate' first" >&2; exit 1; }
 failed=0 n=0
-for ref in cross-check/*/; do
-  id="$(basename "$ref")" ref="${ref%/}"
+for ref in cross-check/*/ cross-check/me/*/; do
+  id="$(basename "$ref")" ref="${ref%/}" interface=cs
   [ -f "$ref/${id}_ref.csv" ] || continue
+  [ "$ref" = "$(refs "$id" me)" ] && interface=me
   n=$((n + 1))
-  out="$cache/out/${id}_out.csv"
+  out="$cache/out/${id}_${interface}_out.csv"
   rm -f "$out"
-  if ! unpack "$id" || ! simulate "$id" "$ref/${id}_in.csv" "$ref/${id}_ref.opt" "$out"; then
-    echo "   $id: FAIL: $why"; failed=$((failed + 1)); continue
+  if ! unpack "$id" || ! simulate "$id" "$ref/${id}_in.csv" "$ref/${id}_ref.opt" "$out" "$interface"; then
+    echo "   $id ($interface): FAIL: $why"; failed=$((failed + 1)); continue
   fi
   if cmp -s "$ref/${id}_ref.csv" "$out"; then same="bit-identical"; else same="not bit-identical"; fi
   # prints "REL WORST_COLUMN MAXDELTA REL_FULL" or "ERROR why"
@@ -164,11 +178,11 @@ for ref in cross-check/*/; do
       if (worst == 0) { print "0 - 0 0"; exit }
       printf "%.3g %s %.3g %.17g\n", worst, name[wj], dmax[wj], worst }' "$ref/${id}_ref.csv" "$out")"
   case "$verdict" in
-    ERROR*) echo "   $id: FAIL: ${verdict#ERROR }"; failed=$((failed + 1)); continue ;;
+    ERROR*) echo "   $id ($interface): FAIL: ${verdict#ERROR }"; failed=$((failed + 1)); continue ;;
   esac
   read -r rel col dmax rel_full <<<"$verdict"
   if awk -v a="$rel_full" -v b="$CROSS_CHECK_TOL" 'BEGIN { exit !(a <= b) }'; then status=PASS; else status=FAIL; failed=$((failed + 1)); fi
-  printf '   %-15s %-8s max|Δ|/max|y| = %-9s (worst %s, max|Δ| = %s)  %-17s %s\n' "$id" "$platform" "$rel" "$col" "$dmax" "$same" "$status"
+  printf '   %-15s %-3s %-8s max|Δ|/max|y| = %-9s (worst %s, max|Δ| = %s)  %-17s %s\n' "$id" "$interface" "$platform" "$rel" "$col" "$dmax" "$same" "$status"
 done
 [ "$n" -gt 0 ] || { echo "no cross-check/*/<id>_ref.csv: run 'generate' first" >&2; exit 1; }
 echo "== $platform: $((n - failed)) of $n models passed (outputs in $cache/out/)"

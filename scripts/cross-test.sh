@@ -8,9 +8,10 @@
 #  2. the importer's runs compared with linux64's (written by the native
 #     `cargo test` before this);
 #  3. the C hosts tests/c/cycle.c and cycle3.c, built with the platform's C
-#     compiler, over every FMU's binary of that platform, FMI 2.0 and 3.0;
-#  4. the cross-check references (cross-check/) reproduced by that binary,
-#     bit for bit;
+#     compiler, over every FMU's binary of that platform, FMI 2.0 and 3.0,
+#     Co-Simulation and Model Exchange;
+#  4. the cross-check references (cross-check/, both interfaces)
+#     reproduced by that binary, bit for bit;
 #  5. win64 only: fmpy on a Windows Python simulating every FMU from
 #     binaries/win64, bit for bit as fmpy on Linux does from linux64.
 # Called by scripts/test.sh after the native tests.
@@ -51,7 +52,7 @@ run_platform() {
   done
 
   echo "== $name: C hosts tests/c/cycle.c and cycle3.c ($P_CC) over every FMU's $P_FMI2 and $P_FMI3 binaries"
-  local work fmu id guid lib token libs=()
+  local work fmu id guid lib token me libs=()
   local host="$TARGET_DIR/cross-check/$name/cycle$P_EXE" host3="$TARGET_DIR/cross-check/$name/cycle3$P_EXE"
   work=$(mktemp -d)
   mkdir -p "$(dirname "$host")"
@@ -64,13 +65,14 @@ run_platform() {
     guid=$(sed -n 's/.* guid="\([^"]*\)".*/\1/p' "$work/$id/modelDescription.xml" | head -1)
     lib="$work/$id/binaries/$P_FMI2/$id$P_LIB"
     [ "$name" != win64 ] || lib=$(to_winpath "$lib")
-    "${run[@]}" "$host" "$lib" "$guid" 400 $(fmu_roles "$work/$id/modelDescription.xml") </dev/null
+    me=$(me_roles "$work/$id/modelDescription.xml")
+    "${run[@]}" "$host" "$lib" "$guid" 400 $(fmu_roles "$work/$id/modelDescription.xml") $me </dev/null
     unzip -q -o "dist/fmi3/$id.fmu" -d "$work/fmi3-$id"
     token=$(sed -n 's/.* instantiationToken="\([^"]*\)".*/\1/p' "$work/fmi3-$id/modelDescription.xml" | head -1)
     lib="$work/fmi3-$id/binaries/$P_FMI3/$id$P_LIB"
     [ "$name" != win64 ] || lib=$(to_winpath "$lib")
-    "${run[@]}" "$host3" "$lib" "$token" 400 $(fmu_roles "$work/fmi3-$id/modelDescription.xml") </dev/null
-    echo "   $id: full FMI 2.0 and FMI 3.0 cycles OK"
+    "${run[@]}" "$host3" "$lib" "$token" 400 $(fmu_roles "$work/fmi3-$id/modelDescription.xml") $me </dev/null
+    echo "   $id: full FMI 2.0 and FMI 3.0 cycles OK, Co-Simulation and Model Exchange"
   done
   rm -rf "$work"
 

@@ -14,3 +14,17 @@ fmu_roles() {
     { c = "" }
     END { if (ni < 2 || no < 2) exit 1; print ins[0], ins[1], outs[0], outs[1], derivs + 0 }' "$1"
 }
+# me_roles MD (an FMI 2.0 description) prints "NZ STATES DERIVATIVES": the
+# number of event indicators, and the value references of the continuous
+# states and of their derivatives, in the order of <Derivatives>, each a
+# comma-separated list (indices mapped to value references).
+me_roles() {
+  awk 'function attr(k) { return match($0, " " k "=\"[^\"]*\"") ? substr($0, RSTART + length(k) + 3, RLENGTH - length(k) - 4) : "" }
+    /numberOfEventIndicators=/ { nz = attr("numberOfEventIndicators") }
+    /<ScalarVariable / { vr[++i] = attr("valueReference") }
+    /<Real / && / derivative=/ { of[i] = attr("derivative") }
+    /<Derivatives>/ { in_d = 1 }
+    /<\/Derivatives>/ { in_d = 0 }
+    in_d && /<Unknown / { k = attr("index"); s = s sep vr[of[k]]; d = d sep vr[k]; sep = "," }
+    END { if (d == "") exit 1; print nz + 0, s, d }' "$1"
+}

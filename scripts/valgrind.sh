@@ -2,7 +2,9 @@
 # Memcheck over a full cycle on every built FMU: instantiate -> simulate
 # (held and ramped inputs) -> FMU state get/set/serialize/deserialize and a
 # refused corrupted buffer -> derivatives -> terminate -> free, twice per
-# model, from a plain C host (tests/c/cycle.c), then the same through the
+# model, then a Model Exchange cycle (event iterations, an integration
+# through the state calls, FMU state in continuous-time mode, refused
+# misuse), from a plain C host (tests/c/cycle.c), then the same through the
 # FMI 3.0 interface of dist/fmi3/*.fmu (tests/c/cycle3.c, which adds the
 # adjoint derivative and a refused call of an interface not offered).
 # Fails on any invalid access and on any definite, indirect or possible leak
@@ -30,10 +32,11 @@ for fmu in "${fmus[@]}"; do
   unzip -q -o "$fmu" -d "$work/$id"
   guid="$(sed -n 's/.* guid="\([^"]*\)".*/\1/p' "$work/$id/modelDescription.xml" | head -1)"
   echo "== valgrind memcheck: $id (FMI 2.0)"
-  memcheck "$work/cycle" "$work/$id/binaries/linux64/$id.so" "$guid" "$steps" $(fmu_roles "$work/$id/modelDescription.xml")
+  me="$(me_roles "$work/$id/modelDescription.xml")"
+  memcheck "$work/cycle" "$work/$id/binaries/linux64/$id.so" "$guid" "$steps" $(fmu_roles "$work/$id/modelDescription.xml") $me
   unzip -q -o "dist/fmi3/$id.fmu" -d "$work/fmi3/$id"
   token="$(sed -n 's/.* instantiationToken="\([^"]*\)".*/\1/p' "$work/fmi3/$id/modelDescription.xml" | head -1)"
   echo "== valgrind memcheck: $id (FMI 3.0)"
-  memcheck "$work/cycle3" "$work/fmi3/$id/binaries/x86_64-linux/$id.so" "$token" "$steps" $(fmu_roles "$work/fmi3/$id/modelDescription.xml")
+  memcheck "$work/cycle3" "$work/fmi3/$id/binaries/x86_64-linux/$id.so" "$token" "$steps" $(fmu_roles "$work/fmi3/$id/modelDescription.xml") $me
   echo "   $id: no invalid access, no leak"
 done

@@ -1,6 +1,6 @@
 /* Cross-check host for scripts/cross-check.sh: runs one FMU binary on an
  * FMI cross-check input file and writes every requested Real output.
- *   crosscheck LIB GUID IN.csv OPT_FILE OUT.csv NAME=VR...
+ *   crosscheck [--me NZ STATES DERIVATIVES] LIB GUID IN.csv OPT_FILE OUT.csv NAME=VR...
  * NAME=VR lists the model's Real inputs and outputs with their value
  * references. The columns of IN.csv after `time` are inputs (each must be in
  * the list); the other listed names are the outputs, written to OUT.csv in
@@ -12,16 +12,27 @@
  * quotes (`"time"` first), then a row at StartTime (after initialisation,
  * inputs of the first row set in initialisation mode) and one after each
  * step, values as "%.17g" so equal text means equal bits.
+ * With --me the FMU is instantiated for Model Exchange instead (NZ event
+ * indicators, STATES and DERIVATIVES the comma-separated value references
+ * of the continuous states and their derivatives, as scripts/fmu-roles.sh's
+ * me_roles prints them) and integrated by me_host.h's ROS2 in steps of at
+ * most StepSize/ME_SUBSTEPS, graded after each t_k; the inputs are set
+ * and held the same way, so that the result is the Co-Simulation one but
+ * for the integration error of each.
  * Exits non-zero, naming the call, on any status other than fmi2OK, and on
  * any message the FMU logs with a status other than fmi2OK (logging is on;
  * CROSSCHECK_VERBOSE=1 prints the fmi2OK messages too). */
 #include "fmu_lib.h"
+#include "me_host.h"
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #define MAXCOL 64
+#ifndef ME_SUBSTEPS
+#define ME_SUBSTEPS 200
+#endif
 static int logged_problems;
 
 static void logger(void *env, const char *name, int status, const char *cat, const char *msg, ...) {
@@ -88,7 +99,14 @@ static double number(const char *s, const char *where) {
 }
 
 int main(int argc, char **argv) {
-    if (argc < 7) { fprintf(stderr, "usage: crosscheck LIB GUID IN.csv OPT_FILE OUT.csv NAME=VR...\n"); return 2; }
+    me_model me;
+    const int model_exchange = argc > 1 && !strcmp(argv[1], "--me");
+    if (model_exchange) {
+        if (argc < 5 || !me_parse(&me, argv[2], argv[3], argv[4])) die("--me takes NZ STATES DERIVATIVES", NULL);
+        argc -= 4;
+        argv += 4;
+    }
+    if (argc < 7) { fprintf(stderr, "usage: crosscheck [--me NZ STATES DERIVATIVES] LIB GUID IN.csv OPT_FILE OUT.csv NAME=VR...\n"); return 2; }
     double t = 0.0, start = NAN, stop = NAN, h = NAN, rtol = NAN;
     char line[8192], *f[MAXCOL];
 
@@ -162,7 +180,7 @@ int main(int argc, char **argv) {
     fputc('\n', out);
 
     callbacks cb = {logger, NULL, NULL, NULL, NULL};
-    comp c = fmi.instantiate("crosscheck", 1, argv[2], NULL, &cb, 0, 1);
+    comp c = fmi.instantiate("crosscheck", model_exchange ? 0 : 1, argv[2], NULL, &cb, 0, 1);
     if (!c) die("fmi2Instantiate failed", NULL);
     long n = lround((stop - start) / h);
     size_t row = 0; /* last row with time <= t_k (a small slack for decimal times) */
@@ -176,6 +194,13 @@ int main(int argc, char **argv) {
         if (k == 0) {
             CHECK("fmi2SetReal", fmi.set_real(c, in_vr, (size_t)nin, &rows[row * ncol + 1]));
             CHECK("fmi2ExitInitializationMode", fmi.exit_init(c));
+            if (model_exchange) {
+                me_settle(&fmi, c);
+                me_start(&fmi, c, &me);
+            }
+        } else if (model_exchange) {
+            me_interval(&fmi, c, &me, start + (double)(k - 1) * h, h, ME_SUBSTEPS);
+            if (me_failures) die("a Model Exchange call failed (above)", NULL);
         } else {
             t = start + (double)(k - 1) * h; /* the step's start, for a message */
             CHECK("fmi2DoStep", fmi.do_step(c, t, h, 1));
@@ -187,6 +212,7 @@ int main(int argc, char **argv) {
         fprintf(out, "\n");
         if (k < n) CHECK("fmi2SetReal", fmi.set_real(c, in_vr, (size_t)nin, &rows[row * ncol + 1]));
     }
+    if (model_exchange && getenv("CROSSCHECK_VERBOSE")) fprintf(stderr, "crosscheck: %d events\n", me.events);
     CHECK("fmi2Terminate", fmi.terminate(c));
     fmi.free_instance(c);
     fmu_lib_close();

@@ -5,8 +5,9 @@
  *   fmu_lib_open(path)  -> nonzero on success, else prints why and returns 0
  *   fmu_sym(name)       -> the function; exits with status 2 if it is missing
  *   fmu_lib_close()
- *   fmu_api()           -> every fmi2* function the FMI 2.0 hosts call (fmi2_api;
- *                          cycle3.c looks up its fmi3* functions itself)
+ *   fmu_api()           -> every fmi2* function the FMI 2.0 hosts call (fmi2_api,
+ *                          Model Exchange's included; cycle3.c looks up its
+ *                          fmi3* functions itself)
  * plus the FMI 2.0 types the hosts use, written out from the standard's
  * headers (fmi2TypesPlatform.h, default platform: fmi2Boolean is int,
  * fmi2ValueReference unsigned int), and M_PI, which strict C11 <math.h>
@@ -27,6 +28,16 @@ typedef void *comp;
 typedef void *fmustate;
 typedef unsigned int vref;
 typedef void (*logger_t)(void *, const char *, int, const char *, const char *, ...);
+/* What fmi2NewDiscreteStates returns (fmi2FunctionTypes.h). */
+typedef struct {
+    int new_discrete_states_needed;
+    int terminate_simulation;
+    int nominals_changed;
+    int values_changed;
+    int next_event_time_defined;
+    double next_event_time;
+} event_info;
+
 typedef struct {
     logger_t logger;
     void *(*allocate)(size_t, size_t);
@@ -93,6 +104,16 @@ typedef struct {
     int (*dir_deriv)(comp, const vref *, size_t, const vref *, size_t, const double *, double *);
     int (*set_in_deriv)(comp, const vref *, size_t, const int *, const double *);
     int (*get_out_deriv)(comp, const vref *, size_t, const int *, double *);
+    int (*enter_event_mode)(comp);
+    int (*new_discrete_states)(comp, event_info *);
+    int (*enter_continuous)(comp);
+    int (*completed_step)(comp, int, int *, int *);
+    int (*set_time)(comp, double);
+    int (*set_states)(comp, const double *, size_t);
+    int (*get_derivatives)(comp, double *, size_t);
+    int (*get_indicators)(comp, double *, size_t);
+    int (*get_states)(comp, double *, size_t);
+    int (*get_nominals)(comp, double *, size_t);
 } fmi2_api;
 
 static inline fmi2_api fmu_api(void) {
@@ -117,6 +138,16 @@ static inline fmi2_api fmu_api(void) {
     f.dir_deriv = fmu_sym("fmi2GetDirectionalDerivative");
     f.set_in_deriv = fmu_sym("fmi2SetRealInputDerivatives");
     f.get_out_deriv = fmu_sym("fmi2GetRealOutputDerivatives");
+    f.enter_event_mode = fmu_sym("fmi2EnterEventMode");
+    f.new_discrete_states = fmu_sym("fmi2NewDiscreteStates");
+    f.enter_continuous = fmu_sym("fmi2EnterContinuousTimeMode");
+    f.completed_step = fmu_sym("fmi2CompletedIntegratorStep");
+    f.set_time = fmu_sym("fmi2SetTime");
+    f.set_states = fmu_sym("fmi2SetContinuousStates");
+    f.get_derivatives = fmu_sym("fmi2GetDerivatives");
+    f.get_indicators = fmu_sym("fmi2GetEventIndicators");
+    f.get_states = fmu_sym("fmi2GetContinuousStates");
+    f.get_nominals = fmu_sym("fmi2GetNominalsOfContinuousStates");
     return f;
 }
 

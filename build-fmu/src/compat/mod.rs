@@ -4,7 +4,7 @@
 //! `fmus/<FMI version>/<type>/<platform>/<tool>/<tool version>/<id>/` with
 //! `<id>.fmu` (a copy of the archive this run wrote), `<id>_in.csv`,
 //! `<id>_ref.csv` and `<id>_ref.opt` (copies of the repository's
-//! `cross-check/<id>/`) and a README.md; beside `fmus/`, a README.md on the
+//! `cross-check/<id>/`, for Model Exchange `cross-check/me/<id>/`) and a README.md; beside `fmus/`, a README.md on the
 //! layout and `importers.md`. The rules' `results/` (an importer's `passed`
 //! files) is written by the run of the import,
 //! `tests/python/test_cross_check.py`: this removes it, as it vouches for
@@ -33,12 +33,24 @@ pub struct Variant {
 }
 
 /// The folders the rules have and the test command checks against the
-/// references. Model Exchange, once the FMUs have it, is one more row per
-/// platform (kind `me`) from the same archives. Left out, and said so in
-/// the layout's README: darwin64 (never run), aarch64 Linux and FMI 3.0
+/// references: both interfaces of the same archives. Left out, and said so
+/// in the layout's README: darwin64 (never run), aarch64 Linux and FMI 3.0
 /// (the rules have no folder for them).
-const VARIANTS: &[Variant] =
-    &[Variant { fmi: "2.0", kind: "cs", platform: "linux64" }, Variant { fmi: "2.0", kind: "cs", platform: "win64" }];
+const VARIANTS: &[Variant] = &[
+    Variant { fmi: "2.0", kind: "cs", platform: "linux64" },
+    Variant { fmi: "2.0", kind: "cs", platform: "win64" },
+    Variant { fmi: "2.0", kind: "me", platform: "linux64" },
+    Variant { fmi: "2.0", kind: "me", platform: "win64" },
+];
+
+/// The repository's references of model `id` for the rules' type `kind`:
+/// `cross-check/<id>/` (Co-Simulation), `cross-check/me/<id>/`.
+fn references(root: &Path, kind: &str, id: &str) -> std::path::PathBuf {
+    match kind {
+        "me" => root.join(DIR).join("me").join(id),
+        _ => root.join(DIR).join(id),
+    }
+}
 
 fn read(path: &Path) -> Result<String, String> {
     std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
@@ -76,10 +88,10 @@ fn write_model(
     row: &Packaged,
 ) -> Result<Option<String>, String> {
     let id = entry.identifier;
-    let refs = root.join(DIR).join(id);
+    let refs = references(root, variant.kind, id);
     let file = |suffix: &str| format!("{id}{suffix}");
     if !refs.join(file("_ref.csv")).is_file() {
-        println!("build-fmu: {id} left out of the cross-check layout: no {DIR}/{id}/{}", file("_ref.csv"));
+        println!("build-fmu: {id} ({}) left out of the cross-check layout: no {}", variant.kind, refs.join(file("_ref.csv")).display());
         return Ok(None);
     }
     let rel = [variant.fmi, variant.kind, variant.platform, &tool.name, &tool.version, id].join("/");

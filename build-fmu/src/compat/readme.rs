@@ -66,16 +66,15 @@ pub fn model(m: &Model) -> String {
          By a linux64 binary of this model under the repository's plain C host `tests/c/crosscheck.c` \
          (`bash scripts/cross-check.sh generate`, rerun after a change that moves an output; the test command checks \
          that each build's binaries reproduce the file): `fmi2SetupExperiment` with StartTime, StopTime and RelTol of the \
-         `.opt`, the first input row set in initialization mode, then `fmi2DoStep(t_k, StepSize)`; no status but \
+         `.opt`, the first input row set in initialization mode, then {made}; no status but \
          `fmi2OK` and no message logged with another. Every value is written as `%.17g`, which gives back the same \
          double.\n\n\
          ## Tolerance\n\n\
          The test command reproduces `{id}_ref.csv` bit for bit from the linux64, win64 and aarch64 Linux binaries \
          (`CROSS_CHECK_TOL=0 bash scripts/cross-check.sh check PLATFORM`; without it the check allows \
-         max|Δ| ≤ {tol} · max|y| per column). An importer that sets each row at its t_k gets the same bits (FMPy does, \
-         `tests/python/test_cross_check.py`); one that interpolates the rows linearly, as the rules ask, may differ in \
-         the last digits, since a row's decimal time is not exactly the double t_k. For a result of another importer \
-         the comparison is the rules' epsilon band.\n",
+         max|Δ| ≤ {tol} · max|y| per column). {importer}\n",
+        made = made(m.variant.kind),
+        importer = importer(m.variant.kind),
         desc = m.entry.description.trim_end_matches('.'),
         fmi = m.variant.fmi,
         kind = kind_name(m.variant.kind),
@@ -86,6 +85,37 @@ pub fn model(m: &Model) -> String {
         ref = m.ref_header,
         tol = m.tolerance,
     )
+}
+
+/// How the host ran the FMU of the rules' type `kind`.
+fn made(kind: &str) -> &'static str {
+    match kind {
+        "me" => {
+            "the event iteration and continuous-time mode, and from each t_k to the next the host's own \
+             integration: ROS2 (Verwer et al. 1999, second order, L-stable) in steps of at most StepSize/200, \
+             the first after each t_k graded from 2⁻²⁰·StepSize up to resolve the transient the input's jump \
+             starts, its Jacobian from `fmi2GetDirectionalDerivative` at each t_k, the event indicators compared \
+             after each step (an event is located to within the step); the reference is within 2·10⁻⁵ of max|y| \
+             of the same integration with eight times as many steps"
+        }
+        _ => "`fmi2DoStep(t_k, StepSize)`",
+    }
+}
+
+/// What another importer can expect against the reference.
+fn importer(kind: &str) -> &'static str {
+    match kind {
+        "me" => {
+            "An importer integrates with its own solver: its result differs from the reference by both \
+             integrations' errors, and the comparison is the rules' epsilon band."
+        }
+        _ => {
+            "An importer that sets each row at its t_k gets the same bits (FMPy does, \
+             `tests/python/test_cross_check.py`); one that interpolates the rows linearly, as the rules ask, may \
+             differ in the last digits, since a row's decimal time is not exactly the double t_k. For a result of \
+             another importer the comparison is the rules' epsilon band."
+        }
+    }
 }
 
 /// The README.md beside `fmus/`: what is here, what is left out and why.
@@ -102,9 +132,12 @@ pub fn top(folders: &[String], tool: &str) -> String {
          {list}\n\
          `importers.md`: the importing tools, and their versions, that the test command runs on every FMU, with the \
          test files that run each.\n\n\
-         `results/2.0/cs/linux64/FMPy/<version>/<tool>/<tool version>/<model>/` (sections 9.2.3 and 9.2.4): FMPy's \
-         import of each FMU above, per `_ref.opt` with the `_in.csv` inputs, judged by the rules' comparison with \
-         `_ref.csv`; `passed` or `failed`, and FMPy's result as `<model>_out.csv`. Written by the run itself \
+         `results/2.0/<type>/linux64/FMPy/<version>/<tool>/<tool version>/<model>/` (sections 9.2.3 and 9.2.4): FMPy's \
+         import of each linux64 FMU above, per `_ref.opt` with the `_in.csv` inputs, judged by the rules' comparison \
+         with `_ref.csv`; `passed` or `failed`, and FMPy's result as `<model>_out.csv`. FMPy interpolates the input \
+         rows linearly in Co-Simulation; in Model Exchange it gets each row held until the next, as the reference \
+         holds it, since FMPy sets a continuous input only in its root function and at its steps' ends, not in the \
+         right-hand side, and CVode then stops on the stiff generator current. Written by the run itself \
          (`tests/python/test_cross_check.py` in the repository), so a result is there only once that test has run on \
          these FMUs; each build removes the results of the FMUs it replaces.\n\n\
          ## Left out\n\n\
