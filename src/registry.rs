@@ -144,6 +144,7 @@ models! {
     tests:
     #[cfg(feature = "test-models")] absorber::faults::HalfWay,
     #[cfg(feature = "test-models")] absorber::faults::NanAbove,
+    #[cfg(feature = "test-models")] absorber::faults::Flicker,
 }
 
 /// The adapter's calls, on whichever type the model is.

@@ -1,10 +1,13 @@
-//! Two refusals no other test reaches: a fixed Boolean parameter set after
-//! initialisation (every model that has one), and a step whose model
-//! produces a non-finite value (a test absorber that does so on demand).
+//! Refusals no other test reaches: a fixed Boolean parameter set after
+//! initialisation (every model that has one), a step whose model produces a
+//! non-finite value, and a Model Exchange event iteration that never
+//! settles (test absorbers that do so on demand).
 
 mod common;
 
 use ehsa::fmi::exports::*;
+use ehsa::fmi::instance::Instance;
+use ehsa::fmi::state::{Interface, State};
 use ehsa::fmi::types::*;
 use ehsa::registry::{self, ModelEntry, TEST_MODELS};
 use model_description::{Causality, Kind, Variability};
@@ -61,4 +64,30 @@ fn a_step_that_produces_a_non_finite_value_is_not_ok_and_never_reaches_the_host(
         assert!(read != 0 || out.is_finite(), "fmi2GetReal gave F = {out} with fmi2OK");
         fmi2FreeInstance(c);
     }
+}
+
+/// The test absorber whose discrete state changes at every update.
+fn flicker() -> &'static ModelEntry {
+    TEST_MODELS.iter().find(|m| m.identifier == "Flicker").expect("feature test-models")
+}
+
+#[test]
+fn an_event_iteration_that_never_settles_is_refused_and_changes_no_state() {
+    let log: Box<common::Log> = Box::default();
+    let c = common::started_test_model_as(flicker(), 0.0, Interface::ModelExchange, &*log);
+    let flips = common::vr(flicker(), "flips");
+    let mut info = fmi2EventInfo::default();
+    let (mut before, mut after) = (f64::NAN, f64::NAN);
+    // SAFETY: c is a live instance from started_test_model_as (its log
+    // outlives it), freed once, at the end; every pointer is to a local.
+    unsafe {
+        assert_eq!(fmi2GetReal(c, &flips, 1, &mut before), 0);
+        assert_eq!(fmi2NewDiscreteStates(c, &mut info), 3);
+        assert_eq!((*(c as *mut Instance)).state, State::Error);
+        assert_eq!(fmi2GetReal(c, &flips, 1, &mut after), 0);
+        fmi2FreeInstance(c);
+    }
+    assert_eq!(after, before, "the refused iteration kept its updates");
+    let messages = log.lock().unwrap().clone();
+    assert!(messages.iter().any(|(s, m)| *s == 3 && m.contains("did not settle after 16 updates")), "{messages:?}");
 }

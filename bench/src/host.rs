@@ -1,6 +1,8 @@
-//! A minimal FMI 2.0 co-simulation host: unzip the `.fmu`, `dlopen` its
-//! binary, resolve the `fmi2*` symbols and drive one instance, the way a
-//! simulation master does (own C callbacks, no importer crate in between).
+//! A minimal FMI 2.0 host: unzip the `.fmu`, `dlopen` its binary, resolve
+//! the `fmi2*` symbols and drive one instance, the way a simulation master
+//! does (own C callbacks, no importer crate in between): Co-Simulation
+//! steps, and Model Exchange right-hand sides (SetTime, SetContinuousStates,
+//! GetDerivatives) where the FMU offers it.
 
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::path::{Path, PathBuf};
@@ -56,6 +58,29 @@ struct Api {
     do_step: unsafe extern "C" fn(Component, f64, f64, c_int) -> c_uint,
     terminate: unsafe extern "C" fn(Component) -> c_uint,
     free_instance: unsafe extern "C" fn(Component),
+    /// None for an FMU without Model Exchange (the PythonFMU peer).
+    me: Option<MeApi>,
+}
+
+/// fmi2NewDiscreteStates' event info (fmi2FunctionTypes.h).
+#[repr(C)]
+#[derive(Default)]
+struct EventInfo {
+    new_discrete_states_needed: c_int,
+    terminate_simulation: c_int,
+    nominals_changed: c_int,
+    values_changed: c_int,
+    next_event_time_defined: c_int,
+    next_event_time: f64,
+}
+
+/// The Model Exchange calls of a right-hand side and of its set-up.
+struct MeApi {
+    new_discrete_states: unsafe extern "C" fn(Component, *mut EventInfo) -> c_uint,
+    enter_continuous_time_mode: unsafe extern "C" fn(Component) -> c_uint,
+    set_time: unsafe extern "C" fn(Component, f64) -> c_uint,
+    set_continuous_states: unsafe extern "C" fn(Component, *const f64, usize) -> c_uint,
+    get_derivatives: unsafe extern "C" fn(Component, *mut f64, usize) -> c_uint,
 }
 
 /// One unpacked, loaded FMU.
@@ -106,24 +131,80 @@ impl Fmu {
         Ok(Fmu { md, path: path.to_path_buf(), api, dir, _lib: lib })
     }
 
-    /// A new instance, initialised at t = 0, ready for the inner loop.
-    pub fn instance(&self) -> Result<Instance<'_>, String> {
-        let vr = |name: &str| self.md.value_refs.get(name).copied().ok_or(format!("{} has no variable {name}", self.md.model_identifier));
+    /// A new instance of `fmu_type` (0 Model Exchange, 1 Co-Simulation),
+    /// initialised at t = 0 (Model Exchange: in event mode).
+    fn initialized(&self, fmu_type: c_uint) -> Result<Component, String> {
         let (name, guid) = (CString::new("bench").unwrap(), CString::new(self.md.guid.clone()).unwrap());
         let resources = CString::new(format!("file://{}", self.dir.join("resources").display())).unwrap();
         let api = &self.api;
         // SAFETY: valid C strings and callbacks that outlive the instance.
-        let c = unsafe { (api.instantiate)(name.as_ptr(), 1, guid.as_ptr(), resources.as_ptr(), &CALLBACKS, 0, 0) };
+        let c = unsafe { (api.instantiate)(name.as_ptr(), fmu_type, guid.as_ptr(), resources.as_ptr(), &CALLBACKS, 0, 0) };
         if c.is_null() {
             return Err(format!("fmi2Instantiate of {} failed", self.md.model_identifier));
         }
-        let inst = Instance { fmu: self, c, steps: 0, inputs: [vr("v")?, vr("R_load")?], outputs: [vr("F")?, vr("P_elec")?] };
         // SAFETY: c is a live instance of this library.
         unsafe {
             check((api.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), "fmi2SetupExperiment")?;
             check((api.enter_initialization_mode)(c), "fmi2EnterInitializationMode")?;
             check((api.exit_initialization_mode)(c), "fmi2ExitInitializationMode")?;
         }
+        Ok(c)
+    }
+
+    fn vr(&self, name: &str) -> Result<c_uint, String> {
+        self.md.value_refs.get(name).copied().ok_or(format!("{} has no variable {name}", self.md.model_identifier))
+    }
+
+    /// A new instance, initialised at t = 0, ready for the inner loop.
+    pub fn instance(&self) -> Result<Instance<'_>, String> {
+        let (inputs, outputs) = ([self.vr("v")?, self.vr("R_load")?], [self.vr("F")?, self.vr("P_elec")?]);
+        Ok(Instance { fmu: self, c: self.initialized(1)?, steps: 0, inputs, outputs })
+    }
+
+    /// The continuous states after each Co-Simulation step of `h` [s] with
+    /// the input `drive` at `u[k]` over step k: the path a host's
+    /// integrator follows through the same inputs.
+    pub fn states_along(&self, drive: c_uint, u: &[f64], h: f64) -> Result<Vec<Vec<f64>>, String> {
+        let (api, states) = (&self.api, &self.md.states);
+        let c = self.initialized(1)?;
+        let mut path = Vec::with_capacity(u.len());
+        for (k, &uk) in u.iter().enumerate() {
+            let mut x = vec![0.0; states.len()];
+            // SAFETY: c is live; each array holds as many elements as passed.
+            let status = unsafe {
+                (api.set_real)(c, &drive, 1, &uk) | (api.do_step)(c, k as f64 * h, h, 1) | (api.get_real)(c, states.as_ptr(), x.len(), x.as_mut_ptr())
+            };
+            if status > 1 {
+                path.clear();
+                break;
+            }
+            path.push(x);
+        }
+        // SAFETY: c is live and freed exactly once, here.
+        unsafe {
+            (api.terminate)(c);
+            (api.free_instance)(c);
+        }
+        if path.len() == u.len() {
+            Ok(path)
+        } else {
+            Err(format!("{}: a step of the path failed", self.md.model_identifier))
+        }
+    }
+
+    /// A Model Exchange instance in continuous-time mode, after the event
+    /// iteration at t = 0.
+    pub fn me_instance(&self) -> Result<MeInstance<'_>, String> {
+        let me = self.api.me.as_ref().ok_or(format!("{} has no Model Exchange", self.md.model_identifier))?;
+        let c = self.initialized(0)?;
+        let inst = MeInstance { fmu: self, me, c };
+        let mut info = EventInfo { new_discrete_states_needed: 1, ..Default::default() };
+        while info.new_discrete_states_needed != 0 {
+            // SAFETY: c is live; info is a local.
+            check(unsafe { (me.new_discrete_states)(c, &mut info) }, "fmi2NewDiscreteStates")?;
+        }
+        // SAFETY: c is live.
+        check(unsafe { (me.enter_continuous_time_mode)(c) }, "fmi2EnterContinuousTimeMode")?;
         Ok(inst)
     }
 }
@@ -160,7 +241,58 @@ fn resolve(lib: &Library) -> Result<Api, String> {
         do_step: sym!("fmi2DoStep"),
         terminate: sym!("fmi2Terminate"),
         free_instance: sym!("fmi2FreeInstance"),
+        me: resolve_me(lib).ok(),
     })
+}
+
+fn resolve_me(lib: &Library) -> Result<MeApi, libloading::Error> {
+    // SAFETY: each symbol has the signature of the FMI 2.0 header and the
+    // pointer is used only while the library is loaded.
+    unsafe {
+        Ok(MeApi {
+            new_discrete_states: *lib.get(b"fmi2NewDiscreteStates\0")?,
+            enter_continuous_time_mode: *lib.get(b"fmi2EnterContinuousTimeMode\0")?,
+            set_time: *lib.get(b"fmi2SetTime\0")?,
+            set_continuous_states: *lib.get(b"fmi2SetContinuousStates\0")?,
+            get_derivatives: *lib.get(b"fmi2GetDerivatives\0")?,
+        })
+    }
+}
+
+/// A Model Exchange instance in continuous-time mode.
+pub struct MeInstance<'a> {
+    fmu: &'a Fmu,
+    me: &'a MeApi,
+    c: Component,
+}
+
+impl MeInstance<'_> {
+    /// One right-hand side as an integrator asks for it: the drive input
+    /// `u` (value reference `drive`), SetTime(t), SetContinuousStates(x),
+    /// GetDerivatives into `dx`.
+    pub fn rhs(&mut self, drive: c_uint, u: f64, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), String> {
+        // SAFETY: c is live; each array holds as many elements as passed.
+        let status = unsafe {
+            (self.fmu.api.set_real)(self.c, &drive, 1, &u)
+                | (self.me.set_time)(self.c, t)
+                | (self.me.set_continuous_states)(self.c, x.as_ptr(), x.len())
+                | (self.me.get_derivatives)(self.c, dx.as_mut_ptr(), dx.len())
+        };
+        if status > 1 {
+            return Err(format!("{}: a right-hand side at t = {t} failed (status bits {status})", self.fmu.md.model_identifier));
+        }
+        Ok(())
+    }
+}
+
+impl Drop for MeInstance<'_> {
+    fn drop(&mut self) {
+        // SAFETY: c is live and freed exactly once, here.
+        unsafe {
+            (self.fmu.api.terminate)(self.c);
+            (self.fmu.api.free_instance)(self.c);
+        }
+    }
 }
 
 pub struct Instance<'a> {

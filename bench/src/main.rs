@@ -50,6 +50,11 @@ USAGE:
     ehsa-bench floor --model ID --h H --n N [--input sine|iso8608]
         N steps of the inner loop (FMU) or of the model's own step (floor) inside
         `measured_steps`, after 0.1 s of warm-up steps: for scripts/callgrind.sh.
+    ehsa-bench rhs --fmu PATH --n N [--input sine|iso8608]
+        N Model Exchange right-hand sides (SetReal of the drive, SetTime,
+        SetContinuousStates, GetDerivatives) inside `measured_rhs`, at the states
+        after each 0.1 ms Co-Simulation step of the same input (the path an
+        integrator follows), after 0.1 s of warm-up: for scripts/callgrind.sh.
     ehsa-bench list
         the FMUs found and the models with a floor, one per line";
 
@@ -62,6 +67,7 @@ fn main() -> ExitCode {
         }
         Some("steps") => fixed_steps(&args[1..], false),
         Some("floor") => fixed_steps(&args[1..], true),
+        Some("rhs") => right_hand_sides(&args[1..]),
         Some("list") => list(&args[1..]),
         _ => timing::run(&args),
     };
@@ -143,6 +149,50 @@ fn fixed_steps(args: &[String], floor: bool) -> Result<(), String> {
     }
     println!("{n} steps, h = {h} s, last F = {} N, P_elec = {} W", out[0], out[1]);
     Ok(())
+}
+
+/// Step of the path the right-hand sides are evaluated on [s].
+const RHS_PATH_STEP: f64 = 1e-4;
+
+/// The drive of the benchmark inputs (written for a velocity [m/s]) in the
+/// unit of the FMU's first input: the quarter car's absorber force takes
+/// 0.13 m/s as 2.5 kN (as the tests scale it).
+fn drive_scale(name: &str) -> Result<f64, String> {
+    match name {
+        "v" => Ok(1.0),
+        "F_absorber" => Ok(2e4),
+        other => Err(format!("no benchmark scale for the input {other}")),
+    }
+}
+
+/// Warm-up outside, then exactly `n` right-hand sides inside [`measured_rhs`].
+fn right_hand_sides(args: &[String]) -> Result<(), String> {
+    let n: usize = number(args, "--n", 2000)?;
+    let input = Input::parse(option(args, "--input").unwrap_or("sine")).ok_or("--input: sine or iso8608")?;
+    let fmu = host::Fmu::load(Path::new(option(args, "--fmu").ok_or("--fmu PATH needed")?))?;
+    let (drive, name) = fmu.md.drive.clone().ok_or("the FMU has no Real input")?;
+    let warm_up = (WARM_UP_SECONDS / RHS_PATH_STEP).round() as usize;
+    let scale = drive_scale(&name)?;
+    let u: Vec<f64> = input.samples(RHS_PATH_STEP, n + warm_up).iter().map(|v| scale * v).collect();
+    let path = fmu.states_along(drive, &u, RHS_PATH_STEP)?;
+    let mut me = fmu.me_instance()?;
+    let mut dx = vec![0.0; fmu.md.states.len()];
+    for (k, (&uk, x)) in u.iter().zip(&path).enumerate() {
+        let t = (k + 1) as f64 * RHS_PATH_STEP;
+        if k < warm_up {
+            me.rhs(drive, uk, t, x, &mut dx)?;
+        } else {
+            measured_rhs(&mut me, drive, uk, t, x, &mut dx)?;
+        }
+    }
+    println!("{n} right-hand sides, last derivatives {dx:?}");
+    Ok(())
+}
+
+/// The right-hand side whose instructions callgrind counts (`--toggle-collect`).
+#[inline(never)]
+pub fn measured_rhs(me: &mut host::MeInstance, drive: u32, u: f64, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), String> {
+    me.rhs(drive, u, t, x, dx)
 }
 
 /// Simulated time [s] stepped before `measured_steps` starts.

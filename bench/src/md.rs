@@ -1,27 +1,50 @@
 //! The few facts of a `modelDescription.xml` a host needs to drive the
-//! inner loop: GUID, model identifier and value references by name, read
-//! with `fmi-schema` (the rust-fmi family's FMI 2.0 schema, as the tests use).
+//! inner loop: GUID, model identifier, value references by name and the
+//! continuous states (Model Exchange), read with `fmi-schema` (the rust-fmi
+//! family's FMI 2.0 schema, as the tests use).
 
 use std::collections::HashMap;
 
-use fmi_schema::fmi2::Fmi2ModelDescription;
+use fmi_schema::fmi2::{Causality, Fmi2ModelDescription, ScalarVariableElement};
 
 pub struct ModelDescription {
     pub guid: String,
     pub model_identifier: String,
     pub generation_tool: String,
     pub value_refs: HashMap<String, u32>,
+    /// Value references of the continuous states, in the order of
+    /// `<Derivatives>` (empty without Model Exchange).
+    pub states: Vec<u32>,
+    /// The first Real input: its value reference and name.
+    pub drive: Option<(u32, String)>,
 }
 
 pub fn parse(xml: &str) -> Result<ModelDescription, String> {
     let md: Fmi2ModelDescription = fmi_schema::deserialize(xml).map_err(|e| format!("modelDescription.xml: {e:?}"))?;
     let cs = md.co_simulation.ok_or("not a co-simulation FMU")?;
+    let vars = &md.model_variables.variables;
+    let state = |index: u32| -> Option<u32> {
+        match &vars.get(index.checked_sub(1)? as usize)?.elem {
+            ScalarVariableElement::Real(r) => Some(vars.get(r.derivative?.checked_sub(1)? as usize)?.value_reference),
+            _ => None,
+        }
+    };
+    let states = match md.model_exchange {
+        Some(_) => md.model_structure.derivatives.unknowns.iter().map(|u| state(u.index).ok_or("a derivative without its state")).collect::<Result<_, _>>()?,
+        None => Vec::new(),
+    };
+    let drive = vars
+        .iter()
+        .find(|v| v.causality == Causality::Input && matches!(v.elem, ScalarVariableElement::Real(_)))
+        .map(|v| (v.value_reference, v.name.clone()));
     let value_refs = md.model_variables.variables.into_iter().map(|v| (v.name, v.value_reference)).collect();
     Ok(ModelDescription {
         guid: md.guid,
         model_identifier: cs.model_identifier,
         generation_tool: md.generation_tool.unwrap_or_else(|| "?".into()),
         value_refs,
+        states,
+        drive,
     })
 }
 
@@ -41,6 +64,23 @@ mod tests {
         let md = super::parse(xml).unwrap();
         assert_eq!((md.guid.as_str(), md.model_identifier.as_str(), md.generation_tool.as_str()), ("{g}", "M", "t"));
         assert_eq!((md.value_refs["F"], md.value_refs["v"]), (7, 0));
+        assert!(md.states.is_empty());
+    }
+
+    #[test]
+    fn reads_the_states_in_the_order_of_the_derivatives() {
+        let xml = r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="{g}">
+            <ModelExchange modelIdentifier="M"/><CoSimulation modelIdentifier="M"/>
+            <ModelVariables>
+            <ScalarVariable name="x" valueReference="10" causality="output"><Real/></ScalarVariable>
+            <ScalarVariable name="i" valueReference="11"><Real/></ScalarVariable>
+            <ScalarVariable name="der(i)" valueReference="12"><Real derivative="2"/></ScalarVariable>
+            <ScalarVariable name="der(x)" valueReference="13"><Real derivative="1"/></ScalarVariable>
+            </ModelVariables>
+            <ModelStructure><Outputs><Unknown index="1"/></Outputs>
+            <Derivatives><Unknown index="4"/><Unknown index="3"/></Derivatives></ModelStructure>
+            </fmiModelDescription>"#;
+        assert_eq!(super::parse(xml).unwrap().states, [10, 11]);
     }
 
     #[test]

@@ -2,6 +2,8 @@
 //! list holds them and no GUID reaches them; the tests instantiate them
 //! directly to reach the FMI layer's failure paths.
 
+use model_description::Variable as V;
+
 use crate::model::{Absorber, Io, Notify, StepFailure, Variables};
 
 /// Its solver "fails" half-way through any step driven faster than 1 m/s.
@@ -58,4 +60,34 @@ impl Absorber for NanAbove {
     }
 
     fn rates(&self, _io: &Io, _dx: &mut [f64]) {}
+}
+
+/// Its discrete state changes at every update, whatever the continuous
+/// ones: a Model Exchange event iteration never settles.
+#[derive(Clone, Default, serde::Serialize, serde::Deserialize, Variables)]
+pub struct Flicker {
+    /// Updates of the discrete state so far.
+    #[var(V::real("flips", "1", "Updates of the discrete state so far").output())]
+    pub flips: f64,
+}
+
+impl Absorber for Flicker {
+    const IDENTIFIER: &'static str = "Flicker";
+    const DESCRIPTION: &'static str = "test absorber";
+
+    fn initialize(&mut self, _io: &mut Io) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn step(&mut self, _h: f64, _io: &mut Io, _notify: &mut dyn Notify) -> Result<(), StepFailure> {
+        Ok(())
+    }
+
+    fn outputs(&mut self, _io: &mut Io) {}
+
+    fn rates(&self, _io: &Io, _dx: &mut [f64]) {}
+
+    fn event(&mut self, _io: &Io, _notify: &mut dyn Notify) {
+        self.flips += 1.0;
+    }
 }

@@ -401,7 +401,14 @@ pub fn unit_scale(unit: &str) -> f64 {
 /// An instance of a test model (an entry no GUID reaches), without a
 /// logger, set up at `start` and initialised: ready for fmi2DoStep.
 pub fn started_test_model(entry: &'static ModelEntry, start: f64) -> fmi2Component {
-    let inst = Instance::new(entry, Logger::new(Sink::Fmi2(None), std::ptr::null_mut(), "t", true), Interface::CoSimulation);
+    started_test_model_as(entry, start, Interface::CoSimulation, std::ptr::null())
+}
+
+/// The same for `interface`, logging to `log` (or nowhere if NULL): ready
+/// for fmi2DoStep, or in Model Exchange's event mode.
+pub fn started_test_model_as(entry: &'static ModelEntry, start: f64, interface: Interface, log: *const Log) -> fmi2Component {
+    let sink = Sink::Fmi2(if log.is_null() { None } else { env_logger() });
+    let inst = Instance::new(entry, Logger::new(sink, log as *mut c_void, "t", true), interface);
     let c = Box::into_raw(Box::new(inst)) as fmi2Component;
     // SAFETY: c is a boxed Instance, as fmi2Instantiate would return it;
     // these calls take no other pointer.
