@@ -45,10 +45,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import cosim  # noqa: E402
 import road  # noqa: E402
-
-#: Start values for road runs by model (as the SSP packages set them): the
-#: pneumatic receiver starts at ambient, so its energy comes from the road.
-ROAD_START = {"PneumaticEHSA": {"start_charged": False}}
+from quarter_car import ROAD_START  # noqa: E402
 CAR_OUTPUTS = ("v_piston", "travel", "a_body", "F_tyre", "z_r")
 ABSORBER_OUTPUTS = ("F", "P_elec", "E_elec")
 SOLVERS = {"BDF": BDF, "Radau": Radau}
@@ -283,7 +280,7 @@ def simulate(absorber: str, duration: float = 10.0, rtol: float = 1e-8, output_i
 
 def _integrate(pair: Pair, duration: float, rtol: float, output_interval: float, solver) -> dict:
     n_out = int(round(duration / output_interval)) + 1
-    times = np.arange(n_out) * output_interval
+    times = np.minimum(np.arange(n_out) * output_interval, duration)  # the last one at the end
     read = (pair.car.reals(CAR_OUTPUTS), pair.absorber.reals(ABSORBER_OUTPUTS))
     rows = np.empty((n_out, len(CAR_OUTPUTS) + len(ABSORBER_OUTPUTS)))
     counts = {"steps": 0, "events": 0, "rhs": 0}

@@ -4,7 +4,11 @@
 # Linux simulates it from binaries/linux64, over the same fixed input
 # (tests/wine/fmpy_run.py), and the two results must be the same bits; then
 # the same for the FMI 3.0 archives dist/fmi3/*.fmu (binaries/x86_64-windows
-# against binaries/x86_64-linux).
+# against binaries/x86_64-linux). On each side fmpy also runs every absorber
+# through Model Exchange (its CVODE) and Co-Simulation on that input held over
+# each step, and the two must agree to 1e-5 of the peaks of F and P_elec
+# (fmpy_run.py me; each platform's fmpy has its own CVODE build, so ME is
+# held against CS there, not against the other platform).
 #   bash scripts/wine-fmpy.sh
 # Set up once, cached in target/wine-python of this checkout (EHSA_WINE_PYTHON),
 # through pip only: the official embeddable CPython 3.13 for Windows (amd64)
@@ -15,7 +19,7 @@
 # EHSA_FMPY_PYTHON: any python with FMPy==0.3.32. FMUs from EHSA_DIST
 # (default dist). Results in target/wine-fmpy/{linux64,win64}[-fmi3]/<id>.txt.
 # Set-up about 20 s (plus about 10 s if the Wine prefix is new), then about
-# 5 s a run for the five FMUs.
+# 5 s a run for the five FMUs, and as much again for the Model Exchange runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/wine-env.sh
@@ -77,6 +81,12 @@ both_sides() {
 
   echo "== wine-fmpy ($name): win64 against linux64"
   "$PY" "$RUN" compare "$OUT/linux64$name" "$OUT/win64$name" "${models[@]}"
+
+  echo "== wine-fmpy ($name): Model Exchange against Co-Simulation, Linux fmpy"
+  "$PY" "$RUN" me --platform linux64 "$@"
+  echo "== wine-fmpy ($name): Model Exchange against Co-Simulation, Windows fmpy"
+  "${WINE[@]}" "$(to_winpath "$WINPY/python/python.exe")" "$(to_winpath "$RUN")" me --platform win64 \
+    "${winfmus[@]}" </dev/null 2>&1 | cat
 }
 
 # FMI 2.0: binaries/linux64 against binaries/win64; FMI 3.0 (dist/fmi3):

@@ -27,7 +27,7 @@ import pytest
 from fmpy import simulate_fmu
 
 from me_support import ME, doubles, raw as raw_me_call
-from support import Sim, fmu_path, status_of
+from support import Sim, fmu_path, status_of, unpacked
 from test_limits import DRIVES
 
 OK, ERROR = 0, 3
@@ -103,8 +103,7 @@ def test_model_exchange_locates_the_diode_switches(identifier, fmi_version):
     events are at the rated current, where its indicator is 0), and agrees
     with Co-Simulation."""
     inputs, start = staircase(road_velocity, 2.0), {"R_load_compression": 10.0}
-    indicators = [v.name for v in ME(identifier, fmi=fmi_version, initialize=False).md.modelVariables
-                  if v.name.startswith("z_")]
+    indicators = [v.name for v in unpacked(identifier, fmi_version)[1].modelVariables if v.name.startswith("z_")]
     me = model_exchange(identifier, fmi_version, inputs, ["F", "P_elec", "I_gen", *indicators], start)
     cs = co_simulation(identifier, fmi_version, inputs, ["F", "P_elec", "I_gen"], start)
     assert_same_physics(me, cs)

@@ -4,6 +4,7 @@ a Windows CPython in wine), and the comparison of the two.
 
   python fmpy_run.py run [--platform P] OUTDIR FMU...   one OUTDIR/<id>.txt each
   python fmpy_run.py compare DIR_A DIR_B ID...          exit 1 unless bit-identical
+  python fmpy_run.py me [--platform P] FMU...           exit 1 unless ME has CS's physics
 
 The input has to be the same bits on both sides: v = A sin(2 pi 3 t) is
 computed here from +, -, *, / only (math.sin is the platform's libm, glibc
@@ -11,7 +12,15 @@ on one side and the UCRT on the other, which may differ in the last bit),
 and R_load steps 30 -> 10 Ohm at t = 0.5 s (the QuarterCar takes the same
 sine as F_absorber, on its generated road). The recorded columns include
 the inputs as the FMU sees them, so an input that differed would show. Values
-are written as float.hex: equal text is equal bits."""
+are written as float.hex: equal text is equal bits.
+
+`me` runs each absorber through Model Exchange (fmpy's CVODE, rtol 1e-8)
+and Co-Simulation (relative tolerance 1e-10) on the same input held over
+each step (a staircase, which fmpy's input table states with repeated time
+points), and asks that F and P_elec agree to 1e-5 of their peaks at the
+step ends: the check of tests/python/test_model_exchange.py, on this
+platform's fmpy and binary. (CVODE is fmpy's own build on each platform,
+so ME results are compared with CS, not across platforms.)"""
 import struct
 import sys
 from pathlib import Path
@@ -71,6 +80,50 @@ def input_signals(model):
         drive, other = SYSTEMS[model][0]
         return np.array([(r[0], r[1], 0.0) for r in rows], dtype=[("time", np.float64), (drive, np.float64), (other, np.float64)])
     return np.array(rows, dtype=[("time", np.float64), ("v", np.float64), ("R_load", np.float64)])
+
+
+ME_RTOL, CS_RTOL, ME_BOUND = 1e-8, 1e-10, 1e-5
+
+
+def staircase(model):
+    """`input_signals`, each value held until the next time point. The
+    times are k·DT, as fmpy's output points are: k/N can differ from them
+    in the last bit, and fmpy would then stop at both."""
+    import numpy as np
+    table = input_signals(model)
+    table = table[np.append(table["time"][1:] != table["time"][:-1], True)]  # the value after a jump
+    held = np.repeat(table, 2)[:-1]
+    held["time"][1::2] = table["time"][1:]
+    held["time"] = np.rint(held["time"] / DT) * DT
+    return held
+
+
+def me_check(fmus, expect_platform=None):
+    """ME against CS for each absorber FMU; returns the number that fail."""
+    import fmpy
+    import numpy as np
+    from fmpy import simulate_fmu
+    if expect_platform is not None and fmpy.platform != expect_platform:
+        sys.exit(f"fmpy.platform is {fmpy.platform!r}, expected {expect_platform!r}")
+    failed = 0
+    for fmu in fmus:
+        model = Path(fmu).stem
+        if model in SYSTEMS:
+            continue
+        inputs, out = staircase(model), ["F", "P_elec"]
+        common = dict(stop_time=STOP, output_interval=DT, input=inputs, output=out, remote_platform=None)
+        me = simulate_fmu(fmu, fmi_type="ModelExchange", solver="CVode", relative_tolerance=ME_RTOL, **common)
+        cs = simulate_fmu(fmu, fmi_type="CoSimulation", step_size=DT, relative_tolerance=CS_RTOL, **common)
+        k = np.rint(me["time"] / DT)
+        me = me[np.abs(me["time"] - k * DT) < 1e-12]
+        me = me[np.unique(np.rint(me["time"] / DT), return_index=True)[1]]  # the first sample at each step end
+        assert np.array_equal(np.rint(me["time"] / DT), np.rint(cs["time"] / DT)), (model, len(me), len(cs))
+        errors = {n: float(np.max(np.abs(me[n] - cs[n])) / np.max(np.abs(cs[n]))) for n in out}
+        ok = all(e <= ME_BOUND for e in errors.values())
+        failed += not ok
+        print(f"   {model}: ME against CS, max |d|/peak " + ", ".join(f"{n} {e:.2e}" for n, e in errors.items())
+              + (f" (bound {ME_BOUND:g})" if ok else f" FAIL, bound {ME_BOUND:g}"), flush=True)
+    return failed
 
 
 def run(outdir, fmus, expect_platform=None):
@@ -137,6 +190,11 @@ def main(argv):
         run(args[0], args[1:], expect)
     elif argv[:1] == ["compare"]:
         sys.exit(1 if compare(argv[1], argv[2], argv[3:]) else 0)
+    elif argv[:1] == ["me"]:
+        args, expect = argv[1:], None
+        if args[:1] == ["--platform"]:
+            expect, args = args[1], args[2:]
+        sys.exit(1 if me_check(args, expect) else 0)
     else:
         sys.exit(__doc__)
 
