@@ -204,7 +204,8 @@ struct PneumaticOde<'a> {
     v: f64,
     r_pos: f64,
     r_neg: f64,
-    /// The diode's side (Model Exchange, between events); None: by the current's sign.
+    /// The diode's side (Model Exchange, between events); None: by the
+    /// current's sign, and the end stop by the travel (a step).
     side: Option<Side>,
 }
 
@@ -217,11 +218,11 @@ impl Pneumatic {
         Polytrope { n: self.n_r, p_a: self.p_a, t_a: self.t_a }
     }
 
-    /// Piston position inside the stroke and its velocity: beyond the
-    /// stroke the piston rests on the end stop.
-    fn piston(&self, x: f64, v: f64) -> (f64, f64) {
+    /// Piston position inside the stroke and its velocity: on the end
+    /// stop (`stopped`) the piston rests.
+    fn piston(&self, x: f64, v: f64, stopped: bool) -> (f64, f64) {
         let half = 0.5 * self.stroke;
-        (x.clamp(-half, half), if self.on_end_stop(x) { 0.0 } else { v })
+        (x.clamp(-half, half), if stopped { 0.0 } else { v })
     }
 
     /// Whether the piston rests on an end stop at imposed travel x [m].
@@ -266,7 +267,10 @@ impl PneumaticOde<'_> {
         let (gas, rgas, p_a) = (m.chamber_gas(), m.receiver_gas(), m.p_a);
         let (p1, p2, pr) = (y[0].max(P_FLOOR), y[1].max(P_FLOOR), y[2].max(P_FLOOR));
         let (omega, i) = (y[3], y[4]);
-        let (x_p, v_p) = m.piston(y[5], self.v);
+        // Model Exchange: the end stop is a discrete state, switched at the
+        // events z_end_stop locates; a step tests the travel itself.
+        let stopped = if self.side.is_some() { m.end_stop.on } else { m.on_end_stop(y[5]) };
+        let (x_p, v_p) = m.piston(y[5], self.v, stopped);
         // Check valves: intake from the atmosphere, delivery to the receiver.
         let intake = (m.intake.mass_flow(p_a, p1, m.t_a), m.intake.mass_flow(p_a, p2, m.t_a));
         let (air1, air2, air_r) = (gas.at(p1), gas.at(p2), rgas.at(pr));
