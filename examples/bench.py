@@ -4,7 +4,9 @@ machine that imposes the displacement (sinusoid, triangle, constant speed).
 The FMU holds each velocity sample over its step; F, P_elec and x come back
 at the step end. The fit below pairs F_{k+1} with the held v_k and the
 mid-step displacement x_{k+1} − v_k h/2, so no half-step phase error leaks
-into the stiffness term.
+into the stiffness term. A rigid-inertia absorber's F leaves out its m_eq
+(the vehicle carries it); the papers' force is F + m_eq·a, with a the
+imposed motion's acceleration (`Run.a`).
 """
 from __future__ import annotations
 
@@ -21,6 +23,7 @@ class Run:
     v: np.ndarray       # held velocity of each step [m/s]
     x: np.ndarray       # mid-step displacement [m]
     F: np.ndarray       # force at step end [N]
+    a: np.ndarray       # mid-step acceleration of the imposed motion [m/s²]
     P: np.ndarray       # P_elec at step end [W]
     extra: dict
     period: float
@@ -32,12 +35,16 @@ class Run:
             return self.t > self.t[-1] / 2
         return self.t > self.t[-1] - cycles * self.period - 1e-12
 
-    def fit(self, cycles: int = 2):
-        """Least squares F = c v + K x + f0 over the last cycles: (c, K, f0);
-        at one frequency K = k − ω² m."""
+    def total(self, inertia: float = 0.0) -> np.ndarray:
+        """F + inertia·a [N]: the force with a rigid inertia [kg] added."""
+        return self.F + inertia * self.a
+
+    def fit(self, cycles: int = 2, inertia: float = 0.0):
+        """Least squares F + inertia·a = c v + K x + f0 over the last cycles:
+        (c, K, f0); at one frequency K = k − ω² m."""
         s = self.last(cycles)
         A = np.column_stack([self.v[s], self.x[s], np.ones(s.sum())])
-        return tuple(np.linalg.lstsq(A, self.F[s], rcond=None)[0])
+        return tuple(np.linalg.lstsq(A, self.total(inertia)[s], rcond=None)[0])
 
     def efficiency(self, cycles: int = 2) -> float:
         """Mean P_elec over mean absorbed power F·v."""
@@ -58,7 +65,7 @@ def drive(identifier: str, velocity, t_end: float, r_load: float, start: dict | 
     finally:
         ab.free()
     x_end = np.cumsum(v) * h                   # the FMU's own x = ∫ v dt
-    return Run(h * np.arange(1, n + 1), v, x_end - v * h / 2, out[:, 0], out[:, 1],
+    return Run(h * np.arange(1, n + 1), v, x_end - v * h / 2, out[:, 0], np.gradient(v, h), out[:, 1],
                {name: out[:, 2 + j] for j, name in enumerate(ab.outputs[2:])}, period, r_load)
 
 

@@ -13,15 +13,14 @@ libcosim's; the QuarterCar FMU and the SSP packages are that system).
 Absorbers are used only through the common interface (inputs v [m/s],
 R_load [Ω]; outputs F [N, tension > 0], P_elec [W], …), by identifier.
 
-Rigid-inertia absorbers (rack-pinion, ball-screw, hydraulic) add m_eq·a to
-F, with a estimated inside the FMU from the previous input. Fed back
-explicitly that force is an added mass one step late, which diverges once
-m_eq exceeds the unsprung mass (a rack-pinion's 119 kg against a 40 kg
-wheel). The master therefore measures the absorber's inertia m_c through
-the interface (`Absorber.probe_inertia`), puts m_c into its own mass matrix
-(implicit) and subtracts the FMU's lagged estimate m_c·(v_k − v_{k−1})/h
-from F. With m_c = m_eq the inertia is exact and stable; a compliant
-absorber (cable, pneumatic) measures m_c ≈ 0 and is coupled as it is.
+Rigid-inertia absorbers (rack-pinion, ball-screw) leave their inertia out
+of F: it is their calculated parameter m_eq [kg], the mass of the rotor and
+gears seen at the piston, which sits between body and wheel. The master
+reads it (`Absorber.inertia`, 0 for an absorber without one: the cable's
+core sits behind its compliance, the hydraulic's rotor behind the oil's)
+and carries it in its own mass matrix, exactly and implicitly; the force
+it feeds back holds no inertia, so no one-step-late added mass can make
+the loop diverge.
 
 Sign conventions: v = d/dt(body − wheel) > 0 is extension; F > 0 pulls
 body and wheel together; vertical coordinates are positive up, measured
@@ -163,7 +162,10 @@ class Instance:
         return self._out
 
     def free(self):
-        self.slave.terminate()
+        """Terminate and free. An instance in the error state refuses
+        fmi2Terminate: it is freed all the same, and the error that put it
+        there is what the caller sees."""
+        self.slave.dll.fmi2Terminate(self._c)
         self.slave.freeInstance()
 
 
@@ -181,19 +183,10 @@ class Absorber(Instance):
         (a ctypes array: F, P_elec, extra outputs)."""
         return self._step((v, r_load), h)
 
-    def probe_inertia(self, h: float, r_load: float, dv: float = 1e-3) -> float:
-        """The absorber's rigid inertia m_c [kg] as the interface shows it:
-        on a fresh instance, a velocity step 0 → dv gives F₁ (inertia plus
-        damping), the next step at dv gives F₂ (damping only); m_c =
-        (F₁ − F₂)·h/dv, never negative (compliant absorbers give ≈ 0)."""
-        probe = Absorber(self.path, self.start_values, name="probe")
-        try:
-            probe.step(0.0, r_load, h)
-            f1 = probe.step(dv, r_load, h)[0]
-            f2 = probe.step(dv, r_load, h)[0]
-        finally:
-            probe.free()
-        return max(0.0, (f1 - f2) * h / dv)
+    def inertia(self) -> float:
+        """The absorber's rigid inertia at the piston [kg], which its F
+        leaves to the vehicle: its calculated parameter m_eq, or 0."""
+        return self.get("m_eq")[0] if "m_eq" in self.variables else 0.0
 
 
 @dataclass
@@ -298,8 +291,9 @@ class Result:
         and peak absorber speed [m/s] — all after the settling time; and the
         energies since t = 0 [J], harvested and absorbed (preload work
         excluded): from rest, E_elec ≤ E_mech at any time for a passive
-        absorber, while over a short window the means need not obey it (the
-        absorber's inertia gives back kinetic energy)."""
+        absorber, while over a short window the means need not obey it (energy
+        the absorber stores, in its inductance, gas or compliant core, comes
+        back)."""
         sel = self._after()
         static = np.array([cr.static_load for cr in self.vehicle.corners])
         ft = self.tyre_load()[sel]
@@ -320,8 +314,7 @@ class Result:
 
 
 def simulate(vehicle: Vehicle, absorbers: list[Absorber], z_r: np.ndarray, h: float,
-             r_load=None, settle: float = 1.0, compensate_inertia: bool = True,
-             coupling: str = "gauss-seidel") -> Result:
+             r_load=None, settle: float = 1.0, coupling: str = "gauss-seidel") -> Result:
     """Run the master loop over the road inputs z_r (corners × samples at
     step h; sample k is the road at t = k·h). r_load: None (each FMU's
     R_load start value), a number, a sequence per corner, or a callable
@@ -336,8 +329,7 @@ def simulate(vehicle: Vehicle, absorbers: list[Absorber], z_r: np.ndarray, h: fl
     z_r = np.atleast_2d(z_r)
     steps = z_r.shape[1] - 1
     loads = _load_fn(r_load, absorbers)
-    m_c = np.array([a.probe_inertia(h, loads(0.0, np.zeros(n), np.zeros(nc))[i]) if compensate_inertia else 0.0
-                    for i, a in enumerate(absorbers)])
+    m_c = np.array([a.inertia() for a in absorbers])
     Ad, Bf, Bz, Bzd = discretise(vehicle, h, m_c)
     Cv = np.array([cr.c for cr in vehicle.corners])
     # Road: ZOH of the mid-step displacement and the mean velocity per step.
@@ -347,7 +339,6 @@ def simulate(vehicle: Vehicle, absorbers: list[Absorber], z_r: np.ndarray, h: fl
     out_X = np.empty((steps, 2 * n))
     out_v, out_F, out_P, out_R = (np.empty((steps, nc)) for _ in range(4))
     out_extra = [np.empty((steps, k)) for k in n_extra]
-    v_prev = np.zeros(nc)
     F_rest = np.empty(nc)
     # A force at rest (gas preload of the hydraulic and pneumatic absorbers)
     # is carried by the static equilibrium the vehicle coordinates start from.
@@ -363,20 +354,15 @@ def simulate(vehicle: Vehicle, absorbers: list[Absorber], z_r: np.ndarray, h: fl
             if n_extra[i]:
                 out_extra[i][k] = o[2:]
         if coupling == "gauss-seidel":
-            # The FMU estimates a = (v_k − v_{k−1})/h (0 on its first step).
-            a_est = (v - v_prev) / h if k else 0.0 * v
-            F_rest[:] = out_F[k] - m_c * a_est - preload
+            F_rest[:] = out_F[k] - preload
         elif k == 0:
             F_rest[:] = 0.0  # at rest: the absorbers' force is their preload
         else:
-            # F_k came from the step before, whose estimate was (v_{k−1} − v_{k−2})/h.
-            a_est = (out_v[k - 1] - out_v[k - 2]) / h if k >= 2 else 0.0 * v
-            F_rest[:] = out_F[k - 1] - m_c * a_est - preload
+            F_rest[:] = out_F[k - 1] - preload  # F_k, the outputs at t_k
         X = Ad @ X + Bf @ F_rest + road[k]
         out_X[k] = X
         out_v[k] = v
         out_R[k] = R
-        v_prev = v
     if not (np.isfinite(out_X).all() and np.isfinite(out_F).all()):
         raise FloatingPointError("co-simulation diverged (non-finite state)")
     t = h * np.arange(1, steps + 1)
@@ -408,11 +394,11 @@ def simulate_car(vehicle: Vehicle, absorber: Absorber, road: dict, steps: int, h
     """A quarter car (vehicles.quarter_car) run as the QuarterCar FMU with the
     absorber FMU, exchanging values once per step (Jacobi) exactly as the SSP
     masters do, so that dist/ssp/<absorber>QuarterCar.ssp gives the same
-    numbers in any SSP tool. road: QuarterCar parameters G_q [m³], speed
-    [m/s], road_seed. The absorber's inertia and rest force are measured as
-    in `simulate` and handed to the car (m_absorber, F_static)."""
+    numbers in any SSP tool. road: QuarterCar parameters G_q [m³], waviness,
+    speed [m/s], road_seed. The absorber's inertia and rest force are taken
+    as in `simulate` and handed to the car (m_absorber, F_static)."""
     loads = _load_fn(r_load, [absorber])
-    m_c = absorber.probe_inertia(h, loads(0.0, np.zeros(2), np.zeros(1))[0])
+    m_c = absorber.inertia()
     preload = absorber.get("F")[0]
     info = vehicle.info
     car = Car({**{k: info[k] for k in ("m_s", "m_u", "k_s", "k_t", "c_t", "c_p")}, **road,

@@ -104,8 +104,8 @@ def plot(res, title: str, out: Path) -> list[Path]:
     acc = np.diff(res.v[:, 0], prepend=0.0) / h
     ax.plot(res.v[sel, 0], 1e-3 * res.F[sel, 0], ".", ms=1.5, alpha=0.4, label="F (FMU output)")
     if res.inertia[0] > 0:
-        ax.plot(res.v[sel, 0], 1e-3 * (res.F[sel, 0] - res.inertia[0] * acc[sel]), ".", ms=1.5, alpha=0.4,
-                label=f"F − m_eq·a (inertia {res.inertia[0]:.1f} kg removed)")
+        ax.plot(res.v[sel, 0], 1e-3 * (res.F[sel, 0] + res.inertia[0] * acc[sel]), ".", ms=1.5, alpha=0.4,
+                label=f"F + m_eq·a (with the {res.inertia[0]:.1f} kg inertia the car carries)")
     ax.axhline(0, color="k", lw=0.5)
     ax.axvline(0, color="k", lw=0.5)
     ax.set_xlabel("absorber velocity v [m/s] (> 0 extension)")
@@ -141,7 +141,7 @@ def report(res) -> str:
             f"RMS body acceleration    {s['acc_rms_mps2']:10.3f} m/s^2\n"
             f"RMS tyre-load variation  {s['tyre_rms_N']:10.1f} N ({100 * s['tyre_rel']:.1f} % of static)\n"
             f"RMS / peak absorber speed {s['v_rms_mps']:9.3f} / {s['v_peak_mps']:.3f} m/s\n"
-            f"absorber inertia seen by the master {res.inertia[0]:.2f} kg")
+            f"absorber inertia carried by the car {res.inertia[0]:.2f} kg (its m_eq)")
 
 
 def main(argv=None):

@@ -12,7 +12,8 @@ mean harvested power against RMS body acceleration for all of them.
 What it shows with the project's absorbers (class C, 60 km/h): the on-off
 law does not beat the best fixed load. Each switch is a force step that
 adds high-frequency body acceleration (unweighted RMS), and with the
-rack-pinion the 119 kg inertia, not the damping, dominates the force.
+rack-pinion the 119 kg inertia (carried by the car), which no load can
+switch, dominates the absorber's total force F + m_eq·a.
 """
 from __future__ import annotations
 

@@ -39,9 +39,10 @@ class Section:
     def row(self, quantity, paper, fmu, deviation="", note=""):
         self.rows.append((quantity, paper, fmu, deviation, note))
 
-    def plots(self, out: Path, prefix: str, loops: dict, load: dict, title: str):
-        """The two standard figures: loops of some runs, power/efficiency vs load."""
-        self.figures.append(loops_figure(loops, title, out / f"{prefix}_loops.png", ""))
+    def plots(self, out: Path, prefix: str, loops: dict, load: dict, title: str, inertia: float = 0.0):
+        """The two standard figures: loops of some runs (of F + inertia·a),
+        power/efficiency vs load."""
+        self.figures.append(loops_figure(loops, title, out / f"{prefix}_loops.png", "", inertia))
         self.figures.append(load_figure(load, title, out / f"{prefix}_load.png"))
 
     def markdown(self, base: Path) -> str:
@@ -72,18 +73,20 @@ def _finish(fig, axes, title: str, path: Path, which="major") -> Path:
     return path
 
 
-def loops_figure(runs: dict, title: str, path: Path, label="R_load"):
-    """Force–displacement and force–velocity of the last cycle per run."""
+def loops_figure(runs: dict, title: str, path: Path, label="R_load", inertia: float = 0.0):
+    """Force–displacement and force–velocity of the last cycle per run: of
+    F, or with a rigid inertia [kg] of F + inertia·a (the papers' force)."""
     plt = _plt()
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.3))
     for key, r in runs.items():
         s = r.last(1)
-        ax[0].plot(1e3 * r.x[s], 1e-3 * r.F[s], label=f"{label} {key}")
-        ax[1].plot(r.v[s], 1e-3 * r.F[s], label=f"{label} {key}")
+        ax[0].plot(1e3 * r.x[s], 1e-3 * r.total(inertia)[s], label=f"{label} {key}")
+        ax[1].plot(r.v[s], 1e-3 * r.total(inertia)[s], label=f"{label} {key}")
     ax[0].set_xlabel("displacement x [mm] (> 0 extended)")
     ax[1].set_xlabel("velocity v [m/s] (> 0 extension)")
+    force = f"F + m_eq·a, m_eq = {inertia:.1f} kg" if inertia else "F"
     for a, name in zip(ax, ("force–displacement", "force–velocity")):
-        a.set_ylabel("force F [kN] (> 0 tension)")
+        a.set_ylabel(f"force {force} [kN] (> 0 tension)")
         a.set_title(name)
     return _finish(fig, ax, title, path)
 
@@ -126,6 +129,7 @@ def check_rack_pinion(sec: Section, out: Path, dist):
         sec.row(f"peak electrical power at {R} Ω [W]", f"{paper}", f"{p:.1f}", pct(p, paper), "Fig. 14")
     ab = cosim.Absorber(m, dist=dist)
     ke, m_eq = ab.start("ke"), ab.get("m_eq")[0]
+    G, eta_g, k_g, J_g, J_m, m_rc = (ab.start(k) for k in ("G", "eta_g", "k_g", "J_g", "J_m", "m_rc"))
     ab.free()
     r = runs[94]
     s = r.last(2)
@@ -137,11 +141,15 @@ def check_rack_pinion(sec: Section, out: Path, dist):
     mech = float(np.mean(ke * r.extra["omega_gen"][s] * r.extra["I_gen"][s]) / np.mean(r.F[s] * r.v[s]))
     sec.row("mechanical efficiency at 94 Ω [%]", "60", f"{100 * mech:.1f}", pct(mech, 0.60),
             "not reproducible: implied η_g ≈ 78 % (same test)")
-    K = r.fit()[1]
-    sec.row("equivalent mass from K = −ω² m_eq [kg]", "— (negative-slope loop, Fig. 10)", f"{-K / (np.pi ** 2):.1f}",
-            "", f"FMU m_eq = {m_eq:.1f} kg (eq. 15)")
+    m_cf = (J_g + J_m * k_g ** 2 / eta_g) / (k_g / G) ** 2 + m_rc
+    sec.row("equivalent mass m_eq [kg]", f"{m_cf:.2f} (eq. 15)", f"{m_eq:.2f}", pct(m_eq, m_cf),
+            "calculated parameter; the vehicle carries it, so F leaves it out")
+    K, K_total = r.fit()[1], r.fit(inertia=m_eq)[1]
+    sec.row("mass in F, from K = −ω² m [kg]", "0", f"{-K / (np.pi ** 2):.3f}", "",
+            f"the loops below are of F + m_eq·a, with Fig. 10's negative slope K = {K_total:.0f} N/m = "
+            f"−ω²·{-K_total / np.pi ** 2:.1f} kg")
     sec.plots(out, "rack_pinion", {f"{R} Ω": runs[R] for R in (30, 42, 94)}, runs,
-              f"{m}: 30 mm, 0.5 Hz (paper 001 Figs. 10–14)")
+              f"{m}: 30 mm, 0.5 Hz (paper 001 Figs. 10–14)", inertia=m_eq)
 
 
 def closed_form_c(G, kt, ke, eta, R, Ri, L, w):
@@ -156,6 +164,7 @@ def check_ball_screw(sec: Section, out: Path, dist):
     m = sec.model
     ab = cosim.Absorber(m, dist=dist)
     p = {k: ab.start(k) for k in ("tau", "eta_bs", "J_m", "J_s", "ke", "kt", "R_i", "L")}
+    m_eq = ab.get("m_eq")[0]
     ab.free()
     G, w = 1 / p["tau"], 2 * np.pi
     runs = {R: bench.sine(m, 0.01, 1.0, 3, R, dist=dist) for R in (5, 15, 47, 62, 94, 109, 300)}
@@ -167,8 +176,10 @@ def check_ball_screw(sec: Section, out: Path, dist):
     K = runs[15].fit()[1]
     Rt = 15 + p["R_i"]
     k_cf = G ** 2 * p["kt"] * p["ke"] * p["L"] * w ** 2 / (p["eta_bs"] * (Rt ** 2 + (p["L"] * w) ** 2))
-    m_fit = (k_cf - K) / w ** 2
-    sec.row("m_eq from K = k_eq − ω² m_eq at 15 Ω [kg]", f"{m_cf:.2f} (eq. 5)", f"{m_fit:.2f}", pct(m_fit, m_cf))
+    sec.row("equivalent mass m_eq [kg]", f"{m_cf:.2f} (eq. 5)", f"{m_eq:.2f}", pct(m_eq, m_cf),
+            "calculated parameter; the vehicle carries it, so F leaves it out")
+    sec.row("mass in F, from K = k_eq − ω² m at 15 Ω [kg]", "0", f"{(k_cf - K) / w ** 2:.3f}", "",
+            f"F + m_eq·a: {(k_cf - runs[15].fit(inertia=m_eq)[1]) / w ** 2:.2f} kg (eq. 5's term)")
     for car in ("twizy", "focus"):
         start, r_ext = vehicle_study.design(car, m)
         for direction, v in (("extension", 0.1), ("compression", -0.1)):
@@ -179,7 +190,8 @@ def check_ball_screw(sec: Section, out: Path, dist):
                                p["eta_bs"], R, start.get("R_i", p["R_i"]), start.get("L", p["L"]), 0.0)
             sec.row(f"Table 5 {car} design, {direction} damping at {R:g} Ω [N·s/m]", f"{cf:.1f} (eq. 6)",
                     f"{c:.1f}", pct(c, cf), "as printed: extension almost undamped" if v > 0 else "")
-    sec.plots(out, "ball_screw", {f"{R} Ω": runs[R] for R in (15, 47, 109)}, runs, f"{m}: 10 mm, 1 Hz (paper 003 Fig. 6)")
+    sec.plots(out, "ball_screw", {f"{R} Ω": runs[R] for R in (15, 47, 109)}, runs, f"{m}: 10 mm, 1 Hz (paper 003 Fig. 6)",
+              inertia=m_eq)
 
 
 def check_cable(sec: Section, out: Path, dist):
@@ -320,11 +332,13 @@ CHECKS = {
     "RackPinionEHSA": (check_rack_pinion,
         "RackPinionEHSA — paper 001 (Li, Zuo et al., IEEE TVT 2013)",
         "Bench: sinusoid 30 mm amplitude, 0.5 Hz (paper 001 §IV, Figs. 10–14), 3 cycles, last 2 fitted; "
-        "c from the least-squares fit F = c·v + K·x + f0."),
+        "c from the least-squares fit F = c·v + K·x + f0. F leaves the rigid inertia m_eq to the vehicle: "
+        "the paper's force, eq. (14), is F + m_eq·a."),
     "BallScrewEHSA": (check_ball_screw,
         "BallScrewEHSA — paper 003 §3 (BS-EHSA), eqs. (5)–(7), Tables 1, 2, 5",
         "Bench: sinusoid 10 mm, 1 Hz (paper 003 Fig. 6), friction off (default). Paper values are the "
-        "closed forms of eqs. (5)–(6) with Table 1/2 data; the paper's measured curves are images."),
+        "closed forms of eqs. (5)–(6) with Table 1/2 data; the paper's measured curves are images. F leaves "
+        "the rigid inertia m_eq to the vehicle: the paper's force is F + m_eq·a."),
     "CableEHSA": (check_cable,
         "CableEHSA — paper 004 (Bowen et al.), Table 2, §V; paper 003 §4",
         "Table 2: sinusoid 10 mm, 0.5 Hz, friction off (default); powers: 15 mm, 1 Hz (paper 004 Fig. 13); "

@@ -9,8 +9,8 @@ validation/vehicle_study.md and validation/vehicle_study.png.
 
 Speed: the absorbers are positively homogeneous (F(λv) = λF(v): linear
 generator, diode circuit, friction off), the vehicle is linear and every
-class uses the same seeded road shape scaled by √G_q, so the mean power is
-exactly proportional to G_q. By default every speed runs on class C and
+class uses the same seeded road profile scaled by √G_q, so the mean power
+is exactly proportional to G_q. By default every speed runs on class C and
 classes A, B, D are scaled from it; at 120 km/h class D is also
 simulated directly and the report shows how far scaling and direct runs
 differ (`--all-classes` simulates every cell).
@@ -148,8 +148,9 @@ def plot(cells, path: Path):
 def report(cells, direct, duration) -> str:
     lines = ["# Vehicle-level power study (paper 003 §5–6, Figs. 17–18)", "",
              f"7-DOF full car (examples/vehicles.py, parameters assumed where paper 003 Fig. 12 is missing), four identical "
-             f"absorbers with the paper 003 Table 5 designs, ISO 8608 roads (examples/road.py, independent left/right "
-             f"tracks, rear delayed by eq. (31)), {duration:g} s per run (first 1 s discarded), 1 ms communication step. "
+             f"absorbers with the paper 003 Table 5 designs, ISO 8608 roads (examples/road.py: profiles of distance, "
+             f"independent left/right tracks, rear delayed by eq. (31)), {duration:g} s per run (first 1 s discarded), "
+             f"1 ms communication step. "
              f"Power = mean P_elec summed over the four absorbers. Class C simulated at every speed; other classes "
              f"scaled by G_q (exact for these homogeneous absorbers); class D at the top speed also simulated directly.", "",
              "![vehicle study](vehicle_study.png)", "",
@@ -201,10 +202,11 @@ def report(cells, direct, duration) -> str:
               f"- Runs are short ({duration:g} s, 1 s discarded) to keep the example under two minutes: the CD/BS ratio "
               "carries a few per cent of sampling noise (the same seeded road is used for both absorbers, which "
               "cancels most of it); `--duration 30` tightens it.",
-              "", "Inertia the master measured through the interface (kg, per absorber): " +
+              "", "Rigid inertia the vehicle carries in its mass matrix (kg, per absorber: its m_eq, which its F "
+              "leaves out): " +
               ", ".join(f"{car} {ab}: {cells[(car, ab, 'C', top)]['base']['inertia_kg']:.1f}"
                         for car in CARS for ab in ABSORBERS) +
-              " (the cable's inertia sits behind its compliance, so the probe sees ≈ 0)."]
+              " (the cable has none: its core's inertia acts through the cable's compliance, inside its F)."]
     return "\n".join(lines) + "\n"
 
 

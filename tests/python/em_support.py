@@ -49,12 +49,15 @@ def sine_run(sim: Sim, f: float, h: float, t_end: float | None = None, outputs=(
     return sim.run(lambda t: v(t + h / 2), t_end or SETTLE + 2 / f, h, outputs=outputs)
 
 
-def fitted(identifier: str, start: dict, f: float, h: float = 1e-4):
-    """c and K = k − ω²m fitted over whole cycles after SETTLE."""
+def fitted(identifier: str, start: dict, f: float, h: float = 1e-4, inertia: float = 0.0):
+    """c and K = k − ω²m fitted over whole cycles after SETTLE to F, or to
+    F + inertia·a with a the acceleration of the sinusoid (the force with
+    a rigid inertia the FMU leaves to the vehicle)."""
     sim = Sim(identifier, start)
     t, out = sine_run(sim, f, h)
     sim.free()
-    c, K, _ = fit_cycle(t, out["F"], A, f, cycles_to_skip=math.ceil(SETTLE * f))
+    force = out["F"] + inertia * sinusoid(A, f)[2](t)
+    c, K, _ = fit_cycle(t, force, A, f, cycles_to_skip=math.ceil(SETTLE * f))
     return c, K
 
 

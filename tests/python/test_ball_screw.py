@@ -1,5 +1,8 @@
 """BallScrewEHSA (paper 003 §3) through fmpy: closed forms eqs. (5)–(7),
-Table 5 designs, diode circuit, energy, friction, limits, step sizes."""
+Table 5 designs, diode circuit, energy, friction, limits, step sizes.
+
+F leaves out the rigid inertia m_eq (eq. 5), which the vehicle carries in
+its mass matrix: the paper's force is F + m_eq·a."""
 import math
 
 import numpy as np
@@ -15,11 +18,15 @@ ETA = 0.9
 J = 1.21e-5 + 1.8e-5  # J_m + J_s [kg·m²], paper 003 Table 2
 
 
+def m_eq(tau=lead(5.0)):
+    """Eq. (5): m_eq = G²·(J_m + J_s)/η_bs, G = 1/τ."""
+    return J / (tau * tau * ETA)
+
+
 def closed(R, f, tau=lead(5.0), **gen):
-    """c_eq (eq. 6) and K = k_eq (eq. 7) − ω² m_eq (eq. 5)."""
-    G = 1 / tau
-    c, k = generator_ck(G, ETA, R, f, **gen)
-    return c, k - (2 * math.pi * f) ** 2 * G * G * J / ETA
+    """c_eq (eq. 6), k_eq (eq. 7) and the paper's K = k_eq − ω²·m_eq (eq. 5)."""
+    c, k = generator_ck(1 / tau, ETA, R, f, **gen)
+    return c, k, k - (2 * math.pi * f) ** 2 * m_eq(tau)
 
 
 def test_check_values_of_eqs_5_and_6(fmi_version):
@@ -35,10 +42,17 @@ def test_check_values_of_eqs_5_and_6(fmi_version):
 @pytest.mark.parametrize("R", [15.0, 109.0])
 @pytest.mark.parametrize("f", [0.5, 1.0, 2.0, 4.0])
 def test_fit_matches_eqs_5_to_7(f, R):
-    # The FMU's backward-difference acceleration lags one step, which adds
-    # m_eq·ω²·h to the fitted c (1.2 % at 4 Hz, 109 Ω and 0.1 ms): h ∝ 1/f keeps it below 0.3 %.
+    c0, k0, K0 = closed(R, f)
+    inertial = (2 * math.pi * f) ** 2 * m_eq()
+    # F alone: eqs. (6)–(7) and no mass, to 1 % of m_eq.
     c, K = fitted(ID, {"R_load": R}, f, h=1e-4 / f)
-    c0, K0 = closed(R, f)
+    assert c == pytest.approx(c0, rel=0.01)
+    assert abs(K - k0) < 0.01 * inertial, f"F holds a mass of {(k0 - K) / (2 * math.pi * f) ** 2:.3f} kg"
+    # F plus the FMU's m_eq times the sinusoid's acceleration: the paper's force, eqs. (5)–(7).
+    sim = Sim(ID, {"R_load": R})
+    fmu_m_eq = sim.get("m_eq")[0]
+    sim.free()
+    c, K = fitted(ID, {"R_load": R}, f, h=1e-4 / f, inertia=fmu_m_eq)
     assert c == pytest.approx(c0, rel=0.01)
     assert K == pytest.approx(K0, rel=0.01)
 
@@ -96,16 +110,14 @@ def test_no_alarm_at_road_speeds():
 
 def exact_staircase(v_held, h, R, tau=lead(5.0), gen={**MAXON_218010, "ke": 0.137}):  # ke as the FMU default
     """Exact solution for the held inputs: i relaxes exponentially over each
-    step; F = m_eq·a + (G/η)·kt·i with a the backward difference the FMU uses."""
+    step; F = (G/η)·kt·i (the inertia is the vehicle's)."""
     G, rt = 1 / tau, R + gen["R_i"]
     decay = math.exp(-h * rt / gen["L"])
-    i, v_prev, F = 0.0, None, []
+    i, F = 0.0, []
     for v in v_held:
-        a = 0.0 if v_prev is None else (v - v_prev) / h
         i_ss = gen["ke"] * G * v / rt
         i = i_ss + (i - i_ss) * decay
-        F.append(G * G * J / ETA * a + G / ETA * gen["kt"] * i)
-        v_prev = v
+        F.append(G / ETA * gen["kt"] * i)
     return np.array(F)
 
 
@@ -125,5 +137,5 @@ def test_stable_with_the_fast_focus_generator(h):
 
 
 def test_one_ms_within_half_percent_of_fine_reference():
-    # Skip 0.05 s: the first steps: the backward-difference acceleration starts from 0.
-    assert fine_reference_error(ID, 15.0, settle=0.05) < 0.005
+    # From the first step: F holds no acceleration estimate to start up.
+    assert fine_reference_error(ID, 15.0, settle=0.0) < 0.005

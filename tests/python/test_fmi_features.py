@@ -35,7 +35,7 @@ V, X, A = sinusoid(0.01, 2.0)
 TESTED_FLAGS = {
     "canGetAndSetFMUstate": {True: "test_get_and_set_state_replays_bit_identically"},
     "canSerializeFMUstate": {True: "test_a_serialized_state_crosses_processes"},
-    "canInterpolateInputs": {True: "test_input_derivatives_give_the_inertial_force_the_masters_acceleration",
+    "canInterpolateInputs": {True: "test_input_derivatives_make_the_step_follow_the_masters_ramp",
                              False: "test_input_derivatives_are_refused_where_inputs_are_held"},
     "maxOutputDerivativeOrder": {1: "test_output_derivatives_follow_the_output_trend",
                                  0: "test_output_derivatives_are_refused_where_none_are_provided"},
@@ -153,8 +153,9 @@ def rms(x):
 
 
 @pytest.mark.parametrize("identifier", INTERPOLATING)
-def test_input_derivatives_give_the_inertial_force_the_masters_acceleration(identifier):
-    # Reference: 20 µs steps (the acceleration estimate is then accurate).
+def test_input_derivatives_make_the_step_follow_the_masters_ramp(identifier):
+    """With dv/dt set, v ramps over each 2 ms step instead of being held:
+    the force comes closer to a 20 µs run's."""
     fine = Sim(identifier)
     n_fine, every = 25_000, 100
     ref = []
@@ -181,8 +182,8 @@ def test_input_derivatives_give_the_inertial_force_the_masters_acceleration(iden
 
     err_held = rms(coarse(False) - ref)
     err_ramp = rms(coarse(True) - ref)
-    # Measured err_ramp/err_held: RackPinion 0.49, Hydraulic 0.17, Pneumatic 0.012,
-    # BallScrew 0.59, Cable 0.33 (what remains is the state's own 2 ms discretisation).
+    # Measured err_ramp/err_held: RackPinion 0.46, Hydraulic 0.16, Pneumatic 0.013,
+    # BallScrew 0.46, Cable 0.33 (what remains is the state's own 2 ms discretisation).
     assert err_ramp < 0.75 * err_held, (err_ramp, err_held, rms(ref))
 
 
@@ -343,14 +344,15 @@ def test_directional_derivative_is_the_sensitivity_of_the_next_step(identifier, 
 @pytest.mark.skipif("RackPinionEHSA" not in IDS, reason="RackPinionEHSA not built")
 def test_rack_pinion_step_sensitivity_matches_the_closed_form():
     """Held v over h: i relaxes with τ = L/(R_i + R) towards ke·G·v/(R_i + R)
-    and F = m_eq·(v − v_prev)/h + (G/η)·kt·i, so
-    ∂F/∂v = m_eq/h + G²·ke·kt/(η·(R_i + R))·(1 − e^(−h/τ))."""
+    and F = (G/η)·kt·i (no inertial term: m_eq is the vehicle's), so
+    ∂F/∂v = G²·ke·kt/(η·(R_i + R))·(1 − e^(−h/τ)), with nothing of the
+    m_eq/h = 119 kN·s/m an inertial force held over the step would add."""
     sim = Sim("RackPinionEHSA")
     drive(sim, 0, 100)
-    p = dict(zip(["G", "eta_g", "ke", "kt", "R_i", "L", "m_eq", "R_load"], sim.get("G", "eta_g", "ke", "kt", "R_i", "L", "m_eq", "R_load")))
+    p = dict(zip(["G", "eta_g", "ke", "kt", "R_i", "L", "R_load"], sim.get("G", "eta_g", "ke", "kt", "R_i", "L", "R_load")))
     r = p["R_i"] + p["R_load"]
     tau = p["L"] / r
-    expected = p["m_eq"] / H + p["G"] ** 2 * p["ke"] * p["kt"] / (p["eta_g"] * r) * (1 - math.exp(-H / tau))
+    expected = p["G"] ** 2 * p["ke"] * p["kt"] / (p["eta_g"] * r) * (1 - math.exp(-H / tau))
     sim.slave.setReal([sim.vr["v"]], [V(100 * H)])
     jac = sim.slave.getDirectionalDerivative([sim.vr["F"]], [sim.vr["v"]], [1.0])[0]
     assert jac == pytest.approx(expected, rel=1e-4)

@@ -3,9 +3,12 @@ bench figures at 0.5 Hz and 30 mm, the inertia loop of Fig. 10, passivity,
 the energy outputs, the step-size study, independent instances and the
 diode circuit. Everything is driven through fmpy as a user would.
 
+F leaves out the rigid inertia m_eq (eq. 15), which the vehicle carries in
+its mass matrix: paper 001's force, eq. (14), is F + m_eq·a.
+
 Fits: at one frequency F = m·a + c·v + k·x cannot separate m and k
 (a = −ω²x), so the least squares over whole cycles identify c and
-K = k − ω²m; with k = 0 (no spring in the absorber) m_eq = −K/ω²."""
+K = k − ω²m; with k = 0 (no spring in the absorber) the mass is −K/ω²."""
 import math
 
 import numpy as np
@@ -30,21 +33,30 @@ def sine_run(r_load, freq=FREQ, h=H_FIT, r_compression=0.0, cycles=CYCLES):
     return t, out, v(np.arange(len(t)) * h)
 
 
-def fit(r_load, freq=FREQ, h=H_FIT):
-    """c [N·s/m] and K [N/m]. The force at the end of a step answers the
+def fit(r_load, freq=FREQ, h=H_FIT, inertia=0.0):
+    """c [N·s/m] and K [N/m] of F, or of F + inertia·a with a the
+    sinusoid's acceleration. The force at the end of a step answers the
     velocity held over it, sampled at the step's start: fit there."""
     t, out, _ = sine_run(r_load, freq, h)
-    c, K, _ = fit_cycle(t - h, out["F"], A, freq, cycles_to_skip=1)
+    force = out["F"] + inertia * sinusoid(A, freq)[2](t - h)
+    c, K, _ = fit_cycle(t - h, force, A, freq, cycles_to_skip=1)
     return c, K
 
 
 @cached
 def params():
     sim = Sim(ID)
-    names = ("G", "eta_g", "ke", "kt", "R_i", "k_v", "m_eq")
+    names = ("G", "eta_g", "ke", "kt", "R_i", "k_v", "m_eq", "k_g", "J_g", "J_m", "m_rc")
     values = dict(zip(names, sim.get(*names)))
     sim.free()
     return values
+
+
+def m_eq_closed_form():
+    """Eq. (15): m_eq = (J_g + J_m·k_g²/η_g)/r² + m_rc, r = k_g/G."""
+    p = params()
+    r = p["k_g"] / p["G"]
+    return (p["J_g"] + p["J_m"] * p["k_g"] ** 2 / p["eta_g"]) / r ** 2 + p["m_rc"]
 
 
 def c_closed_form(r_load):
@@ -85,34 +97,47 @@ def test_peak_load_power_matches_fig14(r_load, paper):
     assert peak == pytest.approx(p_peak_closed_form(r_load), rel=0.005)
 
 
-def test_equivalent_mass_from_negative_stiffness():
-    """Eq. (19): K = −m_eq·ω² at 0.5 Hz; m_eq as the FMU reports it (eq. 15)."""
+def test_equivalent_mass_is_eq_15_and_not_in_f():
+    """Eq. (15): the FMU's m_eq is the closed form of its parameters, ≈ 119 kg;
+    F holds no mass (a fit of F gives K = 0 within 1 % of m_eq·ω²), and
+    F + m_eq·a has eq. (19)'s negative stiffness K = −m_eq·ω² at 0.5 Hz."""
+    m_eq, omega = params()["m_eq"], 2 * math.pi * FREQ
+    assert m_eq == pytest.approx(m_eq_closed_form(), rel=1e-12)
+    assert m_eq == pytest.approx(119.0, rel=0.05)  # ~117 kg reflected rotor + gears + rack (rack_pinion.md)
     _, K = fit(30.0)
-    omega = 2 * math.pi * FREQ
-    m_fit = -K / omega ** 2
-    print(f"K = {K:.1f} N/m -> m_eq = {m_fit:.2f} kg (FMU m_eq = {params()['m_eq']:.2f} kg)")
-    assert m_fit == pytest.approx(params()["m_eq"], rel=0.01)
-    assert m_fit == pytest.approx(119.0, rel=0.05)  # ~117 kg reflected rotor + gears + rack (rack_pinion.html)
+    _, K_total = fit(30.0, inertia=m_eq)
+    print(f"F: K = {K:.2f} N/m ({-K / omega ** 2:.3f} kg); F + m_eq.a: K = {K_total:.1f} N/m "
+          f"({-K_total / omega ** 2:.2f} kg, FMU m_eq = {m_eq:.2f} kg)")
+    assert abs(K) < 0.01 * m_eq * omega ** 2
+    assert -K_total / omega ** 2 == pytest.approx(m_eq, rel=0.01)
 
 
 # --- Fig. 10: the force–displacement loop tilts with frequency -------------
 
 def test_force_displacement_loop_has_negative_slope_growing_with_frequency():
+    """Fig. 10's loops are of the force with the inertia, F + m_eq·a: their
+    slope K = −m_eq·ω² grows with frequency. F alone has none at any
+    frequency: its loop is the damping ellipse."""
     freqs = (0.5, 1.0, 2.0, 3.0)
+    m_eq = params()["m_eq"]
     Ks = []
     for f in freqs:
+        omega = 2 * math.pi * f
         c, K = fit(30.0, f)
-        m_fit = -K / (2 * math.pi * f) ** 2
-        print(f"f = {f} Hz: c = {c:.1f} N.s/m, K = {K:.1f} N/m, -K/w^2 = {m_fit:.2f} kg")
-        assert K < 0
-        assert m_fit == pytest.approx(params()["m_eq"], rel=0.01)
-        assert c == pytest.approx(c_closed_form(30.0), rel=0.01)
-        Ks.append(K)
-        # At the turning points (v = 0) only inertia acts: F opposes x.
+        c_total, K_total = fit(30.0, f, inertia=m_eq)
+        print(f"f = {f} Hz: c = {c:.1f} N.s/m; K of F = {K:.2f} N/m, of F + m_eq.a = {K_total:.1f} N/m "
+              f"(-K/w^2 = {-K_total / omega ** 2:.2f} kg)")
+        assert abs(K) < 0.01 * m_eq * omega ** 2
+        assert K_total < 0
+        assert -K_total / omega ** 2 == pytest.approx(m_eq, rel=0.01)
+        assert c == pytest.approx(c_closed_form(30.0), rel=0.01) and c_total == pytest.approx(c, rel=1e-9)
+        Ks.append(K_total)
+        # At the turning points (v = 0) only inertia acts: F + m_eq·a opposes x.
         t, out, v_in = sine_run(30.0, f)
         turning = whole_cycles(t, f) & (np.abs(v_in) < 0.02 * A * 2 * math.pi * f)
         assert turning.sum() > 4
-        assert np.all(out["F"][turning] * out["x"][turning] < 0)
+        total = out["F"] + m_eq * sinusoid(A, f)[2](t - H_FIT)
+        assert np.all(total[turning] * out["x"][turning] < 0)
     assert all(abs(a) < abs(b) for a, b in zip(Ks, Ks[1:]))
 
 

@@ -151,13 +151,13 @@ def test_every_other_set_runs_alike_in_both_and_does_what_it_says(identifier):
 @pytest.mark.parametrize("identifier", ABSORBERS)
 def test_the_sets_hold_what_examples_compute(identifier):
     """The car presets are examples/vehicles.py's to the bit, and m_absorber
-    and F_static what examples/cosim.py measures through the FMU."""
+    and F_static what examples/cosim.py reads from the FMU: the absorber's
+    calculated m_eq (0 without one) and its force after initialisation."""
     sys.path.insert(0, str(EXAMPLES))
     import cosim
     import vehicles
 
     ssp = ssp_of(identifier)
-    h = ss.base_step(ssp)
     names = None
     for s in sets_of(ssp):
         full = values(ssp, f"resources/{s}.ssv")
@@ -170,7 +170,8 @@ def test_the_sets_hold_what_examples_compute(identifier):
         absorber = cosim.Absorber(identifier, start, dist=DIST)
         try:
             assert full["QuarterCar.F_static"] == absorber.get("F")[0], s
-            assert full["QuarterCar.m_absorber"] == absorber.probe_inertia(h, start["R_load"]), s
+            assert full["QuarterCar.m_absorber"] == absorber.inertia(), s
+            assert (full["QuarterCar.m_absorber"] > 10) == (identifier in ("RackPinionEHSA", "BallScrewEHSA")), s
         finally:
             absorber.free()
         assert full["QuarterCar.G_q"] == {"RoadA": 16e-6, "RoadB": 64e-6, "RoadD": 1024e-6}.get(s, 256e-6)
