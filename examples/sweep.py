@@ -71,17 +71,21 @@ def connect(scheduler: str | None, workers: int):
     return Client(cluster), cluster
 
 
-def sweep(absorbers, classes, speeds, loads, duration=2.5, h=1e-3, seed=0, preset="002",
+def sweep(absorbers, classes, speeds, loads, duration=2.5, h=None, seed=0, preset="002",
           scheduler=None, workers=2, show_progress=True) -> pd.DataFrame:
-    """Run the full grid on a Dask cluster; returns one row per point."""
+    """Run the full grid on a Dask cluster; returns one row per point. h:
+    the communication step [s], by default each absorber's SSP package's
+    (quarter_car.coupling_step: at 1 ms the cable's coupling diverges)."""
     from dask.distributed import progress
+    import quarter_car
     raw = {a: cosim.fmu_file(a).read_bytes() for a in absorbers}
+    steps = {a: quarter_car.coupling_step(a) if h is None else h for a in absorbers}
     client, cluster = connect(scheduler, workers)
     try:
         for m in MODULES:
             client.upload_file(str(HERE / m), load=False)   # load=True would re-import cosim here (the local scheduler shares this process)
         blobs = {a: client.scatter(b, broadcast=True) for a, b in raw.items()}
-        futures = [client.submit(task, a, blobs[a], c, s, r, duration, h, seed, preset, pure=False)
+        futures = [client.submit(task, a, blobs[a], c, s, r, duration, steps[a], seed, preset, pure=False)
                    for a, c, s, r in itertools.product(absorbers, classes, speeds, loads)]
         if show_progress:
             progress(futures)

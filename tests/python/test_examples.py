@@ -39,34 +39,77 @@ def test_the_examples_and_the_fmu_take_the_car_presets_from_one_table(tmp_path):
 
 
 # ---------------------------------------------------------------- road
-@pytest.mark.parametrize("cls,speed_kmh", [("A", 20), ("B", 60), ("C", 90), ("D", 120)])
-def test_road_psd_matches_iso_8608_within_10_percent(cls, speed_kmh):
-    u, gq, h = road.kmh(speed_kmh), road.roughness(cls), 1e-3
-    z = road.profile(gq, u, 200.0, h, seed=3)
-    slope, level = road.psd_check(z, h, gq, u)
-    assert slope == pytest.approx(-2.0, rel=0.10)
-    assert level == pytest.approx(1.0, rel=0.10)
+#: The strict ISO 8608 check: 4 seeds of 10 km each, the PSD fitted over the
+#: standard's band 0.011–2.83 cycles/m (road.psd_check), the mean over the seeds.
+SEEDS, LENGTH, DS = 4, 10_000.0, 0.1
+LEVEL_TOL, SLOPE_TOL, POWER_TOL = 0.05, 0.1, 0.05
 
 
-def test_road_level_is_wrong_by_the_known_factor_if_gq_is_doubled():
-    # The level check must be able to fail: a profile for 2·G_q is 2× off.
-    u, gq, h = road.kmh(60), road.roughness("C"), 1e-3
-    _, level = road.psd_check(road.profile(2 * gq, u, 100.0, h, seed=1), h, gq, u)
-    assert level == pytest.approx(2.0, rel=0.10)
+def iso_check(gq, speed_kmh, made_with, w=2.0, delay=None, first_seed=0):
+    """(slope, level, power) of road.psd_check against G_d(n0) = gq and
+    waviness w, the mean over SEEDS seeds from first_seed of LENGTH of road
+    sampled every DS as a car at speed_kmh samples it (road.profile), the
+    road made with made_with = (G_d(n0), waviness); delay: wheelbase [m] of
+    a Padé-delayed rear track."""
+    u = road.kmh(speed_kmh)
+    rows = []
+    for seed in range(first_seed, first_seed + SEEDS):
+        z = road.profile(made_with[0], u, LENGTH / u, DS / u, seed, made_with[1])
+        if delay is not None:
+            z = road.delayed(z, delay / u, DS / u)
+        rows.append(road.psd_check(z, DS, gq, w))
+    return tuple(np.mean(rows, axis=0))
+
+
+def meets_iso(slope, level, power, w=2.0):
+    return abs(slope + w) <= SLOPE_TOL and abs(level - 1) <= LEVEL_TOL and abs(power - 1) <= POWER_TOL
+
+
+@pytest.mark.parametrize("cls,speed_kmh,w,first_seed", [("A", 36, 2.0, 0), ("B", 60, 2.0, 4), ("C", 90, 2.0, 8),
+                                                        ("D", 120, 2.5, 12), ("C", 60, 1.5, 16)])
+def test_road_psd_meets_iso_8608_level_within_5_percent_and_slope_within_0_1(cls, speed_kmh, w, first_seed):
+    """Level G_d(n0), slope −w and power ∫G_d dn over 0.011–2.83 cycles/m."""
+    gq = road.roughness(cls)
+    slope, level, power = iso_check(gq, speed_kmh, (gq, w), w, first_seed=first_seed)
+    print(f"class {cls}, w = {w}, {speed_kmh} km/h: slope {slope:.4f} (ISO {-w}), level {level:.4f}, power {power:.4f} x ISO")
+    assert meets_iso(slope, level, power, w), (slope, level, power)
+
+
+def test_the_iso_check_fails_a_road_of_1_2_times_the_level_or_another_waviness():
+    """The check can fail: a road made with 1.2·G_d(n0), or with w = 2.3,
+    does not pass as G_d(n0) and w = 2."""
+    gq = road.roughness("C")
+    slope, level, power = iso_check(gq, 60, (1.2 * gq, 2.0))
+    assert level == pytest.approx(1.2, abs=0.02) and not meets_iso(slope, level, power), (slope, level, power)
+    slope, level, power = iso_check(gq, 60, (gq, 2.3))
+    assert slope == pytest.approx(-2.3, abs=0.02) and not meets_iso(slope, level, power), (slope, level, power)
+
+
+def test_the_profile_variance_is_the_psd_integral_over_the_band():
+    """Σ A_k²/2 of the cosines, and the variance of 40 km of samples, against
+    ISO's ∫ G_d dn over the band."""
+    for w in (1.5, 2.0, 3.0):
+        closed = road.iso_band_power(road.N_LO, road.N_HI, 256e-6, w)
+        assert road.Profile(256e-6, w, 5).variance() == pytest.approx(closed, rel=0.01)
+    s = DS * np.arange(int(LENGTH / DS))
+    measured = np.mean([np.var(road.Profile(256e-6, 2.0, seed).at(s)) for seed in range(SEEDS)])
+    assert measured == pytest.approx(road.iso_band_power(road.N_LO, road.N_HI, 256e-6), rel=POWER_TOL)
 
 
 def test_rear_wheel_delay_keeps_the_psd_and_delays_the_profile():
-    u, gq, h = road.kmh(60), road.roughness("C"), 1e-3
-    z = road.profile(gq, u, 100.0, h, seed=2)
-    tau = 2.6 / u
-    pade = road.delayed(z, tau, h, "pade")
-    slope, level = road.psd_check(pade, h, gq, u)
-    assert slope == pytest.approx(-2.0, rel=0.10) and level == pytest.approx(1.0, rel=0.10)
-    exact = road.delayed(z, tau, h, "exact")
-    k = int(round(tau / h))
-    assert np.array_equal(exact[k:], z[:-k]) and not exact[:k].any()
-    # The Padé all-pass tracks the exact delay at low frequency: profiles correlate.
-    assert np.corrcoef(pade[k:], exact[k:])[0, 1] > 0.9
+    """The rear track is the front's a wheelbase later: exactly (the profile
+    at s − wheelbase) or through eq. (31)'s Padé all-pass, which keeps the
+    PSD and follows the exact delay at low frequency."""
+    u, gq, h, wheelbase = road.kmh(60), road.roughness("C"), 1e-3, 2.5
+    slope, level, power = iso_check(gq, 60, (gq, 2.0), delay=wheelbase)
+    assert meets_iso(slope, level, power), (slope, level, power)
+    exact = road.vehicle_inputs(gq, u, 100.0, h, wheelbase, seed=2, delay="exact")
+    pade = road.vehicle_inputs(gq, u, 100.0, h, wheelbase, seed=2, delay="pade")
+    assert np.array_equal(exact[:2], pade[:2])
+    k = int(round(wheelbase / (u * h)))  # 150 samples: the rear is where the front was
+    assert np.max(np.abs(exact[2:, k:] - exact[:2, :-k])) < 1e-12
+    assert np.corrcoef(pade[2, k:], exact[2, k:])[0, 1] > 0.9
+    assert not np.allclose(exact[0], exact[1], atol=1e-3)  # the left and right tracks are other roads
 
 
 def test_road_is_reproducible_by_seed():
@@ -96,20 +139,21 @@ def _finite_and_passive(s):
 @pytest.mark.skipif("RackPinionEHSA" not in PRESENT, reason="RackPinionEHSA not built")
 def test_cosimulation_matches_a_linear_reference():
     """Rack-pinion at 94 Ω is a damper c_eq plus an inerter m_eq (L/R ≪ h):
-    the co-simulation must match the exact linear quarter car."""
+    the co-simulation (the car carrying the absorber's m_eq) must match the
+    exact linear quarter car with both, on road.py's road."""
     import quarter_car
     res = quarter_car.run("RackPinionEHSA", "002", "C", 60.0, 94.0, duration=6.0)
     ab = cosim.Absorber("RackPinionEHSA")
     G, eta, ke, kt, Ri = (ab.start(n) for n in ("G", "eta_g", "ke", "kt", "R_i"))
     m_eq = ab.get("m_eq")[0]
     ab.free()
-    assert res.inertia[0] == pytest.approx(m_eq, rel=0.01)
+    assert res.inertia[0] == m_eq and m_eq > 100
     c_eq = G * G * ke * kt / (eta * (94.0 + Ri))
     ref_car = vehicles.quarter_car("002", passive_damping=c_eq)
     h = res.t[1] - res.t[0]  # the example's step (its SSP package's)
     Ad, _, Bz, Bzd = cosim.discretise(ref_car, h, [m_eq])
-    z = res.z_r[:, 0]
-    z_all = np.concatenate([[0.0], z])
+    z_all = road.profile(road.roughness("C"), road.kmh(60), 6.0, h, 0)
+    z = z_all[1:]
     X, qd = np.zeros(4), np.empty(len(z))
     for k in range(len(z)):
         X = Ad @ X + Bz[:, 0] * 0.5 * (z_all[k] + z_all[k + 1]) + Bzd[:, 0] * (z_all[k + 1] - z_all[k]) / h
@@ -129,9 +173,9 @@ needs_car = pytest.mark.skipif(not (cosim.DIST / "QuarterCar.fmu").exists(), rea
 @pytest.mark.parametrize("preset", ["002", "twizy", "focus"])
 def test_the_quarter_car_fmu_is_the_python_vehicle_open_loop(preset):
     """The FMU against the exact ZOH vehicle of cosim.py (scipy's expm, a
-    separate implementation) on its own generated road and a random force,
-    with an absorber inertia in the mass matrix and the lagged estimate
-    removed as the FMU documents: the states agree to 1e-10."""
+    separate implementation) on road.py's road and a random force, with an
+    absorber inertia in the mass matrix and a preload: the states agree to
+    1e-10."""
     h, n, m_c, f_static = 1e-3, 3000, 60.0, -300.0
     veh = vehicles.quarter_car(preset)
     info = veh.info
@@ -143,18 +187,41 @@ def test_the_quarter_car_fmu_is_the_python_vehicle_open_loop(preset):
     car.free()
     z = road.profile(gq, u, n * h, h, seed)
     Ad, Bf, Bz, Bzd = cosim.discretise(veh, h, [m_c])
-    X, v, ref = np.zeros(4), [0.0, 0.0], np.empty((n, 5))
+    X, ref = np.zeros(4), np.empty((n, 5))
     for k in range(n):
-        lagged = (v[-2] - v[-3]) / h if k >= 2 else 0.0
-        f = 0.0 if k == 0 else force[k] - f_static - m_c * lagged
+        f = 0.0 if k == 0 else force[k] - f_static  # the first step takes the absorber at rest
         X = Ad @ X + Bf[:, 0] * f + Bz[:, 0] * 0.5 * (z[k] + z[k + 1]) + Bzd[:, 0] * (z[k + 1] - z[k]) / h
-        v.append(X[2] - X[3])
         ref[k] = [X[2] - X[3], X[0], X[1], X[2], X[3]]
     got = out[:, :5]  # v_piston, z_body, z_wheel, v_body, v_wheel
     scale = np.max(np.abs(ref), axis=0)
     assert np.max(np.abs(got - ref) / scale) < 1e-10
     assert np.max(np.abs(out[:, 5] - z[1:])) < 1e-15 * max(1.0, np.max(np.abs(z)))  # road.py's road
     assert np.max(np.abs(ref[:, 0])) > 0.05  # the road and the force moved it
+
+
+@needs_car
+@pytest.mark.parametrize("cls,speed_kmh,w,seed,h,seconds", [("C", 60, 2.0, 0, 1e-3, 10.0), ("D", 80, 2.5, 3, 1e-4, 2.0),
+                                                         ("A", 108, 1.5, 12345, 2e-3, 40.0), ("E", 50, 3.0, 2 ** 40, 1e-3, 10.0)])
+def test_the_quarter_car_fmu_road_is_road_py(cls, speed_kmh, w, seed, h, seconds):
+    """The FMU's generated z_r (at initialisation and at the end of each
+    step) is road.py's profile: the two differ by no more than one rounding
+    of each cosine's frequency, over the distance driven, and of each cosine
+    (the FMU's exp, pow and cos are libm's, road.py's the C library's)."""
+    gq, u = road.roughness(cls), road.kmh(speed_kmh)
+    car = cosim.Car({"G_q": gq, "waviness": w, "speed": u, "road_seed": seed})
+    n = int(round(seconds / h))
+    fmu = np.concatenate([[car.get("z_r")[0]], [car.step(0.0, h)[5] for _ in range(n)]])
+    car.free()
+    z = road.profile(gq, u, seconds, h, seed, w)
+    p = road.Profile(gq, w, seed)
+    s = u * road.on_grid(h * np.arange(n + 1))
+    eps = np.finfo(float).eps
+    one_rounding = eps * (s * np.sum(2 * np.pi * p.n * p.amplitude) + np.sum(p.amplitude))
+    err = np.abs(fmu - z)
+    print(f"class {cls}, w = {w}, {u * seconds:.0f} m: max |z_FMU - z_road.py| = {err.max():.3g} m "
+          f"({err.max() / np.abs(z).max():.3g} of the peak, {np.max(err / one_rounding):.3f} of one rounding)")
+    assert np.all(err <= one_rounding)
+    assert np.std(z) == pytest.approx(np.sqrt(p.variance()), rel=0.5)  # a road of this roughness was compared
 
 
 @needs_car

@@ -362,36 +362,37 @@ def test_rack_pinion_step_sensitivity_matches_the_closed_form():
 def test_variable_communication_steps(identifier):
     """Steps of 0.5, 1 and 2 ms in turn land on the same trajectory as
     constant 0.1 ms steps (compared at the shared communication points).
-    The car's generated road is a new random sample each step, so another
-    road for other steps: it runs on its road input z_road instead, a
-    smooth road given at each step's start like the force."""
+    The car runs on its road input z_road, a smooth road given at each
+    step's start like the force, and on its generated road, a profile of
+    distance: the same heights whatever the steps."""
     io = interface(identifier)
     names = ("E_elec", "x") if io.absorber else ("z_body", "travel")
 
-    def run(sizes, t_end=0.3):
-        sim = Sim(identifier, io.second_on)
+    def run(sizes, start, t_end=0.3):
+        sim = Sim(identifier, start)
         t, k, out = 0.0, 0, {}
         while t < t_end - 1e-12:
             h = sizes[k % len(sizes)]
             sim.slave.setReal([sim.vr[io.drive]], [io.drive_scale * V(t)])
-            if io.second_on:
+            if start:
                 sim.slave.setReal([sim.vr[io.second]], [io.second_scale * 10.0 * (1 - np.cos(2 * np.pi * 3.0 * t))])
             sim.slave.doStep(t, h)
             t, k = t + h, k + 1
             out[round(t, 7)] = sim.get(*names)
         return out
 
-    fine, mixed = run([1e-4]), run([5e-4, 1e-3, 2e-3, 5e-4])
-    common = sorted(set(fine) & set(mixed))
-    assert len(common) > 50
-    e_f = np.array([fine[t] for t in common])
-    e_m = np.array([mixed[t] for t in common])
-    if io.absorber:
-        assert np.max(np.abs(e_m[:, 1] - e_f[:, 1])) < 0.02 * 0.01  # x within 2 % of the stroke
-        assert abs(e_m[-1, 0] - e_f[-1, 0]) < 0.05 * abs(e_f[-1, 0])  # harvested energy within 5 %
-    else:
-        for j, name in enumerate(names):  # body height and travel within 2 % of their largest
-            assert np.max(np.abs(e_m[:, j] - e_f[:, j])) < 0.02 * np.max(np.abs(e_f[:, j])), name
+    for start in ([io.second_on] if io.absorber else [io.second_on, {}]):
+        fine, mixed = run([1e-4], start), run([5e-4, 1e-3, 2e-3, 5e-4], start)
+        common = sorted(set(fine) & set(mixed))
+        assert len(common) > 50
+        e_f = np.array([fine[t] for t in common])
+        e_m = np.array([mixed[t] for t in common])
+        if io.absorber:
+            assert np.max(np.abs(e_m[:, 1] - e_f[:, 1])) < 0.02 * 0.01  # x within 2 % of the stroke
+            assert abs(e_m[-1, 0] - e_f[-1, 0]) < 0.05 * abs(e_f[-1, 0])  # harvested energy within 5 %
+        else:
+            for j, name in enumerate(names):  # body height and travel within 2 % of their largest
+                assert np.max(np.abs(e_m[:, j] - e_f[:, j])) < 0.02 * np.max(np.abs(e_f[:, j])), (start, name)
 
 
 @pytest.mark.parametrize("identifier", IDS)
