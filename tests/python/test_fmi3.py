@@ -215,11 +215,14 @@ def test_misuse_is_refused_with_a_message(identifier):
 N = ctypes.c_size_t
 
 
+CS_INSTANCE = "this instance was instantiated for Co-Simulation"
+
+
 @pytest.mark.parametrize("call, fragment", [
-    (lambda s: s.enterEventMode(), "no event mode"),
+    (lambda s: s.enterEventMode(), f"fmi3EnterEventMode is a Model Exchange function: {CS_INSTANCE}"),
     (lambda s: s.enterStepMode(), "no event mode"),
     (lambda s: s.enterConfigurationMode(), "no structural parameters"),
-    (lambda s: s.updateDiscreteStates(), "no event mode"),
+    (lambda s: s.updateDiscreteStates(), f"fmi3UpdateDiscreteStates is a Model Exchange function: {CS_INSTANCE}"),
     (lambda s: s.fmi3GetNumberOfContinuousStates(s.component, ctypes.byref(N())), "Model Exchange"),
     (lambda s: s.fmi3GetNumberOfVariableDependencies(s.component, 0, ctypes.byref(N())), "providesPerElementDependencies = false"),
     (lambda s: s.fmi3ActivateModelPartition(s.component, 0, 0.0), "Scheduled Execution"),
@@ -246,12 +249,18 @@ def test_instantiation_refusals(identifier):
         assert [(s, c) for s, c, _ in recorder.messages] == [(ERROR, "logStatusError")], recorder.messages
         assert "fmi3InstantiateCoSimulation" in recorder.messages[0][2] and fragment in recorder.messages[0][2]
         slave.freeLibrary()
-    # Model Exchange is not offered: NULL and why.
+    # Model Exchange is offered: an instance, which refuses Co-Simulation's
+    # fmi3DoStep with a message naming both interfaces.
     slave = FMU3Slave(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=identifier)
     recorder = Recorder()
     cb = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_int, ctypes.c_char_p, ctypes.c_char_p)(recorder.log3)
-    assert not slave.dll.fmi3InstantiateModelExchange(b"me", md.guid.encode(), None, False, True, None, cb)
-    assert "Co-Simulation only" in recorder.messages[0][2]
+    me = slave.dll.fmi3InstantiateModelExchange(b"me", md.guid.encode(), None, False, True, None, cb)
+    assert me and recorder.messages == []
+    flags = [ctypes.c_bool() for _ in range(3)]
+    assert slave.dll.fmi3DoStep(me, 0.0, H, True, *map(ctypes.byref, flags), ctypes.byref(ctypes.c_double())) == ERROR
+    assert recorder.messages == [(ERROR, "logStatusError",
+                                  "fmi3DoStep is a Co-Simulation function: this instance was instantiated for Model Exchange")]
+    slave.dll.fmi3FreeInstance(me)
     slave.freeLibrary()
 
 

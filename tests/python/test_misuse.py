@@ -2,7 +2,7 @@
 gets an error status and a logger message (never a crash, a hang or a
 non-finite output), and fmi2Reset brings the instance back to its start.
 
-Raw C calls (NULL pointers, model-exchange type, exact status codes) go
+Raw C calls (NULL pointers, the interface type, exact status codes) go
 through ctypes on the FMU's own library; the rest through fmpy's FMU2Slave,
 which raises on an error status. The cases name each FMU's own variables
 (support.Interface): an absorber's v, R_load and F are the quarter car's
@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 import pytest
-from fmpy.fmi2 import FMU2Slave, fmi2DoStepStatus, fmi2LastSuccessfulTime, fmi2ModelExchange
+from fmpy.fmi2 import FMU2Slave, fmi2CoSimulation, fmi2DoStepStatus, fmi2LastSuccessfulTime, fmi2ModelExchange
 
 from support import DIST, FMI2_STATUS, Interface, Library, Recorder, Sim, interface, printf_text, raw, status_of, unpacked
 
@@ -288,11 +288,10 @@ def test_wrong_guid_through_fmpy(fmu):
     (b"{not-a-guid}", 1, b"raw", "unknown GUID {not-a-guid}"),
     (None, 1, b"raw", "fmuGUID is NULL"),
     (b"{\xff\xfe}", 1, b"raw", "fmuGUID is not UTF-8"),
-    (b"", fmi2ModelExchange, b"raw", "co-simulation only"),
     (b"", 7, b"raw", "fmuType 7"),
     (b"", 1, None, "instanceName"),
     (b"", 1, b"", "instanceName"),
-], ids=["wrong_guid", "null_guid", "non_utf8_guid", "model_exchange", "bad_type", "null_name", "empty_name"])
+], ids=["wrong_guid", "null_guid", "non_utf8_guid", "bad_type", "null_name", "empty_name"])
 def test_instantiate_refused_with_message(fmu, guid, fmu_type, name, fragment):
     lib = Library(fmu)
     recorder = Recorder(environment=0xBEEF)
@@ -303,6 +302,26 @@ def test_instantiate_refused_with_message(fmu, guid, fmu_type, name, fragment):
     assert (status, category) == (ERROR, "logStatusError") and fragment in message, message
     assert recorder.environments == [0xBEEF]
     check_messages(recorder, lib.md)
+
+
+def test_each_interface_refuses_the_other_s_calls_with_a_message(fmu):
+    """fmi2Instantiate gives a Model Exchange instance (fmuType =
+    fmi2ModelExchange) as well as a Co-Simulation one; each refuses a call
+    of the other interface with fmi2Error and a message naming both."""
+    lib = Library(fmu)
+    for fmu_type, call, args, message in (
+            (fmi2ModelExchange, "fmi2DoStep", (ctypes.c_double(0.0), ctypes.c_double(H), 1),
+             "fmi2DoStep is a Co-Simulation function: this instance was instantiated for Model Exchange"),
+            (fmi2CoSimulation, "fmi2SetTime", (ctypes.c_double(0.0),),
+             "fmi2SetTime is a Model Exchange function: this instance was instantiated for Co-Simulation")):
+        recorder = Recorder(environment=0xBEEF)
+        c = lib.instantiate(recorder, fmu_type=fmu_type)
+        assert c is not None and recorder.messages == []
+        assert lib.call(call, ctypes.c_void_p(c), *args) == ERROR
+        assert recorder.messages == [(ERROR, "logStatusError", message)], recorder.messages
+        check_messages(recorder, lib.md)
+        lib.call("fmi2FreeInstance", c)
+    lib.close()
 
 
 def test_null_callback_struct_refused(fmu):
