@@ -227,6 +227,16 @@ class Vehicle:
         return K, C
 
 
+def at_rest_on(vehicle: Vehicle, z0) -> np.ndarray:
+    """The state at rest on roads held at heights z0 (one per corner): the
+    static equilibrium K·q = Σ k_t·w·z0 (gravity is in the coordinates'
+    origin), velocities 0, as the QuarterCar FMU starts."""
+    K, _ = vehicle.matrices()
+    W = np.array([cr.w for cr in vehicle.corners])
+    kt = np.array([cr.k_t for cr in vehicle.corners])
+    return np.concatenate([np.linalg.solve(K, W.T @ (kt * np.asarray(z0, dtype=float))), np.zeros(vehicle.n)])
+
+
 def discretise(vehicle: Vehicle, h: float, inertia):
     """Exact ZOH discretisation with absorber inertias m_c (one per corner)
     added to the mass matrix. Returns Ad, and input matrices for the
@@ -334,7 +344,7 @@ def simulate(vehicle: Vehicle, absorbers: list[Absorber], z_r: np.ndarray, h: fl
     Cv = np.array([cr.c for cr in vehicle.corners])
     # Road: ZOH of the mid-step displacement and the mean velocity per step.
     road = (Bz @ (0.5 * (z_r[:, 1:] + z_r[:, :-1])) + Bzd @ (np.diff(z_r, axis=1) / h)).T
-    X = np.zeros(2 * n)
+    X = at_rest_on(vehicle, z_r[:, 0])
     n_extra = [len(a.outputs) - 2 for a in absorbers]
     out_X = np.empty((steps, 2 * n))
     out_v, out_F, out_P, out_R = (np.empty((steps, nc)) for _ in range(4))

@@ -427,9 +427,9 @@ impl<A: Absorber> Adapter<A> {
         failure
     }
 
-    /// Velocity held over the step: the inertial force needs the piston
-    /// acceleration, and the backward difference of successive inputs is
-    /// the estimate that uses no future information.
+    /// Velocity held over the step, with the acceleration estimate the
+    /// output derivatives' probe steps continue: the backward difference of
+    /// successive inputs, which uses no future information.
     fn step_held(&mut self, h: f64, notify: &mut dyn Notify) -> Result<(), StepFailure> {
         self.io.a = match self.previous {
             Some((v_prev, h_prev)) => (self.io.v - v_prev) / h_prev,

@@ -14,7 +14,8 @@ pub struct Io {
     #[var(V::real("v", "m/s", "Piston velocity, > 0 in extension (rebound)").input(0.0).range(-V_MAX, V_MAX))]
     pub v: f64,
     /// Piston acceleration over the step [m/s²], estimated by the adapter
-    /// from successive inputs (the inertial force needs it).
+    /// from successive inputs (the output derivatives' probe steps continue
+    /// it; no model's force reads it).
     pub a: f64,
     /// External load resistance R_load [Ω], input.
     #[var(V::real("R_load", "Ohm", "External load resistance (load command); with the diode circuit, the load for positive generator current")

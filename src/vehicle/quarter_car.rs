@@ -6,7 +6,10 @@
 //! stiffness. In Model Exchange the host integrates the same system matrix.
 //!
 //! Coordinates: heights z_s (body) and z_u (wheel) > 0 up, from static
-//! equilibrium (gravity drops out). The absorber input F_absorber is our
+//! equilibrium on a level road at height 0 (gravity drops out). The car
+//! starts at rest on the road at the start time: both heights the road's
+//! there (its static equilibrium on a road held at that height), both
+//! velocities 0. The absorber input F_absorber is our
 //! absorbers' force, > 0 in tension: it pulls body and wheel together.
 //! v_piston = ż_s − ż_u > 0 is extension, as the absorbers' v. The
 //! absorber's rigid inertia m_absorber (its `m_eq`, not part of its F) is
@@ -113,6 +116,12 @@ pub struct QuarterCar {
     at_rest: bool,
     /// The time of the equations (Model Exchange) [s].
     time: f64,
+    /// The generated road's height and rate there (Model Exchange reads
+    /// them for every evaluation at one time, the clones of a directional
+    /// derivative too: worked out once per time).
+    road_now: (f64, f64),
+    /// Initialised, not yet placed on the road at the start time.
+    unplaced: bool,
     /// The generated road (rebuilt from G_q, waviness and road_seed when
     /// missing, after a restored state too).
     #[serde(skip)]
@@ -149,9 +158,8 @@ impl System for QuarterCar {
             return Err(format!("speed = {} m/s must be > 0 for the generated road", self.speed));
         }
         *self = QuarterCar { at_rest: true, time: 0.0, profile: None, exact: [None, None], ..self.clone() };
-        (self.z_body, self.z_wheel, self.v_body, self.v_wheel) = (0.0, 0.0, 0.0, 0.0);
-        self.z_r = self.road_at(0.0).0;
-        (self.v_piston, self.travel, self.a_body, self.f_tyre) = (0.0, 0.0, 0.0, 0.0);
+        self.place(0.0);
+        self.unplaced = true;
         Ok(())
     }
 
@@ -159,6 +167,9 @@ impl System for QuarterCar {
         // What can fail comes first: a refused step changes nothing.
         let mass_inverse = self.mass_inverse()?;
         self.propagator(h, &mass_inverse)?;
+        if std::mem::take(&mut self.unplaced) {
+            self.place(t);
+        }
         let (z0, z1) = self.road_over(t, h, &mass_inverse);
         let force = if self.at_rest { 0.0 } else { self.suspension_force() };
         let y = State::from([self.z_body, self.z_wheel, self.v_body, self.v_wheel, force, 0.5 * (z0 + z1), (z1 - z0) / h]);
@@ -179,15 +190,21 @@ impl System for QuarterCar {
         Ok(())
     }
 
+    /// The first time set after initialisation (or the first step's) is the
+    /// start: the car is placed on the road there.
     fn set_time(&mut self, t: f64) {
+        if std::mem::take(&mut self.unplaced) {
+            self.place(t);
+        }
         self.time = t;
+        if !self.road_input {
+            self.profile();
+            self.road_now = self.road_at(t);
+        }
     }
 
     fn outputs(&mut self) {
-        if !self.road_input {
-            self.profile();
-        }
-        let (z_r, rate) = self.road_at(self.time);
+        let (z_r, rate) = self.road_now();
         let d = self.rates_at(z_r, rate);
         self.z_r = z_r;
         self.a_body = d[2];
@@ -197,7 +214,7 @@ impl System for QuarterCar {
     }
 
     fn rates(&self, dx: &mut [f64]) {
-        let (z_r, rate) = self.road_at(self.time);
+        let (z_r, rate) = self.road_now();
         dx.copy_from_slice(&self.rates_at(z_r, rate));
     }
 }
@@ -207,6 +224,28 @@ impl QuarterCar {
     fn profile(&mut self) -> &Profile {
         let (g_q, w, seed) = (self.g_q, self.waviness, self.road_seed as u64);
         self.profile.get_or_insert_with(|| Profile::new(g_q, w, seed))
+    }
+
+    /// At rest on the road at time `t` [s], with the outputs of that state
+    /// (the tyre damper takes the road's rate).
+    fn place(&mut self, t: f64) {
+        if !self.road_input {
+            self.profile();
+        }
+        let (z_r, rate) = self.road_at(t);
+        (self.z_body, self.z_wheel, self.v_body, self.v_wheel, self.z_r) = (z_r, z_r, 0.0, 0.0, z_r);
+        (self.v_piston, self.travel, self.a_body, self.f_tyre) = (0.0, 0.0, 0.0, self.c_t * rate);
+        (self.time, self.road_now) = (t, (z_r, rate));
+    }
+
+    /// The road now (Model Exchange): the input as set, or the generated
+    /// road at the time last set.
+    fn road_now(&self) -> (f64, f64) {
+        if self.road_input {
+            (self.z_road, 0.0)
+        } else {
+            self.road_now
+        }
     }
 
     /// The road height [m] and its rate [m/s] at time `t` [s]: the input
@@ -405,6 +444,29 @@ mod tests {
         assert!(c.step(0.0, 1e30, &mut Silent).is_err());
         assert_eq!((state(&c), c.at_rest), (before, true));
         assert!(c.step(0.0, 1e-3, &mut Silent).is_ok());
+    }
+
+    /// The car starts at rest on the road at the start time: no spring
+    /// force, the body unaccelerated, the wheel pushed by the tyre damper
+    /// alone (c_t times the road's rate), the tyre load its formula's.
+    #[test]
+    fn the_car_starts_at_rest_on_the_road_at_the_start_time() {
+        let t0 = 0.37;
+        let mut c = car(|c| (c.road_seed, c.c_t) = (1.0, 150.0));
+        c.set_time(t0);
+        c.outputs();
+        let (z, rate) = c.road_at(t0);
+        assert!(z.abs() > 1e-3 && rate.abs() > 1e-3, "a road away from 0 at the start: {z} m, {rate} m/s");
+        assert_eq!(state(&c), [z, z, 0.0, 0.0]);
+        let mut dx = [0.0; 4];
+        c.rates(&mut dx);
+        // The spring forces cancel to rounding of the largest, the tyre's k_t·z.
+        let (rounding, pushed) = (1e-15 * c.k_t * z.abs(), c.c_t * rate);
+        assert!(dx[0] == 0.0 && dx[1] == 0.0 && dx[2].abs() * c.m_s <= rounding, "{dx:?}");
+        assert!((dx[3] * c.m_u - pushed).abs() <= rounding, "{dx:?}: m_u·a_u against c_t·rate = {pushed}");
+        assert_eq!((c.f_tyre, c.travel, c.v_piston), (pushed, 0.0, 0.0));
+        c.set_time(t0 + 1e-3);
+        assert_eq!(state(&c), [z, z, 0.0, 0.0], "placed once, at the start");
     }
 
     /// The generated road is the profile of `physics::road` at distance

@@ -187,7 +187,7 @@ def test_the_quarter_car_fmu_is_the_python_vehicle_open_loop(preset):
     car.free()
     z = road.profile(gq, u, n * h, h, seed)
     Ad, Bf, Bz, Bzd = cosim.discretise(veh, h, [m_c])
-    X, ref = np.zeros(4), np.empty((n, 5))
+    X, ref = cosim.at_rest_on(veh, [z[0]]), np.empty((n, 5))
     for k in range(n):
         f = 0.0 if k == 0 else force[k] - f_static  # the first step takes the absorber at rest
         X = Ad @ X + Bf[:, 0] * f + Bz[:, 0] * 0.5 * (z[k] + z[k + 1]) + Bzd[:, 0] * (z[k + 1] - z[k]) / h
