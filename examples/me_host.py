@@ -223,6 +223,10 @@ class Pair:
             m.fmu.enterContinuousTimeMode()
         return terminate, next_time
 
+    def free(self):
+        self.car.free()
+        self.absorber.free()
+
     def completed_step(self) -> bool:
         """CompletedIntegratorStep on both; True if one asks for an event."""
         asks = False
@@ -265,17 +269,21 @@ def simulate(absorber: str, duration: float = 10.0, rtol: float = 1e-8, output_i
              car_values: dict | None = None, method: str = "BDF", dist=cosim.DIST) -> dict:
     """The coupled pair over `duration` [s]; returns arrays of the outputs
     (CAR_OUTPUTS, ABSORBER_OUTPUTS) at every multiple of `output_interval`,
-    'time', and the counts 'steps', 'events', 'rhs'."""
-    values = {**ROAD_START.get(absorber, {}), **(absorber_values or {})}
-    ab = Model(cosim.fmu_file(absorber, dist), values, "absorber", before_exit=lambda m: m.set(v=0.0))
-    car_start = {**car_parameters(ab, road_class, speed), **(car_values or {})}
-    car = Model(cosim.fmu_file("QuarterCar", dist), car_start, "car")
-    pair = Pair(car, ab)
+    'time', and the counts 'steps', 'events', 'rhs', 'jacobians'."""
+    pair = coupled(absorber, road_class, speed, absorber_values, car_values, dist)
     try:
         return _integrate(pair, duration, rtol, output_interval, SOLVERS[method])
     finally:
-        car.free()
-        ab.free()
+        pair.free()
+
+
+def coupled(absorber: str, road_class: str = "C", speed: float = 60.0 / 3.6, absorber_values: dict | None = None,
+            car_values: dict | None = None, dist=cosim.DIST) -> Pair:
+    """The QuarterCar and `absorber`, initialised and connected, for any host's solver."""
+    values = {**ROAD_START.get(absorber, {}), **(absorber_values or {})}
+    ab = Model(cosim.fmu_file(absorber, dist), values, "absorber", before_exit=lambda m: m.set(v=0.0))
+    car_start = {**car_parameters(ab, road_class, speed), **(car_values or {})}
+    return Pair(Model(cosim.fmu_file("QuarterCar", dist), car_start, "car"), ab)
 
 
 def _integrate(pair: Pair, duration: float, rtol: float, output_interval: float, solver) -> dict:
@@ -283,11 +291,15 @@ def _integrate(pair: Pair, duration: float, rtol: float, output_interval: float,
     times = np.minimum(np.arange(n_out) * output_interval, duration)  # the last one at the end
     read = (pair.car.reals(CAR_OUTPUTS), pair.absorber.reals(ABSORBER_OUTPUTS))
     rows = np.empty((n_out, len(CAR_OUTPUTS) + len(ABSORBER_OUTPUTS)))
-    counts = {"steps": 0, "events": 0, "rhs": 0}
+    counts = {"steps": 0, "events": 0, "rhs": 0, "jacobians": 0}
 
     def rhs(t, y):
         counts["rhs"] += 1
         return pair.rhs(t, y)
+
+    def jacobian(t, y):
+        counts["jacobians"] += 1
+        return pair.jacobian(t, y)
 
     def sample(k, t, y):
         pair.evaluate(t, y)
@@ -299,7 +311,7 @@ def _integrate(pair: Pair, duration: float, rtol: float, output_interval: float,
         y = pair.states()
         atol = rtol * pair.nominals()
         stop = min(duration, next_time)
-        ode = solver(rhs, t, y, stop, rtol=rtol, atol=atol, jac=pair.jacobian)
+        ode = solver(rhs, t, y, stop, rtol=rtol, atol=atol, jac=jacobian)
         z_before = _domain(pair.indicators(t, y))
         event = False
         while ode.status == "running" and not event:

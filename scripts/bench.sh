@@ -6,7 +6,8 @@
 # ehsa-bench host and splits the force error into integration and
 # co-simulation parts (bench/results.json), counts instructions under
 # callgrind for the sine and the road input (bench/instructions.json), times
-# both through fmpy (bench/fmpy_results.json) and prints the tables of
+# both through fmpy (bench/fmpy_results.json), measures what Model Exchange
+# costs on the coupled pairs (bench/me_cost.json) and prints the tables of
 # docs/speed.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,4 +17,5 @@ cargo run --release -q -p build-fmu
 cargo run --release -q -p ehsa-bench -- --runs 9
 bash scripts/callgrind.sh 2000
 "$PY" bench/fmpy_bench.py
+"$PY" bench/me_cost.py
 "$PY" bench/table.py

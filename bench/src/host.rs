@@ -172,7 +172,9 @@ impl Fmu {
             let mut x = vec![0.0; states.len()];
             // SAFETY: c is live; each array holds as many elements as passed.
             let status = unsafe {
-                (api.set_real)(c, &drive, 1, &uk) | (api.do_step)(c, k as f64 * h, h, 1) | (api.get_real)(c, states.as_ptr(), x.len(), x.as_mut_ptr())
+                (api.set_real)(c, &drive, 1, &uk)
+                    | (api.do_step)(c, k as f64 * h, h, 1)
+                    | (api.get_real)(c, states.as_ptr(), x.len(), x.as_mut_ptr())
             };
             if status > 1 {
                 path.clear();

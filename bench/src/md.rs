@@ -30,7 +30,13 @@ pub fn parse(xml: &str) -> Result<ModelDescription, String> {
         }
     };
     let states = match md.model_exchange {
-        Some(_) => md.model_structure.derivatives.unknowns.iter().map(|u| state(u.index).ok_or("a derivative without its state")).collect::<Result<_, _>>()?,
+        Some(_) => md
+            .model_structure
+            .derivatives
+            .unknowns
+            .iter()
+            .map(|u| state(u.index).ok_or("a derivative without its state"))
+            .collect::<Result<_, _>>()?,
         None => Vec::new(),
     };
     let drive = vars

@@ -30,14 +30,14 @@ from ssp_support import SSD_NS, xs_boolean
 TOLERANCE = 1e-10
 
 
-def _component(tmp: str, name: str, source: str, parameters) -> tuple[FMU2Slave, dict]:
+def _component(tmp: str, name: str, source: str, parameters, tolerance) -> tuple[FMU2Slave, dict]:
     fmu = str(Path(tmp) / source)
     md = read_model_description(fmu)
     variables = {v.name: v for v in md.modelVariables}
     s = FMU2Slave(guid=md.guid, unzipDirectory=extract(fmu, str(Path(tmp) / f"{name}_fmu")),
                   modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
     s.instantiate()
-    s.setupExperiment(tolerance=TOLERANCE, startTime=0.0)
+    s.setupExperiment(tolerance=tolerance, startTime=0.0)
     for p in parameters:
         if p.name.startswith(name + "."):
             v = variables[p.name[len(name) + 1:]]
@@ -50,15 +50,16 @@ def _component(tmp: str, name: str, source: str, parameters) -> tuple[FMU2Slave,
     return s, {n: v.valueReference for n, v in variables.items()}
 
 
-def energy(ssp, seconds: float, h: float, harvested: str = "absorber.E_elec") -> float:
-    """`harvested` after `seconds` of the package's Default system at step h."""
+def energy(ssp, seconds: float, h: float, harvested: str = "absorber.E_elec", tolerance: float | None = TOLERANCE) -> float:
+    """`harvested` after `seconds` of the package's Default system at step h,
+    the integrated absorbers at `tolerance` (None: their own default)."""
     with zipfile.ZipFile(ssp) as z:
         root = ET.fromstring(z.read("SystemStructure.ssd"))
     parameters = read_ssv(str(ssp), "resources/Default.ssv").parameters
     with tempfile.TemporaryDirectory(prefix="ehsa_cs_pair_") as tmp:
         with zipfile.ZipFile(ssp) as z:
             z.extractall(tmp)
-        parts = {c.get("name"): _component(tmp, c.get("name"), c.get("source"), parameters)
+        parts = {c.get("name"): _component(tmp, c.get("name"), c.get("source"), parameters, tolerance)
                  for c in root.iterfind(".//ssd:Elements/ssd:Component", SSD_NS)}
         links = [(parts[c.get("startElement")], c.get("startConnector"), parts[c.get("endElement")], c.get("endConnector"))
                  for c in root.iterfind(".//ssd:Connections/ssd:Connection", SSD_NS)]
