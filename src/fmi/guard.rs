@@ -1,10 +1,13 @@
 //! The one guard every exported function runs its body through: null
 //! checks, the state table, and `catch_unwind` so that no panic crosses the
 //! C ABI. A panic becomes `fmi2Error`, a logger message, and the error state
-//! (from which the host may still reset or free the instance).
+//! (from which the host may still reset or free the instance); nothing of
+//! it reaches the host's stderr.
 
 use std::any::Any;
+use std::cell::Cell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Once;
 
 use super::instance::{Failure, FmiResult, Instance};
 use super::logger::Category;
@@ -35,11 +38,38 @@ pub fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
 pub fn run(instance: &mut Instance, func: Func, body: impl FnOnce(&mut Instance) -> FmiResult) -> Status {
     // The refusal is handled inside, so that only a status crosses
     // `catch_unwind` (and a panic while logging is caught too).
-    let outcome = catch_unwind(AssertUnwindSafe(|| match instance.check_state(func).and_then(|()| body(instance)) {
+    let outcome = quietly(|| match instance.check_state(func).and_then(|()| body(instance)) {
         Ok(status) => status,
         Err(failure) => refused(instance, failure),
-    }));
+    });
     outcome.unwrap_or_else(|panic| panicked(instance, func, panic))
+}
+
+thread_local! {
+    /// This thread is inside a guarded call.
+    static GUARDED: Cell<bool> = const { Cell::new(false) };
+}
+
+/// `catch_unwind` without the panic hook's report: the default hook writes
+/// a panic's message (and a backtrace) to stderr before the unwinding
+/// reaches `catch_unwind`, and the host's stderr is not ours to write to.
+/// The hook installed here keeps quiet inside a guarded call and hands any
+/// other panic of the process to the hook it replaced.
+#[inline(always)]
+fn quietly<T>(body: impl FnOnce() -> T) -> std::thread::Result<T> {
+    static INSTALL: Once = Once::new();
+    INSTALL.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !GUARDED.with(Cell::get) {
+                previous(info);
+            }
+        }));
+    });
+    let outer = GUARDED.with(|g| g.replace(true));
+    let outcome = catch_unwind(AssertUnwindSafe(body));
+    GUARDED.with(|g| g.set(outer));
+    outcome
 }
 
 /// The refusal path, out of line so that the per-step calls stay small.
@@ -67,5 +97,5 @@ fn panicked(instance: &mut Instance, func: Func, panic: Box<dyn Any + Send>) -> 
 
 /// For the calls that have no instance yet: a panic yields `fallback`.
 pub fn guarded_static<T>(fallback: T, body: impl FnOnce() -> T) -> T {
-    catch_unwind(AssertUnwindSafe(body)).unwrap_or(fallback)
+    quietly(body).unwrap_or(fallback)
 }
