@@ -37,7 +37,11 @@ run_platform() {
   local runs="$TARGET_DIR/tmp/importer-runs-$name"
   echo "== $name: Rust integration tests ($P_TRIPLE, under ${run[0]##*/})"
   rm -rf "$runs"
-  EHSA_DIST="$PWD/$dist" EHSA_DIST_FMI3="$PWD/dist/fmi3" EHSA_IMPORTER_RUNS="$runs" \
+  # qemu-user emulates one process: a child a test starts needs the runner
+  # too (wine starts a Windows program's children itself).
+  local child=""
+  [ "$name" = win64 ] || child="${run[*]}"
+  EHSA_CHILD_RUNNER="$child" EHSA_DIST="$PWD/$dist" EHSA_DIST_FMI3="$PWD/dist/fmi3" EHSA_IMPORTER_RUNS="$runs" \
     CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 \
     cargo_for "$name" test --release -q -p ehsa "${TESTS[@]}"
 

@@ -53,8 +53,13 @@ fn a_caught_panic_writes_nothing_to_stderr() {
         assert!(std::panic::catch_unwind(|| panic!("outside the guard")).is_err());
         return;
     }
-    let me = std::env::current_exe().unwrap();
-    let child = std::process::Command::new(me)
+    // Under an emulator of one process (qemu-user) the child needs it too:
+    // EHSA_CHILD_RUNNER is its command line (scripts/cross-test.sh).
+    let runner = std::env::var("EHSA_CHILD_RUNNER").unwrap_or_default();
+    let mut argv: Vec<String> = runner.split_whitespace().map(String::from).collect();
+    argv.push(std::env::current_exe().unwrap().display().to_string());
+    let child = std::process::Command::new(&argv[0])
+        .args(&argv[1..])
         .args(["--exact", "a_caught_panic_writes_nothing_to_stderr", "--nocapture", "--test-threads=1"])
         .env("EHSA_GUARD_CHILD", "1")
         .env("RUST_BACKTRACE", "1")
