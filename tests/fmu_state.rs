@@ -341,3 +341,87 @@ fn null_arguments_are_refused_not_dereferenced() {
         host2.free_state(st);
     }
 }
+
+/// States a buggy tool or anyone could write: valid checksums over altered
+/// payloads (1 to 4 bytes changed, or an 8-byte field set to a NaN, an
+/// infinity or a huge number), EHSA_STATE_FUZZ per model (default 1 000;
+/// the acceptance run takes 10 000). Each is refused with fmi2Error and a
+/// message, or taken; a taken one steps on with a status no worse than
+/// fmi2Error, never hands out a non-finite value with fmi2OK, and nothing
+/// panics (the guard would log it).
+#[test]
+fn states_with_valid_checksums_and_altered_contents_are_refused_or_safe() {
+    let per_model: usize = std::env::var("EHSA_STATE_FUZZ").map_or(1000, |s| s.parse().expect("EHSA_STATE_FUZZ: a number"));
+    let mut rng = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        rng
+    };
+    for entry in registry::all() {
+        let good = valid(entry);
+        let (l, outs, io) = (layout(&good), outputs(entry), Io::of(entry));
+        let (mut taken, mut refused, mut stepped) = (0, 0, 0);
+        let mut host = Host::started(entry, "mutant");
+        for _ in 0..per_model {
+            let mut b = good.clone();
+            let span = b.len() - l.payload;
+            if next() % 2 == 0 {
+                for _ in 0..1 + next() % 4 {
+                    let i = l.payload + (next() as usize) % span;
+                    b[i] = next() as u8;
+                }
+            } else if span >= 8 {
+                let i = l.payload + (next() as usize) % (span - 7);
+                let x = [f64::NAN, f64::INFINITY, -1e300, 1e300, -0.0][(next() % 5) as usize];
+                b[i..i + 8].copy_from_slice(&x.to_le_bytes());
+            }
+            let b = reseal(b);
+            let mut s: fmi2FMUstate = std::ptr::null_mut();
+            host.log.lock().unwrap().clear();
+            // SAFETY: host.c is the Host's live instance; b holds b.len()
+            // bytes; &mut s is a local slot holding NULL.
+            let status = unsafe { fmi2DeSerializeFMUstate(host.c, b.as_ptr() as *const fmi2Byte, b.len(), &mut s) };
+            if status != 0 {
+                assert!(status == 3 && s.is_null(), "{}: status {status}", entry.identifier);
+                assert!(host.messages().iter().any(|(st, _)| *st == 3), "{}: a refusal without a message", entry.identifier);
+                refused += 1;
+                // SAFETY: host.c is live; a refusal put it in the error state, from which Reset is allowed.
+                assert_eq!(unsafe { fmi2Reset(host.c) }, 0);
+                continue;
+            }
+            taken += 1;
+            // SAFETY: host.c is live; s is the live state just deserialized, freed below.
+            let set = unsafe { fmi2SetFMUstate(host.c, s) };
+            host.free_state(s);
+            assert_eq!(set, 0, "{}: a state it deserialized was not set", entry.identifier);
+            // The clock the state holds; a state altered into another mode
+            // than step complete has none to step from (refused, reset).
+            // SAFETY: host.c is live; &mut host.time is a field the FMU writes one Real to.
+            let clock = unsafe { fmi2GetRealStatus(host.c, fmi2LastSuccessfulTime, &mut host.time) };
+            for _ in 0..if clock == 0 { 5 } else { 0 } {
+                let t = host.time;
+                host.set(io.drive, io.drive_at(t));
+                // SAFETY: host.c is live; a step from wherever the state put the clock.
+                let st = unsafe { fmi2DoStep(host.c, t, 1e-3, fmi2True) };
+                assert!(st <= 3, "{}: step status {st}", entry.identifier);
+                let mut y = vec![0.0; outs.len()];
+                // SAFETY: host.c is live; outs and y hold outs.len() elements.
+                let got = unsafe { fmi2GetReal(host.c, outs.as_ptr(), outs.len(), y.as_mut_ptr()) };
+                assert!(got != 0 || y.iter().all(|v| v.is_finite()), "{}: non-finite output with fmi2OK: {y:?}", entry.identifier);
+                if st != 0 {
+                    break;
+                }
+                stepped += 1;
+                host.time = t + 1e-3;
+            }
+            assert!(!host.messages().iter().any(|(_, m)| m.contains("panic")), "{}: {:?}", entry.identifier, host.messages());
+            // SAFETY: host.c is live; Reset is allowed in every state the steps leave.
+            assert_eq!(unsafe { fmi2Reset(host.c) }, 0);
+            host.time = 0.0;
+        }
+        eprintln!("{}: {taken} altered states taken ({stepped} steps from them with fmi2OK), {refused} refused", entry.identifier);
+        assert!(refused > 0 && taken + refused == per_model && stepped > 2 * taken, "{}", entry.identifier);
+    }
+}

@@ -24,6 +24,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use model_description::{value_reference, Causality, Kind, Variable};
+
 use super::state::{Func, Interface, State, Version};
 use crate::registry::{Model, ModelEntry};
 
@@ -150,6 +152,12 @@ impl Snapshot {
         }
         let model = model.load(rest)?;
         check_finite(&model)?;
+        check_ranges(entry, &model)?;
+        if !matches!(state, State::Instantiated | State::InitializationMode) {
+            // Past initialisation the parameters passed the model's own
+            // checks, those between parameters too: so must a state's.
+            model.clone().initialize().map_err(|e| format!("its parameters do not initialise the model: {e}"))?;
+        }
         Ok(Snapshot::new(entry, version, interface, state, clock, model))
     }
 }
@@ -182,6 +190,20 @@ fn check_finite(model: &Model) -> Result<(), String> {
         Some((name, x)) => Err(format!("variable '{name}' would be {x}")),
         None => Ok(()),
     }
+}
+
+/// A decoded state holds no Real parameter or input outside its declared
+/// range: the rule every fmi2SetReal meets.
+fn check_ranges(entry: &ModelEntry, model: &Model) -> Result<(), String> {
+    let writable = |v: &Variable| matches!(v.causality, Causality::Parameter | Causality::Input) && matches!(v.kind, Kind::Real { .. });
+    for (i, v) in (entry.variables)().iter().enumerate().filter(|(_, v)| writable(v)) {
+        let (min, max) = v.bounds();
+        match model.get_real(value_reference(i)) {
+            Some(x) if min <= x && x <= max => {}
+            x => return Err(format!("variable '{}' would be {x:?}, outside [{min}, {max}]", v.name)),
+        }
+    }
+    Ok(())
 }
 
 /// Bounds-checked little-endian reads.
