@@ -10,7 +10,12 @@
 #                        and runner (`build-fmu --cargo`)
 # Needs scripts/cross-toolchains.sh to have run for the cross platforms.
 
-build_fmu() { cargo run -q --release -p build-fmu -- "$@"; }
+# EHSA_BUILD_FMU: a build-fmu binary to run instead of `cargo run` (the test
+# command sets it once built, so that its parallel steps do not queue on
+# cargo's lock of the target folder).
+build_fmu() {
+  if [ -n "${EHSA_BUILD_FMU:-}" ]; then "$EHSA_BUILD_FMU" "$@"; else cargo run -q --release -p build-fmu -- "$@"; fi
+}
 
 platform_info() {
   local line name runner

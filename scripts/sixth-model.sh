@@ -17,6 +17,9 @@ cargo run --release -q -p build-fmu --features sixth-model -- --host-only --out 
 test -f "$OUT/ViscousTestEHSA.fmu" || { echo "no ViscousTestEHSA.fmu in $OUT" >&2; exit 1; }
 
 echo "-- Rust: the registry serves it; the state table holds for it; the bench has its floor"
+# The profile of the main `cargo test` (no LTO), whose compiled
+# dependencies these reuse.
+export CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16
 cargo test --release -q -p ehsa --features sixth-model --test sixth_model --test state_table
 cargo test --release -q -p ehsa-bench --features ehsa/sixth-model
 

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The one test command (README, .ci/run): installs what the tests need,
 # builds every FMU for every platform, then runs the Rust tests (incl. the
-# fmi-crate importer and a bounded ABI fuzz run), the same tests and C hosts
-# for win64 under wine and aarch64 Linux under qemu, the cross-check
-# references, the Python tests (fmpy, libcosim, fmutool) and valgrind
-# memcheck over a full FMI cycle of every FMU.
+# fmi-crate importer and a bounded ABI fuzz run), then at once the same
+# tests and C hosts for win64 under wine and aarch64 Linux under qemu
+# (scripts/cross-test.sh) and the host's checks (scripts/host-checks.sh: the
+# cross-check references, the Python tests with fmpy, libcosim and fmutool,
+# valgrind memcheck over a full FMI cycle of every FMU).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -39,19 +40,26 @@ CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 cargo tes
 echo "== a sixth absorber needs its file and its registry line only (scripts/sixth-model.sh)"
 bash scripts/sixth-model.sh
 
-echo "== win64 under wine, aarch64 Linux under qemu (scripts/cross-test.sh)"
-bash scripts/cross-test.sh
-
-echo "== cross-check references on linux64"
-CROSS_CHECK_TOL=0 bash scripts/cross-check.sh check linux64
-
-echo "== pytest"
-# Where `cargo test` left the Rust importer's runs (honours CARGO_TARGET_DIR);
-# with this set, test_libcosim.py fails rather than skips if they are missing.
+# The cross tests (compilation, then wine and qemu) and the host's checks
+# (single-threaded Python and valgrind) at once: the two cores are busy
+# with one while the other waits on an emulator. The cross tests' output is
+# kept and shown when they end.
 TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | .venv/bin/python -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
-export EHSA_IMPORTER_RUNS="$TARGET_DIR/tmp/importer-runs"
-# Every test is expected to run here: a skipped one fails the run (conftest.py).
-EHSA_NO_SKIPS=1 .venv/bin/python -m pytest -q tests/python
-
-echo "== valgrind memcheck (scripts/valgrind.sh)"
-bash scripts/valgrind.sh
+CROSS_LOG="$TARGET_DIR/cross-test.log"
+cargo build --release -q -p build-fmu
+export EHSA_BUILD_FMU="$TARGET_DIR/release/build-fmu"
+bash scripts/cross-test.sh >"$CROSS_LOG" 2>&1 &
+cross=$!
+trap 'kill "$cross" 2>/dev/null || true' EXIT
+host=0
+bash scripts/host-checks.sh || host=$?
+cross_status=0
+wait "$cross" || cross_status=$?
+trap - EXIT
+echo "== win64 under wine, aarch64 Linux under qemu (scripts/cross-test.sh, run beside the checks above)"
+cat "$CROSS_LOG"
+if [ "$host" -ne 0 ] || [ "$cross_status" -ne 0 ]; then
+  echo "scripts/test.sh: FAILED (host checks: exit $host, cross tests: exit $cross_status)" >&2
+  exit 1
+fi
+echo "scripts/test.sh: every test passed"
