@@ -425,3 +425,90 @@ fn states_with_valid_checksums_and_altered_contents_are_refused_or_safe() {
         assert!(refused > 0 && taken + refused == per_model && stepped > 2 * taken, "{}", entry.identifier);
     }
 }
+
+/// A parameter value for [`configured`].
+#[derive(Clone, Copy)]
+enum Set {
+    Real(f64),
+    Boolean(bool),
+}
+
+/// An instance of `entry` with `values` set before initialisation, initialised at t = 0.
+fn configured(entry: &ModelEntry, values: &[(&str, Set)]) -> Host {
+    let host = Host::new(entry, "configured");
+    for &(name, value) in values {
+        let vr = common::vr(entry, name);
+        // SAFETY: host.c is the Host's live instance; vr and the value are
+        // one local each, matching nvr = 1.
+        let status = unsafe {
+            match value {
+                Set::Real(x) => fmi2SetReal(host.c, &vr, 1, &x),
+                Set::Boolean(b) => fmi2SetBoolean(host.c, &vr, 1, &(b as fmi2Boolean)),
+            }
+        };
+        assert_eq!(status, 0, "{}.{name}: {:?}", entry.identifier, host.messages());
+    }
+    // SAFETY: host.c is live; these calls take no other pointer.
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(host.c, 0, 0.0, 0.0, 0, 0.0), 0);
+        assert_eq!(fmi2EnterInitializationMode(host.c), 0);
+        assert_eq!(fmi2ExitInitializationMode(host.c), 0, "{}: {:?}", entry.identifier, host.messages());
+    }
+    host
+}
+
+/// The settings whose state a default run would not exercise: the quarter
+/// car's absorber inertia and its road input, the diode circuit, each
+/// published design of a model.
+fn non_default_settings() -> Vec<(&'static ModelEntry, Vec<(&'static str, Set)>)> {
+    let mut cases = Vec::new();
+    let car = registry::by_identifier("QuarterCar").expect("registered");
+    cases.push((car, vec![("m_absorber", Set::Real(119.0)), ("F_static", Set::Real(-300.0)), ("c_p", Set::Real(800.0))]));
+    cases.push((car, vec![("road_input", Set::Boolean(true)), ("m_absorber", Set::Real(53.0)), ("z_road", Set::Real(0.01))]));
+    for entry in registry::all().filter(|e| (e.variables)().iter().any(|v| v.name == "R_load_compression")) {
+        cases.push((entry, vec![("R_load_compression", Set::Real(10.0))]));
+    }
+    for entry in registry::all() {
+        for design in entry.designs {
+            let values = design
+                .values()
+                .map(|(name, v)| match v {
+                    model_description::Value::Real(x) => (name, Set::Real(x)),
+                    model_description::Value::Boolean(b) => (name, Set::Boolean(b)),
+                })
+                .collect();
+            cases.push((entry, values));
+        }
+    }
+    cases
+}
+
+/// With non-default parameters too, a restored state replays bit for bit,
+/// in the instance and serialized into a fresh one (an instance of default
+/// parameters: the state carries its own).
+#[test]
+fn states_of_non_default_parameters_replay_bit_identically() {
+    let cases = non_default_settings();
+    assert!(cases.len() >= 8, "{} settings", cases.len());
+    for (entry, values) in cases {
+        let mut host = configured(entry, &values);
+        run(&mut host, entry, 300);
+        let (state, t0) = (host.get_state(), host.time);
+        let bytes = host.serialize(state);
+        let expected = run(&mut host, entry, 200);
+        // SAFETY: host.c is live; state is its live state, freed below.
+        assert_eq!(unsafe { fmi2SetFMUstate(host.c, state) }, 0);
+        host.time = t0;
+        assert_eq!(run(&mut host, entry, 200), expected, "{}: replay differs", entry.identifier);
+        host.free_state(state);
+        let mut fresh = Host::new(entry, "fresh");
+        let mut s: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: fresh.c is live; bytes holds bytes.len() bytes; &mut s is a local slot holding NULL.
+        assert_eq!(unsafe { fmi2DeSerializeFMUstate(fresh.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut s) }, 0);
+        // SAFETY: fresh.c is live; s is the live state just deserialized.
+        assert_eq!(unsafe { fmi2SetFMUstate(fresh.c, s) }, 0);
+        fresh.time = t0;
+        assert_eq!(run(&mut fresh, entry, 200), expected, "{}: the serialized state differs", entry.identifier);
+        fresh.free_state(s);
+    }
+}
