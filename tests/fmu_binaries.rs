@@ -52,7 +52,8 @@ fn manifest() -> BTreeMap<String, BTreeMap<String, Row>> {
     let path = dist().join(MANIFEST);
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}: run `cargo run --release -p build-fmu`", path.display()));
     let mut out: BTreeMap<String, BTreeMap<String, Row>> = BTreeMap::new();
-    for line in text.lines().filter(|l| !l.starts_with('#') && !l.starts_with("sources ") && !l.trim().is_empty()) {
+    let skip = |l: &str| l.starts_with('#') || l.starts_with("sources ") || l.starts_with("ssp ") || l.trim().is_empty();
+    for line in text.lines().filter(|l| !skip(l)) {
         let f: Vec<&str> = line.splitn(5, ' ').collect();
         let [sha256, platform, archive, member, _library] = f[..] else { panic!("{MANIFEST}: malformed line {line:?}") };
         assert!(sha256.len() == 64 && sha256.bytes().all(|b| b.is_ascii_hexdigit()), "{MANIFEST}: bad hash in {line:?}");
@@ -161,4 +162,42 @@ fn the_fmus_were_built_from_the_current_sources() {
         "the FMUs in dist/ were built from other sources than these (src/, model-description/, build-fmu/, \
          Cargo.toml, Cargo.lock): they are stale, rerun `cargo run --release -p build-fmu`"
     );
+}
+
+/// The SSP packages in dist/ssp/ are those the last build wrote, byte for
+/// byte, and every FMU inside one is the build's own archive of that name.
+#[test]
+fn every_ssp_package_is_the_last_builds_and_holds_its_fmus() {
+    let text = std::fs::read_to_string(dist().join(MANIFEST)).expect("the manifest: run build-fmu");
+    let listed: BTreeMap<String, String> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("ssp "))
+        .map(|l| {
+            let (sha256, name) = l.split_once(' ').expect("ssp <sha256> <file>");
+            (name.to_string(), sha256.to_string())
+        })
+        .collect();
+    let dir = dist().join("ssp");
+    let present: BTreeMap<String, String> = std::fs::read_dir(&dir)
+        .map(|entries| {
+            entries
+                .map(|e| e.unwrap().path())
+                .filter(|p| p.extension().is_some_and(|e| e == "ssp"))
+                .map(|p| (p.file_name().unwrap().to_string_lossy().into_owned(), sha256_hex(&std::fs::read(&p).unwrap())))
+                .collect()
+        })
+        .unwrap_or_default();
+    assert!(!listed.is_empty(), "the manifest lists no SSP package");
+    assert_eq!(present, listed, "dist/ssp/ is not what the last build-fmu run wrote (rerun it)");
+    for name in listed.keys() {
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(dir.join(name)).unwrap()).unwrap();
+        let fmus: Vec<String> = zip.file_names().filter(|n| n.ends_with(".fmu")).map(String::from).collect();
+        assert!(fmus.len() >= 2, "{name}: {fmus:?}");
+        for member in fmus {
+            let mut bytes = Vec::new();
+            zip.by_name(&member).unwrap().read_to_end(&mut bytes).unwrap();
+            let file = member.rsplit('/').next().unwrap();
+            assert!(bytes == std::fs::read(dist().join(file)).unwrap(), "{name}: {member} is not dist/{file}");
+        }
+    }
 }

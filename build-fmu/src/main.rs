@@ -262,7 +262,8 @@ fn run(args: Args) -> Result<(), String> {
     let presets = args.out.join(vehicles::JSON);
     std::fs::write(&presets, vehicles::json()).map_err(|e| format!("cannot write {}: {e}", presets.display()))?;
     println!("wrote {} (the car presets)", presets.display());
-    std::fs::write(&manifest, package::manifest(&args.out, &sources, &packaged))
+    let packages = package::packages(&args.out.join(ssp::SSP_DIR))?;
+    std::fs::write(&manifest, package::manifest(&args.out, &sources, &packaged, &packages))
         .map_err(|e| format!("cannot write {}: {e}", manifest.display()))?;
     println!("wrote {} (SHA-256 of the {} binaries packaged)", manifest.display(), packaged.len());
     Ok(())

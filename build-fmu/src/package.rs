@@ -182,16 +182,39 @@ pub fn write_fmu(
     Ok((path, packaged))
 }
 
+/// (file name, SHA-256) of every `.ssp` in `dir`, sorted by name.
+pub fn packages(dir: &Path) -> Result<Vec<(String, String)>, String> {
+    let mut found = Vec::new();
+    let entries = match std::fs::read_dir(dir) {
+        Ok(entries) => entries,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(found),
+        Err(e) => return Err(format!("cannot read {}: {e}", dir.display())),
+    };
+    for entry in entries {
+        let path = entry.map_err(|e| format!("{}: {e}", dir.display()))?.path();
+        if path.extension().is_some_and(|e| e == "ssp") {
+            let bytes = std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            found.push((path.file_name().unwrap_or_default().to_string_lossy().into_owned(), sha256_hex(&bytes)));
+        }
+    }
+    found.sort();
+    Ok(found)
+}
+
 /// The manifest's text: a comment, `sources <sha256>` (of the sources the
-/// libraries were built from, [`sources_sha256`]), then one line per binary,
+/// libraries were built from, [`sources_sha256`]), one line per SSP package,
+/// `ssp <sha256> <file>`, then one line per binary,
 /// `<sha256> <platform> <archive> <member> <library>`, the archive relative
 /// to `out` with `/` separators, the library's path last (it may hold spaces).
-pub fn manifest(out: &Path, sources: &str, packaged: &[Packaged]) -> String {
+pub fn manifest(out: &Path, sources: &str, packaged: &[Packaged], packages: &[(String, String)]) -> String {
     let mut text = format!(
-        "# build-fmu: every binary the last run packaged, checked by tests/fmu_binaries.rs\n\
-         # <sha256> <platform> <archive in this folder> <member> <library it was read from>\n\
+        "# build-fmu: every binary and SSP package the last run wrote, checked by tests/fmu_binaries.rs\n\
+         # ssp <sha256> <package in ssp/>; <sha256> <platform> <archive in this folder> <member> <library it was read from>\n\
          sources {sources}\n"
     );
+    for (name, sha256) in packages {
+        text += &format!("ssp {sha256} {name}\n");
+    }
     for p in packaged {
         let archive = p.archive.strip_prefix(out).unwrap_or(&p.archive);
         let archive: Vec<_> = archive.components().map(|c| c.as_os_str().to_string_lossy()).collect();

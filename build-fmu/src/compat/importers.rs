@@ -187,7 +187,9 @@ fn scripts_run(root: &Path) -> Result<Vec<String>, String> {
 /// `tests/python` find by themselves; and any file one of these names.
 fn run_by_test_command(root: &Path, file: &str) -> Result<bool, String> {
     let scripts = scripts_run(root)?;
-    let test_sh = commands(&read(root, "scripts/test.sh")?);
+    // The commands of every script the test command runs (pytest and cargo
+    // test may sit in any of them).
+    let test_sh = scripts.iter().map(|s| read(root, s).map(|t| commands(&t))).collect::<Result<Vec<_>, _>>()?.join("\n");
     let found = |f: &str| {
         (test_sh.contains("cargo test --workspace") && f.starts_with("tests/") && f.ends_with(".rs") && f.matches('/').count() == 1)
             || (test_sh.contains("pytest -q tests/python") && f.starts_with("tests/python/test_") && f.ends_with(".py"))
@@ -356,8 +358,8 @@ mod tests {
         std::fs::write(dir.join("tests/python/test_fmutool.py"), "def test_nothing():\n    pass\n").unwrap();
         assert!(markdown(&dir).unwrap_err().contains("does not contain \"fmutool\""));
         std::fs::copy(workspace().join("tests/python/test_fmutool.py"), dir.join("tests/python/test_fmutool.py")).unwrap();
-        let valgrind = std::fs::read_to_string(dir.join("scripts/test.sh")).unwrap().replace("bash scripts/valgrind.sh", "true");
-        std::fs::write(dir.join("scripts/test.sh"), valgrind).unwrap();
+        let valgrind = std::fs::read_to_string(dir.join("scripts/host-checks.sh")).unwrap().replace("bash scripts/valgrind.sh", "true");
+        std::fs::write(dir.join("scripts/host-checks.sh"), valgrind).unwrap();
         assert!(markdown(&dir).unwrap_err().contains("does not run scripts/valgrind.sh"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
