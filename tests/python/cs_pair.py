@@ -25,7 +25,7 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave, fmi2Real, fmi2ValueReference
 from fmpy.ssp.ssd import read_ssv
 
-from ssp_support import SSD_NS, xs_boolean
+from ssp_support import SSD_NS, apply_parameters
 
 TOLERANCE = 1e-10
 
@@ -38,13 +38,7 @@ def _component(tmp: str, name: str, source: str, parameters, tolerance) -> tuple
                   modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
     s.instantiate()
     s.setupExperiment(tolerance=tolerance, startTime=0.0)
-    for p in parameters:
-        if p.name.startswith(name + "."):
-            v = variables[p.name[len(name) + 1:]]
-            if v.type == "Boolean":
-                s.setBoolean([v.valueReference], [xs_boolean(p.value)])
-            else:
-                s.setReal([v.valueReference], [float(p.value)])
+    apply_parameters(s, variables, name, parameters)
     s.enterInitializationMode()
     s.exitInitializationMode()
     return s, {n: v.valueReference for n, v in variables.items()}

@@ -162,13 +162,7 @@ def run_jacobi(ssp, set_name: str = "Default", seconds: float = 10.0, h: float |
                           modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
             s.instantiate()
             s.setupExperiment(startTime=0.0)
-            for p in parameters:
-                if p.name.startswith(name + "."):
-                    v = names[name][p.name[len(name) + 1:]]
-                    if v.type == "Boolean":
-                        s.setBoolean([v.valueReference], [xs_boolean(p.value)])
-                    else:
-                        s.setReal([v.valueReference], [float(p.value)])
+            apply_parameters(s, names[name], name, parameters)
             s.enterInitializationMode()
             s.exitInitializationMode()
             slaves[name] = s
@@ -237,3 +231,15 @@ def _libcosim_main(ssp: str, set_name: str, n: str, h_ns: str, out: str) -> int:
 
 if __name__ == "__main__":
     sys.exit(_libcosim_main(*sys.argv[1:]))
+
+
+def apply_parameters(slave, variables: dict, component: str, parameters) -> None:
+    """Set on `slave` (an instantiated FMU2Slave) the parameters of a
+    parameter set named `<component>.<variable>`; `variables` by name."""
+    for p in parameters:
+        if p.name.startswith(component + "."):
+            v = variables[p.name[len(component) + 1:]]
+            if v.type == "Boolean":
+                slave.setBoolean([v.valueReference], [xs_boolean(p.value)])
+            else:
+                slave.setReal([v.valueReference], [float(p.value)])
