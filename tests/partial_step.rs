@@ -1,6 +1,7 @@
 //! fmi2Discard for a step done only partly, and the status functions around
 //! it (standard §4.2.3), with a test absorber whose solver "fails" half-way
-//! through any step driven faster than 1 m/s.
+//! through any step driven faster than 1 m/s; FMI 3.0's fmi3Error for it
+//! (fmi3Discard would leave the instance as it was before the call).
 
 mod common;
 
@@ -126,12 +127,13 @@ fn derivatives_of_a_model_that_was_never_initialised_are_refused() {
     }
 }
 
-/// An FMI 3.0 instance of the half-way model, initialised at t = 1 s.
+/// An FMI 3.0 instance of the half-way model, initialised at t = 1 s,
+/// logging to the thread's log.
 fn started3() -> ehsa::fmi::types3::fmi3Instance {
     use ehsa::fmi::exports3::*;
     let inst = Instance::new(
         half_way(),
-        Logger::new(Sink::Fmi3(None), std::ptr::null_mut(), "t", true),
+        Logger::new(Sink::Fmi3(common::host3::thread_logger()), std::ptr::null_mut(), "t", true),
         ehsa::fmi::state::Interface::CoSimulation,
     );
     let c = Box::into_raw(Box::new(inst)) as ehsa::fmi::types3::fmi3Instance;
@@ -145,7 +147,7 @@ fn started3() -> ehsa::fmi::types3::fmi3Instance {
 }
 
 #[test]
-fn fmi3_a_partial_step_is_discarded_asks_to_terminate_and_gives_its_last_successful_time() {
+fn fmi3_a_partial_step_is_an_error_from_which_a_restored_state_recovers() {
     use ehsa::fmi::exports3::*;
     let c = started3();
     let (v, f) = (common::vr(half_way(), "v"), common::vr(half_way(), "F"));
@@ -163,17 +165,24 @@ fn fmi3_a_partial_step_is_discarded_asks_to_terminate_and_gives_its_last_success
         assert_eq!(fmi3GetFMUState(c, &mut before), 0);
 
         assert_eq!(fmi3SetFloat64(c, &v, 1, &2.0, 1), 0);
-        assert_eq!(fmi3DoStep(c, 1.1, 0.1, false, &mut event, &mut terminate, &mut early, &mut last), 2, "fmi3Discard");
-        assert_eq!((event, terminate, early), (false, true, false), "a discarded step cannot be continued: terminate");
-        assert!((last - 1.15).abs() < 1e-12, "last successful time {last}");
+        common::take_log();
+        assert_eq!(fmi3DoStep(c, 1.1, 0.1, false, &mut event, &mut terminate, &mut early, &mut last), 3, "fmi3Error");
+        let log = common::take_log();
+        assert!(
+            log.iter().any(|(s, _, m)| *s == 3 && m.contains("fmi3DoStep: step from t = 1.1 s with h = 0.1 s done only up to t = 1.15")),
+            "{log:?}"
+        );
+        assert_eq!((*(c as *mut Instance)).state, ehsa::fmi::state::State::Error, "FMI 3.0: terminated after an error");
         let mut out = 0.0;
-        assert_eq!(fmi3GetFloat64(c, &f, 1, &mut out, 1), 0, "outputs stay readable after a discard");
+        assert_eq!(fmi3GetFloat64(c, &f, 1, &mut out, 1), 0, "values stay readable (for debugging) after the error");
         assert_eq!(fmi3DoStep(c, 1.15, 0.1, false, &mut event, &mut terminate, &mut early, &mut last), 3, "no further step");
 
         // A master recovers: restore the state before the step, shorter steps.
         assert_eq!(fmi3SetFMUState(c, before), 0);
         assert_eq!(fmi3SetFloat64(c, &v, 1, &0.9, 1), 0);
         assert_eq!(fmi3DoStep(c, 1.1, 0.05, false, &mut event, &mut terminate, &mut early, &mut last), 0);
+        assert_eq!((event, terminate, early), (false, false, false));
+        assert!((last - 1.15).abs() < 1e-12, "{last}");
         assert_eq!(fmi3GetFloat64(c, &f, 1, &mut out, 1), 0);
         assert!((out - 0.15).abs() < 1e-12, "state after recovery {out}");
         assert_eq!(fmi3FreeFMUState(c, &mut before), 0);

@@ -3,8 +3,8 @@
 //! arguments into Rust ones and runs through [`guarded`]. The functions of
 //! features this FMU does not offer (Scheduled Execution, clocks,
 //! configuration mode, event mode in Co-Simulation, evaluating discrete
-//! states apart) are exported as the standard requires and refuse every
-//! call with the reason.
+//! states apart, per-element dependencies) are exported as the standard
+//! requires and refuse every call with the reason.
 #![allow(non_snake_case, clippy::missing_safety_doc, clippy::too_many_arguments)]
 
 use std::ffi::CStr;
@@ -13,7 +13,7 @@ use model_description::Kind;
 
 use super::exports::{entry, free_instance, guid, new_instance, set_debug_logging};
 use super::ffi::{self, slice, slice_mut, text};
-use super::guard::{guarded, guarded_static};
+use super::guard::{guarded, guarded_static, instance as instance_of};
 use super::instance::{Failure, FmiResult, Instance};
 use super::logger::{Logger, Sink};
 use super::state::{Func, Interface};
@@ -39,7 +39,13 @@ fn scalar_count(n_refs: usize, n_values: usize, what: &str) -> Result<(), String
 
 /// A call this FMU does not offer: an error, with `why`, through the logger.
 fn refuse(instance: fmi3Instance, name: &str, why: &str) -> fmi3Status {
-    guarded(instance, Func::Unsupported, |_| Err(Failure::error(format!("{name}: not supported: {why}"))))
+    guarded(instance, Func::Unsupported, |inst| inst.unoffered(name, why))
+}
+
+/// Event mode is Model Exchange's alone here: a Co-Simulation instance
+/// (`hasEventMode = false`) refuses its calls as a feature not offered.
+fn co_simulation(instance: fmi3Instance) -> bool {
+    instance_of(instance).is_some_and(|inst| inst.interface == Interface::CoSimulation)
 }
 
 #[no_mangle]
@@ -320,19 +326,22 @@ pub unsafe extern "C" fn fmi3SetString(
     unsafe { set_values(instance, Func::SetString, (valueReferences, nValueReferences), (values, nValues), read_only) }
 }
 
-/// A get or set of a type no variable of this FMU has: the arrays are
-/// checked, then any value reference is refused (unknown, or of another type).
+/// A get or set of a type no variable of this FMU has, allowed where a Get
+/// (`rules` [`Func::GetReal`]) or Set ([`Func::SetReal`]) is: the arrays
+/// are checked, then any value reference is refused (unknown, or of
+/// another type).
 ///
 /// # Safety
 /// As for `fmi3GetFloat64`'s arguments; `values` is only checked for NULL.
 unsafe fn absent_type<T>(
     instance: fmi3Instance,
-    name: &str,
+    (name, rules): (&str, Func),
     type_name: &str,
     refs: (*const u32, usize),
     values: (*const T, usize),
 ) -> fmi3Status {
     guarded(instance, Func::Unsupported, |inst| {
+        inst.check_state_as(rules, name)?;
         let at = |e: Failure| Failure::error(format!("{name}: {}", e.message));
         scalar_count(refs.1, values.1, "nValues").map_err(|why| Failure::error(format!("{name}: {why}")))?;
         // SAFETY: by this function's contract.
@@ -355,7 +364,7 @@ macro_rules! absent_types {
             nValues: usize,
         ) -> fmi3Status {
             // SAFETY: the host's arrays, as fmi3GetFloat64's.
-            unsafe { absent_type(instance, stringify!($get), $type_name, (valueReferences, nValueReferences), (values as *const $t, nValues)) }
+            unsafe { absent_type(instance, (stringify!($get), Func::GetReal), $type_name, (valueReferences, nValueReferences), (values as *const $t, nValues)) }
         }
 
         #[no_mangle]
@@ -367,7 +376,7 @@ macro_rules! absent_types {
             nValues: usize,
         ) -> fmi3Status {
             // SAFETY: the host's arrays, as fmi3SetFloat64's.
-            unsafe { absent_type(instance, stringify!($set), $type_name, (valueReferences, nValueReferences), (values, nValues)) }
+            unsafe { absent_type(instance, (stringify!($set), Func::SetReal), $type_name, (valueReferences, nValueReferences), (values, nValues)) }
         }
     )+};
 }
@@ -393,7 +402,15 @@ pub unsafe extern "C" fn fmi3GetBinary(
     nValues: usize,
 ) -> fmi3Status {
     // SAFETY: the host's arrays, as fmi3GetFloat64's.
-    unsafe { absent_type(instance, "fmi3GetBinary", "Binary", (valueReferences, nValueReferences), (values as *const fmi3Binary, nValues)) }
+    unsafe {
+        absent_type(
+            instance,
+            ("fmi3GetBinary", Func::GetReal),
+            "Binary",
+            (valueReferences, nValueReferences),
+            (values as *const fmi3Binary, nValues),
+        )
+    }
 }
 
 #[no_mangle]
@@ -406,29 +423,7 @@ pub unsafe extern "C" fn fmi3SetBinary(
     nValues: usize,
 ) -> fmi3Status {
     // SAFETY: the host's arrays, as fmi3SetFloat64's.
-    unsafe { absent_type(instance, "fmi3SetBinary", "Binary", (valueReferences, nValueReferences), (values, nValues)) }
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetClock(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *mut fmi3Clock,
-) -> fmi3Status {
-    // SAFETY: the host's arrays; a clock array has one element per reference.
-    unsafe { absent_type(instance, "fmi3GetClock", "Clock", (valueReferences, nValueReferences), (values as *const u8, nValueReferences)) }
-}
-
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetClock(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    values: *const fmi3Clock,
-) -> fmi3Status {
-    // SAFETY: as in fmi3GetClock.
-    unsafe { absent_type(instance, "fmi3SetClock", "Clock", (valueReferences, nValueReferences), (values as *const u8, nValueReferences)) }
+    unsafe { absent_type(instance, ("fmi3SetBinary", Func::SetReal), "Binary", (valueReferences, nValueReferences), (values, nValues)) }
 }
 
 #[no_mangle]
@@ -573,9 +568,9 @@ pub unsafe extern "C" fn fmi3DoStep(
         let early = slice_mut(earlyReturn, 1, "earlyReturn")?;
         let last = slice_mut(lastSuccessfulTime, 1, "lastSuccessfulTime")?;
         let status = inst.do_step(currentCommunicationPoint, communicationStepSize)?;
-        // No events and no early return; a discarded step cannot be
-        // continued (the instance only terminates, resets or is restored).
-        (event[0], terminate[0], early[0]) = (false, status == Status::Discard, false);
+        // No events, no early return, no reason to stop: a step is done in
+        // full or refused.
+        (event[0], terminate[0], early[0]) = (false, false, false);
         last[0] = inst.last_successful_time();
         Ok(status)
     })
@@ -616,6 +611,8 @@ refused! {
         fn fmi3GetVariableDependencies(_vr: fmi3ValueReference, _a: *mut usize, _b: *mut fmi3ValueReference, _c: *mut usize, _d: *mut fmi3DependencyKind, _n: usize);
     }
     NO_CLOCKS => {
+        fn fmi3GetClock(_vr: *const fmi3ValueReference, _n: usize, _a: *mut fmi3Clock);
+        fn fmi3SetClock(_vr: *const fmi3ValueReference, _n: usize, _a: *const fmi3Clock);
         fn fmi3GetIntervalDecimal(_vr: *const fmi3ValueReference, _n: usize, _a: *mut fmi3Float64, _q: *mut fmi3IntervalQualifier);
         fn fmi3GetIntervalFraction(_vr: *const fmi3ValueReference, _n: usize, _a: *mut fmi3UInt64, _b: *mut fmi3UInt64, _q: *mut fmi3IntervalQualifier);
         fn fmi3GetShiftDecimal(_vr: *const fmi3ValueReference, _n: usize, _a: *mut fmi3Float64);
@@ -634,6 +631,9 @@ refused! {
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
+    if co_simulation(instance) {
+        return refuse(instance, "fmi3EnterEventMode", NO_EVENT_MODE);
+    }
     guarded(instance, Func::EnterEventMode, Instance::enter_event_mode)
 }
 
@@ -647,6 +647,9 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     nextEventTimeDefined: *mut fmi3Boolean,
     nextEventTime: *mut fmi3Float64,
 ) -> fmi3Status {
+    if co_simulation(instance) {
+        return refuse(instance, "fmi3UpdateDiscreteStates", NO_EVENT_MODE);
+    }
     // SAFETY: each output NULL (refused, before the update) or one element.
     guarded(instance, Func::NewDiscreteStates, |inst| unsafe {
         let flags = [

@@ -123,25 +123,49 @@ impl Instance {
     /// (or which interface the call belongs to).
     #[inline]
     pub fn check_state(&self, func: Func) -> Result<(), Failure> {
-        if func.serves(self.interface) && func.allowed_in(self.state, self.version()) {
+        if self.admits(func) {
             Ok(())
         } else {
-            Err(self.not_allowed(func))
+            Err(self.not_allowed(func, func.name_in(self.version())))
         }
     }
 
+    /// [`Self::check_state`] with `func`'s row for a call named `name`
+    /// (an FMI 3.0 Get or Set of a type no variable has, which FMI 3.0
+    /// allows where the Get or Set of every other type is).
+    pub fn check_state_as(&self, func: Func, name: &str) -> Result<(), Failure> {
+        if self.admits(func) {
+            Ok(())
+        } else {
+            Err(self.not_allowed(func, name))
+        }
+    }
+
+    #[inline]
+    fn admits(&self, func: Func) -> bool {
+        func.serves(self.interface) && func.allowed_in(self.state, self.version())
+    }
+
     #[cold]
-    fn not_allowed(&self, func: Func) -> Failure {
-        let version = self.version();
-        let name = func.name_in(version);
+    fn not_allowed(&self, func: Func, name: &str) -> Failure {
         match func.interface().filter(|&i| i != self.interface) {
             Some(other) => Failure::error(format!(
                 "{name} is a {} function: this instance was instantiated for {}",
                 other.text(),
                 self.interface.text()
             )),
-            None => Failure::error(format!("{name} is not allowed in state '{}'", self.state.name_in(version))),
+            None => Failure::error(format!("{name} is not allowed in state '{}'", self.state.name_in(self.version()))),
         }
+    }
+
+    /// A call named `name` of a feature this FMU does not offer: refused
+    /// with `why`, and in the fatal state as every call is there.
+    #[cold]
+    pub fn unoffered(&self, name: &str, why: &str) -> FmiResult {
+        if self.state == State::Fatal {
+            return Err(self.not_allowed(Func::Unsupported, name));
+        }
+        Err(Failure::error(format!("{name}: not supported: {why}")))
     }
 
     /// The standard the host called through.
@@ -576,23 +600,32 @@ impl Instance {
                 self.clock.last_successful_time = self.clock.time;
                 Ok(Status::Ok)
             }
-            Err(failure) => Ok(self.partly_done(t, h, failure)),
+            Err(failure) => self.partly_done(t, h, failure),
         }
     }
 
+    /// A step done only up to `failure.done`. FMI 2.0: fmi2Discard and the
+    /// step failed state, from which the host reads how far it got. FMI
+    /// 3.0 has no such state: fmi3Discard would leave the instance as it was
+    /// before the call, and the model has moved, so the standard asks for
+    /// fmi3Error (§4.2.1, `earlyReturn`), after which the host restores an
+    /// FMU state or resets.
     #[cold]
     #[inline(never)]
-    fn partly_done(&mut self, t: f64, h: f64, failure: StepFailure) -> Status {
+    fn partly_done(&mut self, t: f64, h: f64, failure: StepFailure) -> FmiResult {
         self.clock.last_successful_time = t + failure.done;
-        self.state = State::StepFailed;
         let message = format!(
             "{}: step from t = {t} s with h = {h} s done only up to t = {} s: {}",
             self.name(Func::DoStep),
             self.clock.last_successful_time,
             failure.reason
         );
+        if self.version() == Version::Fmi3 {
+            return Err(Failure::error(message));
+        }
+        self.state = State::StepFailed;
         self.logger.log(Status::Discard, Category::StatusDiscard, &message);
-        Status::Discard
+        Ok(Status::Discard)
     }
 
     #[inline]

@@ -4,10 +4,12 @@
 //! instance of one interface only ever enters that interface's states (and
 //! the shared ones), each call names the interface it belongs to, and a row
 //! carries its FMI 3.0 states where FMI 3.0 allows other ones. The FMI 3.0
-//! states this FMU can be in are the FMI 2.0 ones under other names (no
-//! configuration or intermediate-update mode; its error state is FMI 3.0's
-//! Terminated after an error), and the asynchronous-step states are never
-//! entered.
+//! states this FMU can be in are FMI 2.0 ones under other names (no
+//! configuration, event mode in Co-Simulation or intermediate update mode):
+//! step complete is FMI 3.0's step mode, and the error state is FMI 3.0's
+//! Terminated after an error. FMI 3.0 has no state for a discarded or
+//! pending step (fmi3Discard leaves the state as it was), so an FMI 3.0
+//! instance never enters step failed, step canceled or step in progress.
 
 /// Which FMI standard a caller uses: it names the functions and states in
 /// messages and marks serialized states.
@@ -107,7 +109,7 @@ impl State {
     pub fn name_in(self, version: Version) -> &'static str {
         match (version, self) {
             (Version::Fmi3, State::StepComplete) => "step mode",
-            (Version::Fmi3, State::StepFailed) => "step discarded",
+            (Version::Fmi3, State::Error) => "terminated (after an error)",
             _ => self.name(),
         }
     }
@@ -200,10 +202,16 @@ macro_rules! fmi3_name {
 // no SetupExperiment (its arguments go to EnterInitializationMode), no
 // input derivatives, no asynchronous steps and no status functions: those
 // rows are FMI 2.0 only; GetNumberOfContinuousStates and
-// GetNumberOfEventIndicators are FMI 3.0 only. `Unsupported` stands for the
-// FMI 3.0 functions of features this FMU does not offer (Scheduled
-// Execution, clocks, configuration mode, event mode in Co-Simulation): they
-// reach their body, which refuses them with the reason.
+// GetNumberOfEventIndicators are FMI 3.0 only. In FMI 3.0 a Get or Set of
+// any type is allowed where FMI 3.0's Get{VariableType} and
+// Set{VariableType} are (in instantiated too, and in continuous-time mode
+// for the variables the standard names, which no Integer, Boolean or
+// String is), so the rows of the four types this FMU has serve the others.
+// `Unsupported` stands for the FMI 3.0 functions that check the state
+// under their own name (the Get and Set of types no variable has, whose
+// name is not a row's) or refuse every call with the reason (features this
+// FMU does not offer: Scheduled Execution, clocks, configuration mode,
+// event mode in Co-Simulation): the guard lets them through in every state.
 funcs! {
     SetDebugLogging [both] => Instantiated | InitializationMode | StepComplete | StepInProgress | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
     FreeInstance [both] => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
@@ -212,14 +220,14 @@ funcs! {
     ExitInitializationMode [both] => InitializationMode;
     Terminate [both] => StepComplete | StepFailed | EventMode | ContinuousTimeMode;
     Reset [both] => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
-    GetReal / GetFloat64 [both] => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
-    GetInteger / GetInt32 [both] => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
-    GetBoolean [both] => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
-    GetString [both] => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    GetReal / GetFloat64 [both] => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode [fmi3: Instantiated | InitializationMode | StepComplete | Terminated | Error | EventMode | ContinuousTimeMode];
+    GetInteger / GetInt32 [both] => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode [fmi3: Instantiated | InitializationMode | StepComplete | Terminated | Error | EventMode | ContinuousTimeMode];
+    GetBoolean [both] => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode [fmi3: Instantiated | InitializationMode | StepComplete | Terminated | Error | EventMode | ContinuousTimeMode];
+    GetString [both] => InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode [fmi3: Instantiated | InitializationMode | StepComplete | Terminated | Error | EventMode | ContinuousTimeMode];
     SetReal / SetFloat64 [both] => Instantiated | InitializationMode | StepComplete | EventMode | ContinuousTimeMode;
-    SetInteger / SetInt32 [both] => Instantiated | InitializationMode | StepComplete | EventMode;
-    SetBoolean [both] => Instantiated | InitializationMode | StepComplete | EventMode;
-    SetString [both] => Instantiated | InitializationMode | StepComplete | EventMode;
+    SetInteger / SetInt32 [both] => Instantiated | InitializationMode | StepComplete | EventMode [fmi3: Instantiated | InitializationMode | StepComplete | EventMode | ContinuousTimeMode];
+    SetBoolean [both] => Instantiated | InitializationMode | StepComplete | EventMode [fmi3: Instantiated | InitializationMode | StepComplete | EventMode | ContinuousTimeMode];
+    SetString [both] => Instantiated | InitializationMode | StepComplete | EventMode [fmi3: Instantiated | InitializationMode | StepComplete | EventMode | ContinuousTimeMode];
     GetFMUstate / GetFMUState [both] => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
     SetFMUstate / SetFMUState [both] => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
     FreeFMUstate / FreeFMUState [both] => Instantiated | InitializationMode | StepComplete | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
@@ -249,7 +257,7 @@ funcs! {
     GetNominalsOfContinuousStates [me] => Instantiated | InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error [fmi3: InitializationMode | EventMode | ContinuousTimeMode | Terminated | Error];
     GetNumberOfContinuousStates [me] => Instantiated | EventMode;
     GetNumberOfEventIndicators [me] => Instantiated | EventMode;
-    Unsupported [both] => Instantiated | InitializationMode | StepComplete | StepInProgress | StepFailed | StepCanceled | Terminated | Error | EventMode | ContinuousTimeMode;
+    Unsupported [both] => Instantiated | InitializationMode | StepComplete | StepInProgress | StepFailed | StepCanceled | Terminated | Error | Fatal | EventMode | ContinuousTimeMode;
 }
 
 impl Func {

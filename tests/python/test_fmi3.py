@@ -205,7 +205,7 @@ def test_misuse_is_refused_with_a_message(identifier):
     refused(sim, lambda: sim.slave.getInt8([sim.vr[io.drive]]), "fmi3GetInt8", f"variable '{io.drive}' is not of type Int8")
     sim = fresh(identifier)
     refused(sim, lambda: sim.slave.getBoolean([100_000]), "fmi3GetBoolean", "unknown value reference")
-    # After an error only reset, free, a state restore and logging are allowed; reset recovers.
+    # After an error the instance is terminated (FMI 3.0's error state); reset recovers.
     assert status_of(lambda: sim.slave.reset()) == OK
     sim.slave.enterInitializationMode()
     sim.slave.exitInitializationMode()
@@ -219,11 +219,12 @@ CS_INSTANCE = "this instance was instantiated for Co-Simulation"
 
 
 @pytest.mark.parametrize("call, fragment", [
-    (lambda s: s.enterEventMode(), f"fmi3EnterEventMode is a Model Exchange function: {CS_INSTANCE}"),
+    (lambda s: s.enterEventMode(), "fmi3EnterEventMode: not supported: this FMU's Co-Simulation has no event mode"),
     (lambda s: s.enterStepMode(), "no event mode"),
     (lambda s: s.enterConfigurationMode(), "no structural parameters"),
-    (lambda s: s.updateDiscreteStates(), f"fmi3UpdateDiscreteStates is a Model Exchange function: {CS_INSTANCE}"),
-    (lambda s: s.fmi3GetNumberOfContinuousStates(s.component, ctypes.byref(N())), "Model Exchange"),
+    (lambda s: s.updateDiscreteStates(), "fmi3UpdateDiscreteStates: not supported: this FMU's Co-Simulation has no event mode"),
+    (lambda s: s.fmi3GetNumberOfContinuousStates(s.component, ctypes.byref(N())),
+     f"fmi3GetNumberOfContinuousStates is a Model Exchange function: {CS_INSTANCE}"),
     (lambda s: s.fmi3GetNumberOfVariableDependencies(s.component, 0, ctypes.byref(N())), "providesPerElementDependencies = false"),
     (lambda s: s.fmi3ActivateModelPartition(s.component, 0, 0.0), "Scheduled Execution"),
     (lambda s: s.fmi3GetShiftDecimal(s.component, None, 0, None), "no clocks"),
