@@ -7,6 +7,7 @@
 
 pub mod host3;
 pub mod table;
+pub mod table3;
 
 use std::cell::RefCell;
 use std::ffi::{c_char, c_void, CStr, CString};
