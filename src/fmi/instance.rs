@@ -582,14 +582,24 @@ impl Instance {
     }
 
     /// The adjoint product seedᵀ·J (FMI 3.0): one directional derivative
-    /// per known, each a column of J, dotted with the seed.
+    /// per known, each a column of J, dotted with the seed. The unknowns,
+    /// the model and the seed are checked as the directional derivative
+    /// checks them, with no known too, and the result must be finite.
     pub fn adjoint_derivative(&mut self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> FmiResult {
+        let func = Func::GetAdjointDerivative;
         let mut column = vec![0.0; unknowns.len()];
+        self.derivative(func, unknowns, &[], &[], &mut column)?;
+        if let Some(bad) = seed.iter().find(|x| !x.is_finite()) {
+            return Err(self.fail(func, format!("seed {bad} is not finite")));
+        }
         for (&known, sensitivity) in knowns.iter().zip(out.iter_mut()) {
-            self.derivative(Func::GetAdjointDerivative, unknowns, &[known], &[1.0], &mut column)?;
+            self.derivative(func, unknowns, &[known], &[1.0], &mut column)?;
             *sensitivity = column.iter().zip(seed).map(|(j, s)| j * s).sum();
         }
-        Ok(Status::Ok)
+        match out.iter().find(|x| !x.is_finite()) {
+            Some(x) => Err(self.fail(func, format!("the result {x} is not finite (arguments out of range)"))),
+            None => Ok(Status::Ok),
+        }
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult {
