@@ -20,7 +20,7 @@ echo "-- Rust: the registry serves it; the state table holds for it; the bench h
 # The profile of the main `cargo test` (no LTO), whose compiled
 # dependencies these reuse.
 export CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16
-cargo test --release -q -p ehsa --features sixth-model --test sixth_model --test state_table
+cargo test --release -q -p ehsa --features sixth-model --test sixth_model --test state_table --test state_table3
 cargo test --release -q -p ehsa-bench --features ehsa/sixth-model
 
 echo "-- Python: the tests over every FMU in dist, and the examples"

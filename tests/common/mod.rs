@@ -5,7 +5,9 @@
 // code in src/, which must give the same bits on every platform).
 #![allow(clippy::disallowed_methods)]
 
+pub mod host3;
 pub mod table;
+pub mod table3;
 
 use std::cell::RefCell;
 use std::ffi::{c_char, c_void, CStr, CString};
