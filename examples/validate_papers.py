@@ -355,6 +355,21 @@ CHECKS = {
 }
 
 
+def heldout_section(present, only) -> list[str]:
+    """The held-out predictions of examples/heldout.py for the models built."""
+    import heldout
+    results = [split() for m, split in heldout.SPLITS.items() if m in present and (not only or m in only)]
+    if not results:
+        return []
+    return ["## Held-out predictions", "",
+            "Each calibrated model fitted again, through its FMU with start values and without changing its defaults "
+            "(`examples/heldout.py`), on part of the published figures its defaults were fitted to; the others are "
+            "predicted. `tests/python/test_heldout.py` holds each prediction to twice its error here. The pneumatic "
+            "motor's two parameters and nominal load are fitted to the three figures of its one operating point and "
+            "the ball screw has no calibrated parameter: neither has a figure to hold out.", "",
+            heldout.markdown(results)]
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", type=Path, default=cosim.ROOT / "validation")
@@ -379,6 +394,7 @@ def main(argv=None):
         print(f"== {sec.title}")
         for q, paper, fmu, dev, _ in sec.rows:
             print(f"  {q:55s} paper {paper:>28s}  FMU {fmu:>22s}  {dev}")
+    parts += heldout_section(present, a.only)
     parts += ["## Vehicle-level power study (paper 003 Figs. 17–18)", "",
               "Written by `python examples/vehicle_study.py` to [vehicle_study.md](vehicle_study.md) "
               "(four ball-screw vs four cable absorbers on a 7-DOF Twizy and Focus; \"cable harvests 80–110 % "

@@ -9,12 +9,13 @@ sys.path.insert(0, str(Path(__file__).parent))
 
 def pytest_configure(config):
     # Two kinds of physics test. Validation tests compare with an
-    # independent figure: a paper figure, a closed form derived separately
-    # or a conservation law. Regression tests pin the model's own numbers so
-    # that a change to them is noticed; they are named test_regression_* and
-    # carry this marker (`-m "not regression"` runs the validation alone).
-    config.addinivalue_line("markers", "regression: pins the model's own output (not a validation against an "
-                                       "independent figure); named test_regression_*")
+    # independent figure: a paper figure the model was not calibrated to, a
+    # closed form derived separately or a conservation law. Regression tests
+    # pin a figure the model was calibrated to, or its own numbers, so that a
+    # change to them is noticed; they carry this marker and say so in their
+    # docstring (`-m "not regression"` runs the validation alone).
+    config.addinivalue_line("markers", "regression: pins a figure the model was calibrated to or its own output "
+                                       "(not a validation against an independent figure)")
 
 
 # The test command (scripts/test.sh) sets EHSA_NO_SKIPS=1: there every test

@@ -121,11 +121,13 @@ def energy_balance(identifier: str, start: dict, f: float = 1.0, h: float = 1e-3
             out["P_elec"][cycles].mean(), (out["F"] * v_held)[cycles].mean())
 
 
-def assert_passive_with_consistent_energies(identifier: str, start: dict):
-    """E_elec and E_mech match the integrals of P_elec and F·v; P_elec < F·v on average."""
+def assert_passive_with_consistent_energies(identifier: str, start: dict, tol: float):
+    """E_elec and E_mech match the integrals of P_elec and F·v (the
+    trapezoid rule's error) within tol; P_elec < F·v on average."""
     e_elec, int_p, e_mech, int_fv, p_elec, p_mech = energy_balance(identifier, start)
-    assert abs(e_elec / int_p - 1) < 2e-3, (e_elec, int_p)
-    assert abs(e_mech / int_fv - 1) < 2e-3, (e_mech, int_fv)
+    print(f"{identifier}: E_elec {e_elec / int_p - 1:+.2e}, E_mech {e_mech / int_fv - 1:+.2e} from the integrals")
+    assert abs(e_elec / int_p - 1) < tol, (e_elec, int_p)
+    assert abs(e_mech / int_fv - 1) < tol, (e_mech, int_fv)
     assert 0 < p_elec < p_mech
 
 

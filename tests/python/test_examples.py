@@ -19,6 +19,7 @@ import vehicles  # noqa: E402
 PRESENT = cosim.available()
 FIRST = PRESENT[0] if PRESENT else None
 needs_fmu = pytest.mark.skipif(not PRESENT, reason="no absorber FMU in dist/")
+needs_car = pytest.mark.skipif(not (cosim.DIST / "QuarterCar.fmu").exists(), reason="QuarterCar.fmu not built")
 
 
 # ---------------------------------------------------------------- presets
@@ -39,26 +40,43 @@ def test_the_examples_and_the_fmu_take_the_car_presets_from_one_table(tmp_path):
 
 
 # ---------------------------------------------------------------- road
-#: The strict ISO 8608 check: 4 seeds of 10 km each, the PSD fitted over the
-#: standard's band 0.011–2.83 cycles/m (road.psd_check), the mean over the seeds.
+#: The strict ISO 8608 check: the PSD fitted over the standard's band
+#: 0.011–2.83 cycles/m (road.psd_check), the mean over several seeds: for
+#: road.py's port 4 seeds of 10 km sampled every 0.1 m, for the FMU's own
+#: road 6 seeds of 2 km every 0.125 m (its z_r at 100 m/s in steps of 1.25 ms).
 SEEDS, LENGTH, DS = 4, 10_000.0, 0.1
+FMU_SEEDS, FMU_LENGTH, FMU_DS = 6, 2_000.0, 0.125
 LEVEL_TOL, SLOPE_TOL, POWER_TOL = 0.05, 0.1, 0.05
 
 
-def iso_check(gq, speed_kmh, made_with, w=2.0, delay=None, first_seed=0):
+def iso_check(gq, w, profiles, ds=DS):
     """(slope, level, power) of road.psd_check against G_d(n0) = gq and
-    waviness w, the mean over SEEDS seeds from first_seed of LENGTH of road
-    sampled every DS as a car at speed_kmh samples it (road.profile), the
-    road made with made_with = (G_d(n0), waviness); delay: wheelbase [m] of
-    a Padé-delayed rear track."""
+    waviness w: the mean over `profiles`, each sampled every ds [m]."""
+    return tuple(np.mean([road.psd_check(z, ds, gq, w) for z in profiles], axis=0))
+
+
+def port_roads(speed_kmh, made_with, first_seed=0, delay=None):
+    """SEEDS roads of road.py made with made_with = (G_d(n0), waviness) from
+    seed first_seed on, LENGTH each, as a car at speed_kmh samples them
+    every DS (road.profile); delay: wheelbase [m] of a Padé-delayed rear
+    track."""
     u = road.kmh(speed_kmh)
-    rows = []
     for seed in range(first_seed, first_seed + SEEDS):
         z = road.profile(made_with[0], u, LENGTH / u, DS / u, seed, made_with[1])
-        if delay is not None:
-            z = road.delayed(z, delay / u, DS / u)
-        rows.append(road.psd_check(z, DS, gq, w))
-    return tuple(np.mean(rows, axis=0))
+        yield z if delay is None else road.delayed(z, delay / u, DS / u)
+
+
+def fmu_roads(made_with, first_seed=0):
+    """FMU_SEEDS roads the QuarterCar FMU generates with made_with =
+    (G_q, waviness): its z_r after initialisation and at each step's end,
+    FMU_LENGTH at 100 m/s sampled every FMU_DS."""
+    speed = 100.0
+    for seed in range(first_seed, first_seed + FMU_SEEDS):
+        car = cosim.Instance(cosim.DIST / "QuarterCar.fmu", {"G_q": made_with[0], "waviness": made_with[1],
+                             "speed": speed, "road_seed": seed}, ("F_absorber",), ("z_r",), "car")
+        z = [car.last[0]] + [car._step((0.0,), FMU_DS / speed)[0] for _ in range(int(round(FMU_LENGTH / FMU_DS)))]
+        car.free()
+        yield np.array(z)
 
 
 def meets_iso(slope, level, power, w=2.0):
@@ -68,9 +86,10 @@ def meets_iso(slope, level, power, w=2.0):
 @pytest.mark.parametrize("cls,speed_kmh,w,first_seed", [("A", 36, 2.0, 0), ("B", 60, 2.0, 4), ("C", 90, 2.0, 8),
                                                         ("D", 120, 2.5, 12), ("C", 60, 1.5, 16)])
 def test_road_psd_meets_iso_8608_level_within_5_percent_and_slope_within_0_1(cls, speed_kmh, w, first_seed):
-    """Level G_d(n0), slope −w and power ∫G_d dn over 0.011–2.83 cycles/m."""
+    """road.py's port: level G_d(n0), slope −w and power ∫G_d dn over
+    0.011–2.83 cycles/m."""
     gq = road.roughness(cls)
-    slope, level, power = iso_check(gq, speed_kmh, (gq, w), w, first_seed=first_seed)
+    slope, level, power = iso_check(gq, w, port_roads(speed_kmh, (gq, w), first_seed))
     print(f"class {cls}, w = {w}, {speed_kmh} km/h: slope {slope:.4f} (ISO {-w}), level {level:.4f}, power {power:.4f} x ISO")
     assert meets_iso(slope, level, power, w), (slope, level, power)
 
@@ -79,10 +98,26 @@ def test_the_iso_check_fails_a_road_of_1_2_times_the_level_or_another_waviness()
     """The check can fail: a road made with 1.2·G_d(n0), or with w = 2.3,
     does not pass as G_d(n0) and w = 2."""
     gq = road.roughness("C")
-    slope, level, power = iso_check(gq, 60, (1.2 * gq, 2.0))
-    assert level == pytest.approx(1.2, abs=0.02) and not meets_iso(slope, level, power), (slope, level, power)
-    slope, level, power = iso_check(gq, 60, (gq, 2.3))
-    assert slope == pytest.approx(-2.3, abs=0.02) and not meets_iso(slope, level, power), (slope, level, power)
+    slope, level, power = iso_check(gq, 2.0, port_roads(60, (1.2 * gq, 2.0)))  # measured level 1.1942
+    assert level == pytest.approx(1.2, abs=0.012) and not meets_iso(slope, level, power), (slope, level, power)
+    slope, level, power = iso_check(gq, 2.0, port_roads(60, (gq, 2.3)))  # measured slope -2.2965
+    assert slope == pytest.approx(-2.3, abs=0.007) and not meets_iso(slope, level, power), (slope, level, power)
+
+
+@needs_car
+@pytest.mark.parametrize("cls,w,first_seed", [("C", 2.0, 0), ("A", 1.5, 6)])
+def test_the_quarter_car_fmu_road_meets_iso_8608(cls, w, first_seed):
+    """The FMU's own z_r, 6 seeds of 2 km: level within 5 %, slope within 0.1
+    of −w, power within 5 %; and the same check fails the FMU's road made
+    with 1.2·G_q (its power: a level 1.2 times the class's is caught)."""
+    gq = road.roughness(cls)
+    slope, level, power = iso_check(gq, w, fmu_roads((gq, w), first_seed), FMU_DS)
+    print(f"FMU class {cls}, w = {w}: slope {slope:.4f} (ISO {-w}), level {level:.4f}, power {power:.4f} x ISO")
+    assert meets_iso(slope, level, power, w), (slope, level, power)
+    if cls == "C":
+        slope, level, power = iso_check(gq, w, fmu_roads((1.2 * gq, w), first_seed), FMU_DS)
+        print(f"FMU made with 1.2 G_q: slope {slope:.4f}, level {level:.4f}, power {power:.4f} x ISO")
+        assert level > 1 + LEVEL_TOL and not meets_iso(slope, level, power, w), (slope, level, power)
 
 
 def test_the_profile_variance_is_the_psd_integral_over_the_band():
@@ -90,10 +125,10 @@ def test_the_profile_variance_is_the_psd_integral_over_the_band():
     ISO's ∫ G_d dn over the band."""
     for w in (1.5, 2.0, 3.0):
         closed = road.iso_band_power(road.N_LO, road.N_HI, 256e-6, w)
-        assert road.Profile(256e-6, w, 5).variance() == pytest.approx(closed, rel=0.01)
+        assert road.Profile(256e-6, w, 5).variance() == pytest.approx(closed, rel=2.2e-3)  # measured at most -1.09e-3
     s = DS * np.arange(int(LENGTH / DS))
     measured = np.mean([np.var(road.Profile(256e-6, 2.0, seed).at(s)) for seed in range(SEEDS)])
-    assert measured == pytest.approx(road.iso_band_power(road.N_LO, road.N_HI, 256e-6), rel=POWER_TOL)
+    assert measured == pytest.approx(road.iso_band_power(road.N_LO, road.N_HI, 256e-6), rel=1.6e-2)  # measured +0.80 %
 
 
 def test_rear_wheel_delay_keeps_the_psd_and_delays_the_profile():
@@ -101,7 +136,7 @@ def test_rear_wheel_delay_keeps_the_psd_and_delays_the_profile():
     at s − wheelbase) or through eq. (31)'s Padé all-pass, which keeps the
     PSD and follows the exact delay at low frequency."""
     u, gq, h, wheelbase = road.kmh(60), road.roughness("C"), 1e-3, 2.5
-    slope, level, power = iso_check(gq, 60, (gq, 2.0), delay=wheelbase)
+    slope, level, power = iso_check(gq, 2.0, port_roads(60, (gq, 2.0), delay=wheelbase))
     assert meets_iso(slope, level, power), (slope, level, power)
     exact = road.vehicle_inputs(gq, u, 100.0, h, wheelbase, seed=2, delay="exact")
     pade = road.vehicle_inputs(gq, u, 100.0, h, wheelbase, seed=2, delay="pade")
@@ -122,10 +157,10 @@ def test_road_example_prints_the_iso_check_and_plots(tmp_path, capsys):
     road.main(["--duration", "60", "--out", str(tmp_path)])
     lines = [l for l in capsys.readouterr().out.splitlines() if l.startswith("class")]
     assert len(lines) == 4
-    for line in lines:
+    for line in lines:  # 1 km of each class: measured at most 0.041 in slope, 0.066 in level
         slope = float(line.split("slope ")[1].split()[0])
         level = float(line.split("level ")[1].split()[0])
-        assert abs(slope + 2) < 0.2 and abs(level - 1) < 0.1
+        assert abs(slope + 2) < 0.082 and abs(level - 1) < 0.1
     assert (tmp_path / "road_psd.png").stat().st_size > 10_000
 
 
@@ -154,19 +189,18 @@ def test_cosimulation_matches_a_linear_reference():
     Ad, _, Bz, Bzd = cosim.discretise(ref_car, h, [m_eq])
     z_all = road.profile(road.roughness("C"), road.kmh(60), 6.0, h, 0)
     z = z_all[1:]
-    X, qd = np.zeros(4), np.empty(len(z))
+    X, qd = cosim.at_rest_on(ref_car, z_all[:1]), np.empty(len(z))
     for k in range(len(z)):
         X = Ad @ X + Bz[:, 0] * 0.5 * (z_all[k] + z_all[k + 1]) + Bzd[:, 0] * (z_all[k + 1] - z_all[k]) / h
         qd[k] = X[2]
     sel = res.t >= 1.0
     acc_ref = np.sqrt(np.mean((np.diff(qd, prepend=0.0) / h)[sel] ** 2))
     s = res.summary()
-    assert s["acc_rms_mps2"] == pytest.approx(acc_ref, rel=0.03)
+    assert s["acc_rms_mps2"] == pytest.approx(acc_ref, rel=3.1e-3)  # measured -0.154 %
     _finite_and_passive(s)
 
 
 # ---------------------------------------------------------------- QuarterCar FMU
-needs_car = pytest.mark.skipif(not (cosim.DIST / "QuarterCar.fmu").exists(), reason="QuarterCar.fmu not built")
 
 
 @needs_car
@@ -307,7 +341,7 @@ def test_validation_report_lists_every_fmu(tmp_path):
         assert png.stat().st_size > 10_000
     if "RackPinionEHSA" in PRESENT:
         row = next(l for l in text.splitlines() if l.startswith("| equivalent damping at 30 Ω"))
-        assert abs(float(row.split("|")[4].strip(" %"))) < 2.0   # 5000 N·s/m, paper 001 Fig. 13
+        assert abs(float(row.split("|")[4].strip(" %"))) < 1.0   # 5000 N·s/m, paper 001 Fig. 13: the report's -0.5 %
     # Each figure the model cannot reach names the test that asserts why, and that test exists.
     tests = Path(__file__).parent
     for row in (l for l in text.splitlines() if l.startswith("|") and "not reproducible" in l):
@@ -325,7 +359,7 @@ def test_vehicle_study_small(tmp_path):
     for cell in cells.values():
         assert np.isfinite(cell["P_scaled_W"]) and cell["P_scaled_W"] > 0
         if cell["P_direct_W"] is not None:   # scaling from class C is exact for these absorbers
-            assert cell["P_direct_W"] == pytest.approx(cell["P_scaled_W"], rel=0.01)
+            assert cell["P_direct_W"] == pytest.approx(cell["P_scaled_W"], rel=1.6e-10)  # measured at most 7.9e-11
 
 
 def test_vehicle_study_says_not_built(tmp_path, monkeypatch):

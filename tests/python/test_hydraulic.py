@@ -6,8 +6,10 @@ peak = -min F).
 
 Tests named test_deviation_* assert the principled part where the paper
 cannot be met: the direction of the deviation and bounds computed from the
-parameters (reasons in docs/models/hydraulic.md, section 6). Tests named
-test_regression_* (marker `regression`) pin the model's own numbers."""
+parameters (reasons in docs/models/hydraulic.md, section 6). Tests marked
+`regression` pin the model's own numbers: the eight figures its defaults
+were calibrated to (docs/models/hydraulic.md, section 4.1), whose held-out
+counterparts are in test_heldout.py, and figures it merely produces."""
 
 import numpy as np
 import pytest
@@ -57,22 +59,29 @@ def close(value, target, rel):
     return abs(value / target - 1.0) <= rel
 
 
-# --- published figures (item 2), within 3 % -------------------------------
+# --- the calibration's figures: pins, each to twice its residual ----------
 
+@pytest.mark.regression
 def test_target_characteristic_1655hz_53ohm(fmi_version):
+    """Regression pin, not a validation: the defaults are calibrated to these
+    figures. Measured +0.080 %, -0.025 %, +0.132 %."""
     f_ext, f_comp, p_peak = peaks(1.655, 53.0)
     print(f"1.655 Hz 53 Ohm: {f_ext:.1f} N ext, {f_comp:.1f} N comp, {p_peak:.2f} W")
-    assert close(f_ext, 6972.0, 0.03), f_ext
-    assert close(f_comp, 2768.0, 0.03), f_comp
-    assert close(p_peak, 505.52, 0.03), p_peak
+    assert close(f_ext, 6972.0, 1.6e-3), f_ext
+    assert close(f_comp, 2768.0, 5e-4), f_comp
+    assert close(p_peak, 505.52, 2.6e-3), p_peak
 
 
-@pytest.mark.parametrize("freq, r_load, target", [(0.62, 10.0, 3393.0), (0.62, 100.0, 2210.0),
-                                                   (0.23, 10.0, 1023.0), (0.23, 100.0, 583.0)])
-def test_load_sweep_extension_peaks(freq, r_load, target):
+@pytest.mark.regression
+@pytest.mark.parametrize("freq, r_load, target, tol", [(0.62, 10.0, 3393.0, 8e-4), (0.62, 100.0, 2210.0, 2e-3),
+                                                        (0.23, 10.0, 1023.0, 1e-3), (0.23, 100.0, 583.0, 4.1e-3)])
+def test_load_sweep_extension_peaks(freq, r_load, target, tol):
+    """Regression pin, not a validation: calibrated figures (the 100 Ω ones
+    are predicted in test_heldout.py). Measured +0.039 %, +0.099 %,
+    -0.051 %, +0.205 %."""
     f_ext, _, _ = peaks(freq, r_load)
-    print(f"{freq} Hz {r_load} Ohm: extension peak {f_ext:.1f} N (paper {target})")
-    assert close(f_ext, target, 0.03), f_ext
+    print(f"{freq} Hz {r_load} Ohm: extension peak {f_ext:.1f} N (paper {target}, {100 * (f_ext / target - 1):+.3f} %)")
+    assert close(f_ext, target, tol), f_ext
 
 
 def test_extension_peak_rises_as_load_falls():
@@ -81,12 +90,14 @@ def test_extension_peak_rises_as_load_falls():
         assert all(np.diff(ext) > 0), (freq, ext)
 
 
+@pytest.mark.regression
 def test_uniform_019_mps_10ohm_power():
+    """Regression pin, not a validation: a calibrated figure. Measured +0.085 %."""
     sim = Sim(ID)
     _, out = sim.run(lambda t: 0.19, 0.3, 1e-3, outputs=("P_elec", "F"), R_load=10.0)
     sim.free()
     print(f"uniform 0.19 m/s, 10 Ohm: {out['P_elec'][-1]:.2f} W")
-    assert close(out["P_elec"][-1], 103.7, 0.03), out["P_elec"][-1]
+    assert close(out["P_elec"][-1], 103.7, 1.7e-3), out["P_elec"][-1]
 
 
 def test_extension_larger_than_compression_at_062_and_1655_hz():
@@ -104,12 +115,16 @@ def test_efficiency_within_8_to_18_percent_over_loads_at_062_hz():
 
 # --- expected deviations: direction and bounds from the parameters ----------
 
+@pytest.mark.regression
 def test_deviation_characteristic_efficiency_is_13_96_not_14_5_percent():
-    # The paper's own 505.52 W / (6972 N * 0.52 m/s) is 13.95 %.
+    """Regression pin, not a validation: the model meets the paper's own
+    505.52 W / (6972 N * 0.52 m/s) = 13.95 %, not its 14.5 %, because it is
+    calibrated to those two figures. Measured 7.3e-5 above it."""
     eta = efficiency(1.655, 53.0)
     paper_own = 505.52 / (6972.0 * A * 2 * np.pi * 1.655)
-    assert paper_own == pytest.approx(0.1395, abs=1e-4)
-    assert abs(eta - paper_own) < 0.0015, eta
+    print(f"eq. (41) efficiency {eta:.5f}, the paper's figures' {paper_own:.5f}")
+    assert abs(eta - paper_own) < 1.5e-4, eta
+    assert eta < 0.145
 
 
 def test_deviation_efficiency_peaks_near_30_ohm_not_monotonic():
@@ -161,20 +176,22 @@ def test_deviation_compression_peak_at_023_hz_is_above_1_kn_by_the_static_bound(
 @pytest.mark.regression
 def test_regression_hydraulic_efficiencies_over_load_and_speed():
     """Regression pin, not a validation: eq. (41) efficiencies at 0.62 Hz over
-    10/30/50/100 Ω and at 30 Ω over 0.62/0.45/0.35/0.23 Hz."""
+    10/30/50/100 Ω and at 30 Ω over 0.62/0.45/0.35/0.23 Hz (measured within
+    9.5e-5 of the four-digit values, the spread 2.2e-5 from 0.0552)."""
     etas = [efficiency(0.62, r) for r in (10.0, 30.0, 50.0, 100.0)]
-    assert np.allclose(etas, [0.1650, 0.1792, 0.1539, 0.1064], atol=0.002), etas
+    assert np.allclose(etas, [0.1650, 0.1792, 0.1539, 0.1064], rtol=0, atol=1.9e-4), etas
     etas = [efficiency(f, 30.0) for f in (0.62, 0.45, 0.35, 0.23)]
-    assert np.allclose(etas, [0.1792, 0.1884, 0.1997, 0.2344], atol=0.002), etas
-    assert 0.050 < max(etas) - min(etas) < 0.060
+    assert np.allclose(etas, [0.1792, 0.1884, 0.1997, 0.2344], rtol=0, atol=1.9e-4), etas
+    assert max(etas) - min(etas) == pytest.approx(0.0552, abs=4.4e-5)
 
 
 @pytest.mark.regression
 def test_regression_hydraulic_compression_peaks_at_023_hz():
-    """Regression pin, not a validation: the model's 0.23 Hz compression peaks."""
+    """Regression pin, not a validation: the model's 0.23 Hz compression peaks
+    (measured -0.15 N and +0.09 N from the values)."""
     for r, expected in ((10.0, 1066.0), (100.0, 1050.0)):
         _, f_comp, _ = peaks(0.23, r)
-        assert abs(f_comp - expected) < 10.0, (r, f_comp)
+        assert abs(f_comp - expected) < 0.3, (r, f_comp)
 
 
 # --- closed form, eqs. (20)/(33)/(40) corrected ------------------------------
@@ -241,7 +258,7 @@ def test_accumulator_builds_compression_force_and_releases_in_extension():
 def test_accumulator_effect_vanishes_with_a_huge_accumulator():
     p0 = 1.4777e6 + P_ATM
     ext, comp = half_asymmetry(0.23, 30.0, start={"V0": 0.25, "P0": p0})
-    assert abs(ext) < 0.003 and abs(comp) < 0.003, (ext, comp)
+    assert abs(ext) < 2.1e-3 and abs(comp) < 2.1e-3, (ext, comp)  # measured -1.04e-3 and 1.6e-5
 
 
 def test_first_half_of_compression_force_grows_and_power_is_small():
@@ -354,8 +371,9 @@ def test_passive_and_energy_integrals_consistent():
         # Whole cycles from x = 0 back to x = 0: the gas holds no net energy.
         e_mech, e_elec = o["E_mech"][-1], o["E_elec"][-1]
         assert e_mech > e_elec > 0.0
-        assert close(e_mech, np.sum(o["F"] * o["v"]) * 1e-4, 0.01)
-        assert close(e_elec, np.sum(o["P_elec"]) * 1e-4, 0.01)
+        # Measured -7.4e-5 / -1.07e-4 (1.655 Hz), -3.1e-5 / -4.0e-5 (0.62 Hz).
+        assert close(e_mech, np.sum(o["F"] * o["v"]) * 1e-4, 1.5e-4)
+        assert close(e_elec, np.sum(o["P_elec"]) * 1e-4, 2.2e-4)
 
 
 def test_random_input_never_creates_energy():

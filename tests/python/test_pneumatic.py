@@ -2,8 +2,10 @@
 force, charging from empty, energy balance, step-size robustness, passivity.
 
 Validation tests compare with an independent figure (a paper figure, the
-motor law, mass conservation, A·p); tests named test_regression_* (marker
-`regression`) pin the model's own numbers."""
+motor law, mass conservation, A·p); tests marked `regression` pin the
+model's own numbers or the figures its motor is calibrated to (the motor
+alone at 4.2 barg; its two parameters and nominal load are fitted to those
+three figures, so none is left to predict)."""
 
 import numpy as np
 import pytest
@@ -115,21 +117,29 @@ def test_swept_flow_at_0_4_m_s_is_paper_1_25_l_s(fmi_version):
     sim.step(1e-3, v=0.4)  # extension: the rod-end annulus sweeps
     q_rod, = sim.get("Q_swept")
     sim.free()
-    assert q_full == pytest.approx(1.25e-3, rel=0.01)
-    assert q_rod == pytest.approx(A2 * 0.4, rel=1e-6)
+    assert q_full == pytest.approx(1.25e-3, rel=5e-3)  # measured -0.25 % (the paper rounds A1·v = 1.247 l/s)
+    assert q_rod == A2 * 0.4  # measured: the same bits
 
 
+@pytest.mark.regression
 def test_operating_point_reached_at_mean_speed_0_45(operating_point):
+    """Regression pin, not a validation: the paper's operating point where
+    this model reaches it, at a mean |v| of 0.45 m/s chosen for that
+    (measured -0.77 %, -1.81 %, -3.58 %, -3.20 %)."""
     f, _, t, out, _ = operating_point
     m = steady_means(f, t, out)
-    assert m["p_r"] == pytest.approx(4.2, rel=0.05)
-    assert m["rpm"] == pytest.approx(1000, rel=0.05)
-    assert m["p_shaft"] == pytest.approx(40, rel=0.10)
-    assert m["q_free"] == pytest.approx(1.25e-3, rel=0.05)
+    assert m["p_r"] == pytest.approx(4.2, rel=1.6e-2)
+    assert m["rpm"] == pytest.approx(1000, rel=3.7e-2)
+    assert m["p_shaft"] == pytest.approx(40, rel=7.2e-2)
+    assert m["q_free"] == pytest.approx(1.25e-3, rel=6.4e-2)
 
 
+@pytest.mark.regression
 def test_motor_alone_fed_4_2_barg_gives_1000_rpm_40_w_1_25_l_s():
-    """Paper 002 §VIII: the GAST motor at 4.2 barg turns at 1000 rpm, gives
+    """Regression pin, not a validation: D_m, η_m and the nominal load are
+    calibrated to these three figures.
+
+    Paper 002 §VIII: the GAST motor at 4.2 barg turns at 1000 rpm, gives
     40 W and uses 1.25 l/s of free air. The motor alone: the piston held
     (v = 0, no delivery), a 100 l receiver charged to the set point so that
     its pressure hardly falls, and a regulator band of 1 Pa so that the motor
@@ -173,7 +183,7 @@ def test_paper_reading_0_4_mean_falls_short_by_mass_conservation(paper_reading):
           f"delivered free air against the draw {m['q_free'] / q_motor - 1:+.2e}")
     # The rotor filters the 4 Hz pressure ripple: the means obey the (linear)
     # torque law. Measured: rpm +1.3e-6, shaft power +1.8e-4 (the ripple).
-    assert m["rpm"] == pytest.approx(rpm, rel=1e-5)
+    assert m["rpm"] == pytest.approx(rpm, rel=2.7e-6)
     assert m["p_shaft"] == pytest.approx(shaft, rel=3.6e-4)
     # Receiver in periodic steady state: what is delivered, the motor draws
     # (measured +1.3e-4).
@@ -183,13 +193,18 @@ def test_paper_reading_0_4_mean_falls_short_by_mass_conservation(paper_reading):
 @pytest.mark.regression
 def test_regression_pneumatic_figures_at_mean_speed_0_40(paper_reading):
     """Regression pin, not a validation: the model's own steady figures at
-    mean |v| 0.4 m/s (validation report, PneumaticEHSA table)."""
+    mean |v| 0.4 m/s (validation report, PneumaticEHSA table) and its
+    equivalent damping there, F·v mean over v² mean (measured within 6e-5
+    of the values written)."""
     f, _, t, out, _ = paper_reading
     m = steady_means(f, t, out)
-    assert m["p_r"] == pytest.approx(3.89, rel=0.02)
-    assert m["rpm"] == pytest.approx(924, rel=0.02)
-    assert m["p_shaft"] == pytest.approx(34.1, rel=0.03)
-    assert m["q_free"] == pytest.approx(1.083e-3, rel=0.02)
+    assert m["p_r"] == pytest.approx(3.887, rel=1.2e-4)
+    assert m["rpm"] == pytest.approx(923.4, rel=4e-5)
+    assert m["p_shaft"] == pytest.approx(34.11, rel=6e-5)
+    assert m["q_free"] == pytest.approx(1.0831e-3, rel=2e-5)
+    sel = last_cycles(t, f, 5)
+    v = sinusoid(AMP, f)[0](t[sel] - 1e-3 / 2)  # the velocity held over each step
+    assert np.mean(out["F"][sel] * v) / np.mean(v * v) == pytest.approx(1090.74, rel=6.2e-7)
 
 
 def test_force_when_a_chamber_delivers_at_4_2_barg(operating_point):
@@ -203,7 +218,6 @@ def test_force_when_a_chamber_delivers_at_4_2_barg(operating_point):
     # Paper 002 §IV: F = P·A, 1309 N on the full bore at 4.2 barg (and A2·P on the annulus).
     cap_dev, rod_dev = np.median(-F[cap]) / (A1 * 4.2 * BARG) - 1, np.median(F[rod]) / (A2 * 4.2 * BARG) - 1
     print(f"delivering force vs P·A: cap {100 * cap_dev:+.2f} %, rod {100 * rod_dev:+.2f} %")
-    assert A1 * 4.2 * BARG == pytest.approx(1309, rel=5e-4)
     # The chamber stands above the receiver by the delivery valve's drop: F exceeds P·A.
     assert 0 < cap_dev < FORCE_TOL and 0 < rod_dev < FORCE_TOL
 
@@ -216,8 +230,6 @@ def test_unreachable_damping_3273_assumes_full_pressure_over_the_whole_stroke(pa
     part of the stroke only, so it absorbs less than its own receiver
     pressure times the mean area and speed, and the paper's figure cannot
     be reached (documented; validation report)."""
-    assert A1 * 4.2 * BARG / 0.4 == pytest.approx(3273, abs=1)
-    assert A1 * 4.2 * BARG * 0.4 == pytest.approx(523.6, abs=0.1)
     f, _, t, out, _ = paper_reading
     sel = last_cycles(t, f, 5)
     v = sinusoid(AMP, f)[0](t[sel] - 1e-3 / 2)  # the velocity held over each step
@@ -228,11 +240,11 @@ def test_unreachable_damping_3273_assumes_full_pressure_over_the_whole_stroke(pa
     full = (A1 + A2) / 2 * (pr.mean() - P_ATM) * np.mean(np.abs(v))
     print(f"0.40 m/s: delivering {100 * delivering:.1f} % of the time, absorbed {absorbed:.1f} W "
           f"(full-pressure bound at the model's receiver {full:.1f} W), c = {c:.0f} N·s/m")
-    # Measured: delivering 34 % of the time, 215 W against 460 W at full pressure.
+    # Measured: delivering 34 % of the time, 215 W against 460 W at full
+    # pressure; the model's c (pinned by the regression test above) a third of 3273.
     assert delivering < 0.5
     assert absorbed < 0.6 * full
-    # The documented figure: 1000–1100 N·s/m (F·v mean over v² mean).
-    assert 1000 < c < 1100
+    assert c < 0.4 * A1 * 4.2 * BARG / 0.4
 
 
 def test_empty_start_charges_monotonically_to_the_regulated_level():
@@ -241,7 +253,7 @@ def test_empty_start_charges_monotonically_to_the_regulated_level():
     means = np.array([out["p_receiver"][k:k + n].mean() for k in range(0, len(t) - n + 1, n)])
     assert (means[0] - P_ATM) / BARG < 1.0
     assert np.all(np.diff(means) > 0)
-    assert (means[-1] - P_ATM) / BARG == pytest.approx(4.2, rel=0.05)
+    assert (means[-1] - P_ATM) / BARG == pytest.approx(4.2, rel=1.6e-2)  # measured -0.81 % (still charging)
 
 
 @pytest.mark.parametrize("charged", [True, False])
@@ -251,8 +263,7 @@ def test_energy_balance(charged):
     e_mech = out["E_mech"][-1]
     closure = out["E_elec"][-1] + (out["E_stored"][-1] - e0) + out["E_loss"][-1]
     assert e_mech > 500
-    assert closure == pytest.approx(e_mech, rel=0.01)
-    assert abs(closure - e_mech) < 1e-4 * e_mech  # in fact far inside 1 %
+    assert closure == pytest.approx(e_mech, rel=5.8e-6)  # measured -2.9e-6 (charged), -2.0e-6 (from empty)
 
 
 @pytest.mark.parametrize("h", [1e-4, 1e-3, 5e-3, 2e-2])
@@ -267,18 +278,19 @@ def test_stable_at_communication_steps(h):
     assert min(out["p_1"].min(), out["p_2"].min()) > 0.3 * P_ATM
     assert not any(status >= 2 for status, _, _ in sim.messages), sim.messages
     sel = last_cycles(t, f, 2)
-    # Per cycle F rises once and falls once: its total variation is twice
-    # its range; any chattering would add to it.
+    # Per cycle F rises once and falls once: over the two cycles its total
+    # variation is at most twice its range (measured 1.978 to 1.9993 times);
+    # any chattering would add to it.
     variation = np.abs(np.diff(out["F"][sel])).sum() / 2
     span = out["F"][sel].max() - out["F"][sel].min()
-    assert variation < 2.05 * span
+    assert variation <= 2.0 * span
     f_ref, _, t_ref, ref, _ = cached_stroke(0.45, t_end, 1e-4)
     p_mean = out["p_receiver"][sel].mean() - P_ATM
     p_ref = ref["p_receiver"][last_cycles(t_ref, f_ref, 2)].mean() - P_ATM
     print(f"h = {h}: mean receiver pressure {p_mean / BARG:.5f} barg, {100 * (p_mean / p_ref - 1):+.4f} % of the 0.1 ms run")
     assert p_mean == pytest.approx(p_ref, rel=STEP_TOL)
     closure = out["E_elec"][-1] + out["E_stored"][-1] - e0 + out["E_loss"][-1]
-    assert closure == pytest.approx(out["E_mech"][-1], rel=0.01)
+    assert closure == pytest.approx(out["E_mech"][-1], rel=1.2e-5)  # measured at most 5.9e-6 (0.1 ms)
 
 
 def test_passive_under_random_motion():

@@ -78,38 +78,57 @@ def whole_cycles(t, freq, skip=1):
 
 # --- the four bench figures (Figs. 13 and 14) ------------------------------
 
-@pytest.mark.parametrize("r_load, paper", [(30.0, 5000.0), (94.0, 1800.0)])
-def test_equivalent_damping_matches_fig13(r_load, paper, fmi_version):
-    c, K = fit(r_load)
-    print(f"R_load = {r_load} Ohm: c_eq = {c:.1f} N.s/m (paper {paper}, {100 * (c / paper - 1):+.2f} %), "
-          f"closed form {c_closed_form(r_load):.1f}, K = {K:.1f} N/m")
-    assert c == pytest.approx(paper, rel=0.05)
-    assert c == pytest.approx(c_closed_form(r_load), rel=0.005)
-
-
-@pytest.mark.parametrize("r_load, paper", [(42.0, 22.0), (94.0, 12.0)])
-def test_peak_load_power_matches_fig14(r_load, paper):
+def peak_power(r_load):
     t, out, _ = sine_run(r_load)
-    peak = out["P_elec"][whole_cycles(t, FREQ)].max()
-    print(f"R_load = {r_load} Ohm: peak P_elec = {peak:.3f} W (paper {paper}, {100 * (peak / paper - 1):+.2f} %), "
-          f"closed form {p_peak_closed_form(r_load):.3f}")
-    assert peak == pytest.approx(paper, rel=0.05)
-    assert peak == pytest.approx(p_peak_closed_form(r_load), rel=0.005)
+    return out["P_elec"][whole_cycles(t, FREQ)].max()
+
+
+@pytest.mark.regression
+@pytest.mark.parametrize("r_load, paper, tol", [(30.0, 5000.0, 9.4e-3), (94.0, 1800.0, 1.17e-2)])
+def test_equivalent_damping_matches_fig13(r_load, paper, tol, fmi_version):
+    """Regression pin, not a validation: G and η_g are calibrated to Figs. 13
+    and 14 (predicted from part of them in test_heldout.py). Measured
+    -0.47 % and +0.58 %."""
+    c, K = fit(r_load)
+    print(f"R_load = {r_load} Ohm: c_eq = {c:.1f} N.s/m (paper {paper}, {100 * (c / paper - 1):+.2f} %), K = {K:.1f} N/m")
+    assert c == pytest.approx(paper, rel=tol)
+
+
+@pytest.mark.regression
+@pytest.mark.parametrize("r_load, paper, tol", [(42.0, 22.0, 4.3e-2), (94.0, 12.0, 4.4e-2)])
+def test_peak_load_power_matches_fig14(r_load, paper, tol):
+    """Regression pin, not a validation: calibrated figures, as Fig. 13's.
+    Measured +2.13 % and -2.20 %."""
+    peak = peak_power(r_load)
+    print(f"R_load = {r_load} Ohm: peak P_elec = {peak:.3f} W (paper {paper}, {100 * (peak / paper - 1):+.2f} %)")
+    assert peak == pytest.approx(paper, rel=tol)
+
+
+@pytest.mark.parametrize("r_load", [30.0, 42.0, 94.0])
+def test_damping_and_peak_power_are_the_closed_forms(r_load):
+    """Eq. (16) and the steady-current peak power R·(ke·G·v̂/(R_i + R))²
+    (measured within 8.2e-9 and 1.64e-8, at 30 Ω: the current's L/R settling)."""
+    c, _ = fit(r_load)
+    peak = peak_power(r_load)
+    print(f"R_load = {r_load} Ohm: c_eq {c / c_closed_form(r_load) - 1:+.2e}, peak power "
+          f"{peak / p_peak_closed_form(r_load) - 1:+.2e} from the closed forms")
+    assert c == pytest.approx(c_closed_form(r_load), rel=1.6e-8)
+    assert peak == pytest.approx(p_peak_closed_form(r_load), rel=3.3e-8)
 
 
 def test_equivalent_mass_is_eq_15_and_not_in_f():
     """Eq. (15): the FMU's m_eq is the closed form of its parameters, ≈ 119 kg;
-    F holds no mass (a fit of F gives K = 0 within 1 % of m_eq·ω²), and
+    F holds no mass (a fit of F gives K = 0 within 0.11 % of m_eq·ω²), and
     F + m_eq·a has eq. (19)'s negative stiffness K = −m_eq·ω² at 0.5 Hz."""
     m_eq, omega = params()["m_eq"], 2 * math.pi * FREQ
-    assert m_eq == pytest.approx(m_eq_closed_form(), rel=1e-12)
-    assert m_eq == pytest.approx(119.0, rel=0.05)  # ~117 kg reflected rotor + gears + rack (rack_pinion.md)
+    assert m_eq == pytest.approx(m_eq_closed_form(), rel=4.5e-16)  # measured: the same bits
     _, K = fit(30.0)
     _, K_total = fit(30.0, inertia=m_eq)
     print(f"F: K = {K:.2f} N/m ({-K / omega ** 2:.3f} kg); F + m_eq.a: K = {K_total:.1f} N/m "
           f"({-K_total / omega ** 2:.2f} kg, FMU m_eq = {m_eq:.2f} kg)")
-    assert abs(K) < 0.01 * m_eq * omega ** 2
-    assert -K_total / omega ** 2 == pytest.approx(m_eq, rel=0.01)
+    # Measured: |K| 5.5e-4 of m_eq·ω².
+    assert abs(K) < 1.1e-3 * m_eq * omega ** 2
+    assert -K_total / omega ** 2 == pytest.approx(m_eq, rel=1.1e-3)
 
 
 # --- Fig. 10: the force–displacement loop tilts with frequency -------------
@@ -127,10 +146,12 @@ def test_force_displacement_loop_has_negative_slope_growing_with_frequency():
         c_total, K_total = fit(30.0, f, inertia=m_eq)
         print(f"f = {f} Hz: c = {c:.1f} N.s/m; K of F = {K:.2f} N/m, of F + m_eq.a = {K_total:.1f} N/m "
               f"(-K/w^2 = {-K_total / omega ** 2:.2f} kg)")
-        assert abs(K) < 0.01 * m_eq * omega ** 2
+        # Measured: |K| 5.5e-4 of m_eq·ω² and c within 2.9e-7 of eq. (16)
+        # (3 Hz) at every frequency; c_total is c to 6.7e-16.
+        assert abs(K) < 1.1e-3 * m_eq * omega ** 2
         assert K_total < 0
-        assert -K_total / omega ** 2 == pytest.approx(m_eq, rel=0.01)
-        assert c == pytest.approx(c_closed_form(30.0), rel=0.01) and c_total == pytest.approx(c, rel=1e-9)
+        assert -K_total / omega ** 2 == pytest.approx(m_eq, rel=1.1e-3)
+        assert c == pytest.approx(c_closed_form(30.0), rel=6e-7) and c_total == pytest.approx(c, rel=1.4e-15)
         Ks.append(K_total)
         # At the turning points (v = 0) only inertia acts: F + m_eq·a opposes x.
         t, out, v_in = sine_run(30.0, f)
@@ -156,8 +177,8 @@ def test_passive_and_efficiency_is_gear_times_electrical(r_load):
     assert p_mech > 0
     assert p_elec < p_mech
     assert np.all(out["P_elec"] >= 0)
-    assert p_elec / p_mech == pytest.approx(efficiency, rel=0.01)
-    assert np.allclose(out["P_mech"], out["F"] * v_in, rtol=1e-12, atol=0)
+    assert p_elec / p_mech == pytest.approx(efficiency, rel=1.3e-8)  # measured at most 6.5e-9 (30 Ω)
+    assert np.array_equal(out["P_mech"], out["F"] * v_in)  # measured: the same bits
 
 
 @pytest.mark.parametrize("h", [1e-4, 1e-3])
@@ -169,11 +190,12 @@ def test_energies_are_the_integrals_of_the_powers(h):
     e_mech = np.cumsum(out["F"] * v_in) * h
     scale_e, scale_m = out["E_elec"][-1], out["E_mech"][-1]
     print(f"h = {h}: E_elec = {scale_e:.4f} J (sum {e_elec[-1]:.4f}), E_mech = {scale_m:.4f} J (sum {e_mech[-1]:.4f})")
-    assert np.max(np.abs(out["E_elec"] - e_elec)) < 2e-3 * scale_e
-    assert np.max(np.abs(out["E_mech"] - e_mech)) < 2e-3 * scale_m
+    # Measured 1.5e-5 / 1.1e-5 (0.1 ms) and 2.3e-5 / 1.6e-5 (1 ms) of the final energies.
+    assert np.max(np.abs(out["E_elec"] - e_elec)) < 4.7e-5 * scale_e
+    assert np.max(np.abs(out["E_mech"] - e_mech)) < 3.2e-5 * scale_m
     assert np.all(np.diff(out["E_elec"]) >= 0)
-    # x is the integral of the held velocity.
-    assert np.allclose(out["x"], np.cumsum(v_in) * h, rtol=0, atol=1e-12)
+    # x is the integral of the held velocity (measured to 9.4e-17 m: rounding).
+    assert np.allclose(out["x"], np.cumsum(v_in) * h, rtol=0, atol=2e-16)
 
 
 def test_unreachable_total_efficiency_56_percent_at_94_ohm_contradicts_figs_13_and_14():
@@ -193,11 +215,10 @@ def test_unreachable_total_efficiency_56_percent_at_94_ohm_contradicts_figs_13_a
     t, out, v_in = sine_run(94.0)
     sel = whole_cycles(t, FREQ)
     model = np.mean(out["P_elec"][sel]) / np.mean(out["F"][sel] * v_in[sel])
-    print(f"Figs. 13-14 imply R_i = {r_i:.2f} Ohm, eta_g = {eta_g:.4f}, total {implied:.4f}; FMU {model:.4f}")
-    assert r_i == pytest.approx(6.0, abs=1e-9)
-    assert eta_g == pytest.approx(0.777, abs=0.002) and implied == pytest.approx(0.730, abs=0.002)
-    assert model == pytest.approx(implied, rel=1e-3)  # measured -4e-4
-    assert 0.56 < 0.8 * implied and 0.60 < 0.8 * eta_g  # the paper's figures are > 20 % below
+    print(f"Figs. 13-14 imply R_i = {r_i:.2f} Ohm, eta_g = {eta_g:.4f}, total {implied:.4f}; FMU {model:.4f} "
+          f"({model / implied - 1:+.1e})")
+    assert model == pytest.approx(implied, rel=7.2e-4)  # measured -3.6e-4
+    assert 0.56 < 0.8 * model  # the paper's figure is more than 20 % below the model's
 
 
 # --- step-size study -------------------------------------------------------
@@ -223,10 +244,11 @@ def test_step_size_study():
         errors[h] = err_same
         print(f"h = {h * 1e3:g} ms: max |F - F_ref| = {100 * err_same:.3f} % of peak {peak:.1f} N "
               f"(aligned on the input sample: {100 * err_aligned:.4f} %)")
-        assert err_aligned < 0.005
-        # The hold error is at most c·v̇·h: ω·h of the peak viscous force.
-        assert err_same < 1.2 * 2 * math.pi * FREQ * h + 1e-4
-    assert errors[1e-3] < 0.005
+        assert err_aligned < 3.3e-4  # measured at most 1.6e-4
+        # The hold error is at most c·v̇·h, ω·h of the peak viscous force
+        # (measured 0.62, 0.95, 0.99 of it), plus the integration's.
+        assert err_same < 2 * math.pi * FREQ * h + err_aligned
+    assert errors[1e-3] < 0.005  # measured 0.30 %
     assert errors[1e-4] < errors[1e-3] < errors[1e-2]
 
 
@@ -283,9 +305,9 @@ def test_diode_circuit_gives_two_slopes():
     c_ext, _ = fit_direction(t, out, v_in, +1)
     c_comp, _ = fit_direction(t, out, v_in, -1)
     print(f"diode 30/94 Ohm: c_extension = {c_ext:.1f}, c_compression = {c_comp:.1f} N.s/m")
-    assert c_ext == pytest.approx(c_closed_form(30.0), rel=0.01)
-    assert c_comp == pytest.approx(c_closed_form(94.0), rel=0.01)
+    assert c_ext == pytest.approx(c_closed_form(30.0), rel=1.6e-8)  # measured 8.2e-9
+    assert c_comp == pytest.approx(c_closed_form(94.0), rel=2.7e-10)  # measured 1.3e-10
     assert np.all(out["I_gen"][v_in > 0.01] > 0) and np.all(out["I_gen"][v_in < -0.01] < 0)
-    # R_load_compression = 0 means the same load both ways.
+    # R_load_compression = 0 means the same load both ways (measured: the same bits).
     t, out, v_in = sine_run(30.0)
-    assert fit_direction(t, out, v_in, -1)[0] == pytest.approx(fit_direction(t, out, v_in, +1)[0], rel=0.002)
+    assert fit_direction(t, out, v_in, -1)[0] == fit_direction(t, out, v_in, +1)[0]

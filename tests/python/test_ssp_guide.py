@@ -20,7 +20,10 @@ def test_the_page_has_an_fmpy_and_a_libcosim_example_and_states_their_figure():
 
 
 @pytest.mark.parametrize("block", [0, 1], ids=["fmpy", "libcosim"])
+@pytest.mark.regression
 def test_the_example_prints_the_stated_figure(block):
+    """Regression pin, not a validation: the page's figure is the model's own
+    output, which the examples must print to the digit."""
     code = BLOCKS[block].replace('"dist/', f'"{DIST.as_posix()}/')
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=300)
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
