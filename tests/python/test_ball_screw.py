@@ -144,4 +144,4 @@ def test_stable_with_the_fast_focus_generator(h):
 def test_one_ms_within_half_percent_of_fine_reference():
     # From the first step: F holds no acceleration estimate to start up.
     # Measured 0.26 %: the 1 ms hold of the velocity.
-    assert fine_reference_error(ID, 15.0, settle=0.0) < 5.3e-3
+    assert fine_reference_error(ID, 15.0, settle=0.0) < 0.005
