@@ -170,11 +170,14 @@ impl System for QuarterCar {
         if std::mem::take(&mut self.unplaced) {
             self.place(t);
         }
+        // The body's velocity at the step's start, before a held road's
+        // jump kicks it: a_body is the mean over the step, the kick included.
+        let v_start = self.v_body;
         let (z0, z1) = self.road_over(t, h, &mass_inverse);
         let force = if self.at_rest { 0.0 } else { self.suspension_force() };
         let y = State::from([self.z_body, self.z_wheel, self.v_body, self.v_wheel, force, 0.5 * (z0 + z1), (z1 - z0) / h]);
         let end = self.propagator(h, &mass_inverse)?.span(&y).end;
-        self.write(&end, z1, (z1 - z0) / h, h);
+        self.write(&end, z1, (z1 - z0) / h, h, v_start);
         self.at_rest = false;
         Ok(())
     }
@@ -360,9 +363,10 @@ impl QuarterCar {
     }
 
     /// The outputs at the end of a step of `h` that ended in `end`, with
-    /// the road at `z` and its rate over the step `z_rate`.
-    fn write(&mut self, end: &State, z: f64, z_rate: f64, h: f64) {
-        self.a_body = (end[2] - self.v_body) / h;
+    /// the road at `z` and its rate over the step `z_rate`, from the body's
+    /// velocity `v_start` at the step's start.
+    fn write(&mut self, end: &State, z: f64, z_rate: f64, h: f64, v_start: f64) {
+        self.a_body = (end[2] - v_start) / h;
         (self.z_body, self.z_wheel, self.v_body, self.v_wheel, self.z_r) = (end[0], end[1], end[2], end[3], z);
         self.travel = end[0] - end[1];
         self.v_piston = end[2] - end[3];

@@ -149,8 +149,9 @@ def sine_response(p: dict, f: float, drive: str, h: float, cycles: int = 3, ampl
     return mid[keep], mid[keep] + h / 2, u[keep], {name: out[keep, j] for j, name in enumerate(OUTPUTS)}
 
 
+@pytest.mark.parametrize("m_absorber", [0.0, 50.0])
 @pytest.mark.parametrize("f", FREQUENCIES)
-def test_frequency_response_from_the_road(f):
+def test_frequency_response_from_the_road(f, m_absorber):
     """a_body (the mean over each step, fitted at mid step) and F_tyre
     against the closed forms. The FMU's F_tyre is the contact force of its
     staircase road: −k_t·(z_u − z_held) − c_t·ż_u at the step's end, where
@@ -159,7 +160,7 @@ def test_frequency_response_from_the_road(f):
     closed form. Steps of a thousandth of the period, at most 0.2 ms: the
     hold's error (ωh)²/12 is 1e-6 or less, and the wheel velocity's
     sawtooth from the tyre damper's impulses small."""
-    p, w, z = CAR, 2 * np.pi * f, 0.01
+    p, w, z = {**CAR, "m_absorber": m_absorber}, 2 * np.pi * f, 0.01
     mid, end, u, o = sine_response(p, f, "road", min(1e-3 / f, 2e-4), amplitude=z)
     (a_cf, f_cf), _ = transfer(p, w)
     a_fmu = phasor(mid, o["a_body"], w) / z
@@ -169,7 +170,10 @@ def test_frequency_response_from_the_road(f):
     print(f"{f} Hz: |a_body/z_r| = {abs(a_cf):.4g} 1/s², error {err_a:.2e}; |F_tyre/z_r| = {abs(f_cf):.4g} N/m, "
           f"error {err_f:.2e}")
     assert np.array_equal(o["z_r"], u)  # the held height
-    assert err_a < 6.2e-6  # measured at most 3.1e-6 (10 and 15 Hz)
+    # Measured at most 3.1e-6 (10 and 15 Hz) without the absorber's inertia,
+    # 2.3e-4 (15 Hz) with 50 kg: through the inertia the held road's jumps
+    # kick the body too, and the staircase's error reaches a_body.
+    assert err_a < (6.2e-6 if m_absorber == 0 else 4.6e-4)
     assert err_f < 9.3e-5  # measured at most 4.65e-5 (0.5 Hz: the sawtooth)
 
 
