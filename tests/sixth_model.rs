@@ -23,7 +23,10 @@ fn the_sixth_model_is_registered_by_its_line_alone() {
     let names: Vec<&str> = (entry.variables)().iter().map(|v| v.name).collect();
     let common = (MODELS[0].variables)().iter().take_while(|v| v.name != "G").count();
     assert_eq!(&names[..common], &(MODELS[0].variables)().iter().map(|v| v.name).collect::<Vec<_>>()[..common]);
-    assert_eq!(&names[common..], ["c", "eta", "steps", "model_identifier", "time"]);
+    // Its own parameters, then the derivatives of the adapter's states
+    // (x and the two energies: the viscous damper has none of its own), then
+    // the common tail.
+    assert_eq!(&names[common..], ["c", "eta", "der(x)", "der(E_elec)", "der(E_mech)", "steps", "model_identifier", "time"]);
 }
 
 #[test]
