@@ -2,7 +2,7 @@
 # The FMUs' other platforms, run for real here: win64 under wine64, aarch64
 # Linux under qemu-aarch64. Per platform:
 #  1. the Rust integration tests that load the library (FMU state, guard and
-#     panics, concurrency, fuzz, partial steps, and the fmi-crate importer,
+#     panics, concurrency, both fuzzers, partial steps, and the fmi-crate importer,
 #     which loads that platform's binary out of the FMI 2.0 and the FMI 3.0
 #     FMU), built for the target and run under its emulator;
 #  2. the importer's runs compared with linux64's (written by the native
@@ -28,7 +28,7 @@ source scripts/fmu-roles.sh
 # packaged binaries'.
 
 TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
-TESTS=(--test fmu_state --test guard --test concurrency --test fuzz --test partial_step --test rust_importer)
+TESTS=(--test fmu_state --test guard --test concurrency --test fuzz --test fuzz3 --test partial_step --test rust_importer)
 
 run_platform() {
   local name=$1

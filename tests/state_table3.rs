@@ -17,7 +17,7 @@
 
 mod common;
 
-use common::host3::initialized3;
+use common::host3::{call_unoffered, initialized3};
 use common::table3::{self, after, cell, refusal, states, Cell};
 use common::*;
 use ehsa::fmi::exports3::*;
@@ -154,19 +154,18 @@ unsafe fn call(c: fmi3Instance, name: &str, a: &mut Args) -> (u32, fmi3FMUState)
     let mut made: fmi3FMUState = std::ptr::null_mut();
     let (mut n, mut r, mut flags) = (0usize, f64::NAN, [true; 6]);
     let (nx, nz) = (a.x.len(), a.z.len());
-    let (none, mut kinds, mut vrs) = ([0u32], [0u32], [0u32]);
-    let (mut sizes, mut fraction, mut qualifier) = ([0usize; 2], [0u64; 2], [0u32]);
     let f = a.io.outputs[0];
     let b = flags.as_mut_ptr();
     // SAFETY: c and a.saved are as this function's contract requires; every
-    // other pointer is to a local (b: into the six flags), a field of `a` or a constant, each
-    // outliving its call and holding at least as many elements as the
-    // count passed with it (a.bytes, a.x and a.z with their own lengths;
-    // the clock and dependency arrays with a count of 0).
+    // other pointer is to a local (b: into the six flags), a field of `a`
+    // or a constant, each outliving its call and holding at least as many
+    // elements as the count passed with it (a.bytes, a.x and a.z with their
+    // own lengths).
     let status = unsafe {
         match name {
             _ if name.starts_with("Get") && table3::TYPES.iter().any(|t| name[3..] == **t) => get_set(c, name, a),
             _ if name.starts_with("Set") && table3::TYPES.iter().any(|t| name[3..] == **t) => get_set(c, name, a),
+            _ if table3::unoffered(Interface::ModelExchange, name).is_some() => call_unoffered(c, name, f),
             "SetDebugLogging" => fmi3SetDebugLogging(c, true, 0, std::ptr::null()),
             "FreeInstance" => {
                 fmi3FreeInstance(c);
@@ -177,12 +176,6 @@ unsafe fn call(c: fmi3Instance, name: &str, a: &mut Args) -> (u32, fmi3FMUState)
             "EnterEventMode" => fmi3EnterEventMode(c),
             "Terminate" => fmi3Terminate(c),
             "Reset" => fmi3Reset(c),
-            "GetClock" => fmi3GetClock(c, none.as_ptr(), 0, b),
-            "SetClock" => fmi3SetClock(c, none.as_ptr(), 0, b),
-            "GetNumberOfVariableDependencies" => fmi3GetNumberOfVariableDependencies(c, f, &mut n),
-            "GetVariableDependencies" => {
-                fmi3GetVariableDependencies(c, f, sizes.as_mut_ptr(), vrs.as_mut_ptr(), sizes[1..].as_mut_ptr(), kinds.as_mut_ptr(), 0)
-            }
             "GetFMUState" => fmi3GetFMUState(c, &mut made),
             "SetFMUState" => fmi3SetFMUState(c, a.saved),
             "FreeFMUState" => {
@@ -204,19 +197,6 @@ unsafe fn call(c: fmi3Instance, name: &str, a: &mut Args) -> (u32, fmi3FMUState)
             "DeserializeFMUState" => fmi3DeserializeFMUState(c, a.bytes.as_ptr(), a.bytes.len(), &mut made),
             "GetDirectionalDerivative" => derivative(c, false, a),
             "GetAdjointDerivative" => derivative(c, true, a),
-            "EnterConfigurationMode" => fmi3EnterConfigurationMode(c),
-            "ExitConfigurationMode" => fmi3ExitConfigurationMode(c),
-            "GetIntervalDecimal" => fmi3GetIntervalDecimal(c, none.as_ptr(), 0, &mut r, qualifier.as_mut_ptr()),
-            "GetIntervalFraction" => {
-                fmi3GetIntervalFraction(c, none.as_ptr(), 0, fraction.as_mut_ptr(), fraction[1..].as_mut_ptr(), qualifier.as_mut_ptr())
-            }
-            "GetShiftDecimal" => fmi3GetShiftDecimal(c, none.as_ptr(), 0, &mut r),
-            "GetShiftFraction" => fmi3GetShiftFraction(c, none.as_ptr(), 0, fraction.as_mut_ptr(), fraction[1..].as_mut_ptr()),
-            "SetIntervalDecimal" => fmi3SetIntervalDecimal(c, none.as_ptr(), 0, &r),
-            "SetIntervalFraction" => fmi3SetIntervalFraction(c, none.as_ptr(), 0, fraction.as_ptr(), fraction[1..].as_ptr()),
-            "SetShiftDecimal" => fmi3SetShiftDecimal(c, none.as_ptr(), 0, &r),
-            "SetShiftFraction" => fmi3SetShiftFraction(c, none.as_ptr(), 0, fraction.as_ptr(), fraction[1..].as_ptr()),
-            "EvaluateDiscreteStates" => fmi3EvaluateDiscreteStates(c),
             "UpdateDiscreteStates" => {
                 let s = fmi3UpdateDiscreteStates(c, b, b.add(1), b.add(2), b.add(3), b.add(4), &mut r);
                 assert!(s != OK || flags[..5] == [false; 5], "{flags:?}");
@@ -249,14 +229,12 @@ unsafe fn call(c: fmi3Instance, name: &str, a: &mut Args) -> (u32, fmi3FMUState)
                 assert!(s != OK || n == nx, "{n} states, {nx} declared");
                 s
             }
-            "EnterStepMode" => fmi3EnterStepMode(c),
             "GetOutputDerivatives" => fmi3GetOutputDerivatives(c, &f, 1, &1, &mut r, 1),
             "DoStep" => {
                 let s = fmi3DoStep(c, 0.0, 1e-3, false, b, b.add(1), b.add(2), &mut r);
                 assert!(s != OK || (flags[..3] == [false; 3] && r == 1e-3), "{flags:?}, last successful time {r}");
                 s
             }
-            "ActivateModelPartition" => fmi3ActivateModelPartition(c, 0, 0.0),
             other => panic!("no call for fmi3{other}"),
         }
     };

@@ -38,6 +38,12 @@ unsafe extern "C" fn record_env(env: *mut c_void, status: fmi3Status, _category:
     log.lock().unwrap().push((status, unsafe { text(message) }));
 }
 
+/// The logger of a [`Host3`], for an instance whose environment is a
+/// boxed [`Log`] that outlives it.
+pub fn env_logger() -> fmi3LogMessageCallback {
+    Some(record_env)
+}
+
 /// The logger that records into the thread's log ([`super::take_log`]).
 pub fn thread_logger() -> fmi3LogMessageCallback {
     Some(record)
@@ -117,7 +123,7 @@ impl Host3 {
         let log: Box<Log> = Box::default();
         let env = &*log as *const Log as *mut c_void;
         // SAFETY: env is the boxed Log, kept in the Host3 as long as the instance.
-        let c = unsafe { instantiate_with(entry, c"fuzz", interface, env, Some(record_env)) };
+        let c = unsafe { instantiate_with(entry, c"fuzz", interface, env, env_logger()) };
         assert!(!c.is_null(), "fmi3 instantiation failed for {}", entry.identifier);
         Host3 { c, log }
     }
@@ -144,5 +150,51 @@ impl Drop for Host3 {
         // SAFETY: self.c is the Host3's live instance, freed once, here; the
         // log it uses is dropped only after this call.
         unsafe { fmi3FreeInstance(self.c) }
+    }
+}
+
+/// A call of a function of a feature this FMU does not offer in either
+/// interface ([`super::table3::unoffered`] for Model Exchange; fmi3 prefix
+/// dropped) with well-formed arguments: no clock (none exists), value
+/// reference `vr` for the dependencies; its status.
+///
+/// # Safety
+/// `c` is a live instance.
+pub unsafe fn call_unoffered(c: fmi3Instance, name: &str, vr: u32) -> u32 {
+    let (none, mut flag, mut r, mut n) = ([0u32], [false], [0.0f64], 0usize);
+    let (mut sizes, mut fraction, mut kinds) = ([0usize; 2], [0u64; 2], [0u32; 2]);
+    // SAFETY: c is live by this function's contract; every array is a local
+    // holding more than the count passed with it (0 for the clock and
+    // dependency arrays), each outliving its call.
+    unsafe {
+        match name {
+            "EnterConfigurationMode" => fmi3EnterConfigurationMode(c),
+            "ExitConfigurationMode" => fmi3ExitConfigurationMode(c),
+            "GetNumberOfVariableDependencies" => fmi3GetNumberOfVariableDependencies(c, vr, &mut n),
+            "GetVariableDependencies" => {
+                let (a, b) = sizes.split_at_mut(1);
+                fmi3GetVariableDependencies(c, vr, a.as_mut_ptr(), kinds.as_mut_ptr(), b.as_mut_ptr(), kinds[1..].as_mut_ptr(), 0)
+            }
+            "EvaluateDiscreteStates" => fmi3EvaluateDiscreteStates(c),
+            "ActivateModelPartition" => fmi3ActivateModelPartition(c, vr, 0.0),
+            "EnterStepMode" => fmi3EnterStepMode(c),
+            "GetClock" => fmi3GetClock(c, none.as_ptr(), 0, flag.as_mut_ptr()),
+            "SetClock" => fmi3SetClock(c, none.as_ptr(), 0, flag.as_ptr()),
+            "GetIntervalDecimal" => fmi3GetIntervalDecimal(c, none.as_ptr(), 0, r.as_mut_ptr(), kinds.as_mut_ptr()),
+            "GetIntervalFraction" => {
+                let (a, b) = fraction.split_at_mut(1);
+                fmi3GetIntervalFraction(c, none.as_ptr(), 0, a.as_mut_ptr(), b.as_mut_ptr(), kinds.as_mut_ptr())
+            }
+            "GetShiftDecimal" => fmi3GetShiftDecimal(c, none.as_ptr(), 0, r.as_mut_ptr()),
+            "GetShiftFraction" => {
+                let (a, b) = fraction.split_at_mut(1);
+                fmi3GetShiftFraction(c, none.as_ptr(), 0, a.as_mut_ptr(), b.as_mut_ptr())
+            }
+            "SetIntervalDecimal" => fmi3SetIntervalDecimal(c, none.as_ptr(), 0, r.as_ptr()),
+            "SetIntervalFraction" => fmi3SetIntervalFraction(c, none.as_ptr(), 0, fraction.as_ptr(), fraction[1..].as_ptr()),
+            "SetShiftDecimal" => fmi3SetShiftDecimal(c, none.as_ptr(), 0, r.as_ptr()),
+            "SetShiftFraction" => fmi3SetShiftFraction(c, none.as_ptr(), 0, fraction.as_ptr(), fraction[1..].as_ptr()),
+            other => panic!("fmi3{other} is not a function of a feature not offered"),
+        }
     }
 }

@@ -5,6 +5,7 @@
 // code in src/, which must give the same bits on every platform).
 #![allow(clippy::disallowed_methods)]
 
+pub mod fuzz;
 pub mod host3;
 pub mod table;
 pub mod table3;
