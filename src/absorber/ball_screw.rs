@@ -161,12 +161,13 @@ mod tests {
         fmu.io.v = 0.1;
         fmu.initialize().unwrap();
         // Check values of docs/models/ball_screw.md, section 6: m_eq = 52.81 kg; c_eq(15 Ω) = 1524.6 N·s/m.
-        assert!((fmu.model.m_eq - 52.81).abs() < 0.01, "{}", fmu.model.m_eq);
+        // Met to their printed digits: 52.8133 kg, 1524.63 N·s/m.
+        assert!((fmu.model.m_eq - 52.81).abs() < 0.0067, "{}", fmu.model.m_eq);
         let mut q = Heard::default();
         for _ in 0..100 {
             fmu.do_step(1e-3, &mut q).unwrap();
         }
-        assert!((fmu.io.f / 0.1 - 1524.6).abs() < 0.1, "{}", fmu.io.f / 0.1);
+        assert!((fmu.io.f / 0.1 - 1524.6).abs() < 0.06, "{}", fmu.io.f / 0.1);
         assert!(q.0.is_empty(), "{:?}", q.0);
     }
 

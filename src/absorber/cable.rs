@@ -479,7 +479,8 @@ mod tests {
     fn cable_mode_near_34_hz() {
         let m = defaults();
         let f_n = (m.k_c / m.m_star).sqrt() / (2.0 * std::f64::consts::PI);
-        assert!((f_n - 34.6).abs() < 0.2, "{f_n}");
+        // 34.56 Hz.
+        assert!((f_n - 34.6).abs() < 0.09, "{f_n}");
     }
 
     #[test]

@@ -471,7 +471,7 @@ mod tests {
     }
 
     #[test]
-    fn tight_tolerance_reference_within_half_a_percent_at_every_step() {
+    fn tight_tolerance_reference_within_1_4e_4_of_the_peak_at_every_step() {
         // Sharp ±0.5 m/s reversals every 0.1 s, then a 1.655 Hz, ±50 mm sine;
         // the reference holds the same input and integrates with rtol 1e-10.
         let v = |t: f64| {
@@ -495,7 +495,8 @@ mod tests {
             let peak = f_ref.iter().fold(0.0f64, |p, x| p.max(x.abs()));
             let err = f.iter().enumerate().map(|(k, x)| (x - f_ref[(k + 1) * sub - 1]).abs()).fold(0.0, f64::max);
             eprintln!("h = {h}: error {err:.3} N of peak {peak:.0} N");
-            assert!(err < 0.005 * peak, "h = {h}: error {err} N of peak {peak} N");
+            // At most 7.0e-5 of the peak (h = 1 ms; 2.2e-5 at 0.1 ms, 2.0e-5 at 20 ms).
+            assert!(err < 1.4e-4 * peak, "h = {h}: error {err} N of peak {peak} N");
         }
     }
 

@@ -569,7 +569,8 @@ mod tests {
         run(&mut fmu, 0.045, 0.4 / (4.0 * 0.045), 1.0, 1e-3, &mut sink);
         let (io, out) = (fmu.io, fmu.model.out);
         let residual = io.e_mech - io.e_elec - (out.e_stored - e0) - out.e_loss;
-        assert!(residual.abs() < 1e-3 * io.e_mech, "residual {residual} of {}", io.e_mech);
+        // Closes to 3.2e-6 of the work done.
+        assert!(residual.abs() < 6e-6 * io.e_mech, "residual {residual} of {}", io.e_mech);
         assert!(out.p1 > 0.0 && out.p2 > 0.0 && out.p_r > fmu.model.p_a);
         assert!(sink.0.is_empty(), "{:?}", sink.0);
     }

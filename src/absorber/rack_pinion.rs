@@ -198,8 +198,8 @@ mod tests {
         }
         let c_eq = 2753.0 * 2753.0 * 0.137 * 0.137 / (0.781 * (6.6 + 30.0));
         assert!((io.f / 0.1 - c_eq).abs() < 1e-6 * c_eq, "{} vs {c_eq}", io.f / 0.1);
-        // 4977 N·s/m: paper 001 Fig. 13 gives about 5000 at 30 Ω.
-        assert!((c_eq - 5000.0).abs() < 0.01 * 5000.0);
+        // 4976 N·s/m: paper 001 Fig. 13 gives about 5000 at 30 Ω (0.47 % apart).
+        assert!((c_eq - 5000.0).abs() < 0.009 * 5000.0, "{c_eq}");
     }
 
     #[test]

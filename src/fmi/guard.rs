@@ -7,7 +7,7 @@
 use std::any::Any;
 use std::cell::Cell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::Once;
+use std::sync::OnceLock;
 
 use super::instance::{Failure, FmiResult, Instance};
 use super::logger::Category;
@@ -50,26 +50,40 @@ thread_local! {
     static GUARDED: Cell<bool> = const { Cell::new(false) };
 }
 
+/// The panic hook this library replaced, called for the panics outside a
+/// guarded call.
+type Hook = Box<dyn Fn(&std::panic::PanicHookInfo<'_>) + Sync + Send + 'static>;
+static PREVIOUS: OnceLock<Hook> = OnceLock::new();
+
 /// `catch_unwind` without the panic hook's report: the default hook writes
 /// a panic's message (and a backtrace) to stderr before the unwinding
 /// reaches `catch_unwind`, and the host's stderr is not ours to write to.
 /// The hook installed here keeps quiet inside a guarded call and hands any
-/// other panic of the process to the hook it replaced.
+/// other panic of the process to the hook it replaced. The replaced hook is
+/// kept in a static and the new one captures nothing, so that installing
+/// it allocates nothing a host's leak checker would see lost when the
+/// library is unloaded (std's own default hook is zero-sized too).
 #[inline(always)]
 fn quietly<T>(body: impl FnOnce() -> T) -> std::thread::Result<T> {
-    static INSTALL: Once = Once::new();
-    INSTALL.call_once(|| {
+    PREVIOUS.get_or_init(|| {
         let previous = std::panic::take_hook();
-        std::panic::set_hook(Box::new(move |info| {
-            if !GUARDED.with(Cell::get) {
-                previous(info);
-            }
-        }));
+        std::panic::set_hook(Box::new(quiet_hook));
+        previous
     });
     let outer = GUARDED.with(|g| g.replace(true));
     let outcome = catch_unwind(AssertUnwindSafe(body));
     GUARDED.with(|g| g.set(outer));
     outcome
+}
+
+/// The installed hook: silent inside a guarded call, the replaced hook's
+/// report outside one.
+fn quiet_hook(info: &std::panic::PanicHookInfo<'_>) {
+    if !GUARDED.with(Cell::get) {
+        if let Some(previous) = PREVIOUS.get() {
+            previous(info);
+        }
+    }
 }
 
 /// The refusal path, out of line so that the per-step calls stay small.

@@ -58,10 +58,11 @@ mod tests {
         let m = VaneMotor { d_m: 11.66e-6 / (2.0 * PI), eta_m: 0.49, eta_v: 0.8, dp_start: 5e3 };
         let omega = 1000.0 * 2.0 * PI / 60.0;
         let power = m.torque(4.2e5) * omega;
-        assert!((power / 40.0 - 1.0).abs() < 0.01, "{power}");
+        // 40 W and 1.25 l/s are met to 1.6e-4 and 1.4e-4.
+        assert!((power / 40.0 - 1.0).abs() < 3e-4, "{power}");
         let rho = |p: f64| p / (287.05 * 293.15);
         let q_free = m.mass_flow(rho(5.21325e5), omega, 4.2e5) / rho(101_325.0);
-        assert!((q_free / 1.25e-3 - 1.0).abs() < 0.01, "{q_free}");
+        assert!((q_free / 1.25e-3 - 1.0).abs() < 2.8e-4, "{q_free}");
         assert_eq!(m.mass_flow(rho(1e5), omega, -1e3), 0.0);
         assert_eq!(m.torque(-1e3), 0.0);
     }

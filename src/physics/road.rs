@@ -92,7 +92,7 @@ mod tests {
     use super::*;
 
     /// The variance is the PSD's integral over the band (the profile's
-    /// own, Σ A²/2, within 1 % of the closed form ∫ G_q·(n/n₀)^−w dn), and
+    /// own, Σ A²/2, within 0.28 % of the closed form ∫ G_q·(n/n₀)^−w dn), and
     /// the profile's measured variance over 20 km approaches it.
     #[test]
     fn the_variance_is_the_psd_s_integral() {
@@ -100,10 +100,12 @@ mod tests {
         let p = Profile::new(g_q, w, 4);
         let sum: f64 = p.terms.iter().map(|t| t.1 * t.1 / 2.0).sum();
         let closed = g_q * N0 * N0 * (1.0 / N_LO - 1.0 / N_HI);
-        assert!((sum / closed - 1.0).abs() < 0.01, "{sum} vs {closed}");
+        // Σ A²/2 is within 0.14 % of the closed form (the band's discretisation).
+        assert!((sum / closed - 1.0).abs() < 2.8e-3, "{sum} vs {closed}");
         let n = 200_000;
         let measured = (0..n).map(|k| p.at(0.1 * k as f64).0).map(|z| z * z).sum::<f64>() / n as f64;
-        assert!((measured / sum - 1.0).abs() < 0.1, "{measured} vs {sum}");
+        // Measured over 20 km: 1.0 % from it.
+        assert!((measured / sum - 1.0).abs() < 0.02, "{measured} vs {sum}");
     }
 
     /// The slope is the height's derivative (central differences).
