@@ -17,7 +17,7 @@ echo "== pytest"
 TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | .venv/bin/python -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
 export EHSA_IMPORTER_RUNS="$TARGET_DIR/tmp/importer-runs"
 # Every test is expected to run here: a skipped one fails the run (conftest.py).
-EHSA_NO_SKIPS=1 .venv/bin/python -m pytest -q tests/python
+EHSA_NO_SKIPS=1 .venv/bin/python -m pytest -q --durations=15 tests/python
 
 echo "== valgrind memcheck (scripts/valgrind.sh)"
 bash scripts/valgrind.sh

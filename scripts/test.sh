@@ -9,6 +9,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# Each part says when it starts (seconds since this script began), so that
+# a run's log shows where the time goes.
+section() { echo "== [${SECONDS} s] $*"; }
+
 # It always runs everything: an argument that narrowed the run (a pytest -k,
 # say) would still end in success. docs/tests.md shows how to run a part.
 if [ $# -ne 0 ]; then
@@ -19,25 +23,26 @@ fi
 # The cross toolchains (mingw, wine, qemu, aarch64 gcc, Debian's Rust with
 # std sources) and libclang, which fmi-sys's bindgen needs for the Rust
 # tests (a dev-dependency: the FMU build itself does not need it).
+section "cross toolchains and libclang (scripts/cross-toolchains.sh)"
 bash scripts/cross-toolchains.sh
 
-echo "== python venv (.venv) from requirements-test.txt"
+section "python venv (.venv) from requirements-test.txt"
 if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi
 .venv/bin/python -m pip install -q --disable-pip-version-check -r requirements-test.txt
 
-echo "== building every FMU, every platform"
+section "building every FMU, every platform"
 cargo run --release -q -p build-fmu -- --require-all
 
-echo "== cargo fmt --check; clippy (every target; unsafe blocks documented; no platform libm, clippy.toml)"
+section "cargo fmt --check; clippy (every target; unsafe blocks documented; no platform libm, clippy.toml)"
 cargo fmt --all --check
 cargo clippy -q --workspace --all-targets --release -- -D warnings -W clippy::undocumented_unsafe_blocks -W unsafe_op_in_unsafe_fn
 
-echo "== cargo test"
+section "cargo test"
 # Without the FMUs' whole-program LTO (see scripts/cross-test.sh): the
 # packaged libraries are build-fmu's, and the results are the same bits.
 CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 cargo test --workspace --release -q
 
-echo "== a sixth absorber needs its file and its registry line only (scripts/sixth-model.sh)"
+section "a sixth absorber needs its file and its registry line only (scripts/sixth-model.sh)"
 bash scripts/sixth-model.sh
 
 # The cross tests (compilation, then wine and qemu) and the host's checks
@@ -48,11 +53,18 @@ TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | .venv/bin/python -c '
 CROSS_LOG="$TARGET_DIR/cross-test.log"
 cargo build --release -q -p build-fmu
 export EHSA_BUILD_FMU="$TARGET_DIR/release/build-fmu"
-bash scripts/cross-test.sh >"$CROSS_LOG" 2>&1 &
+section "the cross tests and the host checks, at once"
+(
+  status=0
+  bash scripts/cross-test.sh || status=$?
+  section "cross tests ended (exit $status)"
+  exit "$status"
+) >"$CROSS_LOG" 2>&1 &
 cross=$!
 trap 'kill "$cross" 2>/dev/null || true' EXIT
 host=0
 bash scripts/host-checks.sh || host=$?
+section "host checks ended (exit $host)"
 cross_status=0
 wait "$cross" || cross_status=$?
 trap - EXIT
@@ -62,4 +74,4 @@ if [ "$host" -ne 0 ] || [ "$cross_status" -ne 0 ]; then
   echo "scripts/test.sh: FAILED (host checks: exit $host, cross tests: exit $cross_status)" >&2
   exit 1
 fi
-echo "scripts/test.sh: every test passed"
+echo "scripts/test.sh: every test passed in ${SECONDS} s"

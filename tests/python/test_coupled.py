@@ -7,12 +7,12 @@ FMUs exchanged once per step (Jacobi) at 10 µs and 20 µs, Richardson's
 run checks that premise: the differences E(40) − E(20) and E(20) − E(10)
 halve with h.
 
-The host's harvested energy over 10 s of a class C road agrees with that
-limit to 1e-4 whatever the interval at which it records its outputs
+The host's harvested energy over 3 s of a class C road agrees with that
+limit to a few 1e-6 (AGREE) whatever the interval at which it records its outputs
 (1 ms, 10 ms): it steps by its error control, not by the output grid.
 
 The co-simulation runs in a process of its own (tests/python/cs_pair.py:
-1.75 million steps of the pair per package, about 20 s each), started
+525 000 steps of the pair per package, about 6 s each), started
 when the first test needs it, while the host runs here.
 """
 from __future__ import annotations
@@ -30,7 +30,12 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "examples"))
 import me_host  # noqa: E402
 
 ABSORBERS = ["RackPinionEHSA", "BallScrewEHSA", "CableEHSA", "HydraulicEHSA", "PneumaticEHSA"]
-SECONDS, RTOL, AGREE = 10.0, 1e-8, 1e-4
+SECONDS, RTOL = 3.0, 1e-8
+#: |E_elec(ME) / limit − 1| allowed over the 3 s, twice what is measured
+#: (rack 1.8e-6, ball 3.2e-6, cable 7.9e-6, hydraulic 1.4e-7, pneumatic
+#: 8.1e-7; the same at both output intervals).
+AGREE = {"RackPinionEHSA": 3.7e-6, "BallScrewEHSA": 6.4e-6, "CableEHSA": 1.6e-5, "HydraulicEHSA": 2.9e-7,
+         "PneumaticEHSA": 1.6e-6}
 STEPS = (10e-6, 20e-6, 40e-6)
 
 
@@ -73,7 +78,8 @@ def test_the_coupled_model_exchange_pair_reaches_the_co_simulation_limit(identif
     cs = limits.of(identifier)
     e10, e20, e40 = cs["E_elec"]
     ratio = (e40 - e20) / (e20 - e10)
+    # 1.95 to 2.11 measured.
     assert 1.8 < ratio < 2.2, f"Jacobi's error is not first order in h here: ratio {ratio}, E = {cs['E_elec']}"
     limit = 2 * e10 - e20
     me = res["E_elec"][-1]
-    assert abs(me - limit) <= AGREE * abs(limit), f"ME {me} J, CS limit {limit} J: {(me - limit) / limit:.2e}"
+    assert abs(me - limit) <= AGREE[identifier] * abs(limit), f"ME {me} J, CS limit {limit} J: {(me - limit) / limit:.2e}"
