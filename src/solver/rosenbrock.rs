@@ -291,6 +291,27 @@ mod tests {
         assert!((y[0] - libm::exp(-3.0)).abs() < 1e-6, "{}", y[0]);
     }
 
+    /// y' = −y³: its forward difference has the relative error δ/y.
+    struct Cubic;
+    impl OdeSystem<1, 1> for Cubic {
+        fn rhs(&self, y: &SVector<f64, 1>) -> SVector<f64, 1> {
+            SVector::<f64, 1>::new(-y[0] * y[0] * y[0])
+        }
+    }
+
+    /// The difference step is 1e-7 of the state (of the scale 1e-5 below
+    /// it): the Jacobian is −3y² to the step's own 1.0e-7, from a state of
+    /// 1e-4 to one of 1e3.
+    #[test]
+    fn the_jacobian_is_the_derivative_to_its_difference_step() {
+        for y0 in [1e-4, 1.0, 1e3] {
+            let y = SVector::<f64, 1>::new(y0);
+            let jac = jacobian(&Cubic, &y, &Cubic.rhs(&y));
+            let exact = -3.0 * y0 * y0;
+            assert!((jac[0] / exact - 1.0).abs() < 2e-7, "y = {y0}: {} against {exact}", jac[0]);
+        }
+    }
+
     /// y' = [−y₀·y₁, y₀² − y₁] from (1, 0.5): a nonlinear, non-stiff test.
     struct Coupled;
     impl OdeSystem<2, 2> for Coupled {
