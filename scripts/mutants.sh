@@ -23,7 +23,7 @@ fi
 # for the build and the run alike, so that a mutant rebuilds only those).
 scope() {
   case "$1" in
-    src/physics | src/solver | src/vehicle) echo "-p ehsa -C --lib" ;;
+    src/physics | src/solver | src/vehicle) echo "-p ehsa -C --lib -C --test=cross_check_replay" ;;
     src/fmi) echo "-p ehsa -C --test=state_table -C --test=state_table3 -C --test=refusals -C --test=fmu_state -C --test=partial_step -C --test=guard -C --test=exports -C --lib" ;;
     build-fmu/src/ssp) echo "-p build-fmu -C --bins" ;;
     *) echo "no scope for $1 (src/physics, src/solver, src/vehicle, src/fmi, build-fmu/src/ssp)" >&2; return 1 ;;

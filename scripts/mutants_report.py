@@ -1,7 +1,7 @@
 """The counts of one cargo-mutants run (scripts/mutants.sh): generated,
-caught, unviable, equivalent (listed with a reason) and survived. A
-survivor (missed or timed out) that the equivalence list does not name
-fails the run.
+caught, timed out (the mutant hangs a test: caught too), unviable (does
+not build), equivalent (missed, and listed with a reason) and survived. A
+missed mutant that the equivalence list does not name fails the run.
 
     python3 scripts/mutants_report.py MUTANTS_OUT EQUIVALENT FOLDER
 
@@ -40,12 +40,13 @@ def equivalents(path: Path) -> dict[str, str]:
 def main(out: Path, equivalent: Path, folder: str) -> int:
     kinds = {k: lines(out / f"{k}.txt") for k in ("caught", "previously_caught", "unviable", "missed", "timeout")}
     listed = {k: v for k, v in equivalents(equivalent).items() if k.startswith(folder)}
-    survivors = kinds["missed"] + kinds["timeout"]
+    survivors = kinds["missed"]
     explained = [m for m in survivors if key(m) in listed]
     unexplained = [m for m in survivors if key(m) not in listed]
     generated = sum(len(v) for v in kinds.values())
     caught = len(kinds["caught"]) + len(kinds["previously_caught"])
-    print(f"{folder}: {generated} mutants: {caught} caught, {len(kinds['unviable'])} unviable, "
+    print(f"{folder}: {generated} mutants: {caught} caught, {len(kinds['timeout'])} timed out, "
+          f"{len(kinds['unviable'])} unviable, "
           f"{len(explained)} equivalent (listed), {len(unexplained)} survived unexplained")
     for m in unexplained:
         print(f"   survived: {m}")

@@ -291,6 +291,64 @@ mod tests {
         assert!((y[0] - libm::exp(-3.0)).abs() < 1e-6, "{}", y[0]);
     }
 
+    /// A host's tolerance replaces the relative one and scales the absolute
+    /// ones by the same factor; a reference run allows many more sub-steps;
+    /// the tolerance kept is the host's, within [`RTOL_RANGE`].
+    #[test]
+    fn tolerances_as_asked_within_the_range() {
+        let ctrl = Control::<1, 1>::with_rtol(1e-8);
+        assert_eq!((ctrl.rtol, ctrl.max_substeps, ctrl.atol_factor), (1e-8, 200_000, 1.0));
+        let host = ctrl.tolerance(1e-10);
+        assert_eq!((host.rtol, host.atol_factor, host.max_substeps), (1e-10, 1e-10 / 1e-8, 200_000));
+        let reference = ctrl.reference(1e-12);
+        assert_eq!((reference.rtol, reference.atol_factor, reference.max_substeps), (1e-12, 1e-12 / 1e-8, 100_000_000));
+        assert_eq!([kept_tolerance(1e-15), kept_tolerance(1e-7), kept_tolerance(0.5)], [1e-12, 1e-7, 1e-3]);
+    }
+
+    /// The same decay at 1e-4 and 1e-9: the error shrinks with the asked
+    /// tolerance (the absolute one follows the relative).
+    #[test]
+    fn a_tighter_tolerance_gives_a_smaller_error() {
+        let error = |rtol: f64| {
+            let mut y = SVector::<f64, 1>::new(1.0);
+            let mut c = Control::<1, 1>::default().tolerance(rtol);
+            integrate(&Decay(3.0), &mut y, 1.0, &SVector::<f64, 1>::new(1e-3), &mut c).unwrap();
+            (y[0] - libm::exp(-3.0)).abs()
+        };
+        let (loose, tight) = (error(1e-4), error(1e-9));
+        assert!(tight < 1e-3 * loose, "{tight} at 1e-9 against {loose} at 1e-4");
+    }
+
+    /// An oscillator of 100 Hz that counts its evaluations.
+    struct Counted(std::cell::Cell<u32>);
+    impl OdeSystem<2, 2> for Counted {
+        fn rhs(&self, y: &SVector<f64, 2>) -> SVector<f64, 2> {
+            self.0.set(self.0.get() + 1);
+            let w = 2.0 * std::f64::consts::PI * 100.0;
+            SVector::<f64, 2>::new(y[1], -w * w * y[0])
+        }
+    }
+
+    /// A call starts with the sub-step the last one proposed: the second
+    /// of two one-period calls does not repeat the first's rejected tries
+    /// of the whole span.
+    #[test]
+    fn a_call_starts_with_the_last_sub_step() {
+        let sys = Counted(std::cell::Cell::new(0));
+        let (mut y, atol) = (SVector::<f64, 2>::new(1.0, 0.0), SVector::<f64, 2>::new(1e-6, 1e-3));
+        let mut c = Control::<2, 2>::default();
+        let mut calls = [0; 2];
+        for n in &mut calls {
+            sys.0.set(0);
+            integrate(&sys, &mut y, 0.01, &atol, &mut c).unwrap();
+            *n = sys.0.get();
+        }
+        assert!(c.h_sub > 0.0 && c.h_sub < 0.01, "{}", c.h_sub);
+        // 798 and 784: the 14 of the first call's tries at the whole span
+        // (a call that started from the span again would repeat them).
+        assert!(calls[1] + 7 <= calls[0], "evaluations per call: {calls:?}");
+    }
+
     /// y' = −y³: its forward difference has the relative error δ/y.
     struct Cubic;
     impl OdeSystem<1, 1> for Cubic {
