@@ -5,9 +5,10 @@ missed mutant that the equivalence list does not name fails the run.
 
     python3 scripts/mutants_report.py MUTANTS_OUT EQUIVALENT FOLDER
 
-The list's lines are `<file>: <mutant> | <reason>`, the mutant as
-cargo-mutants names it without its line and column (they move with every
-edit); `#` starts a comment.
+The list's lines are `<file>: <mutant> @ <source line> | <reason>`: the
+mutant as cargo-mutants names it, without its line and column (they move
+with every edit), and the text of the line it mutates (which tells two
+mutants of one function apart); `#` starts a comment.
 """
 import re
 import sys
@@ -22,7 +23,11 @@ def lines(path: Path) -> list[str]:
 
 def key(mutant: str) -> str:
     m = LOCATION.match(mutant)
-    return f"{m['file']}: {m['what']}" if m else mutant
+    if not m:
+        return mutant
+    line = int(mutant.split(":")[1])
+    source = Path(m["file"]).read_text().splitlines()[line - 1].strip()
+    return f"{m['file']}: {m['what']} @ {source}"
 
 
 def equivalents(path: Path) -> dict[str, str]:

@@ -349,6 +349,25 @@ mod tests {
         assert!(calls[1] + 7 <= calls[0], "evaluations per call: {calls:?}");
     }
 
+    /// A fast decay whose right-hand side is undefined below 0 (a square
+    /// root, a pressure's logarithm): a stage that overshoots gives NaN.
+    struct Guarded;
+    impl OdeSystem<1, 1> for Guarded {
+        fn rhs(&self, y: &SVector<f64, 1>) -> SVector<f64, 1> {
+            SVector::<f64, 1>::new(if y[0] < 0.0 { f64::NAN } else { -50.0 * y[0] })
+        }
+    }
+
+    /// A sub-step that gives a non-finite value is retried smaller, and
+    /// the integration arrives, at e^(−50·t).
+    #[test]
+    fn a_non_finite_stage_is_retried_smaller() {
+        let mut y = SVector::<f64, 1>::new(1.0);
+        let mut c = Control::<1, 1>::default();
+        integrate(&Guarded, &mut y, 0.1, &SVector::<f64, 1>::new(1e-9), &mut c).unwrap();
+        assert!((y[0] - libm::exp(-5.0)).abs() < 1e-6, "{}", y[0]);
+    }
+
     /// y' = −y³: its forward difference has the relative error δ/y.
     struct Cubic;
     impl OdeSystem<1, 1> for Cubic {
