@@ -368,6 +368,35 @@ mod tests {
         assert!((y[0] - libm::exp(-5.0)).abs() < 1e-6, "{}", y[0]);
     }
 
+    /// A right-hand side defined at its start alone: no sub-step can be
+    /// taken.
+    struct Nowhere(std::cell::Cell<u32>);
+    impl OdeSystem<1, 1> for Nowhere {
+        fn rhs(&self, y: &SVector<f64, 1>) -> SVector<f64, 1> {
+            self.0.set(self.0.get() + 1);
+            SVector::<f64, 1>::new(if y[0] == 1.0 { -1.0 } else { f64::NAN })
+        }
+    }
+
+    /// An integration that cannot proceed quarters its sub-step after
+    /// each failed try and stops, having done nothing, once it is below
+    /// 1e-12 of the span or 1e-15 s: f(y₀) and the Jacobian, then three
+    /// stage evaluations a try.
+    #[test]
+    fn an_integration_that_cannot_proceed_stops_at_the_underflow() {
+        for span in [1e6, 1.0, 1e-6] {
+            let sys = Nowhere(std::cell::Cell::new(0));
+            let mut y = SVector::<f64, 1>::new(1.0);
+            let err = integrate(&sys, &mut y, span, &SVector::<f64, 1>::new(1e-9), &mut Control::<1, 1>::default()).unwrap_err();
+            assert_eq!((err.done, err.cause, y[0]), (0.0, "sub-step size underflow", 1.0));
+            let (mut h, mut tries) = (span, 0);
+            while h >= (span * 1e-12).max(1e-15) {
+                (h, tries) = (h * 0.25, tries + 1);
+            }
+            assert_eq!(sys.0.get(), 2 + 3 * tries, "span {span}");
+        }
+    }
+
     /// y' = −y³: its forward difference has the relative error δ/y.
     struct Cubic;
     impl OdeSystem<1, 1> for Cubic {
