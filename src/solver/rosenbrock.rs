@@ -174,8 +174,8 @@ where
                 (f0, fresh, again, since) = (sys.rhs(y), false, false, since + 1);
                 continue;
             }
-            Some((_, err)) if !fresh => h = h_try * growth(err).clamp(0.2, 1.0),
-            Some((_, err)) => h = h_try * growth(err).min(0.9),
+            // Rejected (err > 1): growth shrinks the step, by 0.2 to 0.9.
+            Some((_, err)) => h = h_try * growth(err),
             None => h = h_try * 0.25,
         }
         // Inputs are held within a call: once the Jacobian is this call's
