@@ -61,6 +61,30 @@ impl Profile {
         })
     }
 
+    /// The sine and cosine of half the phase each cosine turns through
+    /// over a distance `ds` [m] (β_k = π·n_k·ds), written into `out` (no
+    /// allocation once it holds [`TERMS`]): what [`Profile::at_with_rise`]
+    /// takes, made once per ds.
+    pub fn half_turns(&self, ds: f64, out: &mut Vec<(f64, f64)>) {
+        out.clear();
+        out.extend(self.terms.iter().map(|&(n, _, _)| libm::sincos(PI * n * ds)));
+    }
+
+    /// [`Profile::at`] at `s` (the same bits), and the rise
+    /// z(s) − z(s − ds) over the distance ds before it, from `half` =
+    /// [`Profile::half_turns`] of ds. Each cosine's rise is
+    /// cos θ − cos(θ − 2β) = −2·sin(θ − β)·sin β: no difference of two
+    /// heights, so the rise keeps its digits for any ds down to 0 (its
+    /// ratio to ds tends to the slope), and it costs no cosine more than
+    /// the height.
+    pub fn at_with_rise(&self, s: f64, half: &[(f64, f64)]) -> (f64, f64, f64) {
+        self.terms.iter().zip(half).fold((0.0, 0.0, 0.0), |(z, dz, rise), (&(n, a, phi), &(sin_b, cos_b))| {
+            let k = 2.0 * PI * n;
+            let (sin, cos) = libm::sincos(k * s + phi);
+            (z + a * cos, dz - a * k * sin, rise - 2.0 * a * (sin * cos_b - cos * sin_b) * sin_b)
+        })
+    }
+
     /// The expected displacement PSD G_d(n) of a road of roughness `g_q`
     /// and waviness `w` [m³].
     pub fn psd(n: f64, g_q: f64, w: f64) -> f64 {
@@ -114,6 +138,30 @@ mod tests {
             let d = 1e-5;
             let fd = (p.at(s + d).0 - p.at(s - d).0) / (2.0 * d);
             assert!((p.at(s).1 - fd).abs() < 1e-6, "s = {s}: {} vs {fd}", p.at(s).1);
+        }
+    }
+
+    /// The rise is the difference of the heights where that keeps its
+    /// digits (1 m), tends to slope·ds as ds → 0 (where the difference has
+    /// none left), and leaves the height and slope the bits of `at`.
+    #[test]
+    fn the_rise_is_the_change_of_height_at_any_distance() {
+        let p = Profile::new(1024e-6, 2.0, 3);
+        let mut half = Vec::with_capacity(TERMS);
+        for s in [0.0, 12.5, 1234.5] {
+            p.half_turns(1.0, &mut half);
+            let (z, dz, rise) = p.at_with_rise(s, &half);
+            assert_eq!((z.to_bits(), dz.to_bits()), (p.at(s).0.to_bits(), p.at(s).1.to_bits()));
+            // Both round each phase k·s (to 4e-12 rad at s = 1234.5 m).
+            let difference = p.at(s).0 - p.at(s - 1.0).0;
+            assert!((rise - difference).abs() < 1e-13, "s = {s}: {rise} vs {difference}");
+            for ds in [1e-6, 1e-12, 1e-17] {
+                p.half_turns(ds, &mut half);
+                let rise = p.at_with_rise(s, &half).2;
+                // The slope at the middle of the interval, to second order.
+                let slope = p.at(s - 0.5 * ds).1;
+                assert!((rise / ds - slope).abs() <= 1e-9 * slope.abs(), "s = {s}, ds = {ds}: {} vs {slope}", rise / ds);
+            }
         }
     }
 

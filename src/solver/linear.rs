@@ -14,7 +14,7 @@
 //! which only contracts. That costs ~3·10⁴ instructions (4 states, 1 ms), once per (h, M): a
 //! step then costs three small matrix products.
 
-use nalgebra::{Const, DimMin, SMatrix, SVector};
+use nalgebra::{Const, DMatrix, DimMin, SMatrix, SVector};
 
 /// The exact step over one span for one system matrix.
 #[derive(Clone, Debug, PartialEq)]
@@ -45,22 +45,40 @@ impl<const N: usize> Propagator<N> {
     where
         Const<N2>: DimMin<Const<N2>, Output = Const<N2>>,
     {
+        let (tau, doublings) = Self::scaling(m, h)?;
+        Some(Self::doubled(Self::short::<N2>(m, tau, k), doublings))
+    }
+
+    /// [`Propagator::new`] with the block matrices on the heap, for a large
+    /// system: nalgebra's exponential of a 52 × 52 matrix on the stack (a
+    /// system of 26 states) needs more than the 512 KiB a thread may have
+    /// (macOS's secondary threads), while this one needs a few kilobytes
+    /// of stack. It allocates, once per (h, M).
+    pub fn new_on_heap(m: &SMatrix<f64, N, N>, h: f64, k: usize) -> Option<Self> {
+        let (tau, doublings) = Self::scaling(m, h)?;
+        Some(Self::doubled(Self::short_on_heap(m, tau, k), doublings))
+    }
+
+    /// The span τ = h/2^s with Σ|M_ij|·τ ≤ 1/2 and the number s of
+    /// doublings back to h; None if no 64 halvings get there.
+    fn scaling(m: &SMatrix<f64, N, N>, h: f64) -> Option<(f64, i32)> {
         let (mut tau, mut doublings) = (h, 0);
         let size = m.abs().sum();
         while size * tau > 0.5 && doublings < 64 {
             (tau, doublings) = (tau * 0.5, doublings + 1);
         }
-        if !size.is_finite() || size * tau > 0.5 {
-            return None;
-        }
-        let mut p = Self::short::<N2>(m, tau, k);
+        (size.is_finite() && size * tau <= 0.5).then_some((tau, doublings))
+    }
+
+    /// The span doubled `doublings` times.
+    fn doubled(mut p: Self, doublings: i32) -> Self {
         for _ in 0..doublings {
             let Propagator { phi, psi, q } = p;
             p = Propagator { phi: phi * phi, psi: psi + phi * psi, q: q + phi.transpose() * q * phi };
         }
         // Symmetric by construction; make it so to the bit.
         p.q = (p.q + p.q.transpose()) * 0.5;
-        Some(p)
+        p
     }
 
     /// The three over a span τ with Σ|M_ij|·τ ≤ 1/2, from the block exponentials.
@@ -83,6 +101,30 @@ impl<const N: usize> Propagator<N> {
         let g = van_loan.exp();
         let q = phi.transpose() * g.fixed_view::<N, N>(0, N);
         Propagator { phi, psi, q }
+    }
+
+    /// [`Propagator::short`] with the blocks on the heap.
+    fn short_on_heap(m: &SMatrix<f64, N, N>, tau: f64, k: usize) -> Self {
+        let mt = DMatrix::from_column_slice(N, N, (m * tau).as_slice());
+        let mut block = DMatrix::<f64>::zeros(2 * N, 2 * N);
+        block.view_mut((0, 0), (N, N)).copy_from(&mt);
+        block.view_mut((0, N), (N, N)).fill_diagonal(tau);
+        let e = block.exp();
+        let phi = SMatrix::<f64, N, N>::from_fn(|i, j| e[(i, j)]);
+        let psi = SMatrix::<f64, N, N>::from_fn(|i, j| e[(i, N + j)]);
+        let mut van_loan = DMatrix::<f64>::zeros(2 * N, 2 * N);
+        van_loan.view_mut((0, 0), (N, N)).copy_from(&(-mt.transpose()));
+        van_loan[(k, N + k)] = tau;
+        van_loan.view_mut((N, N), (N, N)).copy_from(&mt);
+        let g = van_loan.exp();
+        let q = phi.transpose() * SMatrix::<f64, N, N>::from_fn(|i, j| g[(i, N + j)]);
+        Propagator { phi, psi, q }
+    }
+
+    /// ∫₀ʰ e^{Mt} dt: the map from the state at the start to its integral
+    /// over the span.
+    pub fn integral_map(&self) -> &SMatrix<f64, N, N> {
+        &self.psi
     }
 
     pub fn span(&self, y: &SVector<f64, N>) -> Span<N> {
@@ -126,6 +168,30 @@ mod tests {
         let nan = SMatrix::<f64, 2, 2>::new(0.0, 1.0, f64::NAN, 0.0);
         assert!(Propagator::<2>::new::<4>(&nan, 1e-3, 0).is_none());
         assert!(Propagator::<2>::new::<4>(&SMatrix::<f64, 2, 2>::new(0.0, 1.0, -1e6, 0.0), 1e-3, 0).is_some());
+    }
+
+    /// The heap's blocks give what the stack's give, and need little stack:
+    /// a 26-state system builds in a thread of 128 KiB.
+    #[test]
+    fn the_heap_s_blocks_are_the_stack_s() {
+        let m = SMatrix::<f64, 3, 3>::new(0.0, 1.0, 0.0, -4e4, -30.0, 2.0, 0.0, 0.0, 0.0);
+        let (a, b) = (Propagator::<3>::new::<6>(&m, 1e-3, 1).unwrap(), Propagator::<3>::new_on_heap(&m, 1e-3, 1).unwrap());
+        for (x, y) in [(a.phi, b.phi), (a.psi, b.psi), (a.q, b.q)] {
+            assert!((x - y).abs().max() <= 1e-15 * x.abs().max(), "{x} vs {y}");
+        }
+        let large = std::thread::Builder::new().stack_size(128 << 10).spawn(|| {
+            let m = SMatrix::<f64, 26, 26>::from_fn(|i, j| {
+                if j == (i + 1) % 26 {
+                    1.0
+                } else if i == j {
+                    -1e3
+                } else {
+                    0.0
+                }
+            });
+            Propagator::<26>::new_on_heap(&m, 1e-3, 0).is_some()
+        });
+        assert!(large.unwrap().join().unwrap());
     }
 
     #[test]

@@ -2,8 +2,8 @@
 //! absorber, unsprung mass on a linear tyre, driven by the road. It is
 //! linear, so each communication step is exact: the state and the held
 //! inputs move by the matrix exponential of the system matrix
-//! (`solver::Propagator`), stable and exact at any step for any tyre
-//! stiffness. In Model Exchange the host integrates the same system matrix.
+//! (`super::exact`), stable and exact at any step for any tyre stiffness.
+//! In Model Exchange the host integrates the same system matrix.
 //!
 //! Coordinates: heights z_s (body) and z_u (wheel) > 0 up, from static
 //! equilibrium on a level road at height 0 (gravity drops out). The car
@@ -15,15 +15,18 @@
 //! absorber's rigid inertia m_absorber (its `m_eq`, not part of its F) is
 //! carried in this model's mass matrix.
 //!
-//! The road is a profile of distance (`physics::road`): the car at time t
-//! is at s = speed·t, on the same heights at any step and any speed; or,
-//! for a measured road, the input z_road.
+//! The road is a profile of distance (`physics::road`, read as
+//! `super::road` says): the car at time t is at s = speed·t, on the same
+//! heights at any step and any speed; or, for a measured road, the input
+//! z_road.
 use model_description::Variable as V;
 use nalgebra::{SMatrix, SVector};
 
+use super::exact::ExactSteps;
 use super::presets::PAPER_002;
+use super::road::{self, Track};
+use super::{F_MAX, SEED_MAX, Z_MAX};
 use crate::model::{Notify, StepFailure, System, Variables};
-use crate::physics::road::Profile;
 use crate::solver::Propagator;
 use crate::validate::{non_negative, positive};
 
@@ -125,24 +128,11 @@ pub struct QuarterCar {
     /// The generated road (rebuilt from G_q, waviness and road_seed when
     /// missing, after a restored state too).
     #[serde(skip)]
-    profile: Option<Profile>,
-    /// The exact steps for the last two step sizes (rebuilt after a
-    /// restore): libcosim's steps alternate between two sizes around h.
+    road: Option<Track>,
+    /// The exact steps of the last two step sizes (rebuilt after a restore).
     #[serde(skip)]
-    exact: [Option<(f64, Propagator<7>)>; 2],
+    exact: ExactSteps<7>,
 }
-
-/// A step this model cannot take (nothing of it is done).
-fn beyond(reason: String) -> StepFailure {
-    StepFailure { done: 0.0, reason }
-}
-
-/// Largest absorber force accepted [N]: 1 MN is beyond any suspension.
-const F_MAX: f64 = 1e6;
-/// Largest road height accepted [m].
-const Z_MAX: f64 = 10.0;
-/// Largest seed: every whole number up to it is exact in an f64.
-const SEED_MAX: f64 = 9_007_199_254_740_992.0;
 
 impl System for QuarterCar {
     const IDENTIFIER: &'static str = "QuarterCar";
@@ -157,7 +147,7 @@ impl System for QuarterCar {
         if !self.road_input && self.speed <= 0.0 {
             return Err(format!("speed = {} m/s must be > 0 for the generated road", self.speed));
         }
-        *self = QuarterCar { at_rest: true, time: 0.0, profile: None, exact: [None, None], ..self.clone() };
+        *self = QuarterCar { at_rest: true, time: 0.0, road: None, exact: ExactSteps::default(), ..self.clone() };
         self.place(0.0);
         self.unplaced = true;
         Ok(())
@@ -166,31 +156,26 @@ impl System for QuarterCar {
     fn step(&mut self, t: f64, h: f64, _notify: &mut dyn Notify) -> Result<(), StepFailure> {
         // What can fail comes first: a refused step changes nothing.
         let mass_inverse = self.mass_inverse()?;
-        self.propagator(h, &mass_inverse)?;
+        let system = self.system_matrix(&mass_inverse);
+        self.exact.over(h, || system, |s, h| Propagator::new::<14>(s, h, 0))?;
         if std::mem::take(&mut self.unplaced) {
             self.place(t);
         }
         // The body's velocity at the step's start, before a held road's
         // jump kicks it: a_body is the mean over the step, the kick included.
         let v_start = self.v_body;
-        let (z0, z1) = self.road_over(t, h, &mass_inverse);
+        let road = self.road_over(t, h, &mass_inverse);
         let force = if self.at_rest { 0.0 } else { self.suspension_force() };
-        let y = State::from([self.z_body, self.z_wheel, self.v_body, self.v_wheel, force, 0.5 * (z0 + z1), (z1 - z0) / h]);
-        let end = self.propagator(h, &mass_inverse)?.span(&y).end;
-        self.write(&end, z1, (z1 - z0) / h, h, v_start);
+        let y = State::from([self.z_body, self.z_wheel, self.v_body, self.v_wheel, force, road.mean, road.mean_rate]);
+        let (end, change) = self.exact.over(h, || system, |s, h| Propagator::new::<14>(s, h, 0))?.span(&y);
+        let kick = self.v_body - v_start;
+        self.write(&end, (change[2] + kick) / h, road);
         self.at_rest = false;
         Ok(())
     }
 
     fn model_exchange(&self) -> Result<(), String> {
-        if self.road_input && self.c_t > 0.0 {
-            return Err(format!(
-                "road_input = true with c_t = {} N.s/m: the tyre damper needs the road's rate, which an input height does not give; \
-                 use the generated road, or c_t = 0, in Model Exchange",
-                self.c_t
-            ));
-        }
-        Ok(())
+        road::model_exchange(self.road_input, self.c_t)
     }
 
     /// The first time set after initialisation (or the first step's) is the
@@ -201,7 +186,7 @@ impl System for QuarterCar {
         }
         self.time = t;
         if !self.road_input {
-            self.profile();
+            self.track();
             self.road_now = self.road_at(t);
         }
     }
@@ -224,16 +209,16 @@ impl System for QuarterCar {
 
 impl QuarterCar {
     /// The generated road (built on first use).
-    fn profile(&mut self) -> &Profile {
+    fn track(&mut self) -> &mut Track {
         let (g_q, w, seed) = (self.g_q, self.waviness, self.road_seed as u64);
-        self.profile.get_or_insert_with(|| Profile::new(g_q, w, seed))
+        self.road.get_or_insert_with(|| Track::new(g_q, w, seed))
     }
 
     /// At rest on the road at time `t` [s], with the outputs of that state
     /// (the tyre damper takes the road's rate).
     fn place(&mut self, t: f64) {
         if !self.road_input {
-            self.profile();
+            self.track();
         }
         let (z_r, rate) = self.road_at(t);
         (self.z_body, self.z_wheel, self.v_body, self.v_wheel, self.z_r) = (z_r, z_r, 0.0, 0.0, z_r);
@@ -257,28 +242,24 @@ impl QuarterCar {
         if self.road_input {
             return (self.z_road, 0.0);
         }
-        let profile = match &self.profile {
-            Some(p) => p.at(self.speed * t),
-            None => Profile::new(self.g_q, self.waviness, self.road_seed as u64).at(self.speed * t),
-        };
-        (profile.0, self.speed * profile.1)
+        match &self.road {
+            Some(track) => track.at(self.speed * t, self.speed),
+            None => Track::new(self.g_q, self.waviness, self.road_seed as u64).at(self.speed * t, self.speed),
+        }
     }
 
-    /// The road at the start and end of a step of `h` from `t` [m]: the
-    /// input held (its jump since the last step is the tyre damper's
-    /// impulse, see [`Self::road_jump`]), or the generated profile at the
-    /// distances of the two instants, each taken on the grid of whole
-    /// nanoseconds, so that every step size and every master's sum of
-    /// steps meets the same heights.
-    fn road_over(&mut self, t: f64, h: f64, mass_inverse: &nalgebra::Matrix2<f64>) -> (f64, f64) {
+    /// The road of a step of `h` from `t` [s]: the input held (its jump
+    /// since the last step is the tyre damper's impulse, see
+    /// [`Self::road_jump`]), or the generated profile as `super::road`
+    /// reads it over a step.
+    fn road_over(&mut self, t: f64, h: f64, mass_inverse: &nalgebra::Matrix2<f64>) -> road::OverStep {
         if self.road_input {
             self.road_jump(mass_inverse);
-            return (self.z_road, self.z_road);
+            let z = self.z_road;
+            return road::OverStep { end: z, rate: 0.0, mean: z, mean_rate: 0.0 };
         }
-        let on_grid = |t: f64| (t * 1e9).round() / 1e9;
         let speed = self.speed;
-        let profile = self.profile();
-        (profile.at(speed * on_grid(t)).0, profile.at(speed * on_grid(t + h)).0)
+        self.track().over(road::end_distance(speed, t, h), speed, h)
     }
 
     /// A held road input moves in steps; the tyre damper turns each step of
@@ -315,23 +296,10 @@ impl QuarterCar {
     /// a failure is the step's, never a panic.
     fn mass_inverse(&self) -> Result<nalgebra::Matrix2<f64>, StepFailure> {
         let m = self.m_absorber;
-        nalgebra::Matrix2::new(self.m_s + m, -m, -m, self.m_u + m)
-            .try_inverse()
-            .ok_or_else(|| beyond(format!("the mass matrix of m_s = {}, m_u = {}, m_absorber = {m} is singular", self.m_s, self.m_u)))
-    }
-    /// The exact step over `h`, built once per step size (the newest in
-    /// the first slot).
-    fn propagator(&mut self, h: f64, mass_inverse: &nalgebra::Matrix2<f64>) -> Result<&Propagator<7>, StepFailure> {
-        let found = |slot: &Option<(f64, Propagator<7>)>| slot.as_ref().is_some_and(|(h0, _)| *h0 == h);
-        if found(&self.exact[1]) {
-            self.exact.swap(0, 1);
-        } else if !found(&self.exact[0]) {
-            let built = Propagator::new::<14>(&self.system_matrix(mass_inverse), h, 0)
-                .ok_or_else(|| beyond(format!("a step of {h} s is beyond the exact step for these stiffnesses and masses")))?;
-            self.exact[1] = Some((h, built));
-            self.exact.swap(0, 1);
-        }
-        Ok(&self.exact[0].as_ref().expect("just found or built").1)
+        nalgebra::Matrix2::new(self.m_s + m, -m, -m, self.m_u + m).try_inverse().ok_or_else(|| StepFailure {
+            done: 0.0,
+            reason: format!("the mass matrix of m_s = {}, m_u = {}, m_absorber = {m} is singular", self.m_s, self.m_u),
+        })
     }
 
     /// y' = S·y for y = (z_s, z_u, ż_s, ż_u, F, z_r, ż_r), inputs held:
@@ -362,15 +330,14 @@ impl QuarterCar {
         s
     }
 
-    /// The outputs at the end of a step of `h` that ended in `end`, with
-    /// the road at `z` and its rate over the step `z_rate`, from the body's
-    /// velocity `v_start` at the step's start.
-    fn write(&mut self, end: &State, z: f64, z_rate: f64, h: f64, v_start: f64) {
-        self.a_body = (end[2] - v_start) / h;
-        (self.z_body, self.z_wheel, self.v_body, self.v_wheel, self.z_r) = (end[0], end[1], end[2], end[3], z);
+    /// The outputs at the end of a step that ended in `end`, with the
+    /// body's mean acceleration over it `a_body` and the road there.
+    fn write(&mut self, end: &State, a_body: f64, road: road::OverStep) {
+        self.a_body = a_body;
+        (self.z_body, self.z_wheel, self.v_body, self.v_wheel, self.z_r) = (end[0], end[1], end[2], end[3], road.end);
         self.travel = end[0] - end[1];
         self.v_piston = end[2] - end[3];
-        self.f_tyre = -(self.k_t * (end[1] - z) + self.c_t * (end[3] - z_rate));
+        self.f_tyre = -(self.k_t * (end[1] - road.end) + self.c_t * (end[3] - road.rate));
     }
 }
 
@@ -378,6 +345,7 @@ impl QuarterCar {
 mod tests {
     use super::*;
     use crate::model::{Silent, SystemAdapter};
+    use crate::physics::road::Profile;
 
     fn car(setup: impl FnOnce(&mut QuarterCar)) -> QuarterCar {
         let mut c = SystemAdapter::<QuarterCar>::default().model;
@@ -502,6 +470,31 @@ mod tests {
         for k in 0..4 {
             let moved = (state(&c)[k] - before[k]) / h;
             assert!((moved - dx[k]).abs() <= 1e-3 * dx[k].abs().max(1e-3), "state {k}: {moved} vs {}", dx[k]);
+        }
+    }
+
+    /// Every output is continuous down to the shortest steps a master
+    /// takes (OMSimulator ends 2000 steps of 1 ms with one of 1.1·10⁻¹³ s):
+    /// such a step gives the equations' outputs at that state (Model
+    /// Exchange's), the mean acceleration the acceleration, the tyre load
+    /// with the road's rate, on the generated road and on a held input.
+    #[test]
+    fn outputs_are_continuous_down_to_a_femtosecond_step() {
+        for (road_input, h) in [(false, 1.0947e-13), (false, 1e-15), (true, 1e-13)] {
+            let mut c = car(|c| (c.road_input, c.c_p, c.m_absorber) = (road_input, 800.0, 50.0));
+            c.z_road = 0.01;
+            let t = 1.9999999999998905;
+            steps(&mut c, 0.0, 1e-3, 1999);
+            c.step(1.999, t - 1.999, &mut Silent).unwrap();
+            c.f_absorber = 350.0;
+            let mut me = c.clone();
+            me.set_time(t);
+            me.outputs();
+            c.step(t, h, &mut Silent).unwrap();
+            let outputs = |c: &QuarterCar| [c.a_body, c.f_tyre, c.v_piston, c.travel, c.z_r, c.z_body, c.v_wheel];
+            for (x, y) in outputs(&c).into_iter().zip(outputs(&me)) {
+                assert!(x.is_finite() && (x - y).abs() <= 1e-6 * y.abs().max(1e-3), "h = {h}: {:?} vs {:?}", outputs(&c), outputs(&me));
+            }
         }
     }
 }

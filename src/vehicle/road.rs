@@ -1,0 +1,116 @@
+//! The road under a car's wheels, as both vehicle models read it.
+//!
+//! A generated road is a profile of distance (`physics::road`); the car at
+//! time t is at s = u·t (u the speed). A co-simulation step from t to t + h
+//! reads each wheel's road at the step's end, at the distance of the end
+//! instant taken on the grid of whole nanoseconds, so that every step size
+//! and every master's sum of steps meets the same heights (fmpy's t + h and
+//! libcosim's integer nanoseconds differ in the last bits). Over the step
+//! the car holds the road's mean height and mean rate, from its rise over
+//! the distance u·h before that end (`Profile::at_with_rise`): that keeps
+//! its digits at any step down to 10⁻¹⁵ s, where the difference of two
+//! heights would keep none and two ends on the same nanosecond would give
+//! a road at rest. Model Exchange reads the road at the exact time.
+
+use crate::physics::road::{Profile, TERMS};
+
+/// A time [s] on the grid of whole nanoseconds.
+pub fn on_grid(t: f64) -> f64 {
+    (t * 1e9).round() / 1e9
+}
+
+/// The distance [m] at `speed` [m/s] where a step from `t` by `h` [s] ends.
+pub fn end_distance(speed: f64, t: f64, h: f64) -> f64 {
+    speed * on_grid(t + h)
+}
+
+/// One wheel's road over a step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OverStep {
+    /// Height [m] and rate [m/s] at the end of the step.
+    pub end: f64,
+    pub rate: f64,
+    /// Mean height [m] (of the two ends) and mean rate [m/s] over the step.
+    pub mean: f64,
+    pub mean_rate: f64,
+}
+
+/// One track of generated road, with the table of half-turns of the last
+/// step's distance (rebuilt only when that distance changes).
+#[derive(Clone, Debug)]
+pub struct Track {
+    profile: Profile,
+    half: Vec<(f64, f64)>,
+    /// The distance `half` is for [m] (NaN: none yet).
+    ds: f64,
+}
+
+impl Track {
+    /// The track `seed` of roughness `g_q` [m³] and waviness `w`.
+    pub fn new(g_q: f64, w: f64, seed: u64) -> Self {
+        Track { profile: Profile::new(g_q, w, seed), half: Vec::with_capacity(TERMS), ds: f64::NAN }
+    }
+
+    /// Height [m] and rate [m/s] at distance `s` [m] at `speed` [m/s].
+    pub fn at(&self, s: f64, speed: f64) -> (f64, f64) {
+        let (z, slope) = self.profile.at(s);
+        (z, speed * slope)
+    }
+
+    /// The road of a step of `h` [s] at `speed` [m/s] that ends at
+    /// distance `s` [m] (see [`end_distance`]).
+    pub fn over(&mut self, s: f64, speed: f64, h: f64) -> OverStep {
+        let ds = speed * h;
+        if ds != self.ds {
+            self.profile.half_turns(ds, &mut self.half);
+            self.ds = ds;
+        }
+        let (z, slope, rise) = self.profile.at_with_rise(s, &self.half);
+        OverStep { end: z, rate: speed * slope, mean: z - 0.5 * rise, mean_rate: rise / h }
+    }
+}
+
+/// Whether Model Exchange can run a car with these road settings: a held
+/// input height gives the tyre damper no rate.
+pub fn model_exchange(road_input: bool, c_t: f64) -> Result<(), String> {
+    if road_input && c_t > 0.0 {
+        return Err(format!(
+            "road_input = true with c_t = {c_t} N.s/m: the tyre damper needs the road's rate, which an input height does not give; \
+             use the generated road, or c_t = 0, in Model Exchange"
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A step's road: the end is the profile's at the end (its bits), the
+    /// means those of the two ends, at steps from 10 ms down to 10⁻¹⁵ s,
+    /// where the mean rate is the rate.
+    #[test]
+    fn the_road_over_a_step_is_the_profile_s() {
+        let (speed, s) = (100.0 / 3.6, 37.25);
+        let mut track = Track::new(256e-6, 2.0, 7);
+        let profile = Profile::new(256e-6, 2.0, 7);
+        for h in [1e-2, 1e-4, 1e-15] {
+            let over = track.over(s, speed, h);
+            let (start, end) = (profile.at(s - speed * h), profile.at(s));
+            assert_eq!((over.end.to_bits(), over.rate.to_bits()), (end.0.to_bits(), (speed * end.1).to_bits()));
+            if h > 1e-6 {
+                assert!((over.mean - 0.5 * (start.0 + end.0)).abs() < 1e-15, "h = {h}");
+                assert!((over.mean_rate - (end.0 - start.0) / h).abs() < 1e-12 / h, "h = {h}");
+            } else {
+                assert!((over.mean_rate - over.rate).abs() <= 1e-9 * over.rate.abs(), "{over:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_grid_is_whole_nanoseconds() {
+        assert_eq!(on_grid(0.1 + 0.2), 0.3);
+        assert_eq!(end_distance(10.0, 0.1, 0.2), 3.0);
+        assert_eq!(on_grid(3e-10), 0.0);
+    }
+}
