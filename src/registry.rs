@@ -140,6 +140,7 @@ models! {
     ;
     systems:
     vehicle::quarter_car::QuarterCar,
+    vehicle::full_car::FullCar,
     ;
     tests:
     #[cfg(feature = "test-models")] absorber::faults::HalfWay,

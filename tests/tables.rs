@@ -167,13 +167,14 @@ fn fmi3_model_description_keeps_the_value_references() {
 /// variable table, the capabilities, the crate version): when this test
 /// fails, the change must be deliberate, and then these literals are
 /// updated with it (an FMU of the old GUID no longer loads this binary).
-const PINNED_GUIDS: [(&str, &str); 6] = [
+const PINNED_GUIDS: [(&str, &str); 7] = [
     ("RackPinionEHSA", "{3e61ad30-8e4e-eae0-7c81-58d1c71ef6df}"),
     ("HydraulicEHSA", "{4d88b500-7940-230a-2768-a02df08c14e3}"),
     ("PneumaticEHSA", "{1f1518d3-cf83-36cb-9858-3833b66bc1b2}"),
     ("BallScrewEHSA", "{cd787129-f791-0f86-348b-52bb4f7e9e57}"),
     ("CableEHSA", "{a401af2e-b888-27fc-8176-4c41b547b06f}"),
     ("QuarterCar", "{e6239361-9a78-74a7-a4f1-1b6f51316e20}"),
+    ("FullCar", "{04811b24-726c-b949-76e7-a825ade73aa8}"),
 ];
 
 #[test]

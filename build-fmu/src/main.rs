@@ -60,7 +60,8 @@ OPTIONS:
     --require-all    fail if a default platform cannot be built (the test
                      command uses it)
     --variables-md   print the variable tables of docs/variables.md and exit
-    --presets-md     print the car preset table of docs/models/quarter_car.md and exit
+    --presets-md     print the car preset tables of docs/models/quarter_car.md and
+                     docs/models/full_car.md and exit
     --platforms      print the platform table the test scripts read and exit
     --cargo PLATFORM ARGS...
                      run `cargo ARGS...` for PLATFORM's target with the
@@ -94,7 +95,7 @@ fn parse(args: &[String]) -> Result<Option<Args>, String> {
                 std::process::exit(0);
             }
             "--presets-md" => {
-                print!("{}", vehicles::markdown_table());
+                print!("{}\n{}", vehicles::markdown_table(), vehicles::full_car_table());
                 std::process::exit(0);
             }
             "--platforms" => {

@@ -3,9 +3,11 @@
 //! the absorbers.
 
 pub mod exact;
+pub mod full_car;
 pub mod presets;
 pub mod quarter_car;
 pub mod road;
+pub mod seven_dof;
 
 /// Largest absorber force accepted [N]: 1 MN is beyond any suspension.
 const F_MAX: f64 = 1e6;

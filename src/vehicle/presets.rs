@@ -1,8 +1,10 @@
 //! The cars the vehicle models are set up for, each written once with its
-//! source. The `QuarterCar` FMU takes its defaults from [`PAPER_002`];
-//! build-fmu writes the SSP parameter sets, `dist/vehicles.json` (which
-//! `examples/vehicles.py` reads) and the preset table of
-//! `docs/models/quarter_car.md` from [`QUARTER_CARS`] and [`CARS`].
+//! source. The `QuarterCar` FMU takes its defaults from [`PAPER_002`], the
+//! `FullCar` FMU from [`PAPER_002_CAR`]; build-fmu writes the SSP parameter
+//! sets, `dist/vehicles.json` (which `examples/vehicles.py` reads) and the
+//! preset tables of `docs/models/quarter_car.md` and
+//! `docs/models/full_car.md` from [`QUARTER_CARS`], [`CARS`] and
+//! [`FULL_CARS`].
 
 use std::f64::consts::PI;
 
@@ -98,6 +100,97 @@ pub const FOCUS: Car = Car {
 /// The whole cars.
 pub const CARS: [Car; 2] = [TWIZY, FOCUS];
 
+/// A whole car as the 7-DOF model takes it: the `FullCar` FMU's
+/// parameters of a car.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Chassis {
+    /// Sprung mass, the body [kg].
+    pub m_body: f64,
+    /// Body pitch and roll inertia about the centre of gravity [kg·m²].
+    pub i_pitch: f64,
+    pub i_roll: f64,
+    /// Centre of gravity to the front and to the rear axle [m].
+    pub a: f64,
+    pub b: f64,
+    /// Track front and rear [m].
+    pub track: [f64; 2],
+    /// Unsprung mass of one wheel, front and rear [kg].
+    pub m_u: [f64; 2],
+    /// Suspension spring of one corner, front and rear [N/m].
+    pub k_s: [f64; 2],
+    /// Tyre stiffness [N/m] and damping [N·s/m], every wheel.
+    pub k_t: f64,
+    pub c_t: f64,
+}
+
+impl Chassis {
+    /// The quarter car `corner` at each of the four corners of a body
+    /// with this wheelbase and track [m], its centre of gravity midway,
+    /// its inertias those of its mass at the corners (I_pitch = m·a·b,
+    /// I_roll = m·(t/2)²): then, on a road the same under both sides,
+    /// heave and pitch are the quarter car at each axle.
+    pub const fn of_corners(corner: Corner, wheelbase: f64, track: f64) -> Chassis {
+        let (m_body, a) = (4.0 * corner.m_s, 0.5 * wheelbase);
+        Chassis {
+            m_body,
+            i_pitch: m_body * a * a,
+            i_roll: m_body * 0.25 * track * track,
+            a,
+            b: a,
+            track: [track, track],
+            m_u: [corner.m_u, corner.m_u],
+            k_s: [corner.k_s, corner.k_s],
+            k_t: corner.k_t,
+            c_t: corner.c_t,
+        }
+    }
+
+    /// Corner `axle`'s share of the body (0 front, 1 rear) [kg]: the
+    /// static load of the body on one of the axle's corners over g.
+    pub const fn corner_sprung_mass(&self, axle: usize) -> f64 {
+        let other_arm = if axle == 0 { self.b } else { self.a };
+        0.5 * self.m_body * other_arm / (self.a + self.b)
+    }
+}
+
+/// The geometry of paper 002's car, which the paper does not give:
+/// a mid-size car's wheelbase and track [m].
+const PAPER_002_WHEELBASE: f64 = 2.6;
+const PAPER_002_TRACK: f64 = 1.5;
+
+/// Paper 002's quarter car at every corner: the `FullCar` FMU's defaults.
+pub const PAPER_002_CAR: Chassis = Chassis::of_corners(PAPER_002, PAPER_002_WHEELBASE, PAPER_002_TRACK);
+
+/// A full-car preset: its name, label, chassis and sources.
+#[derive(Clone, Copy, Debug)]
+pub struct FullCarPreset {
+    pub id: &'static str,
+    pub label: &'static str,
+    pub chassis: Chassis,
+    pub source: &'static str,
+    /// What is assumed (empty: nothing).
+    pub assumed: &'static str,
+}
+
+/// The full cars: paper 002's corners, then paper 003's two cars.
+pub const FULL_CARS: [FullCarPreset; 3] = [
+    FullCarPreset {
+        id: "002",
+        label: "paper 002 at each corner (the default)",
+        chassis: PAPER_002_CAR,
+        source: PAPER_002_SOURCE,
+        assumed: "wheelbase 2.6 m and track 1.5 m assumed (paper 002 models a quarter car); centre of gravity midway, \
+inertias those of the body's mass at the four corners (I_pitch = m_body·a·b, I_roll = m_body·(t/2)²)",
+    },
+    FullCarPreset { id: TWIZY.id, label: TWIZY.label, chassis: TWIZY.chassis(), source: TWIZY.source, assumed: ASSUMED },
+    FullCarPreset { id: FOCUS.id, label: FOCUS.label, chassis: FOCUS.chassis(), source: FOCUS.source, assumed: ASSUMED },
+];
+
+/// The full car called `id`.
+pub fn full_car(id: &str) -> Option<&'static FullCarPreset> {
+    FULL_CARS.iter().find(|c| c.id == id)
+}
+
 /// A quarter-car preset: its name, label, corner and source.
 #[derive(Clone, Copy, Debug)]
 pub struct QuarterCarPreset {
@@ -149,6 +242,26 @@ impl Car {
         let w = 2.0 * PI * self.f_ride[axle];
         Corner { m_s, m_u: self.m_u[axle], k_s: w * w * m_s, k_t: self.k_t, c_t: self.c_t }
     }
+
+    /// The car as the 7-DOF model takes it: the body is the sprung mass,
+    /// its centre of gravity where the front share puts it (the front
+    /// axle carries front = b/(a + b) of it), each corner's spring the
+    /// quarter car's.
+    pub const fn chassis(&self) -> Chassis {
+        let a = self.wheelbase * (1.0 - self.front);
+        Chassis {
+            m_body: self.m_total - 2.0 * (self.m_u[0] + self.m_u[1]),
+            i_pitch: self.i_pitch,
+            i_roll: self.i_roll,
+            a,
+            b: self.wheelbase - a,
+            track: self.track,
+            m_u: self.m_u,
+            k_s: [self.corner(0).k_s, self.corner(1).k_s],
+            k_t: self.k_t,
+            c_t: self.c_t,
+        }
+    }
 }
 
 #[cfg(test)]
@@ -172,6 +285,26 @@ mod tests {
         }
         assert_eq!(TWIZY.corner(0).m_s, 445.0 * 0.43 / 2.0);
         assert_eq!(FOCUS.corner(0).m_s, 1205.0 * 0.6 / 2.0);
+    }
+
+    /// A full car's corner is its quarter car: the same share of the body
+    /// (the statics of a, b) and the same spring; paper 002's car is its
+    /// quarter car at all four corners.
+    #[test]
+    fn a_full_car_s_corners_are_its_quarter_cars() {
+        for car in CARS {
+            let chassis = car.chassis();
+            for axle in [0, 1] {
+                let (m, quarter) = (chassis.corner_sprung_mass(axle), car.corner(axle).m_s);
+                assert!((m - quarter).abs() < 1e-12 * quarter, "{}: {m} vs {quarter}", car.id);
+                assert_eq!(chassis.k_s[axle], car.corner(axle).k_s);
+            }
+            assert_eq!(chassis.a + chassis.b, car.wheelbase);
+        }
+        let c = PAPER_002_CAR;
+        assert_eq!((c.corner_sprung_mass(0), c.corner_sprung_mass(1), c.k_s, c.m_u), (300.0, 300.0, [15e3; 2], [40.0; 2]));
+        assert_eq!((c.i_pitch, c.i_roll), (1200.0 * 1.3 * 1.3, 1200.0 * 0.75 * 0.75));
+        assert!(FULL_CARS.iter().all(|p| full_car(p.id).is_some_and(|f| f.chassis == p.chassis) && !p.assumed.is_empty()));
     }
 
     #[test]

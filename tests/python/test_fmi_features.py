@@ -362,27 +362,43 @@ def test_rack_pinion_step_sensitivity_matches_the_closed_form():
 def test_variable_communication_steps(identifier):
     """Steps of 0.5, 1 and 2 ms in turn land on the same trajectory as
     constant 0.1 ms steps (compared at the shared communication points).
-    The car runs on its road input z_road, a smooth road given at each
-    step's start like the force, and on its generated road, a profile of
-    distance: the same heights whatever the steps."""
+    An absorber is driven by v(t) given at each step's start. A car's inputs
+    (its first force and, on its road input, its first road height z_road)
+    are held over the mixed steps' intervals in both runs, so that the two
+    see the same inputs: on its road input the car is exact at any step; on
+    its generated road, a profile of distance with the same heights
+    whatever the steps, only the road's mean over each step differs."""
     io = interface(identifier)
-    names = ("E_elec", "x") if io.absorber else ("z_body", "travel")
+    # A car's body height and its (first) suspension travel.
+    names = ("E_elec", "x") if io.absorber else ("z_body", next(n for n in io.outputs if n.startswith("travel")))
+    mixed_sizes = [5e-4, 1e-3, 2e-3, 5e-4]
+    breaks = np.cumsum([0.0] + mixed_sizes * 100)
+
+    def held(signal, t):
+        """An absorber's input at t; a car's at the start of the mixed step
+        holding t, and 0 over the first (the car's first step takes its
+        absorber at rest whatever its input)."""
+        if io.absorber:
+            return signal(t)
+        start = breaks[np.searchsorted(breaks, t + 1e-12) - 1]
+        return signal(start) if start > 0 else 0.0
 
     def run(sizes, start, t_end=0.3):
         sim = Sim(identifier, start)
         t, k, out = 0.0, 0, {}
         while t < t_end - 1e-12:
             h = sizes[k % len(sizes)]
-            sim.slave.setReal([sim.vr[io.drive]], [io.drive_scale * V(t)])
+            sim.slave.setReal([sim.vr[io.drive]], [io.drive_scale * held(V, t)])
             if start:
-                sim.slave.setReal([sim.vr[io.second]], [io.second_scale * 10.0 * (1 - np.cos(2 * np.pi * 3.0 * t))])
+                road = held(lambda s: 10.0 * (1 - np.cos(2 * np.pi * 3.0 * s)), t)
+                sim.slave.setReal([sim.vr[io.second]], [io.second_scale * road])
             sim.slave.doStep(t, h)
             t, k = t + h, k + 1
             out[round(t, 7)] = sim.get(*names)
         return out
 
     for start in ([io.second_on] if io.absorber else [io.second_on, {}]):
-        fine, mixed = run([1e-4], start), run([5e-4, 1e-3, 2e-3, 5e-4], start)
+        fine, mixed = run([1e-4], start), run(mixed_sizes, start)
         common = sorted(set(fine) & set(mixed))
         assert len(common) > 50
         e_f = np.array([fine[t] for t in common])
@@ -391,8 +407,46 @@ def test_variable_communication_steps(identifier):
             assert np.max(np.abs(e_m[:, 1] - e_f[:, 1])) < 0.02 * 0.01  # x within 2 % of the stroke
             assert abs(e_m[-1, 0] - e_f[-1, 0]) < 0.05 * abs(e_f[-1, 0])  # harvested energy within 5 %
         else:
-            for j, name in enumerate(names):  # body height and travel within 2 % of their largest
-                assert np.max(np.abs(e_m[:, j] - e_f[:, j])) < 0.02 * np.max(np.abs(e_f[:, j])), (start, name)
+            # Exact on the held input (measured at most 5.7e-13 of the
+            # largest); on the generated road within 0.1 % (measured at
+            # most 0.04 %, the travel).
+            bound = 1e-11 if start else 1e-3
+            for j, name in enumerate(names):
+                assert np.max(np.abs(e_m[:, j] - e_f[:, j])) < bound * np.max(np.abs(e_f[:, j])), (start, name)
+
+
+@pytest.mark.parametrize("identifier", [i for i in IDS if not interface(i).absorber])
+@pytest.mark.parametrize("h", [1.0947e-13, 1e-15])
+def test_a_car_s_outputs_stay_physical_and_continuous_after_any_positive_step(identifier, h):
+    """Masters end a run with whatever step reaches the stop time:
+    OMSimulator, adding up t += h, ends 2000 steps of 1 ms with one of
+    1.1e-13 s. A car on its generated road with a moving force, after
+    steps of 1 ms to t = 1.9999999999998905 s, takes one of h: every output
+    but the accelerations moves by less than 1e-9 of its largest over the
+    run (continuous), and the accelerations, means over the step, are
+    those of the next step of 1 µs to 1e-3 of their largest (the
+    accelerations there, not a difference of velocities over h)."""
+    io = interface(identifier)
+    sim = Sim(identifier)
+    t, rows = 0.0, []
+    for k in range(2000):
+        step = 1e-3 if k < 1999 else 1.9999999999998905 - t
+        sim.slave.setReal([sim.vr[io.drive]], [io.drive_scale * V(t)])
+        sim.slave.doStep(t, step)
+        t += step
+        rows.append(sim.get(*io.outputs))
+    before = np.array(rows[-1])
+    sim.slave.doStep(t, h)
+    after = np.array(sim.get(*io.outputs))
+    sim.slave.doStep(t + h, 1e-6)
+    next_step = np.array(sim.get(*io.outputs))
+    largest = np.max(np.abs(rows), axis=0)
+    accelerations = np.array([name.startswith("a_") for name in io.outputs])
+    assert accelerations.any() and np.all(np.isfinite(after))
+    moved = np.abs(after - before) / largest
+    assert np.all(moved[~accelerations] < 1e-9), dict(zip(io.outputs, moved))
+    off = np.abs(after - next_step)[accelerations] / largest[accelerations]
+    assert np.all(off < 1e-3), dict(zip(np.array(io.outputs)[accelerations], off))
 
 
 @pytest.mark.parametrize("identifier", IDS)

@@ -102,6 +102,24 @@ pub fn quarter_car() -> String {
     .concat()
 }
 
+/// A car from the side: the body on a spring and an absorber at each
+/// axle, the wheels on the road.
+pub fn full_car() -> String {
+    let hatch: String = (0..11).map(|k| line(&[(30.0 + 18.0 * k as f64, 236.0), (42.0 + 18.0 * k as f64, 224.0)], 3.0)).collect();
+    let axle =
+        |x: f64| [spring(x - 14.0, 104.0, 166.0, 16.0, 3), dashpot(x + 14.0, 104.0, 166.0, 16.0), circle(x, 190.0, 32.0, MASS)].concat();
+    [
+        format!(
+            r#"<path d="M26,104 L26,74 L70,74 L96,36 L168,36 L196,74 L230,74 L230,104 Z" fill="{MASS}" stroke="{DARK}" stroke-width="5"/>"#
+        ),
+        axle(66.0),
+        axle(190.0),
+        line(&[(24.0, 224.0), (232.0, 224.0)], 5.0),
+        hatch,
+    ]
+    .concat()
+}
+
 /// A damper, for a model without a drawing of its own.
 pub fn damper() -> String {
     [eye(128.0, 30.0), dashpot(128.0, 39.0, 217.0, 64.0), eye(128.0, 226.0)].concat()

@@ -26,6 +26,7 @@ pub enum Icon {
     BallScrew,
     Cable,
     QuarterCar,
+    FullCar,
     Damper,
 }
 
@@ -39,6 +40,7 @@ impl Icon {
             "ball_screw" => Icon::BallScrew,
             "cable" => Icon::Cable,
             "quarter_car" => Icon::QuarterCar,
+            "full_car" => Icon::FullCar,
             _ => Icon::Damper,
         }
     }
@@ -52,6 +54,7 @@ impl Icon {
             Icon::BallScrew => glyphs::ball_screw(),
             Icon::Cable => glyphs::cable(),
             Icon::QuarterCar => glyphs::quarter_car(),
+            Icon::FullCar => glyphs::full_car(),
             Icon::Damper => glyphs::damper(),
         };
         format!(
@@ -79,7 +82,7 @@ mod tests {
     /// none the damper of a model without one.
     #[test]
     fn each_model_has_its_own_icon_of_the_declared_size() {
-        let published = ["HydraulicEHSA", "RackPinionEHSA", "PneumaticEHSA", "BallScrewEHSA", "CableEHSA", "QuarterCar"];
+        let published = ["HydraulicEHSA", "RackPinionEHSA", "PneumaticEHSA", "BallScrewEHSA", "CableEHSA", "QuarterCar", "FullCar"];
         let mut drawn = Vec::new();
         for identifier in published {
             let entry = ehsa::registry::by_identifier(identifier).expect("registered");
