@@ -17,7 +17,13 @@ an assertion or a crash), so this step looks at what they rely on:
     parameter or input and the same type;
 (d) every connection joins declared connectors, from an output to an input;
 (e) the parameter files of a set agree: the system-level one (full names
-    `component.variable`) holds exactly what the component-level ones hold.
+    `component.variable`) holds exactly what the component-level ones hold,
+    and every file an .ssd binds names the same parameter set (a master
+    that selects a set by its name applies all of it in one selection);
+(f) every .ssd names its fixed-step master for the masters that choose
+    their algorithm from annotations: OSP's FixedStepAlgorithm (libcosim)
+    and OpenModelica's SimulationInformation with a FixedStepMaster
+    (OMSimulator refuses a system without one), at the same step.
 
 Importable: `check(path) -> list[str]` gives the problems of one archive.
 """
@@ -33,6 +39,8 @@ from pathlib import Path, PurePosixPath
 SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSV = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+OSP = "http://opensimulationplatform.com/SSP/OSPAnnotations"
+OMS = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
 NS = {"ssc": SSC, "ssd": SSD, "ssv": SSV}
 #: SSP type elements (connectors and parameter values) and FMI type elements, by the type they name.
 SSP_TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration", "Binary")
@@ -176,9 +184,10 @@ class Archive:
         return self._fmus[member]
 
 
-def bindings(a: Archive, ssd: str, element: ET.Element, scope: str) -> list[tuple[str, dict]]:
-    """(where, parameters) of each ParameterBinding of `element` (inline or
-    by source), names with the binding's prefix; `scope` names the element."""
+def bindings(a: Archive, ssd: str, element: ET.Element, scope: str) -> list[tuple[str, dict, str | None]]:
+    """(where, parameters, the set's name) of each ParameterBinding of
+    `element` (inline or by source), names with the binding's prefix;
+    `scope` names the element."""
     out = []
     for b in element.iterfind("ssd:ParameterBindings/ssd:ParameterBinding", NS):
         source = b.get("source")
@@ -194,8 +203,27 @@ def bindings(a: Archive, ssd: str, element: ET.Element, scope: str) -> list[tupl
             where = f"{ssd} (inline binding of {scope})"
         if root is not None:
             prefix = b.get("prefix", "")
-            out.append((where, {prefix + k: v for k, v in parameters(root).items()}))
+            out.append((where, {prefix + k: v for k, v in parameters(root).items()}, root.get("name")))
     return out
+
+
+def master_steps(a: Archive, ssd: str, root: ET.Element, system: ET.Element):
+    """The OSP and the OpenModelica fixed-step masters of an .ssd, at one step."""
+    osp = [e.get("baseStepSize") for e in root.findall("ssd:DefaultExperiment/ssd:Annotations/ssc:Annotation", NS)
+           if e.get("type") == "com.opensimulationplatform" for e in e.iter(f"{{{OSP}}}FixedStepAlgorithm")]
+    oms = [e.get("stepSize") for e in system.findall("ssd:Annotations/ssc:Annotation", NS)
+           if e.get("type") == "org.openmodelica" for e in e.iter(f"{{{OMS}}}FixedStepMaster")]
+    if len(osp) != 1:
+        a.problem(ssd, f"{len(osp)} OSP FixedStepAlgorithm annotations in its DefaultExperiment, not 1 (libcosim's step)")
+    if len(oms) != 1:
+        a.problem(ssd, f"{len(oms)} org.openmodelica FixedStepMaster annotations on its system, not 1 "
+                       "(OMSimulator refuses a system without its SimulationInformation)")
+    if len(osp) == len(oms) == 1:
+        try:
+            if float(osp[0]) != float(oms[0]) or not float(osp[0]) > 0:
+                a.problem(ssd, f"the OSP step {osp[0]} s and the OpenModelica step {oms[0]} s differ or are not positive")
+        except (TypeError, ValueError):
+            a.problem(ssd, f"a master's step is not a number: OSP {osp[0]}, OpenModelica {oms[0]}")
 
 
 def check_ssd(a: Archive, ssd: str):
@@ -207,6 +235,8 @@ def check_ssd(a: Archive, ssd: str):
     for k in system.iterfind("ssd:Connectors/ssd:Connector", NS):
         declared[(None, k.get("name"))] = k.get("kind")
     component_params: dict[str, dict] = {}
+    set_names: dict[str, str | None] = {}  # parameter file → the name of the set it holds
+    master_steps(a, ssd, root, system)
     components = system.findall("ssd:Elements/ssd:Component", NS)
     for c in components:
         name, source = c.get("name"), c.get("source")
@@ -235,7 +265,8 @@ def check_ssd(a: Archive, ssd: str):
             if unit and vunit and unit != vunit:
                 a.problem(ssd, f"connector {name}.{cname} is in {unit}, but {cname} of {source} is in {vunit}")
         merged: dict = {}
-        for where, params in bindings(a, ssd, c, f"component {name}"):
+        for where, params, set_name in bindings(a, ssd, c, f"component {name}"):
+            set_names[where] = set_name
             if variables is not None:
                 for pname, (ptype, _) in params.items():
                     bound_problem(a, where, pname, ptype, name, source, variables)
@@ -246,7 +277,8 @@ def check_ssd(a: Archive, ssd: str):
     for c in components:
         member = resolve(ssd, c.get("source"))
         fmus[c.get("name")] = (c.get("source"), a.fmu(member) if member in a.names else None)
-    for where, params in bindings(a, ssd, system, f"system {system.get('name')}"):
+    for where, params, set_name in bindings(a, ssd, system, f"system {system.get('name')}"):
+        set_names[where] = set_name
         for pname, (ptype, _) in params.items():
             comp, _, var = pname.partition(".")
             if comp not in fmus:
@@ -267,6 +299,9 @@ def check_ssd(a: Archive, ssd: str):
         end_ok = kinds[1] == "input" if ends[1][0] else kinds[1] == "output"
         if None not in kinds and not (start_ok and end_ok):
             a.problem(ssd, f"connection {text} goes from {kinds[0]} to {kinds[1]}, not from an output to an input")
+    if len(set(set_names.values())) > 1:
+        named = ", ".join(f"{w} {n!r}" for w, n in sorted(set_names.items(), key=lambda x: str(x)))
+        a.problem(ssd, f"its parameter files name {len(set(set_names.values()))} sets, not one: {named}")
     flat = {f"{c}.{k}": v for c, params in component_params.items() for k, v in params.items()}
     if system_params and flat:
         for name in sorted(set(system_params) | set(flat)):

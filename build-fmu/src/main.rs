@@ -39,9 +39,10 @@ OUTPUT:
     dist/fmi3/<id>.fmu            FMI 3.0: every platform built, one archive
                                   (x86_64-linux, x86_64-windows, aarch64-linux
                                   [+ x86_64-darwin, aarch64-darwin])
-    dist/ssp/<Short>QuarterCar.ssp
+    dist/ssp/<Short>QuarterCar.ssp, dist/ssp/<Short>FullCar.ssp
                                   SSP 1.0: the QuarterCar FMU driving one
-                                  absorber's, with named parameter sets
+                                  absorber's, the FullCar four, with named
+                                  parameter sets
     dist/cross-check/             the FMI 2.0 FMUs with their cross-check
                                   references as the FMI Cross-Check Rules
                                   lay them out (fmus/, README.md, importers.md)
@@ -255,7 +256,7 @@ fn run(args: Args) -> Result<(), String> {
         }
         remove_unbuilt(&dir, &written, !binaries.is_empty())?;
     }
-    // SSP archives of each absorber on the QuarterCar, from the FMI 2.0 FMUs just written.
+    // SSP archives of each absorber on each car, from the FMI 2.0 FMUs just written.
     ssp::write_all(&args.out, &args.types)?;
     // The FMI 2.0 archives again, as the FMI cross-check rules lay them out.
     compat::write(&args.out, &workspace_root(), &packaged)?;

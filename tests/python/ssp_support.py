@@ -132,24 +132,26 @@ def run_libcosim(ssp, set_name: str = "Default", seconds: float = 10.0, h: float
     return start_libcosim(ssp, set_name, seconds, h).result()
 
 
-def run_jacobi(ssp, set_name: str = "Default", seconds: float = 10.0, h: float | None = None,
+def run_jacobi(ssp, set_name: str | None = "Default", seconds: float = 10.0, h: float | None = None,
                steps: str = "fmpy") -> dict[str, np.ndarray]:
-    """A Jacobi master of our own over the archive's two FMUs (fmpy's
+    """A Jacobi master of our own over the archive's FMUs (fmpy's
     FMU2Slave, the set's full-name .ssv, connected inputs from the outputs
     after initialisation), handing the FMUs either fmpy's step sequence
     (`steps="fmpy"`: t_k = k·h, exactly h) or libcosim's (`"libcosim"`,
     see `start_libcosim`). It tells a difference between the two masters
-    that is theirs (the step sizes they hand over) from one of the archive."""
+    that is theirs (the step sizes they hand over) from one of the archive.
+    `set_name` None applies no set: the FMUs' own defaults, at the step of
+    SystemStructure.ssd."""
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
     from fmpy.ssp.ssd import read_ssv
 
-    h = base_step(ssp, set_name) if h is None else h
+    h = base_step(ssp, set_name or "Default") if h is None else h
     n = steps_of(seconds, h)
     h_ns = round(h * 1e9)
     with zipfile.ZipFile(ssp) as z:
-        root = ET.fromstring(z.read(ssd_member(set_name)))
-    parameters = read_ssv(str(ssp), f"resources/{set_name}.ssv").parameters
+        root = ET.fromstring(z.read(ssd_member(set_name or "Default")))
+    parameters = [] if set_name is None else read_ssv(str(ssp), f"resources/{set_name}.ssv").parameters
     slaves, names = {}, {}
     with tempfile.TemporaryDirectory(prefix="ehsa_ssp_j_") as tmp:
         with zipfile.ZipFile(ssp) as z:

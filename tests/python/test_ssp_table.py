@@ -1,4 +1,5 @@
-"""Every parameter of every set of every SSP archive against an independent
+"""Every parameter of every set of every SSP archive (an absorber on the
+QuarterCar, four on the FullCar) against an independent
 SI table (ssp_si_table.py: the papers' and the cars' figures in their own
 units, converted there), and against the variable it sets: a parameter of
 that FMU (or an input's start value), in its declared unit, within its min
@@ -14,7 +15,7 @@ import pytest
 from fmpy import read_model_description
 
 import ssp_si_table as table
-from test_ssp import ABSORBERS, sets_of, ssp_of
+from test_ssp import CARS, PACKAGES, sets_of, ssp_of
 
 SSV = "{http://ssp-standard.org/SSP1/SystemStructureParameterValues}"
 #: Values taken or computed from exact figures agree to rounding.
@@ -33,12 +34,13 @@ def parse(raw: bytes) -> dict:
 
 
 @lru_cache(maxsize=None)
-def variables(identifier: str) -> dict:
-    """component → {name: variable} of the two FMUs inside the archive."""
-    ssp = ssp_of(identifier)
+def variables(identifier: str, car: str) -> dict:
+    """component → {name: variable} of the FMUs inside the archive."""
+    ssp = ssp_of(identifier, car)
     out = {}
     with zipfile.ZipFile(ssp) as z, tempfile.TemporaryDirectory() as tmp:
-        for component, member in (("QuarterCar", "resources/QuarterCar.fmu"), ("absorber", f"resources/{identifier}.fmu")):
+        members = [(car, f"resources/{car}.fmu")] + [(c, f"resources/{identifier}.fmu") for c in CARS[car]]
+        for component, member in members:
             path = Path(tmp) / Path(member).name
             path.write_bytes(z.read(member))
             out[component] = {v.name: v for v in read_model_description(str(path)).modelVariables}
@@ -47,7 +49,7 @@ def variables(identifier: str) -> dict:
 
 def start_values(identifier: str) -> dict:
     out = {}
-    for v in variables(identifier)["absorber"].values():
+    for v in variables(identifier, "QuarterCar")["absorber"].values():
         if v.start is not None and v.type in ("Real", "Float64"):
             out[v.name] = float(v.start)
         elif v.start is not None and v.type == "Boolean":
@@ -55,29 +57,29 @@ def start_values(identifier: str) -> dict:
     return out
 
 
-CASES = [(a, s) for a in ABSORBERS for s in sets_of(ssp_of(a))]
+CASES = [(a, car, s) for a, car in PACKAGES for s in sets_of(ssp_of(a, car))]
 
 
-@pytest.mark.parametrize("identifier,set_name", CASES)
-def test_the_set_holds_the_tables_values(identifier, set_name):
-    with zipfile.ZipFile(ssp_of(identifier)) as z:
+@pytest.mark.parametrize("identifier,car,set_name", CASES)
+def test_the_set_holds_the_tables_values(identifier, car, set_name):
+    with zipfile.ZipFile(ssp_of(identifier, car)) as z:
         found = parse(z.read(f"resources/{set_name}.ssv"))
-    want = table.expected(identifier, set_name, start_values(identifier))
+    want = table.expected(identifier, set_name, start_values(identifier), car)
     assert sorted(found) == sorted(want), f"{set_name}: names differ from the table"
     for name, (kind, value, _) in found.items():
         # A motor's voltage constant is converted from its printed rpm/V.
-        tol = table.PRINTED if name == "absorber.ke" else EXACT
+        tol = table.PRINTED if name.endswith(".ke") else EXACT
         if kind == "Boolean":
             assert value is want[name], name
         else:
             assert math.isclose(value, want[name], rel_tol=tol, abs_tol=1e-300), f"{name}: {value} against the table's {want[name]}"
 
 
-@pytest.mark.parametrize("identifier,set_name", CASES)
-def test_every_value_sets_a_parameter_in_its_unit_and_range(identifier, set_name):
-    with zipfile.ZipFile(ssp_of(identifier)) as z:
+@pytest.mark.parametrize("identifier,car,set_name", CASES)
+def test_every_value_sets_a_parameter_in_its_unit_and_range(identifier, car, set_name):
+    with zipfile.ZipFile(ssp_of(identifier, car)) as z:
         found = parse(z.read(f"resources/{set_name}.ssv"))
-    fmus = variables(identifier)
+    fmus = variables(identifier, car)
     for name, (kind, value, unit) in found.items():
         component, variable = name.split(".", 1)
         v = fmus[component][variable]

@@ -16,6 +16,8 @@ pub(super) const NS_SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCom
 pub(super) const NS_SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 pub(super) const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValues";
 pub(super) const NS_OSP: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
+/// The namespace OMSimulator writes and reads its annotations in.
+pub(super) const NS_OMS: &str = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd";
 pub(super) const GENERATION_TOOL: &str = concat!("ehsa build-fmu ", env!("CARGO_PKG_VERSION"));
 
 pub(super) fn document(body: impl FnOnce(&mut W) -> io::Result<()>) -> String {
@@ -107,7 +109,7 @@ pub(super) fn connector(c: &Component, name: &str) -> Result<(&'static str, &'st
 
 /// A `SystemStructure.ssd` (or `<Set>.ssd`) binding the set `set`, with
 /// the default experiment at step `h`.
-pub(super) fn ssd(system: &str, set: &str, components: &[Component], h: f64) -> Result<String, String> {
+pub(super) fn ssd(system: &str, set: &str, components: &[Component], connections: &[(End, End)], h: f64) -> Result<String, String> {
     let mut typed = Vec::new();
     for c in components {
         let list: Result<Vec<_>, String> = c.connectors.iter().map(|n| connector(c, n).map(|(k, u)| (*n, k, u))).collect();
@@ -119,6 +121,7 @@ pub(super) fn ssd(system: &str, set: &str, components: &[Component], h: f64) -> 
             ("xmlns:ssc", NS_SSC),
             ("xmlns:ssd", NS_SSD),
             ("xmlns:osp", NS_OSP),
+            ("xmlns:oms", NS_OMS),
             ("name", system),
             ("version", "1.0"),
             ("generationTool", GENERATION_TOOL),
@@ -130,13 +133,13 @@ pub(super) fn ssd(system: &str, set: &str, components: &[Component], h: f64) -> 
                     components.iter().zip(&typed).try_for_each(|(c, connectors)| component(w, c, connectors, set))
                 })?;
                 w.create_element("ssd:Connections").write_inner_content(|w| {
-                    for ((a, ac), (b, bc)) in CONNECTIONS {
+                    for &((a, ac), (b, bc)) in connections {
                         let attrs = [("startElement", a), ("startConnector", ac), ("endElement", b), ("endConnector", bc)];
                         w.create_element("ssd:Connection").with_attributes(attrs).write_empty()?;
                     }
                     Ok(())
                 })?;
-                Ok(())
+                fixed_step_master(w, h)
             })?;
             units(w, "ssd", &used)?;
             default_experiment(w, h)
@@ -176,6 +179,34 @@ pub(super) fn default_experiment(w: &mut W, h: f64) -> io::Result<()> {
             w.create_element("ssc:Annotation").with_attribute(("type", "com.opensimulationplatform")).write_inner_content(|w| {
                 w.create_element("osp:Algorithm").write_inner_content(|w| {
                     w.create_element("osp:FixedStepAlgorithm").with_attribute(("baseStepSize", step.as_str())).write_empty()?;
+                    Ok(())
+                })?;
+                Ok(())
+            })?;
+            Ok(())
+        })?;
+        Ok(())
+    })?;
+    Ok(())
+}
+
+/// The system's OpenModelica annotation: OMSimulator takes the kind of a
+/// system from its master, and refuses a system without one ("[NewSystem]
+/// internal error"). The tolerances are those OMSimulator writes itself;
+/// a fixed-step master does not use them.
+pub(super) fn fixed_step_master(w: &mut W, h: f64) -> io::Result<()> {
+    let step = format!("{h:?}");
+    w.create_element("ssd:Annotations").write_inner_content(|w| {
+        w.create_element("ssc:Annotation").with_attribute(("type", "org.openmodelica")).write_inner_content(|w| {
+            w.create_element("oms:Annotations").write_inner_content(|w| {
+                w.create_element("oms:SimulationInformation").write_inner_content(|w| {
+                    let attrs = [
+                        ("description", "oms-ma"),
+                        ("stepSize", step.as_str()),
+                        ("absoluteTolerance", "0.0001"),
+                        ("relativeTolerance", "0.0001"),
+                    ];
+                    w.create_element("oms:FixedStepMaster").with_attributes(attrs).write_empty()?;
                     Ok(())
                 })?;
                 Ok(())
