@@ -26,6 +26,32 @@ import bench
 import cosim
 from bench import pct
 
+#: Maxon 136210, paper 003 Table 6 (rotor inertia not given: the FMU default).
+MAXON_136210 = dict(ke=1 / (364 * 2 * np.pi / 60), kt=0.0263, R_i=0.143, L=0.056e-3, I_max=12.5)
+
+
+def design(car: str, absorber: str) -> tuple[dict, float]:
+    """Start values and extension load R_load [Ω] of the paper 003 Table 5
+    designs. The diode circuit gives R_load to positive generator current
+    (extension) and R_load_compression to negative current. The cable's
+    feed per revolution is set through the generator pulley radius R_pg
+    (k_pt, k_mu and the inertias kept: an assumption, the paper gives only
+    the feed)."""
+    feed, comp, ext, gen = {
+        ("focus", "BallScrewEHSA"): (3.5, 0.6, 1000.0, MAXON_136210),
+        ("focus", "CableEHSA"): (3.0, 3.0, 0.7, MAXON_136210),
+        ("twizy", "BallScrewEHSA"): (6.0, 3.0, 1300.0, {}),
+        ("twizy", "CableEHSA"): (6.0, 2.0, 40.0, {}),
+    }[(car, absorber)]
+    G = 2 * np.pi / (feed * 1e-3)              # generator angle per travel [rad/m]
+    start = dict(gen, R_load_compression=comp)
+    if absorber == "BallScrewEHSA":
+        start["tau"] = 1.0 / G
+    else:
+        start["R_pg"] = 2.0 * 5.0 / G          # k_pt·k_mu / G with the defaults k_pt = 2, k_mu = 5
+    return start, ext
+
+
 RPM = 60 / (2 * np.pi)
 
 
@@ -160,7 +186,6 @@ def closed_form_c(G, kt, ke, eta, R, Ri, L, w):
 
 def check_ball_screw(sec: Section, out: Path, dist):
     """Paper 003 eqs. (5)–(6) on the bench and the Table 5 designs' damping."""
-    import vehicle_study
     m = sec.model
     ab = cosim.Absorber(m, dist=dist)
     p = {k: ab.start(k) for k in ("tau", "eta_bs", "J_m", "J_s", "ke", "kt", "R_i", "L")}
@@ -181,7 +206,7 @@ def check_ball_screw(sec: Section, out: Path, dist):
     sec.row("mass in F, from K = k_eq − ω² m at 15 Ω [kg]", "0", f"{(k_cf - K) / w ** 2:.3f}", "",
             f"F + m_eq·a: {(k_cf - runs[15].fit(inertia=m_eq)[1]) / w ** 2:.2f} kg (eq. 5's term)")
     for car in ("twizy", "focus"):
-        start, r_ext = vehicle_study.design(car, m)
+        start, r_ext = design(car, m)
         for direction, v in (("extension", 0.1), ("compression", -0.1)):
             r = bench.drive(m, lambda t: v, 0.3, r_ext, start, dist=dist)
             c = r.F[-1] / v

@@ -1,25 +1,41 @@
-"""Vehicle-level power study: four ball-screw versus four cable absorbers
-(paper 003 §5–6, Figs. 17–18) on a 7-DOF Renault Twizy and Ford Focus.
+"""Vehicle-level power study through the FullCar SSP packages: four
+ball-screw versus four cable absorbers (paper 003 §5–6, Figs. 17–18) on the
+Renault Twizy and the Ford Focus, against the paper's quoted ranges and
+against four times the quarter car.
 
-    python examples/vehicle_study.py [--duration 5] [--all-classes]
+    python examples/vehicle_study.py [--duration 5] [--all-classes] [--speeds 30 60 90 120] [--no-coupling]
 
-Both absorbers use the paper 003 Table 5 designs (feed per revolution,
-generator, compression/extension loads on the diode circuit). Writes
-validation/vehicle_study.md and validation/vehicle_study.png.
+Each cell is dist/ssp/<Absorber>FullCar.ssp run by libcosim (libcosimpy) with
+the car's paper 003 Table 5 design set (`DesignTwizy`, `DesignFocus`: the
+car, the design's lead or pulley, generator and loads at all four corners),
+the road class and the speed set on the FullCar component (its G_q and
+speed), at the package's step. Power = the four absorbers' harvested energy
+after the first second over the time left. "4 × quarter car" is the same
+set of dist/ssp/<Absorber>QuarterCar.ssp (the car's front corner) times four.
+Writes validation/vehicle_study.md and validation/vehicle_study.png.
+
+The exchange step is the package's (0.1 ms) for the ball screw and 25 µs
+for the cable (`STEP`), whose coupling error grows with the speed: on the
+Focus at 120 km/h on class C it is 1.3 % of the harvested power at 0.1 ms,
+0.45 % at 50 µs and 0.15 % at 25 µs. The study measures it again (unless
+--no-coupling): both cars at the top speed on class C, both absorbers,
+again at 10 µs.
 
 Speed: the absorbers are positively homogeneous (F(λv) = λF(v): linear
 generator, diode circuit, friction off), the vehicle is linear and every
-class uses the same seeded road profile scaled by √G_q, so the mean power
-is exactly proportional to G_q. By default every speed runs on class C and
-classes A, B, D are scaled from it; at 120 km/h class D is also
-simulated directly and the report shows how far scaling and direct runs
-differ (`--all-classes` simulates every cell).
+class uses the same seeded road profile scaled by √G_q, so the mean power is
+proportional to G_q. By default every speed runs on class C and classes A, B,
+D are scaled from it; at the top speed class D is also simulated directly and
+the report shows how far scaling and direct runs differ (`--all-classes`
+simulates every cell).
 """
 from __future__ import annotations
 
 import argparse
 import sys
+import tempfile
 import time
+import zipfile
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -33,72 +49,83 @@ import vehicles
 
 ABSORBERS = ("BallScrewEHSA", "CableEHSA")
 CARS = ("twizy", "focus")
-SPEEDS = (30, 60, 90, 120)   # paper: 20–120 km/h; --speeds for more (each costs ~4 s per absorber type)
+SPEEDS = (30, 60, 90, 120)   # paper: 20–120 km/h
 CLASSES = ("A", "B", "C", "D")
-#: Maxon 136210, paper 003 Table 6 (rotor inertia not given: the FMU default).
-MAXON_136210 = dict(ke=1 / (364 * 2 * np.pi / 60), kt=0.0263, R_i=0.143, L=0.056e-3, I_max=12.5)
+SETTLE = 1.0  # s: the start on the road, left out of the mean
+REFERENCE_STEP = 1e-5  # s: the coupling error's reference
+#: The study's exchange step [s] where it is not the package's.
+STEP = {"CableEHSA": 2.5e-5}
 
 
-def design(car: str, absorber: str) -> tuple[dict, float]:
-    """Start values and extension load R_load [Ω] of the paper 003 Table 5
-    designs. The diode circuit gives R_load to positive generator current
-    (extension) and R_load_compression to negative current. The cable's
-    feed per revolution is set through the generator pulley radius R_pg
-    (k_pt, k_mu and the inertias kept: an assumption, the paper gives only
-    the feed)."""
-    feed, comp, ext, gen = {
-        ("focus", "BallScrewEHSA"): (3.5, 0.6, 1000.0, MAXON_136210),
-        ("focus", "CableEHSA"): (3.0, 3.0, 0.7, MAXON_136210),
-        ("twizy", "BallScrewEHSA"): (6.0, 3.0, 1300.0, {}),
-        ("twizy", "CableEHSA"): (6.0, 2.0, 40.0, {}),
-    }[(car, absorber)]
-    G = 2 * np.pi / (feed * 1e-3)              # generator angle per travel [rad/m]
-    start = dict(gen, R_load_compression=comp)
-    if absorber == "BallScrewEHSA":
-        start["tau"] = 1.0 / G
-    else:
-        start["R_pg"] = 2.0 * 5.0 / G          # k_pt·k_mu / G with the defaults k_pt = 2, k_mu = 5
-    return start, ext
+def package(absorber: str, car_fmu: str, dist=cosim.DIST) -> Path:
+    return Path(dist) / "ssp" / f"{absorber.removesuffix('EHSA')}{car_fmu}.ssp"
+
+
+def package_step(ssp: Path, set_name: str) -> float:
+    """The step of the set's .ssd (its OSP FixedStepAlgorithm) [s]."""
+    import xml.etree.ElementTree as ET
+
+    with zipfile.ZipFile(ssp) as z:
+        root = ET.fromstring(z.read(f"{set_name}.ssd"))
+    return float(next(root.iter("{http://opensimulationplatform.com/SSP/OSPAnnotations}FixedStepAlgorithm")).get("baseStepSize"))
 
 
 def run(car: str, absorber: str, road_class: str, speed_kmh: float, duration: float,
-        h: float = 1e-3, seed: int = 0, dist=cosim.DIST) -> dict:
-    """One 7-DOF run with four identical absorbers; returns a summary row."""
-    veh = vehicles.full_car(car)
-    start, r_ext = design(car, absorber)
-    u = road.kmh(speed_kmh)
-    z = road.vehicle_inputs(road.roughness(road_class), u, duration, h, veh.wheelbase, seed)
-    abs4 = [cosim.Absorber(absorber, start, dist=dist, name=f"{absorber}{i}") for i in range(4)]
+        car_fmu: str = "FullCar", h: float | None = None, dist=cosim.DIST) -> dict:
+    """One package run in libcosim: the car's Design set, the road and the
+    speed set on the car FMU, at the package's step (or `h`). Returns the
+    mean harvested power of every absorber [W] after SETTLE."""
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+
+    log_output_level(CosimLogLevel.ERROR)
+    set_name = "DesignTwizy" if car == "twizy" else "DesignFocus"
+    ssp = package(absorber, car_fmu, dist)
+    h = package_step(ssp, set_name) if h is None else h
     t0 = time.perf_counter()
-    try:
-        res = cosim.simulate(veh, abs4, z, h, r_load=r_ext, settle=1.0)
-    finally:
-        for a in abs4:
-            a.free()
-    s = res.summary()
-    sel = res.t >= res.settle
-    s.update(car=car, absorber=absorber, road_class=road_class, speed_kmh=speed_kmh,
-             inertia_kg=float(res.inertia[0]), wall_s=time.perf_counter() - t0,
-             P_front_W=float(np.mean(res.P_elec[sel, :2]) * 2), P_rear_W=float(np.mean(res.P_elec[sel, 2:]) * 2))
-    return s
+    with tempfile.TemporaryDirectory(prefix="ehsa_study_") as tmp:
+        with zipfile.ZipFile(ssp) as z:
+            z.extractall(tmp)
+        ex = CosimExecution.from_ssp_file(str(Path(tmp) / f"{set_name}.ssd"), step_size=round(h * 1e9))
+        index = {i.name.decode(): i.index for i in ex.slave_infos()}
+        refs = {c: {v.name.decode(): v.reference for v in ex.slave_variables(i)} for c, i in index.items()}
+        ex.real_initial_value(index[car_fmu], refs[car_fmu]["G_q"], road.roughness(road_class))
+        ex.real_initial_value(index[car_fmu], refs[car_fmu]["speed"], road.kmh(speed_kmh))
+        observer = CosimObserver.create_last_value()
+        ex.add_observer(observer)
+        absorbers = sorted(c for c in index if c.startswith("absorber"))
+        energy = []
+        for t in (SETTLE, duration):
+            if not ex.simulate_until(round(t * 1e9)):
+                raise RuntimeError(f"libcosim failed on {ssp} ({set_name}) before {t} s")
+            energy.append([observer.last_real_values(index[c], [refs[c]["E_elec"]])[0] for c in absorbers])
+    power = (np.array(energy[1]) - np.array(energy[0])) / (duration - SETTLE)
+    return dict(car=car, absorber=absorber, road_class=road_class, speed_kmh=speed_kmh, car_fmu=car_fmu, h=h,
+                P_corners_W=dict(zip(absorbers, power)), P_elec_W=float(np.sum(power)), wall_s=time.perf_counter() - t0)
 
 
 def _run(args):
     return run(*args)
 
 
-def study(duration=5.0, all_classes=False, workers=2, dist=cosim.DIST, speeds=SPEEDS):
-    """All cells; returns {(car, absorber, class, speed): row} with 'scaled'
-    rows derived from class C where not simulated directly."""
-    jobs = []
-    for car in CARS:
-        for ab in ABSORBERS:
-            for sp in speeds:
-                for c in (CLASSES if all_classes else ("C", "D") if sp == max(speeds) else ("C",)):
-                    jobs.append((car, ab, c, sp, duration, 1e-3, 0, dist))
+def study(duration=5.0, all_classes=False, workers=2, dist=cosim.DIST, speeds=SPEEDS, coupling=True):
+    """All cells; returns (cells, direct, quarter, reference): cells by (car,
+    absorber, class, speed) with 'scaled' values derived from class C where
+    not simulated directly, the direct FullCar runs, the QuarterCar runs
+    (class C) and the runs at the reference step."""
+    top = max(speeds)
+    jobs = [(car, ab, c, sp, duration, "FullCar", STEP.get(ab), dist) for car in CARS for ab in ABSORBERS for sp in speeds
+            for c in (CLASSES if all_classes else ("C", "D") if sp == top else ("C",))]
+    jobs += [(car, ab, "C", sp, duration, "QuarterCar", STEP.get(ab), dist) for car in CARS for ab in ABSORBERS for sp in speeds]
+    if coupling:
+        jobs += [(car, ab, "C", top, duration, "FullCar", REFERENCE_STEP, dist) for car in CARS for ab in ABSORBERS]
     with ProcessPoolExecutor(workers) as ex:
         rows = list(ex.map(_run, jobs))
-    direct = {(r["car"], r["absorber"], r["road_class"], r["speed_kmh"]): r for r in rows}
+    key = lambda r: (r["car"], r["absorber"], r["road_class"], r["speed_kmh"])  # noqa: E731
+    direct = {key(r): r for r in rows if r["car_fmu"] == "FullCar" and r["h"] != REFERENCE_STEP}
+    quarter = {key(r): r for r in rows if r["car_fmu"] == "QuarterCar"}
+    reference = {key(r): r for r in rows if r["h"] == REFERENCE_STEP}
     cells = {}
     for car in CARS:
         for ab in ABSORBERS:
@@ -109,8 +136,8 @@ def study(duration=5.0, all_classes=False, workers=2, dist=cosim.DIST, speeds=SP
                     cells[(car, ab, c, sp)] = dict(
                         P_scaled_W=base["P_elec_W"] * scale,
                         P_direct_W=direct[(car, ab, c, sp)]["P_elec_W"] if (car, ab, c, sp) in direct else None,
-                        base=base)
-    return cells, direct
+                        P_quarter_W=4 * quarter[(car, ab, "C", sp)]["P_elec_W"] * scale, base=base)
+    return cells, direct, quarter, reference
 
 
 def power(cell):
@@ -135,56 +162,96 @@ def plot(cells, path: Path):
         ax.set_yscale("log")
         ax.set_xlabel("vehicle speed [km/h]")
         ax.set_ylabel("mean harvested power, four absorbers [W]")
-        ax.set_title(f"{vehicles.CARS[car]['label']} (7-DOF): BS (solid) vs CD (dashed)")
+        ax.set_title(f"{vehicles.CARS[car]['label']} (FullCar): BS (solid) vs CD (dashed)")
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7, ncol=2)
-    fig.suptitle("Vehicle-level power study, paper 003 Figs. 17–18 conditions (Table 5 designs)")
+    fig.suptitle("Vehicle-level power study through the FullCar packages, paper 003 Figs. 17–18 conditions (Table 5 designs)")
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
-def report(cells, direct, duration) -> str:
-    lines = ["# Vehicle-level power study (paper 003 §5–6, Figs. 17–18)", "",
-             f"7-DOF full car (examples/vehicles.py, parameters assumed where paper 003 Fig. 12 is missing), four identical "
-             f"absorbers with the paper 003 Table 5 designs, ISO 8608 roads (examples/road.py: profiles of distance, "
-             f"independent left/right tracks, rear delayed by eq. (31)), {duration:g} s per run (first 1 s discarded), "
-             f"1 ms communication step. "
-             f"Power = mean P_elec summed over the four absorbers. Class C simulated at every speed; other classes "
-             f"scaled by G_q (exact for these homogeneous absorbers); class D at the top speed also simulated directly.", "",
-             "![vehicle study](vehicle_study.png)", "",
-             "| car | speed [km/h] | class | BS-EHSA [W] | CD-EHSA [W] | CD/BS − 1 |", "|---|---|---|---|---|---|"]
-    ratios = {car: [] for car in CARS}
+def against(x: float, lo: float, hi: float) -> str:
+    """Where x lies against [lo, hi]: within, or how far outside, relative to the nearer end."""
+    if lo <= x <= hi:
+        return "within"
+    return f"{100 * (x / lo - 1 if x < lo else x / hi - 1):+.0f} % from the range"
+
+
+def report(cells, direct, quarter, reference, duration) -> str:
     speeds = _speeds(cells)
     top = max(speeds)
+    steps = {ab: next(r["h"] for r in direct.values() if r["absorber"] == ab) for ab in ABSORBERS}
+    lines = ["# Vehicle-level power study (paper 003 §5–6, Figs. 17–18)", "",
+             "Through the SSP packages `dist/ssp/<Absorber>FullCar.ssp` in libcosim: the `FullCar` FMU (7 DOF, "
+             "[docs/models/full_car.md](../docs/models/full_car.md); parameters assumed where paper 003 Fig. 12 is "
+             "missing) with four absorber FMUs, each car's paper 003 Table 5 design set (`DesignTwizy`, `DesignFocus`), "
+             "ISO 8608 roads generated by the FullCar (two independent tracks, the rear wheels a wheelbase behind), "
+             f"{duration:g} s per run (the first {SETTLE:g} s left out), exchange step "
+             f"{', '.join(f'{h * 1e6:g} µs for the {ab}' for ab, h in steps.items())} (the coupling error below). "
+             "Power = mean P_elec summed over the four absorbers. "
+             "Class C simulated at every speed; other classes scaled by G_q (exact for these homogeneous absorbers); "
+             "class D at the top speed also simulated directly. 4 × QC: the same set of "
+             "`dist/ssp/<Absorber>QuarterCar.ssp` (the car's front corner) times four.", "",
+             "![vehicle study](vehicle_study.png)", "",
+             "| car | speed [km/h] | class | BS-EHSA [W] | CD-EHSA [W] | CD/BS − 1 | BS 4 × QC [W] | CD 4 × QC [W] |",
+             "|---|---|---|---|---|---|---|---|"]
+    ratios = {car: [] for car in CARS}
     for car in CARS:
         for sp in speeds:
             for c in CLASSES:
-                pb, pc = power(cells[(car, "BallScrewEHSA", c, sp)]), power(cells[(car, "CableEHSA", c, sp)])
+                bs, cd = cells[(car, "BallScrewEHSA", c, sp)], cells[(car, "CableEHSA", c, sp)]
+                pb, pc = power(bs), power(cd)
                 ratios[car].append(pc / pb - 1)
-                mark = "" if cells[(car, "BallScrewEHSA", c, sp)]["P_direct_W"] is not None else " (scaled)"
-                lines.append(f"| {car} | {sp} | {c}{mark} | {pb:.1f} | {pc:.1f} | {100 * (pc / pb - 1):+.0f} % |")
+                mark = "" if bs["P_direct_W"] is not None else " (scaled)"
+                lines.append(f"| {car} | {sp:g} | {c}{mark} | {pb:.1f} | {pc:.1f} | {100 * (pc / pb - 1):+.0f} % | "
+                             f"{bs['P_quarter_W']:.1f} | {cd['P_quarter_W']:.1f} |")
     lines += ["", "## Paper figures against the FMUs", "",
               "| quantity | paper value | FMU value | deviation |", "|---|---|---|---|"]
     for car in CARS:
         lo, hi = 100 * min(ratios[car]), 100 * max(ratios[car])
         lines.append(f"| {car}: CD-EHSA power over BS-EHSA | +80 … +110 % | {lo:+.0f} … {hi:+.0f} % | "
                      f"{'within' if lo >= 80 and hi <= 110 else 'outside'} |")
-    rows120 = {ab: cells[("focus", ab, "C", top)]["base"]["P_elec_W"] for ab in ABSORBERS}
     for ab in ABSORBERS:
-        p100 = rows120[ab] * 100e-6 / road.roughness("C")
-        dev = 0.0 if 350 <= p100 <= 500 else (p100 / 350 - 1 if p100 < 350 else p100 / 500 - 1)
-        lines.append(f"| Focus, {top:g} km/h (paper: 120), G_q = 100e-6 m³ (German roads), {ab} | 350–500 W | {p100:.0f} W | "
-                     f"{100 * dev:+.0f} % from the range |")
-        pc = power(cells[("focus", ab, "C", top)])
-        dev = 0.0 if 500 <= pc <= 1000 else (pc / 500 - 1 if pc < 500 else pc / 1000 - 1)
-        lines.append(f"| Focus, {top:g} km/h (paper: 120), class C, {ab} | 500–1000 W (conclusions) | {pc:.0f} W | {100 * dev:+.0f} % from the range |")
+        cell = cells[("focus", ab, "C", top)]
+        for label, gq, lo, hi in (("German roads", 100e-6, 350, 500), ("Chinese roads", 270e-6, 400, 700),
+                                  ("Eastern European roads", 400e-6, 700, 1200)):
+            p = cell["base"]["P_elec_W"] * gq / road.roughness("C")
+            lines.append(f"| Focus, {top:g} km/h (paper: 120), G_q = {gq * 1e6:g}e-6 m³ ({label}), {ab} | {lo}–{hi} W | "
+                         f"{p:.0f} W | {against(p, lo, hi)} |")
+        pc = power(cell)
+        lines.append(f"| Focus, {top:g} km/h (paper: 120), class C, {ab} | 500–1000 W (conclusions) | {pc:.0f} W | "
+                     f"{against(pc, 500, 1000)} |")
+    lines += ["", "## The full car against four quarter cars", "",
+              "| car | absorber | speed [km/h] | FullCar [W] | 4 × QuarterCar [W] | FullCar / (4 × QC) − 1 |",
+              "|---|---|---|---|---|---|"]
+    for car in CARS:
+        for ab in ABSORBERS:
+            for sp in speeds:
+                cell = cells[(car, ab, "C", sp)]
+                lines.append(f"| {car} | {ab} | {sp:g} | {power(cell):.1f} | {cell['P_quarter_W']:.1f} | "
+                             f"{100 * (power(cell) / cell['P_quarter_W'] - 1):+.1f} % |")
+    lines += ["", "4 × QC puts the car's front corner (its share of the body, its spring, its wheel) at all four "
+              "corners: it has no pitch or roll, its rear corners are copies of the front one, and every corner meets "
+              "one track alike, where the full car's two tracks differ left and right and its rear wheels meet the "
+              "front wheels' road a wheelbase later."]
     checks = [(k, cells[k]) for k in cells if cells[k]["P_direct_W"] is not None and k[2] != "C"]
     if checks:
         worst = max(abs(c["P_direct_W"] / c["P_scaled_W"] - 1) for _, c in checks)
         lines += ["", f"Scaling check: {len(checks)} cells simulated directly differ from the G_q-scaled class C "
-                      f"value by at most {100 * worst:.2f} %."]
+                      f"value by at most {100 * worst:.2g} %."]
+    if reference:
+        lines += ["", "## Coupling error of the exchange step", "",
+                  f"The same runs at {REFERENCE_STEP * 1e6:g} µs (libcosim exchanges values once per step, so each "
+                  "absorber's force reaches the car one step late):", "",
+                  "| cell | step | P at the step [W] | P at 10 µs [W] | error of the sum | worst absorber |", "|---|---|---|---|---|---|"]
+        for k, ref in sorted(reference.items()):
+            run_ = direct[k]
+            worst = max(ref["P_corners_W"], key=lambda c: abs(run_["P_corners_W"][c] / ref["P_corners_W"][c] - 1))
+            lines.append(f"| {k[0]} {k[1]} class {k[2]} {k[3]:g} km/h | {run_['h'] * 1e6:g} µs | {run_['P_elec_W']:.2f} | "
+                         f"{ref['P_elec_W']:.2f} | {100 * (run_['P_elec_W'] / ref['P_elec_W'] - 1):+.3f} % | "
+                         f"{worst} {100 * (run_['P_corners_W'][worst] / ref['P_corners_W'][worst] - 1):+.3f} % |")
     lines += ["", "## Why the FMUs differ from the paper", "",
               "- Same bench, same generator and feed: cable and ball screw harvest the same power (ratio ≈ 0.99, "
               "docs/models/cable.md, section 6). Any gain must come from the vehicle. With the Table 5 designs the two absorbers "
@@ -197,16 +264,15 @@ def report(cells, direct, duration) -> str:
               "(~35 Hz mode), which decouples the core above the wheel-hop band. The paper attributes the 80–110 % to "
               "\"much lower\" inertia; with its own Table 1/Table 5 data the inertias are not much lower.",
               "- Paper 003 Fig. 12 (vehicle data) is an image missing from the text: masses, springs, tyres and "
-              "inertias here are assumed (examples/vehicles.py), and the absorber sits at the wheel (motion ratio 1).",
+              "inertias here are assumed (docs/models/full_car.md, section 5), and the absorber sits at the wheel "
+              "(motion ratio 1).",
+              "- The paper delays the rear wheels' road by eq. (31), a Padé filter whose phase departs from the delay "
+              "above a few hertz; the FullCar reads the rear wheels' road a wheelbase behind, exactly "
+              "(docs/models/full_car.md, section 3).",
               "- The paper's Figs. 17–18 are plots we do not have, so only the ranges quoted in its text are compared.",
-              f"- Runs are short ({duration:g} s, 1 s discarded) to keep the example under two minutes: the CD/BS ratio "
-              "carries a few per cent of sampling noise (the same seeded road is used for both absorbers, which "
-              "cancels most of it); `--duration 30` tightens it.",
-              "", "Rigid inertia the vehicle carries in its mass matrix (kg, per absorber: its m_eq, which its F "
-              "leaves out): " +
-              ", ".join(f"{car} {ab}: {cells[(car, ab, 'C', top)]['base']['inertia_kg']:.1f}"
-                        for car in CARS for ab in ABSORBERS) +
-              " (the cable has none: its core's inertia acts through the cable's compliance, inside its F)."]
+              f"- Runs are short ({duration:g} s, {SETTLE:g} s left out) to keep the example to a few minutes: the CD/BS "
+              "ratio carries a few per cent of sampling noise (the same seeded road is used for both absorbers, which "
+              "cancels most of it); `--duration 30` tightens it."]
     return "\n".join(lines) + "\n"
 
 
@@ -216,9 +282,10 @@ def main(argv=None):
     ap.add_argument("--all-classes", action="store_true", help="simulate every class instead of scaling class C")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--speeds", nargs="+", type=float, default=list(SPEEDS), help="[km/h]")
+    ap.add_argument("--no-coupling", action="store_true", help="skip the runs at the reference step")
     ap.add_argument("--out", type=Path, default=cosim.ROOT / "validation")
     a = ap.parse_args(argv)
-    missing = [m for m in ABSORBERS if m not in cosim.available()]
+    missing = [m for m in ABSORBERS if m not in cosim.available() or not package(m, "FullCar").exists()]
     a.out.mkdir(parents=True, exist_ok=True)
     md = a.out / "vehicle_study.md"
     if missing:
@@ -226,12 +293,14 @@ def main(argv=None):
         print("not run:", ", ".join(missing), "not built; wrote", md)
         return None
     t0 = time.perf_counter()
-    cells, direct = study(a.duration, a.all_classes, a.workers, speeds=tuple(a.speeds))
+    cells, direct, quarter, reference = study(a.duration, a.all_classes, a.workers, speeds=tuple(a.speeds),
+                                              coupling=not a.no_coupling)
     plot(cells, a.out / "vehicle_study.png")
-    text = report(cells, direct, a.duration)
+    text = report(cells, direct, quarter, reference, a.duration)
     md.write_text(text)
-    print(text[text.index("## Paper figures"):text.index("## Why")])
-    print(f"{len(direct)} runs in {time.perf_counter() - t0:.1f} s; wrote {md} and {a.out / 'vehicle_study.png'}")
+    print(text[text.index("## Paper figures"):text.index("## The full car")])
+    print(f"{len(direct) + len(quarter) + len(reference)} runs in {time.perf_counter() - t0:.1f} s; wrote {md} and "
+          f"{a.out / 'vehicle_study.png'}")
     return cells
 
 

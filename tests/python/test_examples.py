@@ -353,13 +353,14 @@ def test_validation_report_lists_every_fmu(tmp_path):
 @pytest.mark.skipif(not {"BallScrewEHSA", "CableEHSA"} <= set(PRESENT), reason="BallScrewEHSA/CableEHSA not built")
 def test_vehicle_study_small(tmp_path):
     import vehicle_study
-    cells = vehicle_study.main(["--duration", "1.5", "--speeds", "60", "--out", str(tmp_path)])
+    cells = vehicle_study.main(["--duration", "1.5", "--speeds", "60", "--no-coupling", "--out", str(tmp_path)])
     text = (tmp_path / "vehicle_study.md").read_text()
     assert "CD-EHSA power over BS-EHSA" in text and (tmp_path / "vehicle_study.png").exists()
     for cell in cells.values():
         assert np.isfinite(cell["P_scaled_W"]) and cell["P_scaled_W"] > 0
+        assert np.isfinite(cell["P_quarter_W"]) and cell["P_quarter_W"] > 0
         if cell["P_direct_W"] is not None:   # scaling from class C is exact for these absorbers
-            assert cell["P_direct_W"] == pytest.approx(cell["P_scaled_W"], rel=1.6e-10)  # measured at most 7.9e-11
+            assert cell["P_direct_W"] == pytest.approx(cell["P_scaled_W"], rel=5e-10)  # measured at most 2.2e-10
 
 
 def test_vehicle_study_says_not_built(tmp_path, monkeypatch):
