@@ -34,12 +34,14 @@ CROSS_CHECK_TOL="${CROSS_CHECK_TOL:-1e-9}"
 # The input of every model: a sum of two sines starting from rest (mean zero
 # over the run, both signs), its peak scaled per model so that no model hits
 # a limit. An absorber is driven in v with R_load stepping from 30 to 10 Ohm
-# halfway; the QuarterCar in F_absorber, on its generated road.
+# halfway; the QuarterCar in F_absorber and the FullCar in its front-left
+# absorber's force F_FL, each on its generated road.
 START=0.0 STOP=1.0 STEP=0.002 RELTOL=1e-6
 drive() {  # ID: the driven input and its peak (a little above the signal's actual peak)
   case "$1" in
     BallScrewEHSA | CableEHSA) echo "v 0.1" ;;  # 10 Ohm: I_gen stays below I_max = 1.38 A
     QuarterCar) echo "F_absorber 800" ;;       # N
+    FullCar) echo "F_FL 800" ;;                # N
     *) echo "v 0.45" ;;                        # m/s
   esac
 }

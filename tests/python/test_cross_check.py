@@ -130,8 +130,10 @@ def test_fmpy_gives_the_reference_bits_with_the_rows_at_the_communication_points
 # cable's F 1.9e-5, the hydraulic's U_gen 1.4e-5, the pneumatic's E_mech
 # 9.3e-6, the rack-pinion's and ball-screw's E_elec 7.4e-6 (the ROS2 error
 # of the Model Exchange reference dominates: cross-check/ReadMe.md). The
-# bound is twice the worst. The QuarterCar is left out: its Co-Simulation
-# step takes the road linear between communication points (7 % in F_tyre).
+# bound is twice the worst. The cars are left out: their Co-Simulation step
+# holds the road's mean over each 2 ms step and gives the body's mean
+# accelerations over it (measured: 0.3 % in the states and tyre loads, 2 to
+# 3 % in the accelerations).
 ME_VS_CS = 4e-5
 
 
