@@ -39,9 +39,10 @@ OUTPUT:
     dist/fmi3/<id>.fmu            FMI 3.0: every platform built, one archive
                                   (x86_64-linux, x86_64-windows, aarch64-linux
                                   [+ x86_64-darwin, aarch64-darwin])
-    dist/ssp/<Short>QuarterCar.ssp
+    dist/ssp/<Short>QuarterCar.ssp, dist/ssp/<Short>FullCar.ssp
                                   SSP 1.0: the QuarterCar FMU driving one
-                                  absorber's, with named parameter sets
+                                  absorber's, the FullCar four, with named
+                                  parameter sets
     dist/cross-check/             the FMI 2.0 FMUs with their cross-check
                                   references as the FMI Cross-Check Rules
                                   lay them out (fmus/, README.md, importers.md)
@@ -60,7 +61,8 @@ OPTIONS:
     --require-all    fail if a default platform cannot be built (the test
                      command uses it)
     --variables-md   print the variable tables of docs/variables.md and exit
-    --presets-md     print the car preset table of docs/models/quarter_car.md and exit
+    --presets-md     print the car preset tables of docs/models/quarter_car.md and
+                     docs/models/full_car.md and exit
     --platforms      print the platform table the test scripts read and exit
     --cargo PLATFORM ARGS...
                      run `cargo ARGS...` for PLATFORM's target with the
@@ -94,7 +96,7 @@ fn parse(args: &[String]) -> Result<Option<Args>, String> {
                 std::process::exit(0);
             }
             "--presets-md" => {
-                print!("{}", vehicles::markdown_table());
+                print!("{}\n{}", vehicles::markdown_table(), vehicles::full_car_table());
                 std::process::exit(0);
             }
             "--platforms" => {
@@ -254,7 +256,7 @@ fn run(args: Args) -> Result<(), String> {
         }
         remove_unbuilt(&dir, &written, !binaries.is_empty())?;
     }
-    // SSP archives of each absorber on the QuarterCar, from the FMI 2.0 FMUs just written.
+    // SSP archives of each absorber on each car, from the FMI 2.0 FMUs just written.
     ssp::write_all(&args.out, &args.types)?;
     // The FMI 2.0 archives again, as the FMI cross-check rules lay them out.
     compat::write(&args.out, &workspace_root(), &packaged)?;
