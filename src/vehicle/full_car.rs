@@ -244,12 +244,7 @@ impl System for FullCar {
             ("m_absorber_RR", b.m_absorber_rr),
             ("G_q", self.g_q),
         ])?;
-        if self.road_seed.fract() != 0.0 {
-            return Err(format!("road_seed = {} must be a whole number", self.road_seed));
-        }
-        if !self.road_input && self.speed <= 0.0 {
-            return Err(format!("speed = {} m/s must be > 0 for the generated road", self.speed));
-        }
+        road::check(self.road_seed, self.road_input, self.speed)?;
         *self = FullCar { at_rest: true, time: 0.0, tracks: None, exact: ExactSteps::default(), ..self.clone() };
         self.place(0.0);
         self.unplaced = true;

@@ -141,12 +141,7 @@ impl System for QuarterCar {
     fn initialize(&mut self) -> Result<(), String> {
         positive(&[("m_s", self.m_s), ("m_u", self.m_u), ("k_t", self.k_t)])?;
         non_negative(&[("k_s", self.k_s), ("c_t", self.c_t), ("c_p", self.c_p), ("m_absorber", self.m_absorber), ("G_q", self.g_q)])?;
-        if self.road_seed.fract() != 0.0 {
-            return Err(format!("road_seed = {} must be a whole number", self.road_seed));
-        }
-        if !self.road_input && self.speed <= 0.0 {
-            return Err(format!("speed = {} m/s must be > 0 for the generated road", self.speed));
-        }
+        road::check(self.road_seed, self.road_input, self.speed)?;
         *self = QuarterCar { at_rest: true, time: 0.0, road: None, exact: ExactSteps::default(), ..self.clone() };
         self.place(0.0);
         self.unplaced = true;

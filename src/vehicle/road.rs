@@ -14,6 +14,19 @@
 
 use crate::physics::road::{Profile, TERMS};
 
+/// The road parameters a car checks at initialisation: a whole seed, and
+/// a speed to drive the generated road at (a measured road, `road_input`,
+/// needs none).
+pub fn check(road_seed: f64, road_input: bool, speed: f64) -> Result<(), String> {
+    if road_seed.fract() != 0.0 {
+        return Err(format!("road_seed = {road_seed} must be a whole number"));
+    }
+    if !road_input && speed <= 0.0 {
+        return Err(format!("speed = {speed} m/s must be > 0 for the generated road"));
+    }
+    Ok(())
+}
+
 /// A time [s] on the grid of whole nanoseconds.
 pub fn on_grid(t: f64) -> f64 {
     (t * 1e9).round() / 1e9
