@@ -175,17 +175,8 @@ pub(super) fn default_experiment(w: &mut W, h: f64) -> io::Result<()> {
     let (stop, step) = (STOP.to_string(), format!("{h:?}"));
     let attrs = [("startTime", "0"), ("stopTime", stop.as_str())];
     w.create_element("ssd:DefaultExperiment").with_attributes(attrs).write_inner_content(|w| {
-        w.create_element("ssd:Annotations").write_inner_content(|w| {
-            w.create_element("ssc:Annotation").with_attribute(("type", "com.opensimulationplatform")).write_inner_content(|w| {
-                w.create_element("osp:Algorithm").write_inner_content(|w| {
-                    w.create_element("osp:FixedStepAlgorithm").with_attribute(("baseStepSize", step.as_str())).write_empty()?;
-                    Ok(())
-                })?;
-                Ok(())
-            })?;
-            Ok(())
-        })?;
-        Ok(())
+        let path = ["osp:Algorithm", "osp:FixedStepAlgorithm"];
+        annotation(w, "com.opensimulationplatform", &path, &[("baseStepSize", step.as_str())])
     })?;
     Ok(())
 }
@@ -196,26 +187,34 @@ pub(super) fn default_experiment(w: &mut W, h: f64) -> io::Result<()> {
 /// a fixed-step master does not use them.
 pub(super) fn fixed_step_master(w: &mut W, h: f64) -> io::Result<()> {
     let step = format!("{h:?}");
+    let path = ["oms:Annotations", "oms:SimulationInformation", "oms:FixedStepMaster"];
+    let attrs =
+        [("description", "oms-ma"), ("stepSize", step.as_str()), ("absoluteTolerance", "0.0001"), ("relativeTolerance", "0.0001")];
+    annotation(w, "org.openmodelica", &path, &attrs)
+}
+
+/// `<ssd:Annotations><ssc:Annotation type="kind">` around the elements of
+/// `path`, each inside the one before, the last empty with `attrs`.
+fn annotation(w: &mut W, kind: &str, path: &[&str], attrs: &[(&str, &str)]) -> io::Result<()> {
     w.create_element("ssd:Annotations").write_inner_content(|w| {
-        w.create_element("ssc:Annotation").with_attribute(("type", "org.openmodelica")).write_inner_content(|w| {
-            w.create_element("oms:Annotations").write_inner_content(|w| {
-                w.create_element("oms:SimulationInformation").write_inner_content(|w| {
-                    let attrs = [
-                        ("description", "oms-ma"),
-                        ("stepSize", step.as_str()),
-                        ("absoluteTolerance", "0.0001"),
-                        ("relativeTolerance", "0.0001"),
-                    ];
-                    w.create_element("oms:FixedStepMaster").with_attributes(attrs).write_empty()?;
-                    Ok(())
-                })?;
-                Ok(())
-            })?;
-            Ok(())
-        })?;
+        w.create_element("ssc:Annotation").with_attribute(("type", kind)).write_inner_content(|w| nested(w, path, attrs))?;
         Ok(())
     })?;
     Ok(())
+}
+
+fn nested(w: &mut W, path: &[&str], attrs: &[(&str, &str)]) -> io::Result<()> {
+    match path {
+        [] => Ok(()),
+        [leaf] => {
+            w.create_element(*leaf).with_attributes(attrs.iter().copied()).write_empty()?;
+            Ok(())
+        }
+        [outer, inner @ ..] => {
+            w.create_element(*outer).write_inner_content(|w| nested(w, inner, attrs))?;
+            Ok(())
+        }
+    }
 }
 
 pub(super) fn bindings(w: &mut W, source: &str) -> io::Result<()> {
