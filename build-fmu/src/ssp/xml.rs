@@ -188,8 +188,7 @@ pub(super) fn default_experiment(w: &mut W, h: f64) -> io::Result<()> {
 pub(super) fn fixed_step_master(w: &mut W, h: f64) -> io::Result<()> {
     let step = format!("{h:?}");
     let path = ["oms:Annotations", "oms:SimulationInformation", "oms:FixedStepMaster"];
-    let attrs =
-        [("description", "oms-ma"), ("stepSize", step.as_str()), ("absoluteTolerance", "0.0001"), ("relativeTolerance", "0.0001")];
+    let attrs = [("description", "oms-ma"), ("stepSize", step.as_str()), ("absoluteTolerance", "0.0001"), ("relativeTolerance", "0.0001")];
     annotation(w, "org.openmodelica", &path, &attrs)
 }
 
