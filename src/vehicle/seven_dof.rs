@@ -13,10 +13,12 @@
 //! c_i = e_z + x_i·e_θ + y_i·e_φ − e_i (> 0 extension), and its tyre is
 //! compressed by z_r,i − w_i·q with w_i = e_i. Then
 //!
-//!     M·q̈ + C·q̇ + K·q = Σ_i (−F_i·c_i + (k_t·z_r,i + c_t·ż_r,i)·w_i)
-//!     M = diag(m_body, I_pitch, I_roll, m_u,f, m_u,f, m_u,r, m_u,r) + Σ_i m_a,i·c_i·c_iᵀ
-//!     K = Σ_i (k_s,i·c_i·c_iᵀ + k_t·w_i·w_iᵀ) + Σ_axles k_arb·d·dᵀ,  d = c_left − c_right
-//!     C = Σ_i (c_p,i·c_i·c_iᵀ + c_t·w_i·w_iᵀ)
+//! ```text
+//! M·q̈ + C·q̇ + K·q = Σ_i (−F_i·c_i + (k_t·z_r,i + c_t·ż_r,i)·w_i)
+//! M = diag(m_body, I_pitch, I_roll, m_u,f, m_u,f, m_u,r, m_u,r) + Σ_i m_a,i·c_i·c_iᵀ
+//! K = Σ_i (k_s,i·c_i·c_iᵀ + k_t·w_i·w_iᵀ) + Σ_axles k_arb·d·dᵀ,  d = c_left − c_right
+//! C = Σ_i (c_p,i·c_i·c_iᵀ + c_t·w_i·w_iᵀ)
+//! ```
 //!
 //! with F_i the absorber's force less its rest value (> 0 in tension: it
 //! pulls body and wheel together), m_a,i its rigid inertia (acting on the
