@@ -35,13 +35,18 @@ N = 1000  # communication steps, t_k = k / N
 R_STEP = (0.5, 30.0, 10.0)  # at 0.5 s, 30 -> 10 Ohm
 # BallScrewEHSA and CableEHSA exceed their generator's rated current above
 # about 0.1 m/s at 10 Ohm (a logged event): a smaller stroke for them.
-AMPLITUDE = {"BallScrewEHSA": 0.08, "CableEHSA": 0.08, "QuarterCar": 500.0}
+AMPLITUDE = {"BallScrewEHSA": 0.08, "CableEHSA": 0.08, "QuarterCar": 500.0, "FullCar": 500.0}
 AMPLITUDE_DEFAULT = 0.3
 FREQ = 3  # Hz: 3 full periods in 1 s
 OUTPUTS = ["v", "R_load", "F", "P_elec", "x", "U_gen", "I_gen", "E_elec"]
-#: A system has its own interface: its driven input, then the columns recorded.
-#: (Its other inputs are given as 0: the car's road is generated, z_road unused.)
-SYSTEMS = {"QuarterCar": (("F_absorber", "z_road"), ["F_absorber", "v_piston", "travel", "a_body", "F_tyre", "z_r"])}
+#: A system has its own interface: its driven input, its other inputs (given
+#: as 0: the car's road is generated, z_road unused), the columns recorded.
+SYSTEMS = {
+    "QuarterCar": ("F_absorber", ["z_road"], ["F_absorber", "v_piston", "travel", "a_body", "F_tyre", "z_r"]),
+    "FullCar": ("F_FL", ["z_road_FL", "F_FR", "z_road_FR", "F_RL", "z_road_RL", "F_RR", "z_road_RR"],
+                ["F_FL", "v_piston_FL", "travel_FL", "travel_RR", "a_heave", "a_pitch", "a_roll", "F_tyre_FL", "z_r_FL",
+                 "z_r_RR"]),
+}
 
 
 def sin_turns(n, d):
@@ -77,8 +82,9 @@ def input_signals(model):
         else:
             rows.append((t, v, r1))
     if model in SYSTEMS:
-        drive, other = SYSTEMS[model][0]
-        return np.array([(r[0], r[1], 0.0) for r in rows], dtype=[("time", np.float64), (drive, np.float64), (other, np.float64)])
+        drive, others, _ = SYSTEMS[model]
+        dtype = [("time", np.float64), (drive, np.float64)] + [(o, np.float64) for o in others]
+        return np.array([(r[0], r[1]) + (0.0,) * len(others) for r in rows], dtype=dtype)
     return np.array(rows, dtype=[("time", np.float64), ("v", np.float64), ("R_load", np.float64)])
 
 
@@ -140,7 +146,7 @@ def run(outdir, fmus, expect_platform=None):
         model = Path(fmu).stem
         result = simulate_fmu(
             fmu, fmi_type="CoSimulation", start_time=0.0, stop_time=STOP, step_size=DT,
-            output_interval=DT, input=input_signals(model), output=SYSTEMS.get(model, (None, OUTPUTS))[1],
+            output_interval=DT, input=input_signals(model), output=SYSTEMS[model][2] if model in SYSTEMS else OUTPUTS,
             remote_platform=None)  # the FMU's own binary for this platform, no remoting
         names = result.dtype.names
         assert len(result) == N + 1, (model, len(result))
