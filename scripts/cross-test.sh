@@ -1,19 +1,18 @@
 #!/usr/bin/env bash
 # The FMUs' other platforms, run for real here: win64 under wine64, aarch64
-# Linux under qemu-aarch64. Per platform:
+# Linux under qemu-aarch64. Each part says when it starts. Per platform:
 #  1. the Rust integration tests that load the library (FMU state, guard and
-#     panics, concurrency, both fuzzers, partial steps, and the fmi-crate importer,
-#     which loads that platform's binary out of the FMI 2.0 and the FMI 3.0
-#     FMU), built for the target and run under its emulator;
-#  2. the importer's runs compared with linux64's (written by the native
-#     `cargo test` before this);
-#  3. the C hosts tests/c/cycle.c and cycle3.c, built with the platform's C
-#     compiler, over every FMU's binary of that platform, FMI 2.0 and 3.0,
-#     Co-Simulation and Model Exchange;
-#  4. the cross-check references (cross-check/, both interfaces)
+#     panics, concurrency, both fuzzers, partial steps), built for the
+#     target and run under its emulator;
+#  2. the C hosts tests/c/cycle.c and cycle3.c, built with the platform's C
+#     compiler, over every FMU's binary of that platform out of its FMI 2.0
+#     and FMI 3.0 archives, Co-Simulation and Model Exchange;
+#  3. the cross-check references (cross-check/, both interfaces)
 #     reproduced by that binary, bit for bit;
-#  5. win64 only: fmpy on a Windows Python simulating every FMU from
+#  4. win64 only: fmpy on a Windows Python simulating every FMU from
 #     binaries/win64, bit for bit as fmpy on Linux does from linux64.
+# (The fmi crate's importer, importers/, runs on the host only: what it
+# would show of a platform's binary, parts 2 and 3 show bit for bit.)
 # Called by scripts/test.sh after the native tests.
 #   bash scripts/cross-test.sh [win64|aarch64-linux ...]   (default: both)
 set -euo pipefail
@@ -28,34 +27,23 @@ source scripts/fmu-roles.sh
 # packaged binaries'.
 
 TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
-TESTS=(--test fmu_state --test guard --test concurrency --test fuzz --test fuzz3 --test partial_step --test rust_importer)
+TESTS=(--test fmu_state --test guard --test concurrency --test fuzz --test fuzz3 --test partial_step)
+section() { echo "== [${SECONDS} s] $*"; }
 
 run_platform() {
   local name=$1
   platform_info "$name"
   local dist="dist/$P_ARCHIVE" run=("${P_RUN[@]}")
-  local runs="$TARGET_DIR/tmp/importer-runs-$name"
-  echo "== $name: Rust integration tests ($P_TRIPLE, under ${run[0]##*/})"
-  rm -rf "$runs"
+  section "$name: Rust integration tests ($P_TRIPLE, under ${run[0]##*/})"
   # qemu-user emulates one process: a child a test starts needs the runner
   # too (wine starts a Windows program's children itself).
   local child=""
   [ "$name" = win64 ] || child="${run[*]}"
-  EHSA_CHILD_RUNNER="$child" EHSA_DIST="$PWD/$dist" EHSA_DIST_FMI3="$PWD/dist/fmi3" EHSA_IMPORTER_RUNS="$runs" \
+  EHSA_CHILD_RUNNER="$child" \
     CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 \
     cargo_for "$name" test --release -q -p ehsa "${TESTS[@]}"
 
-  echo "== $name: fmi-crate importer runs against linux64's"
-  local model
-  for file in "$TARGET_DIR"/tmp/importer-runs/*.txt; do
-    model=$(basename "$file" .txt)
-    [ -f "$runs/$model.txt" ] || { echo "no $name run of $model" >&2; return 1; }
-    # Bit-identity is the claim; the cross-check below gives the size of any difference.
-    cmp "$file" "$runs/$model.txt" || { echo "   $model: not bit-identical" >&2; return 1; }
-    echo "   $model: bit-identical"
-  done
-
-  echo "== $name: C hosts tests/c/cycle.c and cycle3.c ($P_CC) over every FMU's $P_FMI2 and $P_FMI3 binaries"
+  section "$name: C hosts tests/c/cycle.c and cycle3.c ($P_CC) over every FMU's $P_FMI2 and $P_FMI3 binaries"
   local work fmu id guid lib token me libs=()
   local host="$TARGET_DIR/cross-check/$name/cycle$P_EXE" host3="$TARGET_DIR/cross-check/$name/cycle3$P_EXE"
   work=$(mktemp -d)
@@ -82,10 +70,11 @@ run_platform() {
 
   # The FMUs call the libm crate, not the platform's libm, so every
   # platform gives the same bits: asserted, not just within 1e-9.
+  section "$name: cross-check references"
   CROSS_CHECK_TOL=0 bash scripts/cross-check.sh check "$name"
 
   if [ "$name" = win64 ]; then
-    echo "== win64: fmpy on a Windows Python under wine against fmpy on Linux (scripts/wine-fmpy.sh)"
+    section "win64: fmpy on a Windows Python under wine against fmpy on Linux (scripts/wine-fmpy.sh)"
     bash scripts/wine-fmpy.sh
     "$(dirname "${WINE[0]}")/wineserver" -w  # leave no wine process behind
   fi

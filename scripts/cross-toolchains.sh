@@ -8,7 +8,7 @@
 #                   here cannot fetch other targets' std (`-Zbuild-std`
 #                   builds it from those sources); where `rustup target add`
 #                   works, build-fmu uses that instead
-#   bindgen:        libclang for fmi-sys (the Rust tests, every target)
+#   bindgen:        libclang for fmi-sys (the host's Rust tests, importers/)
 # With --macos, also what the opt-in (untested) macOS build needs: zig and
 # cargo-zigbuild (pinned, into .venv-zig/ of this checkout) and llvm-14
 # (llvm-lipo joins the two slices; llvm-nm/objdump read them in the tests).

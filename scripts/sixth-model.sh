@@ -7,9 +7,10 @@
 # and `cargo test`, whose compiled dependencies it reuses).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# Its FMUs go to their own folder; dist/ stays as the main build left it.
-# (The library in target/release/ is rebuilt with the feature, as `cargo
-# test` rebuilds it with the test models: dist/ holds its own copies.)
+# Its FMUs go to their own folder, and its libraries are built in their own
+# target folder: dist/ and the main build's libraries stay as they were.
+# (target/release/build-fmu is rebuilt with the feature: scripts/test.sh
+# runs a copy of the main one.)
 OUT="$PWD/target/sixth/dist"
 
 echo "-- build-fmu with the sixth model (host platform)"

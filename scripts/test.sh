@@ -22,7 +22,7 @@ fi
 
 # The cross toolchains (mingw, wine, qemu, aarch64 gcc, Debian's Rust with
 # std sources) and libclang, which fmi-sys's bindgen needs for the Rust
-# tests (a dev-dependency: the FMU build itself does not need it).
+# tests of importers/ (a dev-dependency: the FMU build does not need it).
 section "cross toolchains and libclang (scripts/cross-toolchains.sh)"
 bash scripts/cross-toolchains.sh
 
@@ -32,6 +32,12 @@ if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi
 
 section "building every FMU, every platform"
 cargo run --release -q -p build-fmu -- --require-all
+# The build-fmu of this build, kept aside: the sixth-model check rebuilds
+# target/release/build-fmu with its feature. The steps below run this copy.
+TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | .venv/bin/python -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
+mkdir -p "$TARGET_DIR/tmp"
+cp "$TARGET_DIR/release/build-fmu" "$TARGET_DIR/tmp/build-fmu"
+export EHSA_BUILD_FMU="$TARGET_DIR/tmp/build-fmu"
 
 section "cargo fmt --check; clippy (every target; unsafe blocks documented; no platform libm, clippy.toml)"
 cargo fmt --all --check
@@ -49,10 +55,7 @@ bash scripts/sixth-model.sh
 # (single-threaded Python and valgrind) at once: the two cores are busy
 # with one while the other waits on an emulator. The cross tests' output is
 # kept and shown when they end.
-TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | .venv/bin/python -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
 CROSS_LOG="$TARGET_DIR/cross-test.log"
-cargo build --release -q -p build-fmu
-export EHSA_BUILD_FMU="$TARGET_DIR/release/build-fmu"
 section "the cross tests and the host checks, at once"
 (
   status=0

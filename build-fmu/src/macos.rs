@@ -49,7 +49,7 @@ pub fn build(root: &Path, target_dir: &Path, rust: &BuildStd, tools: &ZigTools) 
     let mut slices = Vec::new();
     for triple in SLICES {
         let mut cmd = slice_command(zigbuild, triple, rust);
-        cmd.current_dir(root);
+        cmd.current_dir(root).env("CARGO_TARGET_DIR", target_dir);
         run(cmd, &format!("the {triple} build"))?;
         slices.push(target_dir.join(triple).join("release").join("libehsa.dylib"));
     }

@@ -128,6 +128,16 @@ fn target_dir() -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| workspace_root().join("target"), PathBuf::from)
 }
 
+/// Where the packaged libraries are built: a target folder of their own.
+/// build-fmu's own copy of the ehsa crate is built with the features its
+/// other dependencies unify onto the shared ones (num-traits, bytemuck), so
+/// in one folder each build of the one would make the next of the other
+/// start again. The test-only sixth model's libraries have one too, for the
+/// same reason.
+fn library_target_dir() -> PathBuf {
+    target_dir().join(if cfg!(feature = "sixth-model") { "fmu-sixth-model" } else { "fmu" })
+}
+
 /// Why `p` is not built this run, if it is not.
 fn left_out(p: &Platform, host: &str, args: &Args) -> Option<String> {
     if args.host_only && p.triple != host {
@@ -161,16 +171,17 @@ fn cargo_for_platform(args: &[String]) -> i32 {
 /// Build the library for `p` and return where it is.
 fn build(p: &Platform, tc: &Toolchain) -> Result<PathBuf, String> {
     if let Toolchain::Zig(rust, tools) = tc {
-        return macos::build(&workspace_root(), &target_dir(), rust, tools);
+        return macos::build(&workspace_root(), &library_target_dir(), rust, tools);
     }
     let status = toolchain::build_command(p, tc)
         .current_dir(workspace_root())
+        .env("CARGO_TARGET_DIR", library_target_dir())
         .status()
         .map_err(|e| format!("cannot run the {} build: {e}", p.name))?;
     if !status.success() {
         return Err(format!("the {} build of the ehsa library failed", p.name));
     }
-    let lib = toolchain::artifact_path(&target_dir(), p, tc);
+    let lib = toolchain::artifact_path(&library_target_dir(), p, tc);
     lib.exists().then_some(lib.clone()).ok_or_else(|| format!("built library not found at {}", lib.display()))
 }
 

@@ -186,24 +186,13 @@ pub fn build_command(p: &Platform, tc: &Toolchain) -> Command {
 }
 
 /// `cargo SUBCOMMAND ARGS` for `p`'s target, set up to run what it builds
-/// here: the platform's runner as cargo's target runner, and what bindgen
-/// (the `fmi-sys` dev-dependency) needs to parse C headers for the target.
+/// here: the platform's runner as cargo's target runner.
 pub fn test_command(p: &Platform, tc: &Toolchain, subcommand: &str, args: &[String]) -> Result<Command, String> {
     let mut cmd = cargo_for(p, tc);
     cmd.arg(subcommand).args(target_args(p, tc)).args(args);
     let runner = run_prefix(p)?;
     if !runner.is_empty() {
         cmd.env(format!("CARGO_TARGET_{}_RUNNER", p.env_triple()), runner.join(" "));
-    }
-    let mut clang = Vec::new();
-    if let Some(sysroot) = p.linker.and_then(c_sysroot) {
-        clang.push(format!("--sysroot={}", sysroot.display()));
-    }
-    if !matches!(tc, Toolchain::Host) {
-        clang.extend(clang_include().map(|dir| format!("-I{}", dir.display())));
-    }
-    if !clang.is_empty() {
-        cmd.env(format!("BINDGEN_EXTRA_CLANG_ARGS_{}", p.triple.replace('-', "_")), clang.join(" "));
     }
     Ok(cmd)
 }
@@ -243,15 +232,6 @@ pub fn c_sysroot(cc: &str) -> Option<PathBuf> {
     let libc = std::fs::canonicalize(libc).ok()?;
     let root = libc.parent()?.parent()?.to_path_buf();
     (root != Path::new("/")).then_some(root)
-}
-
-/// clang's own headers (`mm_malloc.h` and the like), which libclang does
-/// not find by itself when it parses headers for another target: the
-/// folder of the installed package that holds them.
-fn clang_include() -> Option<PathBuf> {
-    let found = output(Command::new("dpkg-query").args(["-S", "*/clang/*/include/mm_malloc.h"]))?;
-    let path = found.lines().next()?.split_once(": ")?.1.trim();
-    Path::new(path).parent().map(Path::to_path_buf)
 }
 
 /// The table the test scripts read (`build-fmu --platforms`): a comment,

@@ -3,7 +3,7 @@
 //!
 //! Defined here instead of taken from `fmi-sys` so that building an FMU
 //! needs no libclang (fmi-sys runs bindgen). They are frozen by the
-//! standard, and `tests/abi_types.rs` checks them against fmi-sys's
+//! standard, and `importers/tests/abi_types.rs` checks them against fmi-sys's
 //! bindings of the official headers (sizes, layouts, and every exported
 //! function against its `fmi2…TYPE`), so they cannot drift.
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]

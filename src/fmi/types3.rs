@@ -2,7 +2,7 @@
 //! `fmi3FunctionTypes.h`).
 //!
 //! Defined here, as the FMI 2.0 ones are in [`super::types`], so that
-//! building an FMU needs no libclang; `tests/abi_types.rs` holds every
+//! building an FMU needs no libclang; `importers/tests/abi_types.rs` holds every
 //! exported `fmi3*` function to its `fmi3…TYPE` in fmi-sys's bindings of
 //! the official headers.
 #![allow(non_camel_case_types, non_upper_case_globals, non_snake_case)]

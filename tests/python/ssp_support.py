@@ -168,19 +168,36 @@ def run_jacobi(ssp, set_name: str | None = "Default", seconds: float = 10.0, h: 
             s.enterInitializationMode()
             s.exitInitializationMode()
             slaves[name] = s
-        vr = lambda c, k: names[c][k].valueReference  # noqa: E731
         links = [((con.get("startElement"), con.get("startConnector")), (con.get("endElement"), con.get("endConnector")))
                  for con in root.iterfind(".//ssd:Connections/ssd:Connection", SSD_NS)]
         columns = outputs(ET.tostring(root))
+        # One getReal per component for every value a step reads (the
+        # recorded outputs and the connections' sources) and one setReal per
+        # component for its connected inputs: the same values, in fewer calls.
+        wanted = list(dict.fromkeys(columns + [a for a, _ in links]))
+        components = list(dict.fromkeys(c for c, _ in wanted))
+        read = [w for c in components for w in wanted if w[0] == c]  # in the order `sample` returns them
+        gets = {c: [names[c][k].valueReference for cc, k in read if cc == c] for c in components}
+        column_at = [read.index(col) for col in columns]
+        sets = {}
+        for a, (c, k) in links:
+            vrs, sources = sets.setdefault(c, ([], []))
+            vrs.append(names[c][k].valueReference)
+            sources.append(read.index(a))
+
+        def sample() -> list[float]:
+            return [x for c, vrs in gets.items() for x in slaves[c].getReal(vrs)]
+
         data = np.empty((n, len(columns)))
+        values = sample()
         for k in range(n):
-            held = [(b, slaves[a[0]].getReal([vr(*a)])[0]) for a, b in links]
-            for (c, name), x in held:
-                slaves[c].setReal([vr(c, name)], [x])
+            for c, (vrs, sources) in sets.items():
+                slaves[c].setReal(vrs, [values[i] for i in sources])
             t, step = (k * h, h) if steps == "fmpy" else (k * h_ns / 1e9, (k + 1) * h_ns / 1e9 - k * h_ns / 1e9)
             for s in slaves.values():
                 s.doStep(currentCommunicationPoint=t, communicationStepSize=step)
-            data[k] = [slaves[c].getReal([vr(c, name)])[0] for c, name in columns]
+            values = sample()
+            data[k] = [values[i] for i in column_at]
         for s in slaves.values():
             s.terminate()
             s.freeInstance()

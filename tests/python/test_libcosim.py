@@ -63,7 +63,7 @@ def test_the_rust_fmi_crate_run_matches_fmpy(fmu):
     path = RUST_RUNS / f"{fmu.stem}.txt"
     if not path.exists():
         assert "EHSA_IMPORTER_RUNS" not in os.environ, f"{path} missing although scripts/test.sh ran cargo test first"
-        pytest.skip(f"{path} missing: `cargo test --release --test rust_importer` writes it (scripts/test.sh runs it first)")
+        pytest.skip(f"{path} missing: `cargo test --release -p ehsa-importers --test rust_importer` writes it (scripts/test.sh runs it first)")
     assert path.stat().st_mtime >= fmu.stat().st_mtime, "the Rust importer run is older than the FMU: rerun cargo test"
     rust = np.loadtxt(path)
     expected = fmpy_run(fmu.stem)

@@ -29,6 +29,10 @@ AGREE = 1e-6
 #: Rows at the end of a run whose forces are compared.
 LAST_ROWS = 100
 SET_SECONDS = 2.0
+#: How long each package's Default set runs in both masters: the quarter
+#: car's ten seconds are the example's (test_the_default_set_is_the_quarter_car_example);
+#: the full car's Default set runs as long as its other sets, whose runs it shares.
+DEFAULT_SECONDS = {"QuarterCar": 10.0, "FullCar": SET_SECONDS}
 
 
 def _absorbers() -> list[str]:
@@ -132,15 +136,16 @@ def test_every_ssp_passes_the_check():
 
 
 @pytest.mark.parametrize("case", PACKAGES, ids=package_id)
-def test_the_default_set_runs_ten_seconds_alike_in_fmpy_and_libcosim(case):
+def test_the_default_set_runs_alike_in_fmpy_and_libcosim(case):
     identifier, car = case
-    fm, lc = runs(identifier, "Default", 10.0, car)
-    assert len(fm["time"]) == len(lc["time"]) == ss.steps_of(10.0, ss.base_step(ssp_of(identifier, car)))
+    seconds = DEFAULT_SECONDS[car]
+    fm, lc = runs(identifier, "Default", seconds, car)
+    assert len(fm["time"]) == len(lc["time"]) == ss.steps_of(seconds, ss.base_step(ssp_of(identifier, car)))
     assert all(r[f"{c}.E_elec"][-1] > 0 for r in (fm, lc) for c in CARS[car]), "the road must drive every absorber"
-    e, f = agreement(identifier, "Default", 10.0, car)
+    e, f = agreement(identifier, "Default", seconds, car)
     if e > AGREE or f > AGREE:
         pytest.fail(f"E_elec differs by {e:.3g} (relative), F at the end by {f:.3g} of its RMS: "
-                    + why_they_differ(identifier, "Default", 10.0, car))
+                    + why_they_differ(identifier, "Default", seconds, car))
 
 
 @pytest.mark.parametrize("case", PACKAGES, ids=package_id)

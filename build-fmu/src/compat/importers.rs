@@ -10,8 +10,9 @@ use std::path::Path;
 enum Pin {
     /// `package==version` in a pip requirements file.
     Python { file: &'static str, package: &'static str },
-    /// The `version` of a package in `Cargo.lock` (a dev-dependency).
-    Crate(&'static str),
+    /// The `version` of a package in `Cargo.lock`, a dev-dependency of
+    /// the crate whose manifest this is.
+    Crate { manifest: &'static str, name: &'static str },
     /// This repository's own code: the workspace version.
     Repository,
 }
@@ -72,15 +73,12 @@ const IMPORTERS: &[Importer] = &[
     },
     Importer {
         tool: "Rust `fmi` crate",
-        pin: Pin::Crate("fmi"),
+        pin: Pin::Crate { manifest: "importers/Cargo.toml", name: "fmi" },
         fmi: "2.0, 3.0",
-        platforms: "linux64; win64 under Wine, aarch64 Linux under QEMU",
-        what: "loads every FMU, steps it, saves and restores its state (FMI 2.0); bit for bit the results of the \
-               library run in-process, on every platform",
-        runners: &[
-            Runner { file: "tests/rust_importer.rs", names: "use fmi::fmi2::import::Fmi2Import" },
-            Runner { file: "scripts/cross-test.sh", names: "--test rust_importer" },
-        ],
+        platforms: "linux64",
+        what: "loads every FMU, steps it (Co-Simulation and Model Exchange), saves and restores its state \
+               (FMI 2.0); bit for bit the results of the library run in-process",
+        runners: &[Runner { file: "importers/tests/rust_importer.rs", names: "use fmi::fmi2::import::Fmi2Import" }],
     },
     Importer {
         tool: "C hosts (this repository)",
@@ -130,7 +128,7 @@ fn version(root: &Path, pin: &Pin) -> Result<String, String> {
             .lines()
             .find_map(|l| l.trim().split_once("==").filter(|(p, _)| p.eq_ignore_ascii_case(package)).map(|(_, v)| v.to_string()))
             .ok_or_else(|| format!("{file} pins no {package}==VERSION")),
-        Pin::Crate(name) => {
+        Pin::Crate { name, .. } => {
             let lock = read(root, "Cargo.lock")?;
             let mut lines = lock.lines().skip_while(|l| *l != format!("name = \"{name}\""));
             let line = lines.nth(1).unwrap_or_default();
@@ -146,7 +144,7 @@ fn version(root: &Path, pin: &Pin) -> Result<String, String> {
 fn pinned_in(pin: &Pin) -> String {
     match pin {
         Pin::Python { file, .. } => format!("`{file}`"),
-        Pin::Crate(_) => "`Cargo.lock` (dev-dependency in `Cargo.toml`)".into(),
+        Pin::Crate { manifest, .. } => format!("`Cargo.lock` (dev-dependency in `{manifest}`)"),
         Pin::Repository => "workspace version (`Cargo.toml`)".into(),
     }
 }
@@ -190,8 +188,9 @@ fn run_by_test_command(root: &Path, file: &str) -> Result<bool, String> {
     // The commands of every script the test command runs (pytest and cargo
     // test may sit in any of them).
     let test_sh = scripts.iter().map(|s| read(root, s).map(|t| commands(&t))).collect::<Result<Vec<_>, _>>()?.join("\n");
+    let members = workspace_members(root)?;
     let found = |f: &str| {
-        (test_sh.contains("cargo test --workspace") && f.starts_with("tests/") && f.ends_with(".rs") && f.matches('/').count() == 1)
+        (test_sh.contains("cargo test --workspace") && is_integration_test(&members, f))
             || (test_sh.contains("pytest -q tests/python") && f.starts_with("tests/python/test_") && f.ends_with(".py"))
     };
     if scripts.iter().any(|s| s == file) || found(file) {
@@ -205,6 +204,22 @@ fn run_by_test_command(root: &Path, file: &str) -> Result<bool, String> {
         }
     }
     Ok(false)
+}
+
+/// The folders of the workspace's members (`.` for the root package), from
+/// the `members = [...]` line of the root `Cargo.toml`.
+fn workspace_members(root: &Path) -> Result<Vec<String>, String> {
+    let manifest = read(root, "Cargo.toml")?;
+    let line = manifest.lines().find(|l| l.starts_with("members = [")).ok_or("Cargo.toml has no members line")?;
+    Ok(line.split('"').skip(1).step_by(2).map(String::from).collect())
+}
+
+/// `file` is an integration test of a workspace member: `<member>/tests/<name>.rs`.
+fn is_integration_test(members: &[String], file: &str) -> bool {
+    let Some((dir, name)) = file.rsplit_once("/tests/").or_else(|| file.strip_prefix("tests/").map(|n| (".", n))) else {
+        return false;
+    };
+    name.ends_with(".rs") && !name.contains('/') && members.iter().any(|m| m == dir)
 }
 
 /// Each runner of `importer` exists, names the tool and is run by the test command.
@@ -305,9 +320,10 @@ mod tests {
                         "{file} does not pin {package}=={v}"
                     );
                 }
-                Pin::Crate(name) => {
+                Pin::Crate { manifest: crate_manifest, name } => {
                     assert!(lock.contains(&format!("name = \"{name}\"\nversion = \"{v}\"\n")), "Cargo.lock: {name} is not {v}");
-                    let dev = manifest.split("[dev-dependencies]").nth(1).unwrap();
+                    let crate_manifest = std::fs::read_to_string(root.join(crate_manifest)).unwrap();
+                    let dev = crate_manifest.split("[dev-dependencies]").nth(1).unwrap();
                     let req = dev.lines().find(|l| l.starts_with(&format!("{name} ="))).expect("a dev-dependency");
                     let req = req.split("version = \"").nth(1).and_then(|r| r.split('"').next()).unwrap();
                     assert!(v.starts_with(&format!("{req}.")) || v == req, "Cargo.toml asks for {name} {req}, the lock has {v}");
@@ -324,7 +340,7 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("build-fmu-importers-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         let files = IMPORTERS.iter().flat_map(|i| i.runners.iter().map(|r| r.file));
-        let pins = ["scripts/test.sh", REQUIREMENTS, "tests/wine/requirements-win64.txt", "Cargo.lock"];
+        let pins = ["scripts/test.sh", REQUIREMENTS, "tests/wine/requirements-win64.txt", "Cargo.lock", "Cargo.toml"];
         let scripts = std::fs::read_dir(workspace().join("scripts"))
             .unwrap()
             .map(|e| format!("scripts/{}", e.unwrap().file_name().to_string_lossy()));

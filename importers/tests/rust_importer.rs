@@ -2,9 +2,8 @@
 //! .fmu from dist/, instantiates, steps the reference drive, saves and
 //! restores the FMU state, and must get bit for bit the results of the
 //! library run in-process (so the packaged binary is this code). The run is
-//! written to target/tmp/importer-runs/<model>.txt (or EHSA_IMPORTER_RUNS)
-//! for the Python test that compares fmpy and libcosim with it, and for the
-//! cross-platform comparison with linux64. Its FMI 3.0 importer does the
+//! written to target/tmp/importer-runs/<model>.txt for the Python test that
+//! compares fmpy and libcosim with it. Its FMI 3.0 importer does the
 //! same with dist/fmi3/<model>.fmu, loading the binary of this platform's
 //! tuple (`<model>-fmi3.txt`; the crate has no FMU-state calls for FMI 3.0).
 //! Through its FMI 2.0 Model Exchange importer it integrates every model
@@ -15,6 +14,7 @@
 //! two outputs (`common::Io`: an absorber's v -> F, P_elec; the quarter
 //! car's F_absorber -> v_piston, travel).
 
+#[path = "../../tests/common/mod.rs"]
 mod common;
 
 use std::path::PathBuf;
@@ -30,14 +30,12 @@ const H: f64 = 1e-3;
 const STEPS: usize = 500;
 
 fn dist() -> PathBuf {
-    std::env::var_os("EHSA_DIST").map_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("dist"), PathBuf::from)
+    std::env::var_os("EHSA_DIST").map_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../dist"), PathBuf::from)
 }
 
-/// The FMI 3.0 archives: EHSA_DIST_FMI3, else `fmi3/` of the FMI 2.0 folder
-/// (the aarch64 run points EHSA_DIST at its twin archives, and FMI 3.0 has
-/// one archive for every platform).
+/// The FMI 3.0 archives (one per model, every platform's binary in it).
 fn dist3() -> PathBuf {
-    std::env::var_os("EHSA_DIST_FMI3").map_or_else(|| dist().join("fmi3"), PathBuf::from)
+    dist().join("fmi3")
 }
 
 /// The first two outputs (F, P_elec) after each step, through the fmi crate.
@@ -263,9 +261,7 @@ fn the_fmi_crate_model_exchange_importer_integrates_every_built_fmu_like_the_lib
 
 #[test]
 fn the_fmi_crate_importer_runs_every_built_fmu_like_the_library() {
-    // EHSA_IMPORTER_RUNS keeps another platform's runs apart (the cross tests).
-    let runs = std::env::var_os("EHSA_IMPORTER_RUNS")
-        .map_or_else(|| PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("importer-runs"), PathBuf::from);
+    let runs = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("importer-runs");
     std::fs::create_dir_all(&runs).unwrap();
     for entry in registry::all() {
         let expected = in_process_run(entry);
