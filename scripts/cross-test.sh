@@ -2,8 +2,11 @@
 # The FMUs' other platforms, run for real here: win64 under wine64, aarch64
 # Linux under qemu-aarch64. Each part says when it starts. Per platform:
 #  1. the Rust integration tests that load the library (FMU state, guard and
-#     panics, concurrency, both fuzzers, partial steps), built for the
-#     target and run under its emulator;
+#     panics, concurrency, both fuzzers, partial steps, the vehicles' road),
+#     built for the target (in target/cross/, a target folder of its own, so
+#     that it can build beside the native builds) and run under its
+#     emulator; the road's bits land in target/tmp/road-bits-<platform>/,
+#     which scripts/road-bits.sh compares with linux64's;
 #  2. the C hosts tests/c/cycle.c and cycle3.c, built with the platform's C
 #     compiler, over every FMU's binary of that platform out of its FMI 2.0
 #     and FMI 3.0 archives, Co-Simulation and Model Exchange;
@@ -27,7 +30,7 @@ source scripts/fmu-roles.sh
 # packaged binaries'.
 
 TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
-TESTS=(--test fmu_state --test guard --test concurrency --test fuzz --test fuzz3 --test partial_step)
+TESTS=(--test fmu_state --test guard --test concurrency --test fuzz --test fuzz3 --test partial_step --test road_bits)
 section() { echo "== [${SECONDS} s] $*"; }
 
 run_platform() {
@@ -35,11 +38,13 @@ run_platform() {
   platform_info "$name"
   local dist="dist/$P_ARCHIVE" run=("${P_RUN[@]}")
   section "$name: Rust integration tests ($P_TRIPLE, under ${run[0]##*/})"
+  local roads="$TARGET_DIR/tmp/road-bits-$name"
+  rm -rf "$roads"
   # qemu-user emulates one process: a child a test starts needs the runner
   # too (wine starts a Windows program's children itself).
   local child=""
   [ "$name" = win64 ] || child="${run[*]}"
-  EHSA_CHILD_RUNNER="$child" \
+  CARGO_TARGET_DIR="$TARGET_DIR/cross" EHSA_CHILD_RUNNER="$child" EHSA_ROAD_BITS="$roads" \
     CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 \
     cargo_for "$name" test --release -q -p ehsa "${TESTS[@]}"
 

@@ -7,10 +7,10 @@
 # and `cargo test`, whose compiled dependencies it reuses).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# Its FMUs go to their own folder, and its libraries are built in their own
-# target folder: dist/ and the main build's libraries stay as they were.
-# (target/release/build-fmu is rebuilt with the feature: scripts/test.sh
-# runs a copy of the main one.)
+# Its FMUs go to their own folder; dist/ stays as the main build left it.
+# (The library in target/fmu/ and target/release/build-fmu are rebuilt with
+# the feature: the next build-fmu run relinks them, and scripts/test.sh runs
+# a copy of the main build-fmu.)
 OUT="$PWD/target/sixth/dist"
 
 echo "-- build-fmu with the sixth model (host platform)"

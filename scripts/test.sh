@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# The one test command (README, .ci/run): installs what the tests need,
-# builds every FMU for every platform, then runs the Rust tests (incl. the
-# fmi-crate importer and a bounded ABI fuzz run), then at once the same
-# tests and C hosts for win64 under wine and aarch64 Linux under qemu
-# (scripts/cross-test.sh) and the host's checks (scripts/host-checks.sh: the
+# The one test command (README, .ci/run): installs what the tests need and
+# builds every FMU for every platform; then, beside one another, the cross
+# tests (scripts/cross-test.sh: the Rust tests and C hosts for win64 under
+# wine and aarch64 Linux under qemu) and the host's steps: fmt and clippy,
+# the Rust tests (incl. the fmi-crate importer and a bounded ABI fuzz run),
+# the sixth-model check and the host checks (scripts/host-checks.sh: the
 # cross-check references, the Python tests with fmpy, libcosim and fmutool,
-# valgrind memcheck over a full FMI cycle of every FMU).
+# valgrind memcheck over a full FMI cycle of every FMU); last, the vehicles'
+# road on every platform against linux64's (scripts/road-bits.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -39,6 +41,22 @@ mkdir -p "$TARGET_DIR/tmp"
 cp "$TARGET_DIR/release/build-fmu" "$TARGET_DIR/tmp/build-fmu"
 export EHSA_BUILD_FMU="$TARGET_DIR/tmp/build-fmu"
 
+# The cross tests (scripts/cross-test.sh: their own compilation, in
+# target/cross/, then wine and qemu) run beside everything below, from
+# here on: the native steps leave a core idle in their single-threaded
+# links, tests and Python, the cross tests while they wait on an emulator.
+# Their output is kept and shown when they end.
+CROSS_LOG="$TARGET_DIR/cross-test.log"
+section "the cross tests start, beside the steps below"
+(
+  status=0
+  bash scripts/cross-test.sh || status=$?
+  section "cross tests ended (exit $status)"
+  exit "$status"
+) >"$CROSS_LOG" 2>&1 &
+cross=$!
+trap 'kill "$cross" 2>/dev/null || true' EXIT
+
 section "cargo fmt --check; clippy (every target; unsafe blocks documented; no platform libm, clippy.toml)"
 cargo fmt --all --check
 cargo clippy -q --workspace --all-targets --release -- -D warnings -W clippy::undocumented_unsafe_blocks -W unsafe_op_in_unsafe_fn
@@ -51,30 +69,19 @@ CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 cargo tes
 section "a sixth absorber needs its file and its registry line only (scripts/sixth-model.sh)"
 bash scripts/sixth-model.sh
 
-# The cross tests (compilation, then wine and qemu) and the host's checks
-# (single-threaded Python and valgrind) at once: the two cores are busy
-# with one while the other waits on an emulator. The cross tests' output is
-# kept and shown when they end.
-CROSS_LOG="$TARGET_DIR/cross-test.log"
-section "the cross tests and the host checks, at once"
-(
-  status=0
-  bash scripts/cross-test.sh || status=$?
-  section "cross tests ended (exit $status)"
-  exit "$status"
-) >"$CROSS_LOG" 2>&1 &
-cross=$!
-trap 'kill "$cross" 2>/dev/null || true' EXIT
+section "the host checks (scripts/host-checks.sh)"
 host=0
 bash scripts/host-checks.sh || host=$?
 section "host checks ended (exit $host)"
 cross_status=0
 wait "$cross" || cross_status=$?
 trap - EXIT
-echo "== win64 under wine, aarch64 Linux under qemu (scripts/cross-test.sh, run beside the checks above)"
+echo "== win64 under wine, aarch64 Linux under qemu (scripts/cross-test.sh, run beside the steps above)"
 cat "$CROSS_LOG"
-if [ "$host" -ne 0 ] || [ "$cross_status" -ne 0 ]; then
-  echo "scripts/test.sh: FAILED (host checks: exit $host, cross tests: exit $cross_status)" >&2
+roads=1
+[ "$cross_status" -ne 0 ] || { bash scripts/road-bits.sh && roads=0; }
+if [ "$host" -ne 0 ] || [ "$cross_status" -ne 0 ] || [ "$roads" -ne 0 ]; then
+  echo "scripts/test.sh: FAILED (host checks: exit $host, cross tests: exit $cross_status, roads: exit $roads)" >&2
   exit 1
 fi
 echo "scripts/test.sh: every test passed in ${SECONDS} s"

@@ -132,10 +132,9 @@ fn target_dir() -> PathBuf {
 /// build-fmu's own copy of the ehsa crate is built with the features its
 /// other dependencies unify onto the shared ones (num-traits, bytemuck), so
 /// in one folder each build of the one would make the next of the other
-/// start again. The test-only sixth model's libraries have one too, for the
-/// same reason.
+/// start again.
 fn library_target_dir() -> PathBuf {
-    target_dir().join(if cfg!(feature = "sixth-model") { "fmu-sixth-model" } else { "fmu" })
+    target_dir().join("fmu")
 }
 
 /// Why `p` is not built this run, if it is not.

@@ -179,7 +179,16 @@ impl Host {
     /// Instantiated for `interface` and initialised at t = 0 (Model
     /// Exchange: in event mode).
     pub fn started_as(entry: &ModelEntry, name: &str, interface: Interface) -> Host {
+        Host::started_with(entry, name, interface, &[])
+    }
+
+    /// Instantiated for `interface`, the real variables named in
+    /// `parameters` set, then initialised at t = 0.
+    pub fn started_with(entry: &ModelEntry, name: &str, interface: Interface, parameters: &[(&str, f64)]) -> Host {
         let h = Host::new_as(entry, name, interface);
+        for &(p, x) in parameters {
+            assert_eq!(h.set(vr(entry, p), x), 0, "{}: {p} = {x}: {:?}", entry.identifier, h.messages());
+        }
         // SAFETY: h.c is a live instance from fmi2Instantiate (Host::new
         // checked it non-null); these calls take no other pointer.
         unsafe {

@@ -28,11 +28,13 @@ EXAMPLES = ROOT / "examples"
 AGREE = 1e-6
 #: Rows at the end of a run whose forces are compared.
 LAST_ROWS = 100
-SET_SECONDS = 2.0
+#: How long each set runs in both masters [s], per car (the full car's
+#: five FMUs at 0.1 ms make its runs the longest of the suite).
+SET_SECONDS = {"QuarterCar": 2.0, "FullCar": 1.0}
 #: How long each package's Default set runs in both masters: the quarter
 #: car's ten seconds are the example's (test_the_default_set_is_the_quarter_car_example);
 #: the full car's Default set runs as long as its other sets, whose runs it shares.
-DEFAULT_SECONDS = {"QuarterCar": 10.0, "FullCar": SET_SECONDS}
+DEFAULT_SECONDS = {"QuarterCar": 10.0, "FullCar": SET_SECONDS["FullCar"]}
 
 
 def _absorbers() -> list[str]:
@@ -158,23 +160,23 @@ def test_every_other_set_runs_alike_in_both_and_does_what_it_says(case):
     assert ({"Speed30", "Speed120"} <= set(sets)) == (car == "FullCar")
     bad = []
     for s in sets:
-        e, f = agreement(identifier, s, SET_SECONDS, car)
+        e, f = agreement(identifier, s, SET_SECONDS[car], car)
         if e > AGREE or f > AGREE:
-            bad.append(f"{s}: E_elec {e:.3g}, F {f:.3g}; {why_they_differ(identifier, s, SET_SECONDS, car)}")
+            bad.append(f"{s}: E_elec {e:.3g}, F {f:.3g}; {why_they_differ(identifier, s, SET_SECONDS[car], car)}")
     assert bad == []
     # Both masters agree, so what one shows of a set's effect holds for both.
-    energy = {s: harvested(runs(identifier, s, SET_SECONDS, car)[0], car) for s in sets}
+    energy = {s: harvested(runs(identifier, s, SET_SECONDS[car], car)[0], car) for s in sets}
     assert energy["RoadA"] < energy["RoadB"] < energy["Default"] < energy["RoadD"]
     assert energy["RoadD"] > 32 * energy["RoadA"], "harvested power scales with G_q (64× from class A to D)"
     if car == "FullCar":
         assert energy["Speed30"] < energy["Default"] < energy["Speed120"], "a faster car meets more of the road"
-    travel = {s: runs(identifier, s, SET_SECONDS, car)[0][TRAVEL[car]] for s in sets}
+    travel = {s: runs(identifier, s, SET_SECONDS[car], car)[0][TRAVEL[car]] for s in sets}
     assert np.max(np.abs(travel["CarTwizy"] - travel["Default"])) > 0.1 * np.max(np.abs(travel["Default"]))
     for design, preset in (("DesignFocus", "CarFocus"), ("DesignTwizy", "CarTwizy")):
         if design in sets:
             for c in CARS[car]:
-                f_design = runs(identifier, design, SET_SECONDS, car)[0][f"{c}.F"]
-                f_car = runs(identifier, preset, SET_SECONDS, car)[0][f"{c}.F"]
+                f_design = runs(identifier, design, SET_SECONDS[car], car)[0][f"{c}.F"]
+                f_car = runs(identifier, preset, SET_SECONDS[car], car)[0][f"{c}.F"]
                 assert np.sqrt(np.mean((f_design - f_car) ** 2)) > 0.1 * np.sqrt(np.mean(f_car ** 2)), (design, c)
 
 
@@ -247,19 +249,20 @@ def test_the_sets_hold_what_examples_compute(case):
 @pytest.mark.parametrize("identifier", [a for a in ABSORBERS if a in ("BallScrewEHSA", "CableEHSA")])
 @pytest.mark.parametrize("design,preset", [("DesignTwizy", "twizy"), ("DesignFocus", "focus")])
 def test_the_full_car_package_is_the_python_full_car(identifier, design, preset):
-    """A Table 5 design set of the FullCar package (libcosim, 2 s) against the
+    """A Table 5 design set of the FullCar package (libcosim, 1 s) against the
     Python vehicle of examples/cosim.py driving four absorber FMUs with the
     set's parameters, exchanging once per step as the package's master does
     (cosim.simulate, Jacobi), on road.py's two tracks with the rears a
     wheelbase behind: every absorber's harvested energy and force agree to
-    1e-8 (a vehicle of its own, with scipy's expm, and its own road)."""
+    5e-11 and 1.5e-9 of its peak (a vehicle of its own, with scipy's expm,
+    and its own road)."""
     sys.path.insert(0, str(EXAMPLES))
     import cosim
     import road
     import vehicles
 
     ssp = ssp_of(identifier, "FullCar")
-    seconds, h = SET_SECONDS, ss.base_step(ssp, design)
+    seconds, h = SET_SECONDS["FullCar"], ss.base_step(ssp, design)
     lc = runs(identifier, design, seconds, "FullCar")[1]
     full = values(ssp, f"resources/{design}.ssv")
     start = {k.removeprefix("absorber_FL."): v for k, v in full.items() if k.startswith("absorber_FL.")}
@@ -272,11 +275,12 @@ def test_the_full_car_package_is_the_python_full_car(identifier, design, preset)
     finally:
         for a in absorbers:
             a.free()
-    # Measured at most 4.5e-11 (energies) and 2.4e-9 (the cable's forces).
+    # Measured at most 2.5e-11 (energies) and 7.3e-10 of the peak (forces),
+    # both the cable's front left with the Twizy design.
     for i, c in enumerate(CARS["FullCar"]):
         e_py = res.extra[f"{identifier}[{i}].E_elec"]
-        assert rel(lc[f"{c}.E_elec"][-1], e_py[-1]) < 1e-8, c
-        assert np.max(np.abs(lc[f"{c}.F"] - res.F[:, i])) < 1e-8 * np.max(np.abs(res.F[:, i])), c
+        assert rel(lc[f"{c}.E_elec"][-1], e_py[-1]) < 5e-11, c
+        assert np.max(np.abs(lc[f"{c}.F"] - res.F[:, i])) < 1.5e-9 * np.max(np.abs(res.F[:, i])), c
 
 
 # ---------------------------------------------------------------- broken archives
