@@ -19,6 +19,8 @@ from __future__ import annotations
 import argparse
 import math
 
+from fmpy.fmi1 import FMICallException
+
 import cosim
 import road
 import vehicles
@@ -37,8 +39,8 @@ def run(identifier: str, h: float, coupling: str, seconds: float) -> dict | None
     ab = cosim.Absorber(identifier, ROAD_START.get(identifier))
     try:
         s = cosim.simulate(vehicles.quarter_car("002"), [ab], z[None, :], h, coupling=coupling).summary()
-    except FloatingPointError:
-        return None
+    except (FloatingPointError, FMICallException):
+        return None  # diverged: non-finite, or a velocity the absorber refuses as outside its range
     finally:
         ab.free()
     if not all(math.isfinite(x) for x in s.values()):
@@ -46,12 +48,12 @@ def run(identifier: str, h: float, coupling: str, seconds: float) -> dict | None
     return {"P_elec": s["P_elec_W"], "acc_rms": s["acc_rms_mps2"]}
 
 
-def study(identifier: str, seconds: float = 5.0) -> dict:
+def study(identifier: str, seconds: float = 5.0, steps=STEPS) -> dict:
     """{"reference": run at REFERENCE (Gauss–Seidel), h: {quantity: relative
-    error} or None (diverged), for h in STEPS (Jacobi)}."""
+    error} or None (diverged), for h in `steps` (Jacobi)}."""
     ref = run(identifier, REFERENCE, "gauss-seidel", seconds)
     out = {"reference": ref}
-    for h in STEPS:
+    for h in steps:
         r = run(identifier, h, "jacobi", seconds)
         out[h] = None if r is None else {k: r[k] / ref[k] - 1.0 for k in ref}
     return out
@@ -67,7 +69,7 @@ def main(argv=None) -> dict:
     print("|---|---|" + "---|" * len(STEPS))
     for identifier in a.absorber or cosim.available():
         r = results[identifier] = study(identifier, a.seconds)
-        cells = ["diverges" if r[h] is None else f"{100 * r[h]['P_elec']:+.3f} % ({100 * r[h]['acc_rms']:+.2f} %)"
+        cells = ["diverges" if r[h] is None else f"{100 * r[h]['P_elec']:+.2g} % ({100 * r[h]['acc_rms']:+.2g} %)"
                  for h in STEPS]
         print(f"| {identifier} | {r['reference']['P_elec']:.4g} | " + " | ".join(cells) + " |")
     print("each cell: error of the mean harvested power (of the RMS body acceleration), Jacobi at that step "

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The checks of the host platform's FMUs that run beside the cross tests
-# (scripts/test.sh starts both at once: these are single-threaded Python and
+# (scripts/test.sh starts both at once: these are Python on two workers and
 # valgrind, the cross tests mostly compilation and emulators): the
 # cross-check references on linux64, the Python tests (fmpy, libcosim,
 # fmutool) and valgrind memcheck. After `cargo test`, whose Rust importer
@@ -17,7 +17,8 @@ echo "== pytest"
 TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | .venv/bin/python -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
 export EHSA_IMPORTER_RUNS="$TARGET_DIR/tmp/importer-runs"
 # Every test is expected to run here: a skipped one fails the run (conftest.py).
-EHSA_NO_SKIPS=1 .venv/bin/python -m pytest -q --durations=15 tests/python
+# On two workers, each file's tests on one (their results shared within a file).
+EHSA_NO_SKIPS=1 .venv/bin/python -m pytest -q -n 2 --dist loadfile --durations=15 tests/python
 
 echo "== valgrind memcheck (scripts/valgrind.sh)"
 bash scripts/valgrind.sh

@@ -15,6 +15,7 @@ const SLICES: [&str; 2] = ["x86_64-apple-darwin", "aarch64-apple-darwin"];
 /// `__isOSVersionAtLeast` from the dylib too).
 fn slice_command(zigbuild: &Path, triple: &str, rust: &BuildStd) -> Command {
     let mut c = Command::new(zigbuild);
+    crate::toolchain::release_profile(&mut c);
     c.args(["rustc", "-Zbuild-std=std,panic_unwind", "--release", "--lib", "-p", "ehsa", "--crate-type", "cdylib"])
         .args(["--target", triple]);
     // cargo-zigbuild runs `python3 -m ziglang` from its own environment.

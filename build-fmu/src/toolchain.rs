@@ -172,10 +172,22 @@ pub fn target_args(p: &Platform, tc: &Toolchain) -> Vec<String> {
     args
 }
 
+/// A packaged library is always built with the workspace's release profile
+/// (whole-program LTO), whatever the environment says of profiles (the
+/// test command builds tests and build-fmu itself without LTO).
+pub fn release_profile(cmd: &mut Command) {
+    for (key, _) in std::env::vars_os() {
+        if key.to_string_lossy().starts_with("CARGO_PROFILE_") {
+            cmd.env_remove(key);
+        }
+    }
+}
+
 /// The cargo command that builds the library for `p` with `tc` (not
 /// macOS: `crate::macos::build` makes that one).
 pub fn build_command(p: &Platform, tc: &Toolchain) -> Command {
     let mut cmd = cargo_for(p, tc);
+    release_profile(&mut cmd);
     cmd.args(["build", "--release", "--lib", "-p", "ehsa"]);
     // The library must serve the models this build-fmu packages.
     if cfg!(feature = "sixth-model") {
@@ -280,6 +292,15 @@ mod tests {
         assert!(args.iter().any(|a| a == "-Zbuild-std=std,panic_unwind"), "{args:?}");
         let linker = cmd.get_envs().find(|(k, _)| *k == "CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER");
         assert_eq!(linker.and_then(|(_, v)| v).and_then(|v| v.to_str()), Some("x86_64-w64-mingw32-gcc"));
+    }
+
+    #[test]
+    fn a_packaged_library_ignores_the_environment_s_profile() {
+        // The test command's own setting (it builds tests without LTO).
+        std::env::set_var("CARGO_PROFILE_RELEASE_LTO", "false");
+        let cmd = build_command(by_name("linux64").unwrap(), &Toolchain::Host);
+        let removed: Vec<_> = cmd.get_envs().filter(|(_, v)| v.is_none()).map(|(k, _)| k.to_string_lossy().into_owned()).collect();
+        assert!(removed.iter().any(|k| k == "CARGO_PROFILE_RELEASE_LTO"), "{removed:?}");
     }
 
     #[test]

@@ -275,6 +275,26 @@ def test_the_quarter_car_example_is_the_python_vehicle_closed_loop():
     assert res.inertia[0] == ref.inertia[0] and res.inertia[0] > 100  # the 119 kg inertia, carried by the car
 
 
+@pytest.mark.parametrize("identifier", ["CableEHSA", "PneumaticEHSA"])
+def test_the_coupling_error_shrinks_in_proportion_to_the_step(identifier):
+    """docs/models/quarter_car.md §6 (examples/coupling_study.py), on the two
+    absorbers whose coupling errors are largest, 2 s: Jacobi at 0.2, 0.1 and
+    0.05 ms against Gauss–Seidel at 10 µs. The errors of the mean harvested
+    power and of the RMS body acceleration shrink at each halving of the
+    step, by a factor between 1.5 and 2.5 (first order; measured 1.87 to 2.40):
+    the road is the same at every step, so the study converges."""
+    if identifier not in PRESENT:
+        pytest.skip(f"{identifier} not built")
+    import coupling_study
+    steps = (2e-4, 1e-4, 5e-5)
+    r = coupling_study.study(identifier, seconds=2.0, steps=steps)
+    for quantity in ("P_elec", "acc_rms"):
+        errors = [abs(r[h][quantity]) for h in steps]
+        ratios = [a / b for a, b in zip(errors, errors[1:])]
+        print(identifier, quantity, [f"{e:.3g}" for e in errors], [f"{q:.3f}" for q in ratios])
+        assert all(1.5 < q < 2.5 for q in ratios), (quantity, errors)
+
+
 # ---------------------------------------------------------------- examples
 @needs_fmu
 def test_quarter_car_example_writes_plots_and_sane_numbers(tmp_path, capsys):

@@ -189,9 +189,11 @@ fn run_by_test_command(root: &Path, file: &str) -> Result<bool, String> {
     // test may sit in any of them).
     let test_sh = scripts.iter().map(|s| read(root, s).map(|t| commands(&t))).collect::<Result<Vec<_>, _>>()?.join("\n");
     let members = workspace_members(root)?;
+    // A pytest run over the whole folder (not one file of it) collects every test_*.py.
+    let runs_pytest_over_tests_python = test_sh.lines().any(|l| l.contains("pytest") && l.split_whitespace().any(|w| w == "tests/python"));
     let found = |f: &str| {
         (test_sh.contains("cargo test --workspace") && is_integration_test(&members, f))
-            || (test_sh.contains("pytest -q tests/python") && f.starts_with("tests/python/test_") && f.ends_with(".py"))
+            || (runs_pytest_over_tests_python && f.starts_with("tests/python/test_") && f.ends_with(".py"))
     };
     if scripts.iter().any(|s| s == file) || found(file) {
         return Ok(true);
