@@ -23,8 +23,8 @@ cargo run --release -q -p build-fmu --features sixth-model -- --host-only --out 
 test -f "$OUT/ViscousTestEHSA.fmu" || { echo "no ViscousTestEHSA.fmu in $OUT" >&2; exit 1; }
 
 echo "-- Rust: the registry serves it; the state table holds for it; the bench has its floor"
-cargo test --release -q -p ehsa --features sixth-model --test sixth_model --test state_table --test state_table3
-cargo test --release -q -p ehsa-bench --features ehsa/sixth-model
+# One build of the library with the feature serves both packages (the bench's floor test is in its binary).
+cargo test --release -q -p ehsa -p ehsa-bench --features ehsa/sixth-model --test sixth_model --test state_table --test state_table3 --bins
 
 echo "-- Python: the tests over every FMU in dist, and the examples"
 export EHSA_DIST="$OUT"

@@ -57,14 +57,18 @@ section "the cross tests start, beside the steps below"
 cross=$!
 trap 'kill "$cross" 2>/dev/null || true' EXIT
 
+# The Rust tests are built without the FMUs' whole-program LTO (see
+# scripts/cross-test.sh): the packaged libraries are build-fmu's, and the
+# results are the same bits. clippy runs with the same profile, so that
+# the build scripts and proc macros it builds serve the tests too.
+export CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16
+
 section "cargo fmt --check; clippy (every target; unsafe blocks documented; no platform libm, clippy.toml)"
 cargo fmt --all --check
 cargo clippy -q --workspace --all-targets --release -- -D warnings -W clippy::undocumented_unsafe_blocks -W unsafe_op_in_unsafe_fn
 
 section "cargo test"
-# Without the FMUs' whole-program LTO (see scripts/cross-test.sh): the
-# packaged libraries are build-fmu's, and the results are the same bits.
-CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 cargo test --workspace --release -q
+cargo test --workspace --release -q
 
 section "a sixth absorber needs its file and its registry line only (scripts/sixth-model.sh)"
 bash scripts/sixth-model.sh

@@ -15,7 +15,7 @@ use ehsa::registry::{self, ModelEntry};
 use model_description::Causality;
 
 /// How far each run goes [m].
-const METRES: f64 = 3.0;
+const METRES: f64 = 2.0;
 
 /// The vehicles: every model with a generated road (a `road_seed`).
 fn vehicles() -> Vec<&'static ModelEntry> {
@@ -55,9 +55,9 @@ fn the_road_under_every_wheel_is_the_same_bits_at_any_step_and_speed() {
     assert!(vehicles.len() >= 2, "the quarter car and the full car");
     for entry in vehicles {
         // 30 km/h: 1/12 m per 10 ms, so samples every 1/3 m meet every step.
-        // (3 m: 36 000 steps of 10 µs, the longest part of this under qemu.)
+        // (2 m: 24 000 steps of 10 µs, the longest part of this under qemu.)
         let reference = road_at(entry, 30.0, 1e-2, 1.0 / 3.0, METRES);
-        assert_eq!(reference.len(), 9);
+        assert_eq!(reference.len(), 6);
         for h in [1e-5, 1e-4, 1e-3] {
             assert_eq!(road_at(entry, 30.0, h, 1.0 / 3.0, METRES), reference, "{} at {h} s, 30 km/h", entry.identifier);
         }

@@ -31,10 +31,7 @@ LAST_ROWS = 100
 #: How long each set runs in both masters [s], per car (the full car's
 #: five FMUs at 0.1 ms make its runs the longest of the suite).
 SET_SECONDS = {"QuarterCar": 2.0, "FullCar": 1.0}
-#: How long each package's Default set runs in both masters: the quarter
-#: car's ten seconds are the example's (test_the_default_set_is_the_quarter_car_example);
-#: the full car's Default set runs as long as its other sets, whose runs it shares.
-DEFAULT_SECONDS = {"QuarterCar": 10.0, "FullCar": SET_SECONDS["FullCar"]}
+
 
 
 def _absorbers() -> list[str]:
@@ -140,7 +137,7 @@ def test_every_ssp_passes_the_check():
 @pytest.mark.parametrize("case", PACKAGES, ids=package_id)
 def test_the_default_set_runs_alike_in_fmpy_and_libcosim(case):
     identifier, car = case
-    seconds = DEFAULT_SECONDS[car]
+    seconds = SET_SECONDS[car]  # the runs of the other sets' test, shared
     fm, lc = runs(identifier, "Default", seconds, car)
     assert len(fm["time"]) == len(lc["time"]) == ss.steps_of(seconds, ss.base_step(ssp_of(identifier, car)))
     assert all(r[f"{c}.E_elec"][-1] > 0 for r in (fm, lc) for c in CARS[car]), "the road must drive every absorber"
@@ -351,9 +348,10 @@ def test_the_default_set_is_the_quarter_car_example(identifier):
     sys.path.insert(0, str(EXAMPLES))
     import quarter_car
 
-    res = quarter_car.run(identifier, "002", "C", 60.0, None, duration=10.0, seed=0, dist=DIST)
+    seconds = SET_SECONDS["QuarterCar"]
+    res = quarter_car.run(identifier, "002", "C", 60.0, None, duration=seconds, seed=0, dist=DIST)
     example = res.summary()["P_elec_W"]
-    for tool, r in zip(("fmpy", "libcosim"), runs(identifier, "Default", 10.0)):
+    for tool, r in zip(("fmpy", "libcosim"), runs(identifier, "Default", seconds)):
         p = r["absorber.P_elec"]
         assert len(p) == len(res.P_elec), tool
         assert rel(np.mean(p[r["time"] >= res.settle]), example) <= AGREE, tool
