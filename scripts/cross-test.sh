@@ -11,7 +11,7 @@
 #     compiler, over every FMU's binary of that platform out of its FMI 2.0
 #     and FMI 3.0 archives, Co-Simulation and Model Exchange;
 #  3. the cross-check references (cross-check/, both interfaces)
-#     reproduced by that binary, bit for bit;
+#     reproduced by that binary, bit for bit (started first, beside 1 and 2);
 #  4. win64 only: fmpy on a Windows Python simulating every FMU from
 #     binaries/win64, bit for bit as fmpy on Linux does from linux64.
 # (The fmi crate's importer, importers/, runs on the host only: what it
@@ -37,6 +37,13 @@ run_platform() {
   local name=$1
   platform_info "$name"
   local dist="dist/$P_ARCHIVE" run=("${P_RUN[@]}")
+  # The cross-check references (part 3) need only the archives: they run
+  # from the start, one model after another on one core, beside the
+  # tests' build; their output is shown when they end.
+  local checks="$TARGET_DIR/cross-check-$name.log" checker
+  section "$name: cross-check references (started, beside the parts below)"
+  CROSS_CHECK_TOL=0 bash scripts/cross-check.sh check "$name" >"$checks" 2>&1 &
+  checker=$!
   section "$name: Rust integration tests ($P_TRIPLE, under ${run[0]##*/})"
   local roads="$TARGET_DIR/tmp/road-bits-$name"
   rm -rf "$roads"
@@ -75,8 +82,11 @@ run_platform() {
 
   # The FMUs call the libm crate, not the platform's libm, so every
   # platform gives the same bits: asserted, not just within 1e-9.
-  section "$name: cross-check references"
-  CROSS_CHECK_TOL=0 bash scripts/cross-check.sh check "$name"
+  local checked=0
+  wait "$checker" || checked=$?
+  section "$name: cross-check references (ended, exit $checked)"
+  cat "$checks"
+  [ "$checked" -eq 0 ] || return 1
 
   if [ "$name" = win64 ]; then
     section "win64: fmpy on a Windows Python under wine against fmpy on Linux (scripts/wine-fmpy.sh)"
