@@ -170,6 +170,19 @@ mod tests {
         assert!(Propagator::<2>::new::<4>(&SMatrix::<f64, 2, 2>::new(0.0, 1.0, -1e6, 0.0), 1e-3, 0).is_some());
     }
 
+    /// The span is the longest h/2^s with Σ|M_ij|·τ ≤ 1/2 (at exactly 1/2
+    /// no halving), after at most 64 halvings: Σ|M|·h = 1.5·2^63 needs 65
+    /// and is refused, 2^63 takes exactly 64.
+    #[test]
+    fn the_span_is_the_longest_within_the_bound_after_at_most_64_halvings() {
+        let diagonal = |x: f64| SMatrix::<f64, 2, 2>::new(x, 0.0, 0.0, 0.0);
+        let two_63 = (1u64 << 63) as f64;
+        assert_eq!(Propagator::<2>::scaling(&diagonal(2.0), 0.25), Some((0.25, 0)));
+        assert_eq!(Propagator::<2>::scaling(&diagonal(2.0), 0.5), Some((0.25, 1)));
+        assert_eq!(Propagator::<2>::scaling(&diagonal(-two_63), 1.0), Some((0.5 / two_63, 64)));
+        assert_eq!(Propagator::<2>::scaling(&diagonal(1.5 * two_63), 1.0), None);
+    }
+
     /// The heap's blocks give what the stack's give, and need little stack:
     /// a 26-state system builds in a thread of 128 KiB.
     #[test]
