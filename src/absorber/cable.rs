@@ -14,10 +14,13 @@
 //! in extension: no sign change.
 //!
 //! With friction off (the default) the drive is linear between diode
-//! switches: for the held velocity its step is exact (`solver::Propagator`,
-//! the matrix exponential of [stretch, v₁, i, v], cached per step size and
-//! load). A step in which the current changes sign between two different
-//! loads, friction on, and the reference runs integrate with the shared stiff integrator (ROS34PW2).
+//! switches: for the held velocity its step is exact. A held load steps by
+//! the matrix exponential of [stretch, v₁, i, v] (`solver::Propagator`,
+//! cached per step size and load); a load commanded anew at every step,
+//! and a step in which the current changes sign between two different
+//! loads (split where it crosses zero), by the eigenvalues of the drive
+//! (`solver::Modes`). Friction on and the reference runs integrate with the
+//! shared stiff integrator (ROS34PW2).
 
 use model_description::{Value, Variable as V};
 use nalgebra::{SMatrix, SVector};
@@ -25,9 +28,9 @@ use nalgebra::{SMatrix, SVector};
 use super::electromagnetic::{DiodeLoad, Friction, Limits, LIMIT_INDICATORS, MAXON_136210, TABLE_5};
 use crate::model::{Absorber, Alarm, Design, Io, Notify, StepFailure, Variables};
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
-use crate::physics::diode::{self, Side};
+use crate::physics::diode::{self, load_on, Side};
 use crate::physics::transmission::Transmission;
-use crate::solver::{integrate, kept_tolerance, Control, OdeSystem, Propagator, SolveError};
+use crate::solver::{integrate, kept_tolerance, Control, Modes, OdeSystem, Propagator, Span, SolveError};
 use crate::validate::{non_negative, positive};
 
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize, Variables)]
@@ -122,10 +125,15 @@ pub struct Cable {
     ctrl: Control<N, 3>,
     /// Integrate with ROS34PW2 even where the step is exact (a reference run).
     reference: bool,
-    /// Exact steps of the last step sizes and loads; rebuilt when missing
-    /// (after a restored state too: they follow from the parameters).
+    /// The loads of the last steps of each size: which are commanded.
+    loads: LoadHistory,
+    /// Exact steps of the last step sizes and loads, and the modes of the
+    /// two loads of the diode circuit; rebuilt when missing (after a
+    /// restored state too: they follow from the parameters).
     #[serde(skip)]
     exact: Propagators,
+    #[serde(skip)]
+    modes: ModesCache,
 }
 
 /// The ODE over one step: y = [x − x₁, v₁, i, E_elec, E_mech].
@@ -259,6 +267,62 @@ impl Propagators {
     }
 }
 
+/// The load inputs (R_load, R_load_compression) of the last step of one
+/// step size, and whether each had changed from the step before.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+struct Loads {
+    h: f64,
+    r: [f64; 2],
+    changed: [bool; 2],
+}
+
+/// The last two step sizes' [`Loads`] (a ramped step alternates two). A
+/// load is commanded when it changes at two steps in a row of the same
+/// size: that step takes the modal step, every other the matrix
+/// exponential, so that a load held from the start, or for two steps
+/// after a change, steps as it did before the modal step existed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+struct LoadHistory {
+    last: [Option<Loads>; 2],
+}
+
+impl LoadHistory {
+    /// Record a step of `h` with the loads `r`; whether each is commanded.
+    fn update(&mut self, h: f64, r: [f64; 2]) -> [bool; 2] {
+        match self.last.iter_mut().flatten().find(|l| l.h == h) {
+            Some(l) => {
+                let changed = [r[0] != l.r[0], r[1] != l.r[1]];
+                let commanded = [changed[0] && l.changed[0], changed[1] && l.changed[1]];
+                *l = Loads { h, r, changed };
+                commanded
+            }
+            None => {
+                self.last = [Some(Loads { h, r, changed: [false; 2] }), self.last[0]];
+                [false; 2]
+            }
+        }
+    }
+}
+
+/// The modes of the two loads last held (extension, compression).
+#[derive(Clone, Debug, Default)]
+struct ModesCache {
+    slots: [Option<(f64, Modes)>; 2],
+    next: usize,
+}
+
+/// Zero crossings of the current located in one step, at most: more send
+/// the step to the integrator.
+const MAX_SWITCHES: usize = 8;
+
+/// What the linear pieces of a step add up to: the end, ∫[x − x₁, v₁] dt
+/// and the load's energy.
+struct Pieces {
+    end: nalgebra::Vector3<f64>,
+    integral: [f64; 2],
+    e_load: f64,
+}
+
 impl Cable {
     /// System matrix of [x − x₁, v₁, i, v] with friction off and load R [Ω]:
     /// eqs. (6)–(7) for the stretch, the core equation, the generator loop.
@@ -275,31 +339,111 @@ impl Cable {
         system
     }
 
-    /// The exact step over `h`, or `false` (nothing changed) if the
-    /// current changes sign into a different load inside it, or if the
-    /// system is beyond the exact step (`Propagator::new`).
-    fn exact_step(&mut self, h: f64, io: &mut Io) -> bool {
+    /// The exact step over `h`, or `false` (nothing changed) if the system
+    /// is beyond it: by the matrix exponential if the load is not
+    /// `commanded` (extension, compression) and the current keeps its side,
+    /// else by the modes, split where the current crosses zero.
+    fn exact_step(&mut self, h: f64, io: &mut Io, commanded: [bool; 2]) -> bool {
         let circuit = DiodeLoad::new(&self.gen, io);
         let r = circuit.load(io.i_gen);
-        let y = Linear::new(self.stretch, self.v1, io.i_gen, io.v);
-        let span = match self.exact.find(h, r) {
-            Some(p) => p.span(&y),
-            // The system matrix is needed only to build a propagator; a
-            // system beyond it (absurd parameters) takes the integrator.
-            None => match Propagator::new::<8>(&self.linear_system(r), h, 2) {
-                Some(p) => self.exact.insert(h, r, p).span(&y),
+        if !commanded[self.load_index(Side::of(io.i_gen, 0.0), io)] {
+            let y = Linear::new(self.stretch, self.v1, io.i_gen, io.v);
+            let span = match self.exact.find(h, r) {
+                Some(p) => p.span(&y),
+                // The system matrix is needed only to build a propagator; a
+                // system beyond it (absurd parameters) takes the integrator.
+                None => match Propagator::new::<8>(&self.linear_system(r), h, 2) {
+                    Some(p) => self.exact.insert(h, r, p).span(&y),
+                    None => return false,
+                },
+            };
+            if circuit.load(span.end[2]) == r {
+                (self.stretch, self.v1, io.i_gen) = (span.end[0], span.end[1], span.end[2]);
+                io.e_elec += r * span.square_integral;
+                // F·v with F = F_c + F_skate linear in the state: v times ∫F dt.
+                let f_integral = self.k_c * span.integral[0] + self.c_c * (io.v * h - span.integral[1]) + self.friction.force(io.v) * h;
+                io.e_mech += f_integral * io.v;
+                return true;
+            }
+        }
+        self.modal_step(h, io, commanded)
+    }
+
+    /// Which of (R_load, R_load_compression) the circuit's `side` carries.
+    fn load_index(&self, side: Side, io: &Io) -> usize {
+        usize::from(side == Side::Negative && io.r_load_compression > 0.0)
+    }
+
+    /// The modes of load `r`: kept for a held load, not for a commanded one
+    /// (new at every step).
+    fn modes_of(&mut self, r: f64, commanded: bool) -> Option<Modes> {
+        if let Some((_, m)) = self.modes.slots.iter().flatten().find(|(key, _)| *key == r) {
+            return Some(m.clone());
+        }
+        let a = self.linear_system(r);
+        let m = Modes::new(&a.fixed_view::<3, 3>(0, 0).into_owned(), &a.fixed_view::<3, 1>(0, 3).into_owned())?;
+        if !commanded {
+            let k = self.modes.next;
+            self.modes.next = (k + 1) % self.modes.slots.len();
+            self.modes.slots[k] = Some((r, m.clone()));
+        }
+        Some(m)
+    }
+
+    /// The step over `h` by the modes of the two loads, split where the
+    /// current crosses zero; `false` (nothing changed) if a load's drive is
+    /// beyond the modal form or the current crosses more than
+    /// [`MAX_SWITCHES`] times.
+    fn modal_step(&mut self, h: f64, io: &mut Io, commanded: [bool; 2]) -> bool {
+        let loads = [io.r_load, load_on(Side::Negative, io.r_load, io.r_load_compression)];
+        let Some(positive) = self.modes_of(loads[0], commanded[0]) else { return false };
+        let compression = match io.r_load_compression > 0.0 {
+            true => match self.modes_of(loads[1], commanded[1]) {
+                Some(m) => Some(m),
                 None => return false,
             },
+            false => None,
         };
-        if circuit.load(span.end[2]) != r {
-            return false;
-        }
-        (self.stretch, self.v1, io.i_gen) = (span.end[0], span.end[1], span.end[2]);
-        io.e_elec += r * span.square_integral;
-        // F·v with F = F_c + F_skate linear in the state: v times ∫F dt.
-        let f_integral = self.k_c * span.integral[0] + self.c_c * (io.v * h - span.integral[1]) + self.friction.force(io.v) * h;
+        let negative = compression.as_ref().unwrap_or(&positive);
+        let start = nalgebra::Vector3::new(self.stretch, self.v1, io.i_gen);
+        let side = Side::of(io.i_gen, self.gen.emf(self.drive.omega(self.v1)));
+        let Some(p) = self.pieces(h, io.v, start, side, [&positive, negative], loads) else { return false };
+        (self.stretch, self.v1, io.i_gen) = (p.end[0], p.end[1], p.end[2]);
+        io.e_elec += p.e_load;
+        let f_integral = self.k_c * p.integral[0] + self.c_c * (io.v * h - p.integral[1]) + self.friction.force(io.v) * h;
         io.e_mech += f_integral * io.v;
         true
+    }
+
+    /// The pieces of a step of `h` at velocity `v` from `z` with the current
+    /// on `side`: each runs on its side's modes until the current reaches
+    /// zero, where the other side's load takes over.
+    fn pieces(&self, h: f64, v: f64, mut z: nalgebra::Vector3<f64>, mut side: Side, modes: [&Modes; 2], loads: [f64; 2]) -> Option<Pieces> {
+        let mut p = Pieces { end: z, integral: [0.0; 2], e_load: 0.0 };
+        let mut left = h;
+        for _ in 0..=MAX_SWITCHES {
+            let k = usize::from(side == Side::Negative);
+            let path = modes[k].path(&z, v);
+            let whole = path.span(left, 2);
+            let sign = if k == 0 { 1.0 } else { -1.0 };
+            let add = |p: &mut Pieces, span: &Span<3>| {
+                p.integral = [p.integral[0] + span.integral[0], p.integral[1] + span.integral[1]];
+                p.e_load += loads[k] * span.square_integral;
+            };
+            // Without a diode circuit the two loads are one: no switch.
+            if whole.end[2] * sign >= 0.0 || loads[0] == loads[1] {
+                add(&mut p, &whole);
+                p.end = whole.end;
+                return Some(p);
+            }
+            let tau = path.zero(2, left, sign);
+            let part = path.span(tau, 2);
+            add(&mut p, &part);
+            (z, left) = (part.end, left - tau);
+            z[2] = 0.0;
+            side = if k == 0 { Side::Negative } else { Side::Positive };
+        }
+        None
     }
 
     /// The ROS34PW2 step over `h` (friction on, a diode switch, a reference run).
@@ -371,14 +515,16 @@ impl Absorber for Cable {
         self.m_max = self.no_slip_torque();
         (self.stretch, self.v1, io.i_gen) = (0.0, 0.0, 0.0);
         (self.ctrl, self.reference, self.exact) = (Control::default(), false, Propagators::default());
+        (self.loads, self.modes) = (LoadHistory::default(), ModesCache::default());
         self.write(io, io.x, None);
         self.side = Side::of(io.i_gen, 0.0);
         Ok(())
     }
 
     fn step(&mut self, h: f64, io: &mut Io, notify: &mut dyn Notify) -> Result<(), StepFailure> {
+        let commanded = self.loads.update(h, [io.r_load, io.r_load_compression]);
         let linear = !(self.friction.on || self.reference);
-        let result = if linear && self.exact_step(h, io) { Ok(()) } else { self.integrated_step(h, io) };
+        let result = if linear && self.exact_step(h, io, commanded) { Ok(()) } else { self.integrated_step(h, io) };
         self.write(io, io.x + io.v * h, None);
         self.event(io, notify);
         result.map_err(|e: SolveError| StepFailure { done: e.done, reason: e.cause.to_string() })
@@ -472,6 +618,120 @@ mod tests {
                 let err = a.iter().zip(&b).fold(0.0f64, |e, (x, y)| e.max((x[j] - y[j]).abs()));
                 assert!(err < 1e-7 * peak, "R_load {r_load}, R_load_compression {r_neg}, h {h}, column {j}: error {err} of peak {peak}");
             }
+        }
+    }
+
+    /// A road-like piston velocity: 40 sines evenly spaced over 0.5–20 Hz
+    /// with fixed pseudo-random phases, 0.25 m/s RMS.
+    fn rough(t: f64) -> f64 {
+        let mut seed: u32 = 2_463_534_242;
+        (0..40)
+            .map(|j| {
+                seed ^= seed << 13;
+                seed ^= seed >> 17;
+                seed ^= seed << 5;
+                let (f, phase) = (0.5 + 0.5 * j as f64, 2.0 * std::f64::consts::PI * seed as f64 / u32::MAX as f64);
+                0.25 * (2.0f64 / 40.0).sqrt() * libm::sin(2.0 * std::f64::consts::PI * f * t + phase)
+            })
+            .sum()
+    }
+
+    /// A load commanded anew at every step [Ω].
+    fn commanded(t: f64) -> f64 {
+        30.0 + 20.0 * libm::sin(2.0 * std::f64::consts::PI * 3.0 * t)
+    }
+
+    /// F, P_elec and the two energies after each step of `h` over 1 s of
+    /// the rough road with the load `r_load(t)`.
+    fn run(fmu: &mut crate::model::Adapter<Cable>, r_load: fn(f64) -> f64, h: f64) -> Vec<[f64; 4]> {
+        let mut quiet = crate::model::Heard::default();
+        (0..(1.0 / h).round() as usize)
+            .map(|k| {
+                let t = k as f64 * h;
+                let [f, p] = fmu.step_physics(rough(t), r_load(t), h, &mut quiet).unwrap();
+                [f, p, fmu.io.e_elec, fmu.io.e_mech]
+            })
+            .collect()
+    }
+
+    /// A fresh instance with the diode circuit's compression load `r_neg`
+    /// (0: none) and its twin in reference mode (ROS34PW2 at rtol 10⁻¹⁰).
+    fn twins(r_neg: f64) -> [crate::model::Adapter<Cable>; 2] {
+        let mut fmu = crate::model::Adapter::<Cable>::default();
+        fmu.io.r_load_compression = r_neg;
+        fmu.initialize().unwrap();
+        let mut reference = fmu.clone();
+        reference.model.reference(1e-10);
+        [fmu, reference]
+    }
+
+    /// Relative RMS of column `j` of `a` against `b`.
+    fn relative_rms(a: &[[f64; 4]], b: &[[f64; 4]], j: usize) -> f64 {
+        let square = |x: f64| x * x;
+        let err: f64 = a.iter().zip(b).map(|(x, y)| square(x[j] - y[j])).sum();
+        (err / b.iter().map(|y| square(y[j])).sum::<f64>()).sqrt()
+    }
+
+    #[test]
+    fn a_commanded_load_and_the_diode_s_switches_match_the_tight_integration() {
+        // The load new at every step takes the modal step; with the diode
+        // circuit, the steps in which the current changes sign are split
+        // where it crosses zero, on a fixed or commanded extension load.
+        for (r_neg, r_load, h) in [(0.0, commanded as fn(f64) -> f64, 1e-3), (0.0, commanded, 1e-2), (5.0, commanded, 1e-3), (5.0, commanded, 1e-2), (5.0, |_| 30.0, 1e-3), (5.0, |_| 30.0, 1e-2)] {
+            let [mut fmu, mut reference] = twins(r_neg);
+            let (a, b) = (run(&mut fmu, r_load, h), run(&mut reference, r_load, h));
+            for j in 0..4 {
+                let rms = relative_rms(&a, &b, j);
+                eprintln!("R_load_compression {r_neg}, h {h}, column {j}: relative RMS {rms:e}");
+                let peak = b.iter().fold(0.0f64, |p, x| p.max(x[j].abs()));
+                let err = a.iter().zip(&b).fold(0.0f64, |e, (x, y)| e.max((x[j] - y[j]).abs()));
+                assert!(err < 1e-7 * peak, "R_load_compression {r_neg}, h {h}, column {j}: error {err} of peak {peak}");
+            }
+        }
+    }
+
+    /// A load held from the start, or changed once and then held, steps by
+    /// the matrix exponential to the bit: the drive stepped here by its
+    /// own propagators, with the load by the current's sign.
+    #[test]
+    fn a_held_load_steps_by_the_matrix_exponential_to_the_bit() {
+        let h = 1e-3;
+        let held = |t: f64| if t < 0.3 { 30.0 } else { 10.0 };
+        let mut fmu = crate::model::Adapter::<Cable>::default();
+        fmu.initialize().unwrap();
+        let m = fmu.model.clone();
+        let (mut y, mut quiet) = (Linear::zeros(), crate::model::Heard::default());
+        for k in 0..500 {
+            let (t, v) = (k as f64 * h, rough(k as f64 * h));
+            fmu.step_physics(v, held(t), h, &mut quiet).unwrap();
+            y[3] = v;
+            let p = Propagator::new::<8>(&m.linear_system(held(t)), h, 2).unwrap();
+            y = p.span(&y).end;
+            let got = [fmu.model.stretch, fmu.model.v1, fmu.io.i_gen];
+            assert_eq!(got.map(f64::to_bits), [y[0], y[1], y[2]].map(f64::to_bits), "step {k}");
+        }
+    }
+
+    /// A state saved in the middle of a commanded-load run with the diode
+    /// circuit on (caches not saved) steps on to the original's bits.
+    #[test]
+    fn a_restored_state_steps_as_the_original() {
+        let h = 1e-3;
+        let [mut fmu, _] = twins(5.0);
+        let mut quiet = crate::model::Heard::default();
+        for k in 0..300 {
+            let t = k as f64 * h;
+            fmu.step_physics(rough(t), commanded(t), h, &mut quiet).unwrap();
+        }
+        let mut bytes = Vec::new();
+        fmu.save(&mut bytes);
+        let mut restored = crate::model::Adapter::<Cable>::load(&bytes).unwrap();
+        for k in 300..600 {
+            let t = k as f64 * h;
+            let a = fmu.step_physics(rough(t), commanded(t), h, &mut quiet).unwrap();
+            let b = restored.step_physics(rough(t), commanded(t), h, &mut quiet).unwrap();
+            assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "step {k}");
+            assert_eq!([fmu.io.e_elec, fmu.io.e_mech].map(f64::to_bits), [restored.io.e_elec, restored.io.e_mech].map(f64::to_bits));
         }
     }
 

@@ -7,7 +7,9 @@
 //! (`rosenbrock`).
 
 mod linear;
+mod modal;
 mod rosenbrock;
 
 pub use linear::{Propagator, Span};
+pub use modal::{Modes, Path};
 pub use rosenbrock::{integrate, kept_tolerance, Control, OdeSystem, SolveError};
