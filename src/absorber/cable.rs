@@ -380,8 +380,15 @@ impl Cable {
         if let Some((_, m)) = self.modes.slots.iter().flatten().find(|(key, _)| *key == r) {
             return Some(m.clone());
         }
-        let a = self.linear_system(r);
-        let m = Modes::new(&a.fixed_view::<3, 3>(0, 0).into_owned(), &a.fixed_view::<3, 1>(0, 3).into_owned())?;
+        let (mass, g) = (self.m_star, &self.gen);
+        // linear_system's rows for [x − x₁, v₁, i] and its column for v.
+        #[rustfmt::skip]
+        let block = nalgebra::Matrix3::new(
+            0.0, -1.0, 0.0,
+            self.k_c / mass, -self.c_c / mass, -self.drive.force(g.torque(1.0)) / mass,
+            0.0, g.emf(self.drive.ratio) / g.l, -(g.r_i + r) / g.l,
+        );
+        let m = Modes::new(&block, &nalgebra::Vector3::new(1.0, self.c_c / mass, 0.0))?;
         if !commanded {
             let k = self.modes.next;
             self.modes.next = (k + 1) % self.modes.slots.len();
@@ -772,3 +779,4 @@ mod beyond_tests {
         }
     }
 }
+

@@ -24,9 +24,10 @@ use super::Span;
 
 type C = Complex<f64>;
 
-/// Largest ratio of the projectors' terms to the state they split: at most
-/// this many times the rounding of B²·d₀ reaches the result (a relative
-/// 2·10⁻¹⁰ at most; 10⁻¹⁴ for the cable drive's loads).
+/// Largest ratio of the projectors' terms to the state they split,
+/// 4·ρ(B)²/|λⱼ − λₖ|·|λⱼ − λₗ| at most: no more than this many roundings
+/// of B²·d₀ reach the result (a relative 2·10⁻¹⁰ at most; about 10⁻¹⁴ for
+/// the cable drive's loads, whose ratio is below 10⁴).
 pub const CONDITION: f64 = 1e6;
 
 /// The eigen-decomposition of one system matrix, for any span.
@@ -35,23 +36,16 @@ pub struct Modes {
     b: Matrix3<f64>,
     /// The equilibrium per unit held input: z_p = −B⁻¹·f·u = unit·u.
     unit: Vector3<f64>,
+    /// λ₁, and λ₂ = a + i·w (w > 0).
     l1: f64,
     l2: C,
-    /// 1/((λ₁ − λ₂)(λ₁ − λ̄₂)) and 1/((λ₂ − λ₁)(λ₂ − λ̄₂)): the projectors' denominators.
+    /// 1/|λ₁ − λ₂|² and 1/((λ₂ − λ₁)(λ₂ − λ̄₂)): the projectors' denominators.
     p1: f64,
     p2: C,
-    /// 1/μ for μ = λ₁, λ₂, 2λ₁, λ₁ + λ₂, 2λ₂, 2·Re λ₂ (0 for μ = 0).
-    inv: Inverses,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Inverses {
-    l1: f64,
-    l2: C,
-    l1_l1: f64,
-    l1_l2: C,
-    l2_l2: C,
-    l2_conj: f64,
+    /// 1/λ₁, 1/λ₂, 1/(λ₁ + λ₂): the spans' (e^{μτ} − 1)/μ (halved for 2λ).
+    inv_l1: f64,
+    inv_l2: C,
+    inv_sum: C,
 }
 
 /// A state's path under one [`Modes`]: z(τ) = z_p + e^{λ₁τ}·x₁ + 2·Re(e^{λ₂τ}·x₂).
@@ -59,17 +53,7 @@ pub struct Path<'a> {
     modes: &'a Modes,
     zp: Vector3<f64>,
     x1: Vector3<f64>,
-    x2: Vector3<C>,
-}
-
-/// e^{μτ} − 1 for the μ of [`Inverses`], without cancellation.
-struct Growth {
-    l1: f64,
-    l2: C,
-    l1_l1: f64,
-    l1_l2: C,
-    l2_l2: C,
-    l2_conj: f64,
+    x2: [C; 3],
 }
 
 impl Modes {
@@ -78,84 +62,76 @@ impl Modes {
     pub fn new(b: &Matrix3<f64>, f: &Vector3<f64>) -> Option<Modes> {
         let (c2, c1, c0) = (-b.trace(), principal_minors(b), -b.determinant());
         let l1 = real_root(c2, c1, c0)?;
-        // The pair: λ² + b1·λ + b0 = p(λ)/(λ − λ₁).
-        let (b1, b0) = (c2 + l1, -c0 / l1);
-        let disc = b0 - 0.25 * b1 * b1;
-        if !(disc > 0.0 && c0 != 0.0) {
+        // The pair: λ² + b1·λ + |λ₂|² = p(λ)/(λ − λ₁); NaN if λ₁ = 0.
+        let (b1, norm2) = (c2 + l1, -c0 / l1);
+        let w2 = norm2 - 0.25 * b1 * b1;
+        if !(w2 > 0.0) {
             return None;
         }
-        let l2 = C::new(-0.5 * b1, disc.sqrt());
-        let l3 = l2.conj();
-        let p1 = 1.0 / (l1 - l2).norm_sqr();
-        let p2 = ((l2 - l1) * (l2 - l3)).inv();
+        let l2 = C::new(-0.5 * b1, w2.sqrt());
+        let d = l1 - l2.re;
+        let q1 = d * d + l2.im * l2.im;
+        // (λ₂ − λ₁)(λ₂ − λ̄₂) = −2w·(w + i·d).
+        let t = 0.5 / (l2.im * q1);
+        let p2 = C::new(-l2.im * t, d * t);
+        let spectral_radius2 = (l1 * l1).max(norm2);
+        if !(4.0 * spectral_radius2 * (1.0 / q1).max(t * q1.sqrt()) <= CONDITION) {
+            return None;
+        }
         // Cayley–Hamilton: B⁻¹ = −(B² + c2·B + c1·I)/c0.
         let bf = b * f;
         let unit = (b * bf + bf * c2 + f * c1) / c0;
-        let inv = Inverses {
-            l1: 1.0 / l1,
-            l2: l2.inv(),
-            l1_l1: 0.5 / l1,
-            l1_l2: (l2 + l1).inv(),
-            l2_l2: 0.5 * l2.inv(),
-            l2_conj: if l2.re != 0.0 { 0.5 / l2.re } else { 0.0 },
-        };
-        let modes = Modes { b: *b, unit, l1, l2, p1, p2, inv };
-        (modes.condition() <= CONDITION).then_some(modes)
-    }
-
-    /// How much larger the projectors' terms are than the state they act on.
-    fn condition(&self) -> f64 {
-        let n = self.b.abs().row_sum().max();
-        let (l1, l2) = (self.l1, self.l2);
-        let first = (n * n + 2.0 * l2.re.abs() * n + l2.norm_sqr()) * self.p1;
-        // |z| as √|z|², not hypot: a tenth of the cost, and no overflow here.
-        let abs = |z: C| z.norm_sqr().sqrt();
-        let second = (n * n + abs(l1 + l2.conj()) * n + abs(l1 * l2)) * abs(self.p2);
-        first.max(second)
+        let sum = l2 + l1;
+        Some(Modes { b: *b, unit, l1, l2, p1: 1.0 / q1, p2, inv_l1: 1.0 / l1, inv_l2: l2.conj() / norm2, inv_sum: sum.conj() / sum.norm_sqr() })
     }
 
     /// The path from state `z0` with the input held at `u`.
     pub fn path(&self, z0: &Vector3<f64>, u: f64) -> Path<'_> {
         let zp = self.unit * u;
-        let d0 = z0 - zp;
-        let bd = self.b * d0;
+        let d = z0 - zp;
+        let bd = self.b * d;
         let bbd = self.b * bd;
-        let (l1, l2, l3) = (self.l1, self.l2, self.l2.conj());
-        // (B − λ₂)(B − λ̄₂)·d₀ and (B − λ₁)(B − λ̄₂)·d₀.
-        let x1 = (bbd - bd * (2.0 * l2.re) + d0 * l2.norm_sqr()) * self.p1;
-        let (s, p) = (l1 + l3, l3 * l1);
-        let x2 = Vector3::from_fn(|r, _| (C::from(bbd[r]) - s * bd[r] + p * d0[r]) * self.p2);
+        let (l1, C { re: a, im: w }) = (self.l1, self.l2);
+        // (B − λ₂)(B − λ̄₂)·d and (B − λ₁)(B − λ̄₂)·d.
+        let x1 = (bbd - bd * (2.0 * a) + d * self.l2.norm_sqr()) * self.p1;
+        let x2 = std::array::from_fn(|r| C::new(bbd[r] - (l1 + a) * bd[r] + l1 * a * d[r], w * (bd[r] - l1 * d[r])) * self.p2);
         Path { modes: self, zp, x1, x2 }
     }
 }
 
 impl Path<'_> {
-    /// e^{λ₁τ} and e^{λ₂τ}.
-    fn exponentials(&self, tau: f64) -> (f64, C) {
-        let (c, s) = sincos(self.modes.l2.im * tau);
-        (libm::exp(self.modes.l1 * tau), C::new(c, s) * libm::exp(self.modes.l2.re * tau))
-    }
-
     /// Component `k` and its rate at τ.
     pub fn component(&self, tau: f64, k: usize) -> (f64, f64) {
-        let (e1, e2) = self.exponentials(tau);
-        let (a1, a2) = (self.x1[k] * e1, self.x2[k] * e2);
-        (self.zp[k] + a1 + 2.0 * a2.re, self.modes.l1 * a1 + 2.0 * (self.modes.l2 * a2).re)
+        let m = self.modes;
+        let (s, c) = libm::sincos(m.l2.im * tau);
+        let a1 = self.x1[k] * libm::exp(m.l1 * tau);
+        let a2 = self.x2[k] * C::new(c, s) * libm::exp(m.l2.re * tau);
+        (self.zp[k] + a1 + 2.0 * a2.re, m.l1 * a1 + 2.0 * (m.l2 * a2).re)
     }
 
     /// The state at τ, ∫₀^τ z dt and ∫₀^τ z_k² dt.
     pub fn span(&self, tau: f64, k: usize) -> Span<3> {
-        let g = Growth::new(self.modes, tau);
-        let inv = &self.modes.inv;
-        let psi1 = g.l1 * inv.l1;
-        let psi2 = g.l2 * inv.l2;
-        let end = self.zp + self.x1 * (1.0 + g.l1) + self.x2.map(|x| 2.0 * (x * (g.l2 + 1.0)).re);
-        let integral = self.zp * tau + self.x1 * psi1 + self.x2.map(|x| 2.0 * (x * psi2).re);
+        let m = self.modes;
+        // e^{μτ} − 1 for μ = λ₁, λ₂, Re λ₂ from expm1, without cancellation:
+        // cos − 1 = −sin²/(1 + cos) while cos > 0.
+        let g1 = libm::expm1(m.l1 * tau);
+        let ga = libm::expm1(m.l2.re * tau);
+        let (s, c) = libm::sincos(m.l2.im * tau);
+        let cos_m1 = if c > 0.0 { -s * s / (1.0 + c) } else { c - 1.0 };
+        let g2 = C::new(c * ga + cos_m1, s * (1.0 + ga));
+        let (e1, e2) = (1.0 + g1, g2 + 1.0);
+        let (psi1, psi2) = (g1 * m.inv_l1, g2 * m.inv_l2);
+        let twice_re = |x: &[C; 3], y: C| Vector3::new(2.0 * (x[0] * y).re, 2.0 * (x[1] * y).re, 2.0 * (x[2] * y).re);
+        let end = self.zp + self.x1 * e1 + twice_re(&self.x2, e2);
+        let integral = self.zp * tau + self.x1 * psi1 + twice_re(&self.x2, psi2);
+        // z_k − z_p,k = a1·e^{λ₁t} + 2·Re(a2·e^{λ₂t}), squared and integrated
+        // term by term: e^{2λ₁t}, e^{(λ₁+λ₂)t}, e^{2λ₂t} and e^{2·Re λ₂·t}.
         let (ip, a1, a2) = (self.zp[k], self.x1[k], self.x2[k]);
-        let square = a1 * a1 * g.l1_l1 * inv.l1_l1
-            + 4.0 * a1 * (a2 * g.l1_l2 * inv.l1_l2).re
-            + 2.0 * (a2 * a2 * g.l2_l2 * inv.l2_l2).re
-            + 2.0 * a2.norm_sqr() * if inv.l2_conj != 0.0 { g.l2_conj * inv.l2_conj } else { tau };
+        let slow = if m.l2.re != 0.0 { ga * (2.0 + ga) / m.l2.re } else { 2.0 * tau };
+        let square = 0.5 * a1 * a1 * g1 * (2.0 + g1) * m.inv_l1
+            + 4.0 * a1 * (a2 * (g2 * e1 + g1) * m.inv_sum).re
+            + (a2 * a2 * g2 * (g2 + 2.0) * m.inv_l2).re
+            + a2.norm_sqr() * slow;
         let linear = a1 * psi1 + 2.0 * (a2 * psi2).re;
         Span { end, integral, square_integral: (ip * ip * tau + 2.0 * ip * linear + square).max(0.0) }
     }
@@ -178,33 +154,17 @@ impl Path<'_> {
                 hi = t;
             }
             let newton = t - y / dy;
-            if (newton - t).abs() <= 4.0 * f64::EPSILON * span && newton > lo && newton < hi {
+            let inside = newton > lo && newton < hi;
+            if inside && (newton - t).abs() <= 4.0 * f64::EPSILON * span {
                 return newton;
             }
             if hi - lo <= 4.0 * f64::EPSILON * span {
                 break;
             }
-            t = if newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+            t = if inside { newton } else { 0.5 * (lo + hi) };
         }
         hi
     }
-}
-
-impl Growth {
-    fn new(m: &Modes, tau: f64) -> Growth {
-        let l1 = libm::expm1(m.l1 * tau);
-        let re = libm::expm1(m.l2.re * tau);
-        let (c, s) = sincos(m.l2.im * tau);
-        // cos − 1 = −sin²/(1 + cos) while cos > 0, where it cancels.
-        let cos_m1 = if c > 0.0 { -s * s / (1.0 + c) } else { c - 1.0 };
-        let l2 = C::new(c, s) * re + C::new(cos_m1, s);
-        Growth { l1, l2, l1_l1: l1 * (2.0 + l1), l1_l2: l2 * l1 + l2 + l1, l2_l2: l2 * (l2 + 2.0), l2_conj: re * (2.0 + re) }
-    }
-}
-
-fn sincos(x: f64) -> (f64, f64) {
-    let (s, c) = libm::sincos(x);
-    (c, s)
 }
 
 /// The sum of the principal 2 × 2 minors: p(λ)'s coefficient of λ.
