@@ -443,7 +443,7 @@ impl Cable {
                 p.end = whole.end;
                 return Some(p);
             }
-            let tau = path.zero(2, left, sign);
+            let tau = path.zero(2, left, sign, [z[2], whole.end[2]]);
             let part = path.span(tau, 2);
             add(&mut p, &part);
             (z, left) = (part.end, left - tau);

@@ -137,12 +137,17 @@ impl Path<'_> {
     }
 
     /// The first τ in (0, `span`] where component `k` is zero, given that it
-    /// leaves τ = 0 with the sign `start` (±1) and has the other at `span`:
-    /// Newton's iteration kept inside a shrinking bracket (bisection where
-    /// it would leave it), to the last bits of τ.
-    pub fn zero(&self, k: usize, span: f64, start: f64) -> f64 {
+    /// leaves τ = 0 at `ends[0]` with the sign `start` (±1) and ends at
+    /// `ends[1]` with the other: Newton's iteration from the secant's zero,
+    /// kept inside a shrinking bracket (bisection where it would leave
+    /// it), until its step is below 10⁻⁹ of the span. It converges
+    /// quadratically, so the zero is then within the rounding of τ, and a
+    /// switch that far off moves the state by the square of the offset
+    /// (the current is zero there).
+    pub fn zero(&self, k: usize, span: f64, start: f64, ends: [f64; 2]) -> f64 {
         let (mut lo, mut hi) = (0.0, span);
-        let mut t = 0.5 * span;
+        let secant = span * ends[0] / (ends[0] - ends[1]);
+        let mut t = if secant > 0.0 && secant < span { secant } else { 0.5 * span };
         for _ in 0..128 {
             let (y, dy) = self.component(t, k);
             if y == 0.0 {
@@ -155,7 +160,7 @@ impl Path<'_> {
             }
             let newton = t - y / dy;
             let inside = newton > lo && newton < hi;
-            if inside && (newton - t).abs() <= 4.0 * f64::EPSILON * span {
+            if inside && (newton - t).abs() <= 1e-9 * span {
                 return newton;
             }
             if hi - lo <= 4.0 * f64::EPSILON * span {
@@ -270,7 +275,7 @@ mod tests {
         let path = modes.path(&Vector3::new(0.0, 0.01, 1.0), -0.3);
         let h = 5e-3;
         assert!(path.component(h, 2).0 < 0.0);
-        let t = path.zero(2, h, 1.0);
+        let t = path.zero(2, h, 1.0, [1.0, path.component(h, 2).0]);
         let (before, after) = (path.component(t * (1.0 - 1e-9), 2).0, path.component(t * (1.0 + 1e-9), 2).0);
         assert!(t > 0.0 && t < h && before > 0.0 && after <= 0.0, "{t}: {before}, {after}");
     }
