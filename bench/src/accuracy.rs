@@ -29,8 +29,9 @@ use std::time::Instant;
 use serde_json::{json, Map, Value};
 
 use crate::host::Fmu;
+use crate::signal::R_LOAD;
 use crate::signal::{Input, INPUTS};
-use crate::{floor, Stepper, PEERS, R_LOAD, STEPS};
+use crate::{floor, Stepper, PEERS, STEPS};
 
 /// Relative tolerance of the reference mode (absolute tolerances scaled alike).
 pub const RTOL_REF: f64 = 1e-10;
@@ -56,7 +57,7 @@ fn forces(s: &mut dyn Stepper, input: Input, h: f64, seconds: f64) -> Result<Vec
         .samples(h, n)
         .iter()
         .map(|&v| {
-            s.steps(&[v], R_LOAD, h, &mut out)?;
+            s.steps(&[[v, R_LOAD]], h, &mut out)?;
             Ok(out[0])
         })
         .collect()

@@ -108,7 +108,7 @@ fn preload_python() -> Result<(), String> {
         .clone()
 }
 
-fn unzip(path: &Path, dir: &Path) -> Result<(), String> {
+pub fn unzip(path: &Path, dir: &Path) -> Result<(), String> {
     let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut archive = zip::ZipArchive::new(file).map_err(|e| format!("{}: {e}", path.display()))?;
     archive.extract(dir).map_err(|e| format!("unzipping {}: {e}", path.display()))
@@ -132,8 +132,9 @@ impl Fmu {
     }
 
     /// A new instance of `fmu_type` (0 Model Exchange, 1 Co-Simulation),
-    /// initialised at t = 0 (Model Exchange: in event mode).
-    fn initialized(&self, fmu_type: c_uint) -> Result<Component, String> {
+    /// its `parameters` (name, value) set, initialised at t = 0 (Model
+    /// Exchange: in event mode).
+    fn initialized(&self, fmu_type: c_uint, parameters: &[(&str, f64)]) -> Result<Component, String> {
         let (name, guid) = (CString::new("bench").unwrap(), CString::new(self.md.guid.clone()).unwrap());
         let resources = CString::new(format!("file://{}", self.dir.join("resources").display())).unwrap();
         let api = &self.api;
@@ -142,8 +143,11 @@ impl Fmu {
         if c.is_null() {
             return Err(format!("fmi2Instantiate of {} failed", self.md.model_identifier));
         }
-        // SAFETY: c is a live instance of this library.
+        // SAFETY: c is a live instance of this library; each array holds one element.
         unsafe {
+            for &(name, value) in parameters {
+                check((api.set_real)(c, &self.vr(name)?, 1, &value), "fmi2SetReal of a parameter")?;
+            }
             check((api.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), "fmi2SetupExperiment")?;
             check((api.enter_initialization_mode)(c), "fmi2EnterInitializationMode")?;
             check((api.exit_initialization_mode)(c), "fmi2ExitInitializationMode")?;
@@ -151,14 +155,19 @@ impl Fmu {
         Ok(c)
     }
 
-    fn vr(&self, name: &str) -> Result<c_uint, String> {
+    pub fn vr(&self, name: &str) -> Result<c_uint, String> {
         self.md.value_refs.get(name).copied().ok_or(format!("{} has no variable {name}", self.md.model_identifier))
     }
 
     /// A new instance, initialised at t = 0, ready for the inner loop.
     pub fn instance(&self) -> Result<Instance<'_>, String> {
+        self.instance_with(&[])
+    }
+
+    /// [`Fmu::instance`] with `parameters` (name, value) set before initialisation.
+    pub fn instance_with(&self, parameters: &[(&str, f64)]) -> Result<Instance<'_>, String> {
         let (inputs, outputs) = ([self.vr("v")?, self.vr("R_load")?], [self.vr("F")?, self.vr("P_elec")?]);
-        Ok(Instance { fmu: self, c: self.initialized(1)?, steps: 0, inputs, outputs })
+        Ok(Instance { fmu: self, c: self.initialized(1, parameters)?, steps: 0, inputs, outputs })
     }
 
     /// The continuous states after each Co-Simulation step of `h` [s] with
@@ -166,7 +175,7 @@ impl Fmu {
     /// integrator follows through the same inputs.
     pub fn states_along(&self, drive: c_uint, u: &[f64], h: f64) -> Result<Vec<Vec<f64>>, String> {
         let (api, states) = (&self.api, &self.md.states);
-        let c = self.initialized(1)?;
+        let c = self.initialized(1, &[])?;
         let mut path = Vec::with_capacity(u.len());
         for (k, &uk) in u.iter().enumerate() {
             let mut x = vec![0.0; states.len()];
@@ -198,7 +207,7 @@ impl Fmu {
     /// iteration at t = 0.
     pub fn me_instance(&self) -> Result<MeInstance<'_>, String> {
         let me = self.api.me.as_ref().ok_or(format!("{} has no Model Exchange", self.md.model_identifier))?;
-        let c = self.initialized(0)?;
+        let c = self.initialized(0, &[])?;
         let inst = MeInstance { fmu: self, me, c };
         let mut info = EventInfo { new_discrete_states_needed: 1, ..Default::default() };
         while info.new_discrete_states_needed != 0 {
@@ -217,7 +226,7 @@ impl Drop for Fmu {
     }
 }
 
-fn check(status: c_uint, call: &str) -> Result<(), String> {
+pub fn check(status: c_uint, call: &str) -> Result<(), String> {
     if status <= 1 {
         Ok(())
     } else {
@@ -318,10 +327,9 @@ impl Drop for Instance<'_> {
 
 impl Stepper for Instance<'_> {
     /// The co-simulation inner loop: SetReal(v, R_load), DoStep(h), GetReal(F, P_elec).
-    fn steps(&mut self, velocity: &[f64], r_load: f64, h: f64, out: &mut [f64; 2]) -> Result<(), String> {
+    fn steps(&mut self, inputs: &[[f64; 2]], h: f64, out: &mut [f64; 2]) -> Result<(), String> {
         let api = &self.fmu.api;
-        for &v in velocity {
-            let values = [v, r_load];
+        for values in inputs {
             // SAFETY: c is live; the arrays hold as many elements as passed.
             let status = unsafe {
                 (api.set_real)(self.c, self.inputs.as_ptr(), 2, values.as_ptr())

@@ -8,26 +8,26 @@
 #![allow(clippy::disallowed_methods)]
 
 mod accuracy;
+mod budget;
 mod floor;
 mod host;
+mod host3;
 mod md;
 mod signal;
+mod tables;
 mod timing;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use signal::Input;
+use signal::{Input, Load};
 
-/// Anything that runs the inner loop over a velocity sequence.
+/// Anything that runs the inner loop over a sequence of inputs.
 pub trait Stepper {
-    /// One step per velocity sample with step `h` [s] and load `r_load` [Ω];
-    /// `out` gets (F, P_elec) after each step.
-    fn steps(&mut self, velocity: &[f64], r_load: f64, h: f64, out: &mut [f64; 2]) -> Result<(), String>;
+    /// One step of `h` [s] per [v [m/s], R_load [Ω]] of `inputs`; `out`
+    /// gets (F, P_elec) after each step.
+    fn steps(&mut self, inputs: &[[f64; 2]], h: f64, out: &mut [f64; 2]) -> Result<(), String>;
 }
-
-/// Load resistance of every run [Ω] (the FMUs' default).
-pub const R_LOAD: f64 = 30.0;
 /// Communication steps of the benchmark [s].
 pub const STEPS: [f64; 3] = [1e-4, 1e-3, 1e-2];
 /// An FMU that is a peer's twin of one of ours: (peer, ours). The accuracy
@@ -46,15 +46,26 @@ USAGE:
         simulated seconds (default 1): integration error (vs reference mode, same h),
         co-simulation error (reference mode vs reference mode at 1 us), FMU vs itself
         at 1 us. Writes FILE (default bench/results.json).
-    ehsa-bench steps --fmu PATH --h H --n N [--input sine|iso8608]
-    ehsa-bench floor --model ID --h H --n N [--input sine|iso8608]
+    ehsa-bench steps --fmu PATH --h H --n N [--input sine|iso8608|rough] [--load fixed|commanded] [--r-compression R]
+    ehsa-bench floor --model ID --h H --n N [--input sine|iso8608|rough] [--load fixed|commanded] [--r-compression R]
         N steps of the inner loop (FMU) or of the model's own step (floor) inside
         `measured_steps`, after 0.1 s of warm-up steps: for scripts/callgrind.sh.
+        R_load held at 30 Ohm or commanded, 30 + 20 sin(2 pi 3 Hz t); R_load_compression
+        R (default 0: the diode circuit off).
     ehsa-bench rhs --fmu PATH --n N [--input sine|iso8608]
         N Model Exchange right-hand sides (SetReal of the drive, SetTime,
         SetContinuousStates, GetDerivatives) inside `measured_rhs`, at the states
         after each 0.1 ms Co-Simulation step of the same input (the path an
         integrator follows), after 0.1 s of warm-up: for scripts/callgrind.sh.
+    ehsa-bench budget [--record] [--dist DIR]
+        instructions per step of every absorber FMU in DIR (FMI 2.0) and DIR/fmi3
+        under callgrind, scenarios road, rough, commanded, diode and diode commanded
+        at h = 1 and 10 ms, checked against bench/budgets.json (fails on a figure
+        more than its tolerance over the recorded one or above its goal), or written
+        there with --record; run by scripts/budgets.sh
+    ehsa-bench cases --fmi 2|3 [--dist DIR]
+        the budget's cases of one FMI version, one `measured_steps` each, as
+        `budget` runs them under callgrind
     ehsa-bench list
         the FMUs found and the models with a floor, one per line";
 
@@ -68,6 +79,8 @@ fn main() -> ExitCode {
         Some("steps") => fixed_steps(&args[1..], false),
         Some("floor") => fixed_steps(&args[1..], true),
         Some("rhs") => right_hand_sides(&args[1..]),
+        Some("cases") => budget::run_cases(&args[1..]),
+        Some("budget") => budget::run(&args[1..]),
         Some("list") => list(&args[1..]),
         _ => timing::run(&args),
     };
@@ -129,23 +142,29 @@ fn list(args: &[String]) -> Result<(), String> {
 fn fixed_steps(args: &[String], floor: bool) -> Result<(), String> {
     let h: f64 = number(args, "--h", 1e-3)?;
     let n: usize = number(args, "--n", 2000)?;
-    let input = Input::parse(option(args, "--input").unwrap_or("sine")).ok_or("--input: sine or iso8608")?;
+    let input = Input::parse(option(args, "--input").unwrap_or("sine")).ok_or("--input: sine, iso8608 or rough")?;
+    let load = match option(args, "--load").unwrap_or("fixed") {
+        "fixed" => Load::Fixed,
+        "commanded" => Load::Commanded,
+        other => return Err(format!("--load: fixed or commanded, not {other}")),
+    };
+    let parameters = [("R_load_compression", number(args, "--r-compression", 0.0)?)];
     // The same simulated warm-up at every h, so that runs of n·h seconds
     // at different h measure the same stretch of input.
     let warm_up = ((WARM_UP_SECONDS / h).round() as usize).max(1);
-    let velocity = input.samples(h, n + warm_up);
+    let inputs = signal::drive(input, load, h, n + warm_up);
     let mut out = [0.0; 2];
     let run = |s: &mut dyn Stepper, out: &mut [f64; 2]| -> Result<(), String> {
-        s.steps(&velocity[..warm_up], R_LOAD, h, out)?;
-        measured_steps(s, &velocity[warm_up..], h, out)
+        s.steps(&inputs[..warm_up], h, out)?;
+        measured_steps(s, &inputs[warm_up..], h, out)
     };
     if floor {
         let id = option(args, "--model").ok_or("--model ID needed")?;
-        let mut s = floor::for_model(id).ok_or(format!("no model {id} in the registry"))??;
+        let mut s = floor::with_parameters(id, &parameters).ok_or(format!("no model {id} in the registry"))??;
         run(s.as_mut(), &mut out)?;
     } else {
         let fmu = host::Fmu::load(Path::new(option(args, "--fmu").ok_or("--fmu PATH needed")?))?;
-        run(&mut fmu.instance()?, &mut out)?;
+        run(&mut fmu.instance_with(&parameters)?, &mut out)?;
     }
     println!("{n} steps, h = {h} s, last F = {} N, P_elec = {} W", out[0], out[1]);
     Ok(())
@@ -200,6 +219,6 @@ const WARM_UP_SECONDS: f64 = 0.1;
 
 /// The steps whose instructions callgrind counts (`--toggle-collect`).
 #[inline(never)]
-pub fn measured_steps(s: &mut dyn Stepper, velocity: &[f64], h: f64, out: &mut [f64; 2]) -> Result<(), String> {
-    s.steps(velocity, R_LOAD, h, out)
+pub fn measured_steps(s: &mut dyn Stepper, inputs: &[[f64; 2]], h: f64, out: &mut [f64; 2]) -> Result<(), String> {
+    s.steps(inputs, h, out)
 }

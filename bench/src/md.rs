@@ -1,7 +1,7 @@
 //! The few facts of a `modelDescription.xml` a host needs to drive the
-//! inner loop: GUID, model identifier, value references by name and the
-//! continuous states (Model Exchange), read with `fmi-schema` (the rust-fmi
-//! family's FMI 2.0 schema, as the tests use).
+//! inner loop: GUID (FMI 3.0: instantiation token), model identifier, value
+//! references by name and the continuous states (Model Exchange), read with
+//! `fmi-schema` (the rust-fmi family's FMI 2.0 schema, as the tests use).
 
 use std::collections::HashMap;
 
@@ -54,6 +54,47 @@ pub fn parse(xml: &str) -> Result<ModelDescription, String> {
     })
 }
 
+/// An FMI 3.0 description: the token in `guid`; no states or drive (the
+/// FMI 3.0 host runs Co-Simulation steps only). Read with quick-xml:
+/// fmi-schema 0.8's FMI 3.0 schema refuses the standard's `BaseUnit`
+/// attributes `A` and `K` (it expects `a` and `k`).
+pub fn parse3(xml: &str) -> Result<ModelDescription, String> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let (mut token, mut identifier, mut tool, mut value_refs) = (None, None, None, HashMap::new());
+    loop {
+        let e = match reader.read_event().map_err(|e| format!("modelDescription.xml: {e}"))? {
+            Event::Start(e) | Event::Empty(e) => e,
+            Event::Eof => break,
+            _ => continue,
+        };
+        let attr = |name: &str| -> Option<String> {
+            e.try_get_attribute(name)
+                .ok()
+                .flatten()
+                .and_then(|a| a.normalized_value(quick_xml::XmlVersion::Implicit1_0).ok())
+                .map(|v| v.into_owned())
+        };
+        match e.name().0 {
+            "fmiModelDescription" => (token, tool) = (attr("instantiationToken"), attr("generationTool")),
+            "CoSimulation" => identifier = attr("modelIdentifier"),
+            _ => {
+                if let (Some(name), Some(vr)) = (attr("name"), attr("valueReference")) {
+                    value_refs.insert(name, vr.parse().map_err(|_| format!("valueReference {vr}"))?);
+                }
+            }
+        }
+    }
+    Ok(ModelDescription {
+        guid: token.ok_or("no instantiationToken")?,
+        model_identifier: identifier.ok_or("not a co-simulation FMU")?,
+        generation_tool: tool.unwrap_or_else(|| "?".into()),
+        value_refs,
+        states: Vec::new(),
+        drive: None,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     #[test]
@@ -87,6 +128,19 @@ mod tests {
             <Derivatives><Unknown index="4"/><Unknown index="3"/></Derivatives></ModelStructure>
             </fmiModelDescription>"#;
         assert_eq!(super::parse(xml).unwrap().states, [10, 11]);
+    }
+
+    #[test]
+    fn reads_an_fmi3_description() {
+        let xml = r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="{t}">
+            <UnitDefinitions><Unit name="A"><BaseUnit A="1"/></Unit></UnitDefinitions>
+            <CoSimulation modelIdentifier="M3"/>
+            <ModelVariables><Float64 name="v" valueReference="1" causality="input" start="0"/>
+            <Float64 name="F" valueReference="4" causality="output"/></ModelVariables>
+            <ModelStructure><Output valueReference="4"/></ModelStructure></fmiModelDescription>"#;
+        let md = super::parse3(xml).unwrap();
+        assert_eq!((md.guid.as_str(), md.model_identifier.as_str()), ("{t}", "M3"));
+        assert_eq!((md.value_refs["v"], md.value_refs["F"]), (1, 4));
     }
 
     #[test]

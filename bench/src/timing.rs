@@ -6,19 +6,19 @@ use std::time::Instant;
 
 use serde_json::{json, Value};
 
-use crate::signal::{Input, INPUTS};
-use crate::{accuracy, find_fmus, floor, host, number, option, workspace_root, Stepper, R_LOAD, STEPS};
+use crate::signal::{self, Input, Load, INPUTS, R_LOAD};
+use crate::{accuracy, find_fmus, floor, host, number, option, workspace_root, Stepper, STEPS};
 
 /// Median ns per step over `runs` runs of the whole sequence, after one
 /// untimed warm-up run (lazy binding, caches, the initial transient).
-fn time_runs(s: &mut dyn Stepper, velocity: &[f64], h: f64, runs: usize) -> Result<(f64, Vec<f64>), String> {
+fn time_runs(s: &mut dyn Stepper, inputs: &[[f64; 2]], h: f64, runs: usize) -> Result<(f64, Vec<f64>), String> {
     let mut out = [0.0; 2];
-    s.steps(velocity, R_LOAD, h, &mut out)?;
+    s.steps(inputs, h, &mut out)?;
     let mut samples = Vec::with_capacity(runs);
     for _ in 0..runs {
         let start = Instant::now();
-        crate::measured_steps(s, velocity, h, &mut out)?;
-        samples.push(start.elapsed().as_nanos() as f64 / velocity.len() as f64);
+        crate::measured_steps(s, inputs, h, &mut out)?;
+        samples.push(start.elapsed().as_nanos() as f64 / inputs.len() as f64);
     }
     let mut sorted = samples.clone();
     sorted.sort_by(f64::total_cmp);
@@ -40,10 +40,10 @@ fn cases<'f>(plan: &Plan, what: &str, make: &mut dyn FnMut() -> Result<Box<dyn S
     let mut rows = Vec::new();
     for input in INPUTS {
         for h in STEPS {
-            let velocity = input.samples(h, plan.steps(h));
+            let inputs = signal::drive(input, Load::Fixed, h, plan.steps(h));
             // A failing case (fmi2Discard, refused input) is a finding to
             // record, not a reason to lose the other cases.
-            let timed = make().and_then(|mut s| time_runs(s.as_mut(), &velocity, h, plan.runs));
+            let timed = make().and_then(|mut s| time_runs(s.as_mut(), &inputs, h, plan.runs));
             let (ns, samples) = match timed {
                 Ok(t) => t,
                 Err(e) => {
@@ -53,7 +53,7 @@ fn cases<'f>(plan: &Plan, what: &str, make: &mut dyn FnMut() -> Result<Box<dyn S
                 }
             };
             println!("{what:<22} {:<8} h = {:>6.1} ms  {ns:>10.1} ns/step  {:>12.0} steps/s", input.name(), h * 1e3, 1e9 / ns);
-            rows.push(json!({"input": input.name(), "h": h, "steps": velocity.len(), "ns_per_step": ns,
+            rows.push(json!({"input": input.name(), "h": h, "steps": inputs.len(), "ns_per_step": ns,
                              "steps_per_s": 1e9 / ns, "ns_per_step_runs": samples}));
         }
     }
