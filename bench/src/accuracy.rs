@@ -28,6 +28,7 @@ use std::time::Instant;
 
 use serde_json::{json, Map, Value};
 
+use crate::budget::{Scenario, SCENARIOS};
 use crate::host::Fmu;
 use crate::signal::R_LOAD;
 use crate::signal::{Input, INPUTS};
@@ -72,6 +73,42 @@ pub fn model_forces(id: &str, rtol: Option<f64>, input: Input, h: f64, seconds: 
     };
     let mut s = made.ok_or_else(|| format!("{id} is not in ehsa::registry::MODELS"))??;
     forces(s.as_mut(), input, h, seconds)
+}
+
+/// The integration error of registry model `id` in `scenario` at step `h`
+/// over `seconds`: F with its default settings against F in reference
+/// mode, both on the scenario's inputs.
+pub fn scenario_integration_error(id: &str, scenario: &Scenario, h: f64, seconds: f64) -> Result<Error, String> {
+    let n = (seconds / h).round() as usize;
+    let inputs = scenario.inputs(h, n);
+    let run = |rtol| -> Result<Vec<f64>, String> {
+        let mut s = floor::make(id, rtol, &scenario.parameters()).ok_or_else(|| format!("{id} is not in ehsa::registry::MODELS"))??;
+        let mut out = [0.0; 2];
+        inputs.iter().map(|step| s.steps(std::slice::from_ref(step), h, &mut out).map(|()| out[0])).collect()
+    };
+    Ok(errors(&run(None)?, &run(Some(RTOL_REF))?, h, 1))
+}
+
+/// Simulated time of each scenario's integration error [s].
+pub const SCENARIO_SECONDS: f64 = 1.0;
+
+/// The table of docs/speed.md: every absorber's integration error in every
+/// budget scenario at h = 1 ms, relative RMS of F.
+pub fn scenario_table() -> Result<String, String> {
+    let mut t = String::from("| FMU |");
+    for s in SCENARIOS {
+        t += &format!(" {} |", s.name);
+    }
+    t += "\n|---|";
+    t += &"---|".repeat(SCENARIOS.len());
+    for entry in ehsa::registry::MODELS {
+        t += &format!("\n| `{}` |", entry.identifier);
+        for s in SCENARIOS {
+            let e = scenario_integration_error(entry.identifier, s, 1e-3, SCENARIO_SECONDS)?;
+            t += &if e.rel_rms == 0.0 { " 0 (exact) |".to_string() } else { format!(" {:.1e} |", e.rel_rms) };
+        }
+    }
+    Ok(t + "\n")
 }
 
 fn fmu_forces(fmu: &Fmu, input: Input, h: f64, seconds: f64) -> Result<Vec<f64>, String> {

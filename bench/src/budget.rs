@@ -25,6 +25,18 @@ pub struct Scenario {
     r_compression: f64,
 }
 
+impl Scenario {
+    /// [v, R_load] at each of `n` steps of `h` [s].
+    pub fn inputs(&self, h: f64, n: usize) -> Vec<[f64; 2]> {
+        signal::drive(self.input, self.load, h, n)
+    }
+
+    /// The parameters the scenario sets before initialisation.
+    pub fn parameters(&self) -> [(&'static str, f64); 1] {
+        [("R_load_compression", self.r_compression)]
+    }
+}
+
 /// Load for negative generator current in the diode scenarios [Ω].
 const DIODE_R: f64 = 5.0;
 
@@ -120,8 +132,8 @@ fn fmu_cases(id: &str, fmi: u8, make: &Make<'_>) -> Result<(), String> {
     for scenario in SCENARIOS {
         for h in H {
             let (warm_up, n) = ((WARM_UP / h).round() as usize, (SECONDS / h).round() as usize);
-            let inputs = signal::drive(scenario.input, scenario.load, h, warm_up + n);
-            let mut s = make(&[("R_load_compression", scenario.r_compression)])?;
+            let inputs = scenario.inputs(h, warm_up + n);
+            let mut s = make(&scenario.parameters())?;
             let mut out = [0.0; 2];
             s.steps(&inputs[..warm_up], h, &mut out)?;
             measured_steps(s.as_mut(), &inputs[warm_up..], h, &mut out)?;

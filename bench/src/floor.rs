@@ -33,7 +33,9 @@ pub fn reference_model(identifier: &str, rtol: f64) -> Option<Result<Box<dyn Ste
     make(identifier, Some(rtol), &[])
 }
 
-fn make(identifier: &str, rtol: Option<f64>, parameters: &[(&str, f64)]) -> Option<Result<Box<dyn Stepper>, String>> {
+/// The model of `identifier` with `parameters` (name, value) set before
+/// initialisation, with its default settings or (`rtol`) in reference mode.
+pub fn make(identifier: &str, rtol: Option<f64>, parameters: &[(&str, f64)]) -> Option<Result<Box<dyn Stepper>, String>> {
     let entry = registry::by_identifier(identifier)?;
     let mut model = (entry.create)();
     let variables = (entry.variables)();

@@ -63,6 +63,10 @@ USAGE:
         at h = 1 and 10 ms, checked against bench/budgets.json (fails on a figure
         more than its tolerance over the recorded one or above its goal), or written
         there with --record; run by scripts/budgets.sh
+    ehsa-bench integration [--write]
+        the integration error of every absorber in every budget scenario at h = 1 ms
+        (F against reference mode, rtol 1e-10, same held inputs, 1 s), printed or
+        written into docs/speed.md
     ehsa-bench cases --fmi 2|3 [--dist DIR]
         the budget's cases of one FMI version, one `measured_steps` each, as
         `budget` runs them under callgrind
@@ -81,6 +85,7 @@ fn main() -> ExitCode {
         Some("rhs") => right_hand_sides(&args[1..]),
         Some("cases") => budget::run_cases(&args[1..]),
         Some("budget") => budget::run(&args[1..]),
+        Some("integration") => tables::integration(&args[1..]),
         Some("list") => list(&args[1..]),
         _ => timing::run(&args),
     };

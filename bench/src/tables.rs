@@ -1,15 +1,18 @@
 //! The speed tables of the README and of docs/speed.md, written from
 //! bench/budgets.json between their markers (`budget --record` rewrites
-//! them; a test checks they are the file's).
+//! them; a test checks they are the file's), and docs/speed.md's table of
+//! the integration error in the same scenarios (`integration --write`).
 
 use std::path::Path;
 
 use crate::budget::{Budgets, Row, H, SCENARIOS};
 
-/// The line before a generated table.
+/// The line before a generated speed table.
 const BEGIN: &str = "<!-- speed table: written from bench/budgets.json by `bash scripts/budgets.sh --record` -->";
-/// The line after it.
-const END: &str = "<!-- end of speed table -->";
+/// The line before the integration-error table.
+pub const BEGIN_ERRORS: &str = "<!-- integration-error table: written by `cargo run --release -p ehsa-bench -- integration --write` -->";
+/// The line after a generated table.
+const END: &str = "<!-- end of generated table -->";
 
 /// 12345.6 as "12 346": whole instructions, thousands apart.
 fn count(x: f64) -> String {
@@ -80,10 +83,10 @@ pub fn speed_md(b: &Budgets) -> String {
     t + "\n"
 }
 
-/// `text` with the table between its markers replaced by `table`, or None
-/// without both markers.
-pub fn splice(text: &str, table: &str) -> Option<String> {
-    let start = text.find(BEGIN)? + BEGIN.len();
+/// `text` with the table between `begin` and the end marker after it
+/// replaced by `table`, or None without both markers.
+pub fn splice(text: &str, begin: &str, table: &str) -> Option<String> {
+    let start = text.find(begin)? + begin.len();
     let end = start + text[start..].find(END)?;
     Some(format!("{}\n{table}{}", &text[..start], &text[end..]))
 }
@@ -93,15 +96,31 @@ pub fn all(b: &Budgets) -> [(&'static str, String); 2] {
     [("README.md", readme(b)), ("docs/speed.md", speed_md(b))]
 }
 
-/// Write every table into its file.
+/// Write every speed table into its file.
 pub fn write(b: &Budgets, root: &Path) -> Result<(), String> {
     for (file, table) in all(b) {
-        let path = root.join(file);
-        let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let new = splice(&text, &table).ok_or_else(|| format!("{file}: no speed table markers"))?;
-        std::fs::write(&path, new).map_err(|e| format!("{}: {e}", path.display()))?;
+        write_one(&root.join(file), BEGIN, &table)?;
     }
     Ok(())
+}
+
+/// Put `table` between `begin` and the end marker in the file at `path`.
+pub fn write_one(path: &Path, begin: &str, table: &str) -> Result<(), String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let new = splice(&text, begin, table).ok_or_else(|| format!("{}: no markers {begin}", path.display()))?;
+    std::fs::write(path, new).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// `ehsa-bench integration [--write]`: the integration-error table, printed
+/// or written into docs/speed.md.
+pub fn integration(args: &[String]) -> Result<(), String> {
+    let table = crate::accuracy::scenario_table()?;
+    if args.iter().any(|a| a == "--write") {
+        write_one(&crate::workspace_root().join("docs/speed.md"), BEGIN_ERRORS, &table)
+    } else {
+        print!("{table}");
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -121,8 +140,8 @@ mod tests {
     #[test]
     fn a_table_replaces_only_what_is_between_the_markers() {
         let text = format!("a\n{BEGIN}\nold\n{END}\nb\n");
-        assert_eq!(splice(&text, "new\n").unwrap(), format!("a\n{BEGIN}\nnew\n{END}\nb\n"));
-        assert!(splice("no markers", "x").is_none());
+        assert_eq!(splice(&text, BEGIN, "new\n").unwrap(), format!("a\n{BEGIN}\nnew\n{END}\nb\n"));
+        assert!(splice("no markers", BEGIN, "x").is_none());
     }
 
     /// The README's and docs/speed.md's tables are the budget file's.
@@ -131,7 +150,23 @@ mod tests {
         let b = Budgets::read(&budget_file()).unwrap();
         for (file, table) in all(&b) {
             let text = std::fs::read_to_string(workspace_root().join(file)).unwrap();
-            assert_eq!(splice(&text, &table).as_deref(), Some(text.as_str()), "{file}: run `bash scripts/budgets.sh --record`");
+            assert_eq!(splice(&text, BEGIN, &table).as_deref(), Some(text.as_str()), "{file}: run `bash scripts/budgets.sh --record`");
         }
+    }
+
+    /// In every budget scenario at 1 ms, every absorber's integration error
+    /// (F against the same model in reference mode, rtol 1e-10, on the same
+    /// held inputs) is at most 1e-3 relative RMS, and docs/speed.md shows
+    /// the figures.
+    #[test]
+    fn the_integration_error_of_every_scenario_is_below_1e_3_and_documented() {
+        let table = crate::accuracy::scenario_table().unwrap();
+        for cell in table.lines().skip(2).flat_map(|l| l.split('|').skip(2)).map(str::trim).filter(|c| !c.is_empty()) {
+            let e: f64 = cell.trim_end_matches(" (exact)").parse().unwrap();
+            assert!(e <= 1e-3, "{table}");
+        }
+        let text = std::fs::read_to_string(workspace_root().join("docs/speed.md")).unwrap();
+        let documented = splice(&text, BEGIN_ERRORS, &table);
+        assert_eq!(documented.as_deref(), Some(text.as_str()), "run `cargo run --release -p ehsa-bench -- integration --write`");
     }
 }
