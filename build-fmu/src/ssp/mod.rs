@@ -51,6 +51,8 @@ pub(super) const ABSORBER_CONNECTORS: [&str; 5] = ["v", "F", "P_elec", "E_elec",
 pub(super) type End = (&'static str, &'static str);
 
 mod layout;
+#[cfg(test)]
+mod readback;
 mod sets;
 mod xml;
 
