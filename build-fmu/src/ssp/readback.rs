@@ -289,7 +289,7 @@ fn check_ssv(archive: &Archive, set: &str, layout: &super::Layout, car: &ModelEn
         if layout.car == "FullCar" { ["_FL", "_FR", "_RL", "_RR"].map(String::from).to_vec() } else { vec![String::new()] };
     for s in &suffixes {
         assert_eq!(real(&format!("{}.F_static{s}", layout.car)), get("F"), "{set}: F_static{s}");
-        let m_eq = avars.iter().any(|v| v.name == "m_eq").then(|| get("m_eq")).unwrap_or(0.0);
+        let m_eq = if avars.iter().any(|v| v.name == "m_eq") { get("m_eq") } else { 0.0 };
         assert_eq!(real(&format!("{}.m_absorber{s}", layout.car)), m_eq, "{set}: m_absorber{s}");
     }
 }
