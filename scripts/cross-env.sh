@@ -6,6 +6,8 @@
 #                        (library suffix), P_EXE (executable suffix), P_CC
 #                        (its C compiler) and the array P_RUN (the command
 #                        that runs its programs here; empty: natively)
+#   cross_platforms      the names of the default platforms other than the
+#                        host's: those whose programs run here under a runner
 #   cargo_for NAME ARGS  cargo for NAME's target, with its toolchain, linker
 #                        and runner (`build-fmu --cargo`)
 # Needs scripts/cross-toolchains.sh to have run for the cross platforms.
@@ -29,6 +31,10 @@ platform_info() {
     *) read -ra P_RUN <<<"$runner" ;;
   esac
   if [ "$name" = win64 ]; then wine_env "${P_RUN[0]}" "$P_CC"; P_RUN=("${WINE[@]}"); fi
+}
+
+cross_platforms() {
+  build_fmu --platforms | awk -F'\t' '!/^#/ && $9 != "-" {print $1}'
 }
 
 cargo_for() { build_fmu --cargo "$@"; }

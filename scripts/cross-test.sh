@@ -16,8 +16,8 @@
 #     binaries/win64, bit for bit as fmpy on Linux does from linux64.
 # (The fmi crate's importer, importers/, runs on the host only: what it
 # would show of a platform's binary, parts 2 and 3 show bit for bit.)
-# Called by scripts/test.sh after the native tests.
-#   bash scripts/cross-test.sh [win64|aarch64-linux ...]   (default: both)
+# Called by scripts/test.sh once the FMUs are built, beside its native steps.
+#   bash scripts/cross-test.sh [PLATFORM ...]   (default: every platform but the host's)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/cross-env.sh
@@ -96,5 +96,5 @@ run_platform() {
 }
 
 platforms=("$@")
-[ ${#platforms[@]} -gt 0 ] || platforms=(win64 aarch64-linux)
+[ ${#platforms[@]} -gt 0 ] || mapfile -t platforms < <(cross_platforms)
 for p in "${platforms[@]}"; do run_platform "$p"; done

@@ -4,13 +4,14 @@
 # wrote on each other platform (target/tmp/road-bits-<platform>/, by
 # scripts/cross-test.sh), byte for byte. Called by scripts/test.sh once both
 # have run.
-#   bash scripts/road-bits.sh [PLATFORM ...]   (default: win64 aarch64-linux)
+#   bash scripts/road-bits.sh [PLATFORM ...]   (default: every platform but the host's)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/cross-env.sh
 TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
 native="$TARGET_DIR/tmp/road-bits"
 platforms=("$@")
-[ ${#platforms[@]} -gt 0 ] || platforms=(win64 aarch64-linux)
+[ ${#platforms[@]} -gt 0 ] || mapfile -t platforms < <(cross_platforms)
 shopt -s nullglob
 files=("$native"/*.txt)
 [ ${#files[@]} -gt 0 ] || { echo "no road in $native: run cargo test --release --test road_bits" >&2; exit 1; }

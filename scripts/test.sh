@@ -48,6 +48,9 @@ export EHSA_BUILD_FMU="$TARGET_DIR/tmp/build-fmu"
 # Their output is kept and shown when they end.
 CROSS_LOG="$TARGET_DIR/cross-test.log"
 section "the cross tests start, beside the steps below"
+# In a process group of their own (job control on for this one job), so
+# that an early exit stops them all, emulators and builds included.
+set -m
 (
   status=0
   bash scripts/cross-test.sh || status=$?
@@ -55,7 +58,8 @@ section "the cross tests start, beside the steps below"
   exit "$status"
 ) >"$CROSS_LOG" 2>&1 &
 cross=$!
-trap 'kill "$cross" 2>/dev/null || true' EXIT
+set +m
+trap 'kill -- -"$cross" 2>/dev/null || true' EXIT
 
 # The Rust tests are built without the FMUs' whole-program LTO (see
 # scripts/cross-test.sh): the packaged libraries are build-fmu's, and the
