@@ -403,18 +403,18 @@ impl Cable {
     /// [`MAX_SWITCHES`] times.
     fn modal_step(&mut self, h: f64, io: &mut Io, commanded: [bool; 2]) -> bool {
         let loads = [io.r_load, load_on(Side::Negative, io.r_load, io.r_load_compression)];
-        let Some(positive) = self.modes_of(loads[0], commanded[0]) else { return false };
-        let compression = match io.r_load_compression > 0.0 {
-            true => match self.modes_of(loads[1], commanded[1]) {
-                Some(m) => Some(m),
-                None => return false,
-            },
-            false => None,
+        // Held as options and borrowed: a move would copy each.
+        let extension = self.modes_of(loads[0], commanded[0]);
+        let compression = if io.r_load_compression > 0.0 { self.modes_of(loads[1], commanded[1]) } else { None };
+        let Some(positive) = extension.as_ref() else { return false };
+        let negative = match compression.as_ref() {
+            Some(m) => m,
+            None if io.r_load_compression > 0.0 => return false,
+            None => positive,
         };
-        let negative = compression.as_ref().unwrap_or(&positive);
         let start = nalgebra::Vector3::new(self.stretch, self.v1, io.i_gen);
         let side = Side::of(io.i_gen, self.gen.emf(self.drive.omega(self.v1)));
-        let Some(p) = self.pieces(h, io.v, start, side, [&positive, negative], loads) else { return false };
+        let Some(p) = self.pieces(h, io.v, start, side, [positive, negative], loads) else { return false };
         (self.stretch, self.v1, io.i_gen) = (p.end[0], p.end[1], p.end[2]);
         io.e_elec += p.e_load;
         let f_integral = self.k_c * p.integral[0] + self.c_c * (io.v * h - p.integral[1]) + self.friction.force(io.v) * h;

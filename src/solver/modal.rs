@@ -181,7 +181,9 @@ fn principal_minors(b: &Matrix3<f64>) -> f64 {
 /// The real root of λ³ + c2·λ² + c1·λ + c0 left of the others' real
 /// parts, by Newton's iteration from the trace −c2 (left of it when the
 /// other two have negative real parts: there p is increasing and concave,
-/// so the iteration rises to the root). None if it does not settle.
+/// so the iteration rises to the root). It converges quadratically: after
+/// a step below 10⁻⁸ of the root, the next would be below its rounding.
+/// None if it does not settle.
 fn real_root(c2: f64, c1: f64, c0: f64) -> Option<f64> {
     let mut l = -c2;
     for _ in 0..64 {
@@ -192,7 +194,7 @@ fn real_root(c2: f64, c1: f64, c0: f64) -> Option<f64> {
             return None;
         }
         l -= step;
-        if step.abs() <= 4.0 * f64::EPSILON * l.abs() {
+        if step.abs() <= 1e-8 * l.abs() {
             return Some(l);
         }
     }
