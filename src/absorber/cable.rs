@@ -30,7 +30,7 @@ use crate::model::{Absorber, Alarm, Design, Io, Notify, StepFailure, Variables};
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
 use crate::physics::diode::{self, load_on, Side};
 use crate::physics::transmission::Transmission;
-use crate::solver::{integrate, kept_tolerance, Control, Modes, OdeSystem, Propagator, Span, SolveError};
+use crate::solver::{integrate, kept_tolerance, Control, Modes, OdeSystem, Propagator, SolveError, Span};
 use crate::validate::{non_negative, positive};
 
 #[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize, Variables)]
@@ -643,6 +643,9 @@ mod tests {
             .sum()
     }
 
+    /// A load schedule: R_load [Ω] at time t [s].
+    type Load = fn(f64) -> f64;
+
     /// A load commanded anew at every step [Ω].
     fn commanded(t: f64) -> f64 {
         30.0 + 20.0 * libm::sin(2.0 * std::f64::consts::PI * 3.0 * t)
@@ -650,7 +653,7 @@ mod tests {
 
     /// F, P_elec and the two energies after each step of `h` over 1 s of
     /// the rough road with the load `r_load(t)`.
-    fn run(fmu: &mut crate::model::Adapter<Cable>, r_load: fn(f64) -> f64, h: f64) -> Vec<[f64; 4]> {
+    fn run(fmu: &mut crate::model::Adapter<Cable>, r_load: Load, h: f64) -> Vec<[f64; 4]> {
         let mut quiet = crate::model::Heard::default();
         (0..(1.0 / h).round() as usize)
             .map(|k| {
@@ -684,16 +687,54 @@ mod tests {
         // The load new at every step takes the modal step; with the diode
         // circuit, the steps in which the current changes sign are split
         // where it crosses zero, on a fixed or commanded extension load.
-        for (r_neg, r_load, h) in [(0.0, commanded as fn(f64) -> f64, 1e-3), (0.0, commanded, 1e-2), (5.0, commanded, 1e-3), (5.0, commanded, 1e-2), (5.0, |_| 30.0, 1e-3), (5.0, |_| 30.0, 1e-2)] {
+        // Measured: 3·10⁻¹¹ to 2·10⁻¹⁰ relative RMS, the reference's own error.
+        let cases: [(f64, Load, f64); 6] = [
+            (0.0, commanded, 1e-3),
+            (0.0, commanded, 1e-2),
+            (5.0, commanded, 1e-3),
+            (5.0, commanded, 1e-2),
+            (5.0, |_| 30.0, 1e-3),
+            (5.0, |_| 30.0, 1e-2),
+        ];
+        for (r_neg, r_load, h) in cases {
             let [mut fmu, mut reference] = twins(r_neg);
             let (a, b) = (run(&mut fmu, r_load, h), run(&mut reference, r_load, h));
             for j in 0..4 {
                 let rms = relative_rms(&a, &b, j);
-                eprintln!("R_load_compression {r_neg}, h {h}, column {j}: relative RMS {rms:e}");
+                assert!(rms < 1e-9, "R_load_compression {r_neg}, h {h}, column {j}: relative RMS {rms:e}");
                 let peak = b.iter().fold(0.0f64, |p, x| p.max(x[j].abs()));
                 let err = a.iter().zip(&b).fold(0.0f64, |e, (x, y)| e.max((x[j] - y[j]).abs()));
                 assert!(err < 1e-7 * peak, "R_load_compression {r_neg}, h {h}, column {j}: error {err} of peak {peak}");
             }
+        }
+    }
+
+    /// A load commanded anew at every step takes the modal step, within
+    /// 10⁻¹¹ of the matrix exponential built for each step's load (and no
+    /// propagator is built past the first two steps, which find it held).
+    #[test]
+    fn a_commanded_load_steps_as_the_matrix_exponential_of_its_load() {
+        for h in [1e-4, 1e-3, 1e-2] {
+            let mut fmu = crate::model::Adapter::<Cable>::default();
+            fmu.initialize().unwrap();
+            let m = fmu.model.clone();
+            let (mut y, mut quiet) = (Linear::zeros(), crate::model::Heard::default());
+            let n = (0.5 / h) as usize;
+            let (mut worst, mut scale) = (Linear::zeros(), Linear::zeros());
+            for k in 0..n {
+                let (t, v) = (k as f64 * h, rough(k as f64 * h));
+                fmu.step_physics(v, commanded(t), h, &mut quiet).unwrap();
+                y[3] = v;
+                y = Propagator::new::<8>(&m.linear_system(commanded(t)), h, 2).unwrap().span(&y).end;
+                let got = Linear::new(fmu.model.stretch, fmu.model.v1, fmu.io.i_gen, v);
+                worst = worst.zip_map(&(got - y).abs(), f64::max);
+                scale = scale.zip_map(&y.abs(), f64::max);
+            }
+            for j in 0..3 {
+                assert!(worst[j] <= 1e-11 * scale[j], "h {h}, state {j}: {} of {}", worst[j], scale[j]);
+            }
+            let built: Vec<f64> = fmu.model.exact.slots.iter().flatten().map(|((_, r), _)| *r).collect();
+            assert_eq!(built, [commanded(0.0), commanded(h)], "h {h}");
         }
     }
 
@@ -779,4 +820,3 @@ mod beyond_tests {
         }
     }
 }
-

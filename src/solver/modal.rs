@@ -65,7 +65,7 @@ impl Modes {
         // The pair: λ² + b1·λ + |λ₂|² = p(λ)/(λ − λ₁); NaN if λ₁ = 0.
         let (b1, norm2) = (c2 + l1, -c0 / l1);
         let w2 = norm2 - 0.25 * b1 * b1;
-        if !(w2 > 0.0) {
+        if w2.is_nan() || w2 <= 0.0 {
             return None;
         }
         let l2 = C::new(-0.5 * b1, w2.sqrt());
@@ -75,14 +75,25 @@ impl Modes {
         let t = 0.5 / (l2.im * q1);
         let p2 = C::new(-l2.im * t, d * t);
         let spectral_radius2 = (l1 * l1).max(norm2);
-        if !(4.0 * spectral_radius2 * (1.0 / q1).max(t * q1.sqrt()) <= CONDITION) {
+        let condition = 4.0 * spectral_radius2 * (1.0 / q1).max(t * q1.sqrt());
+        if condition.is_nan() || condition > CONDITION {
             return None;
         }
         // Cayley–Hamilton: B⁻¹ = −(B² + c2·B + c1·I)/c0.
         let bf = b * f;
         let unit = (b * bf + bf * c2 + f * c1) / c0;
         let sum = l2 + l1;
-        Some(Modes { b: *b, unit, l1, l2, p1: 1.0 / q1, p2, inv_l1: 1.0 / l1, inv_l2: l2.conj() / norm2, inv_sum: sum.conj() / sum.norm_sqr() })
+        Some(Modes {
+            b: *b,
+            unit,
+            l1,
+            l2,
+            p1: 1.0 / q1,
+            p2,
+            inv_l1: 1.0 / l1,
+            inv_l2: l2.conj() / norm2,
+            inv_sum: sum.conj() / sum.norm_sqr(),
+        })
     }
 
     /// The path from state `z0` with the input held at `u`.
@@ -241,7 +252,12 @@ mod tests {
                         let scale = want.end.abs().max().max(z0.abs().max());
                         assert!(close(got.end[r], want.end[r], scale), "τ {tau}: end {r}: {} vs {}", got.end[r], want.end[r]);
                         let scale = want.integral.abs().max();
-                        assert!(close(got.integral[r], want.integral[r], scale), "τ {tau}: ∫ {r}: {} vs {}", got.integral[r], want.integral[r]);
+                        assert!(
+                            close(got.integral[r], want.integral[r], scale),
+                            "τ {tau}: ∫ {r}: {} vs {}",
+                            got.integral[r],
+                            want.integral[r]
+                        );
                     }
                     // ∫(z_p + d)² cancels where z stays far below z_p: the
                     // error is one of z_p's square's over the span.
