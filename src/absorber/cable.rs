@@ -268,8 +268,9 @@ impl Propagators {
 }
 
 /// The load inputs (R_load, R_load_compression) of the last step of one
-/// step size, and whether each had changed from the step before.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+/// step size (h = 0: none yet), and whether each had changed from the step
+/// before.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Loads {
     h: f64,
     r: [f64; 2],
@@ -283,24 +284,25 @@ struct Loads {
 /// after a change, steps as it did before the modal step existed.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 struct LoadHistory {
-    last: [Option<Loads>; 2],
+    last: [Loads; 2],
 }
 
 impl LoadHistory {
     /// Record a step of `h` with the loads `r`; whether each is commanded.
     fn update(&mut self, h: f64, r: [f64; 2]) -> [bool; 2] {
-        match self.last.iter_mut().flatten().find(|l| l.h == h) {
-            Some(l) => {
-                let changed = [r[0] != l.r[0], r[1] != l.r[1]];
-                let commanded = [changed[0] && l.changed[0], changed[1] && l.changed[1]];
-                *l = Loads { h, r, changed };
-                commanded
-            }
-            None => {
-                self.last = [Some(Loads { h, r, changed: [false; 2] }), self.last[0]];
-                [false; 2]
-            }
-        }
+        let [a, b] = &mut self.last;
+        let l = if a.h == h {
+            a
+        } else if b.h == h {
+            b
+        } else {
+            self.last = [Loads { h, r, changed: [false; 2] }, self.last[0]];
+            return [false; 2];
+        };
+        let changed = [r[0] != l.r[0], r[1] != l.r[1]];
+        let commanded = [changed[0] && l.changed[0], changed[1] && l.changed[1]];
+        *l = Loads { h, r, changed };
+        commanded
     }
 }
 
@@ -346,7 +348,7 @@ impl Cable {
     fn exact_step(&mut self, h: f64, io: &mut Io, commanded: [bool; 2]) -> bool {
         let circuit = DiodeLoad::new(&self.gen, io);
         let r = circuit.load(io.i_gen);
-        if !commanded[self.load_index(Side::of(io.i_gen, 0.0), io)] {
+        if !commanded[self.load_index(io.i_gen < 0.0, io)] {
             let y = Linear::new(self.stretch, self.v1, io.i_gen, io.v);
             let span = match self.exact.find(h, r) {
                 Some(p) => p.span(&y),
@@ -369,9 +371,9 @@ impl Cable {
         self.modal_step(h, io, commanded)
     }
 
-    /// Which of (R_load, R_load_compression) the circuit's `side` carries.
-    fn load_index(&self, side: Side, io: &Io) -> usize {
-        usize::from(side == Side::Negative && io.r_load_compression > 0.0)
+    /// Which of (R_load, R_load_compression) carries a `negative` current.
+    fn load_index(&self, negative: bool, io: &Io) -> usize {
+        usize::from(negative && io.r_load_compression > 0.0)
     }
 
     /// The modes of load `r`: kept for a held load, not for a commanded one
