@@ -79,10 +79,16 @@ fn inner_loop_does_not_allocate() {
         stepFinished: None,
         componentEnvironment: std::ptr::null_mut(),
     };
-    // Every model as built, and each with its second input switched on where
-    // a Boolean parameter does that (the quarter car's road_input).
-    let runs = registry::all().flat_map(|entry| [None].into_iter().chain(Io::of(entry).second_on.map(Some)).map(move |s| (entry, s)));
-    for (entry, switch) in runs {
+    // Every model as built, each with its second input switched on where a
+    // Boolean parameter does that (the quarter car's road_input), and each
+    // with the diode circuit on where it has one (R_load_compression).
+    let has_diode = |entry: &registry::ModelEntry| (entry.variables)().iter().any(|v| v.name == "R_load_compression");
+    let runs = registry::all().flat_map(|entry| {
+        let switched = Io::of(entry).second_on.map(|vr| (Some(vr), false));
+        let diode = has_diode(entry).then_some((None, true));
+        [(None, false)].into_iter().chain(switched).chain(diode).map(move |(s, d)| (entry, s, d))
+    });
+    for (entry, switch, diode) in runs {
         let io = Io::of(entry);
         let (inputs, outputs) = ([io.drive, io.second], io.outputs);
         let (name, guid) = (CString::new("no_alloc").unwrap(), CString::new(entry.guid()).unwrap());
@@ -90,20 +96,26 @@ fn inner_loop_does_not_allocate() {
         // logger: the FMU logs nothing), all outliving the instance; c is
         // checked non-null before use and freed once, at the end; inputs,
         // values, outputs and out are 2-element arrays, matching nvr = 2;
-        // the switch and its value are one local each, matching nvr = 1.
+        // the switch, the diode's load and their values are one local each,
+        // matching nvr = 1.
         unsafe {
             let c = fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, fmi2False, fmi2False);
             assert!(!c.is_null(), "{}: fmi2Instantiate failed", entry.identifier);
             if let Some(vr) = switch {
                 assert_eq!(fmi2SetBoolean(c, &vr, 1, &fmi2True), 0);
             }
+            if diode {
+                let vr = common::vr(entry, "R_load_compression");
+                assert_eq!(fmi2SetReal(c, &vr, 1, &5.0), 0);
+            }
             assert_eq!(fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), 0);
             assert_eq!(fmi2EnterInitializationMode(c), 0);
             assert_eq!(fmi2ExitInitializationMode(c), 0);
             let (h, mut out, mut statuses) = (1e-3, [0.0; 2], 0);
             let mut step = |k: usize| {
-                // Rebound and compression, both loads: every branch of the step path.
-                let (drive, second) = (0.3 * (k as f64 * 0.05).sin(), if k % 200 < 100 { 30.0 } else { 5.0 });
+                // Rebound and compression, both loads, a load held and one
+                // new at every step: every branch of the step path.
+                let (drive, second) = (0.3 * (k as f64 * 0.05).sin(), if k % 200 < 100 { 30.0 } else { 5.0 + 0.25 * (k % 100) as f64 });
                 let values = [io.drive_value(drive), io.second_value(second)];
                 statuses |= fmi2SetReal(c, inputs.as_ptr(), 2, values.as_ptr())
                     | fmi2DoStep(c, k as f64 * h, h, fmi2True)
