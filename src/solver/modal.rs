@@ -1,10 +1,10 @@
 //! Exact step of a three-state linear system with a held input,
 //! `z' = B·z + f·u`, from the eigenvalues of B: one real (λ₁) and a complex
 //! pair (λ₂, λ̄₂). Where [`super::Propagator`] builds matrix exponentials
-//! for one span (~3·10⁴ instructions), this costs a few hundred per system
-//! and per span, for any span τ: the step of a system seen once (a load
-//! that changes at every step) and the state at any time inside a step (a
-//! diode switch located inside it).
+//! for one span (~3·10⁴ instructions), this costs about 300 instructions
+//! per system and 600 per span, for any span τ: the step of a system seen
+//! once (a load that changes at every step) and the state at any time
+//! inside a step (a diode switch located inside it).
 //!
 //! With distinct eigenvalues, e^{Bτ} = Σⱼ e^{λⱼτ}·Pⱼ with the spectral
 //! projectors Pⱼ = Πₖ≠ⱼ (B − λₖ)/(λⱼ − λₖ) (Sylvester), so a state's
@@ -13,10 +13,10 @@
 //! alone, and ∫d dt, ∫d_k² dt are sums of (e^{μτ} − 1)/μ over the
 //! eigenvalues and their pairwise sums μ, each formed from expm1 so that a
 //! short span or a slow mode loses no digits. The projectors' terms cancel
-//! more as eigenvalues approach each other: a system whose terms exceed
-//! its state by more than [`CONDITION`] (a near-repeated eigenvalue), with
-//! three real eigenvalues, or singular, is refused (the caller takes the
-//! matrix exponential or its integrator).
+//! more as eigenvalues approach each other, or as one moves far beyond
+//! the others: a system whose terms exceed its state by more than
+//! [`CONDITION`], with three real eigenvalues, or singular, is refused (the
+//! caller takes the matrix exponential or its integrator).
 
 use nalgebra::{Complex, Matrix3, Vector3};
 
@@ -25,9 +25,9 @@ use super::Span;
 type C = Complex<f64>;
 
 /// Largest ratio of the projectors' terms to the state they split,
-/// 4·ρ(B)²/|λⱼ − λₖ|·|λⱼ − λₗ| at most: no more than this many roundings
-/// of B²·d₀ reach the result (a relative 2·10⁻¹⁰ at most; about 10⁻¹⁴ for
-/// the cable drive's loads, whose ratio is below 10⁴).
+/// 4·ρ(B)²/(|λⱼ − λₖ|·|λⱼ − λₗ|) at most: no more than this many roundings
+/// of B²·d₀ reach the result, a relative 2·10⁻¹⁰ at most (the cable drive
+/// at loads up to 100 Ω: below 10³).
 pub const CONDITION: f64 = 1e6;
 
 /// The eigen-decomposition of one system matrix, for any span.
