@@ -342,33 +342,38 @@ impl Cable {
     }
 
     /// The exact step over `h`, or `false` (nothing changed) if the system
-    /// is beyond it: by the matrix exponential if the load is not
-    /// `commanded` (extension, compression) and the current keeps its side,
-    /// else by the modes, split where the current crosses zero.
+    /// is beyond it: by the modes, split where the current crosses zero, if
+    /// the load is `commanded` (extension, compression) or the current
+    /// changes sign; else, or where the modal form refuses a commanded
+    /// load, by the matrix exponential.
     fn exact_step(&mut self, h: f64, io: &mut Io, commanded: [bool; 2]) -> bool {
+        let modal = commanded[self.load_index(io.i_gen < 0.0, io)];
+        if modal && self.modal_step(h, io, commanded) {
+            return true;
+        }
         let circuit = DiodeLoad::new(&self.gen, io);
         let r = circuit.load(io.i_gen);
-        if !commanded[self.load_index(io.i_gen < 0.0, io)] {
-            let y = Linear::new(self.stretch, self.v1, io.i_gen, io.v);
-            let span = match self.exact.find(h, r) {
-                Some(p) => p.span(&y),
-                // The system matrix is needed only to build a propagator; a
-                // system beyond it (absurd parameters) takes the integrator.
-                None => match Propagator::new::<8>(&self.linear_system(r), h, 2) {
-                    Some(p) => self.exact.insert(h, r, p).span(&y),
-                    None => return false,
-                },
-            };
-            if circuit.load(span.end[2]) == r {
-                (self.stretch, self.v1, io.i_gen) = (span.end[0], span.end[1], span.end[2]);
-                io.e_elec += r * span.square_integral;
-                // F·v with F = F_c + F_skate linear in the state: v times ∫F dt.
-                let f_integral = self.k_c * span.integral[0] + self.c_c * (io.v * h - span.integral[1]) + self.friction.force(io.v) * h;
-                io.e_mech += f_integral * io.v;
-                return true;
-            }
+        let y = Linear::new(self.stretch, self.v1, io.i_gen, io.v);
+        let span = match self.exact.find(h, r) {
+            Some(p) => p.span(&y),
+            // The system matrix is needed only to build a propagator; a
+            // system beyond it (absurd parameters) takes the integrator.
+            None => match Propagator::new::<8>(&self.linear_system(r), h, 2) {
+                Some(p) => self.exact.insert(h, r, p).span(&y),
+                None => return false,
+            },
+        };
+        if circuit.load(span.end[2]) != r {
+            // A switch inside the step: split by the modes (unless they
+            // have refused this step already).
+            return !modal && self.modal_step(h, io, commanded);
         }
-        self.modal_step(h, io, commanded)
+        (self.stretch, self.v1, io.i_gen) = (span.end[0], span.end[1], span.end[2]);
+        io.e_elec += r * span.square_integral;
+        // F·v with F = F_c + F_skate linear in the state: v times ∫F dt.
+        let f_integral = self.k_c * span.integral[0] + self.c_c * (io.v * h - span.integral[1]) + self.friction.force(io.v) * h;
+        io.e_mech += f_integral * io.v;
+        true
     }
 
     /// Which of (R_load, R_load_compression) carries a `negative` current.
@@ -741,24 +746,29 @@ mod tests {
     }
 
     /// A load held from the start, or changed once and then held, steps by
-    /// the matrix exponential to the bit: the drive stepped here by its
-    /// own propagators, with the load by the current's sign.
+    /// the matrix exponential to the bit, and so does a load commanded at
+    /// every step that the modal form refuses (near open circuit, its
+    /// electrical pole 10⁶ times the cable mode's frequency): the drive
+    /// stepped here by its own propagators.
     #[test]
     fn a_held_load_steps_by_the_matrix_exponential_to_the_bit() {
         let h = 1e-3;
-        let held = |t: f64| if t < 0.3 { 30.0 } else { 10.0 };
-        let mut fmu = crate::model::Adapter::<Cable>::default();
-        fmu.initialize().unwrap();
-        let m = fmu.model.clone();
-        let (mut y, mut quiet) = (Linear::zeros(), crate::model::Heard::default());
-        for k in 0..500 {
-            let (t, v) = (k as f64 * h, rough(k as f64 * h));
-            fmu.step_physics(v, held(t), h, &mut quiet).unwrap();
-            y[3] = v;
-            let p = Propagator::new::<8>(&m.linear_system(held(t)), h, 2).unwrap();
-            y = p.span(&y).end;
-            let got = [fmu.model.stretch, fmu.model.v1, fmu.io.i_gen];
-            assert_eq!(got.map(f64::to_bits), [y[0], y[1], y[2]].map(f64::to_bits), "step {k}");
+        let held: Load = |t| if t < 0.3 { 30.0 } else { 10.0 };
+        let beyond: Load = |t| 1e6 + 1e5 * libm::sin(2.0 * std::f64::consts::PI * 3.0 * t);
+        for load in [held, beyond] {
+            let mut fmu = crate::model::Adapter::<Cable>::default();
+            fmu.initialize().unwrap();
+            let m = fmu.model.clone();
+            let (mut y, mut quiet) = (Linear::zeros(), crate::model::Heard::default());
+            for k in 0..500 {
+                let (t, v) = (k as f64 * h, rough(k as f64 * h));
+                fmu.step_physics(v, load(t), h, &mut quiet).unwrap();
+                y[3] = v;
+                let p = Propagator::new::<8>(&m.linear_system(load(t)), h, 2).unwrap();
+                y = p.span(&y).end;
+                let got = [fmu.model.stretch, fmu.model.v1, fmu.io.i_gen];
+                assert_eq!(got.map(f64::to_bits), [y[0], y[1], y[2]].map(f64::to_bits), "R_load {}, step {k}", load(t));
+            }
         }
     }
 
