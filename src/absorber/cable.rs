@@ -300,6 +300,10 @@ impl LoadHistory {
             return [false; 2];
         };
         let changed = [r[0] != l.r[0], r[1] != l.r[1]];
+        if changed == [false; 2] && l.changed == [false; 2] {
+            // Held, as at the step before: nothing to record.
+            return [false; 2];
+        }
         let commanded = [changed[0] && l.changed[0], changed[1] && l.changed[1]];
         *l = Loads { h, r, changed };
         commanded
