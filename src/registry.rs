@@ -163,6 +163,22 @@ impl Model {
         each!(self, a => a.set_real(vr, x))
     }
 
+    /// [`Self::get_real`] of each of `vrs` into `out`, up to the first that
+    /// is not a finite Real: `Err` with its index. One dispatch per call,
+    /// not per value (a host's per-step get).
+    #[inline(always)]
+    pub fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), usize> {
+        each!(self, a => a.get_reals(vrs, out))
+    }
+
+    /// [`Self::set_real`] of each of `values` through `vrs`, in order, each
+    /// after `admit(vr, x)` allows it: `Err` with the index of the first it
+    /// refuses (the values before it are written). One dispatch per call.
+    #[inline(always)]
+    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64], admit: impl FnMut(u32, f64) -> bool) -> Result<(), usize> {
+        each!(self, a => a.set_reals(vrs, values, admit))
+    }
+
     pub fn get_boolean(&self, vr: u32) -> Option<bool> {
         each!(self, a => a.get_boolean(vr))
     }

@@ -66,6 +66,14 @@ impl BallScrew {
         let friction = self.friction.force(io.v) + self.screw.force(self.friction.torque(self.screw.omega(io.v)));
         Rigid { gen: self.gen, gear: self.screw, f_mech: friction }
     }
+
+    /// The discrete states (the diode's side, the limit flags) at the
+    /// present current, by `drive` at the present velocity: the end of a
+    /// step reuses the step's own.
+    fn settle(&mut self, drive: &Rigid, io: &Io, notify: &mut dyn Notify) {
+        self.side = drive.side(io);
+        self.limits.update(io.omega_gen, io.i_gen, notify);
+    }
 }
 
 const MAXON: &str = "Maxon 218010, paper 003 Table 1";
@@ -126,7 +134,7 @@ impl Absorber for BallScrew {
     fn step(&mut self, h: f64, io: &mut Io, notify: &mut dyn Notify) -> Result<(), StepFailure> {
         let drive = self.drive(io);
         drive.step(h, io);
-        self.event(io, notify);
+        self.settle(&drive, io, notify);
         Ok(())
     }
 
@@ -144,8 +152,7 @@ impl Absorber for BallScrew {
     }
 
     fn event(&mut self, io: &Io, notify: &mut dyn Notify) {
-        self.side = self.drive(io).side(io);
-        self.limits.update(io.omega_gen, io.i_gen, notify);
+        self.settle(&self.drive(io), io, notify);
     }
 }
 

@@ -7,7 +7,7 @@ use std::ffi::CStr;
 
 use model_description::Kind;
 
-use super::ffi::{self, slice, slice_mut, text};
+use super::ffi::{self, element_mut, slice, slice_mut, text};
 use super::guard::{guarded, guarded_static};
 use super::instance::{FmiResult, Instance};
 use super::logger::{Category, Logger, Sink};
@@ -388,7 +388,7 @@ pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, valu
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::GetStatus, |inst| unsafe {
-        slice_mut(value, 1, "value")?;
+        element_mut(value, "value")?;
         not_available(inst, Func::GetStatus, s)
     })
 }
@@ -398,11 +398,11 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, 
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::GetRealStatus, |inst| unsafe {
-        let out = slice_mut(value, 1, "value")?;
+        let out = element_mut(value, "value")?;
         if s != fmi2LastSuccessfulTime {
             return not_available(inst, Func::GetRealStatus, s);
         }
-        out[0] = inst.last_successful_time();
+        *out = inst.last_successful_time();
         Ok(Status::Ok)
     })
 }
@@ -412,7 +412,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKin
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::GetIntegerStatus, |inst| unsafe {
-        slice_mut(value, 1, "value")?;
+        element_mut(value, "value")?;
         not_available(inst, Func::GetIntegerStatus, s)
     })
 }
@@ -422,12 +422,12 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKin
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::GetBooleanStatus, |inst| unsafe {
-        let out = slice_mut(value, 1, "value")?;
+        let out = element_mut(value, "value")?;
         if s != fmi2Terminated {
             return not_available(inst, Func::GetBooleanStatus, s);
         }
         // The model never asks the master to end the simulation.
-        out[0] = fmi2False;
+        *out = fmi2False;
         Ok(Status::Ok)
     })
 }
@@ -437,7 +437,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind
     // SAFETY: each pointer argument is NULL (refused) or points to as many
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::GetStringStatus, |inst| unsafe {
-        slice_mut(value, 1, "value")?;
+        element_mut(value, "value")?;
         not_available(inst, Func::GetStringStatus, s)
     })
 }
@@ -453,7 +453,7 @@ pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
 pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, eventInfo: *mut fmi2EventInfo) -> fmi2Status {
     // SAFETY: eventInfo is NULL (refused) or one struct the host owns for the call.
     guarded(c, Func::NewDiscreteStates, |inst| unsafe {
-        let info = &mut slice_mut(eventInfo, 1, "eventInfo")?[0];
+        let info = element_mut(eventInfo, "eventInfo")?;
         let status = inst.update_discrete_states(Func::NewDiscreteStates)?;
         // The discrete states settle in one call; no continuous state is
         // re-initialised and no time event is scheduled.
@@ -476,10 +476,9 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
 ) -> fmi2Status {
     // SAFETY: each output NULL (refused) or one element the host owns for the call.
     guarded(c, Func::CompletedIntegratorStep, |inst| unsafe {
-        let (event, terminate) =
-            (slice_mut(enterEventMode, 1, "enterEventMode")?, slice_mut(terminateSimulation, 1, "terminateSimulation")?);
+        let (event, terminate) = (element_mut(enterEventMode, "enterEventMode")?, element_mut(terminateSimulation, "terminateSimulation")?);
         let status = inst.completed_integrator_step()?;
-        (event[0], terminate[0]) = (fmi2False, fmi2False);
+        (*event, *terminate) = (fmi2False, fmi2False);
         Ok(status)
     })
 }

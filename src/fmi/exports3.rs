@@ -12,7 +12,7 @@ use std::ffi::CStr;
 use model_description::Kind;
 
 use super::exports::{entry, free_instance, guid, new_instance, set_debug_logging};
-use super::ffi::{self, slice, slice_mut, text};
+use super::ffi::{self, element_mut, slice, slice_mut, text};
 use super::guard::{guarded, guarded_static, instance as instance_of};
 use super::instance::{Failure, FmiResult, Instance};
 use super::logger::{Logger, Sink};
@@ -24,17 +24,26 @@ const VERSION: &CStr = c"3.0";
 
 /// FMI 3.0 arrays carry their own length: every variable here is a scalar,
 /// so it must equal the number of value references.
+#[inline(always)]
 fn same_count(inst: &Instance, func: Func, n_refs: usize, n_values: usize, what: &str) -> Result<(), Failure> {
     scalar_count(n_refs, n_values, what).map_err(|why| inst.fail(func, why))
 }
 
-/// Why `n_values` (named `what`) cannot go with `n_refs` value references.
+/// Whether `n_values` (named `what`) can go with `n_refs` value
+/// references, or why not (inlined: a host's every get and set asks).
+#[inline(always)]
 fn scalar_count(n_refs: usize, n_values: usize, what: &str) -> Result<(), String> {
     if n_refs == n_values {
         Ok(())
     } else {
-        Err(format!("{what} = {n_values}, expected {n_refs} (every variable of this FMU is a scalar)"))
+        Err(not_scalars(n_refs, n_values, what))
     }
+}
+
+#[cold]
+#[inline(never)]
+fn not_scalars(n_refs: usize, n_values: usize, what: &str) -> String {
+    format!("{what} = {n_values}, expected {n_refs} (every variable of this FMU is a scalar)")
 }
 
 /// A call this FMU does not offer: an error, with `why`, through the logger.
@@ -563,15 +572,15 @@ pub unsafe extern "C" fn fmi3DoStep(
 ) -> fmi3Status {
     // SAFETY: each output NULL (refused, before the step) or one element.
     guarded(instance, Func::DoStep, |inst| unsafe {
-        let event = slice_mut(eventHandlingNeeded, 1, "eventHandlingNeeded")?;
-        let terminate = slice_mut(terminateSimulation, 1, "terminateSimulation")?;
-        let early = slice_mut(earlyReturn, 1, "earlyReturn")?;
-        let last = slice_mut(lastSuccessfulTime, 1, "lastSuccessfulTime")?;
+        let event = element_mut(eventHandlingNeeded, "eventHandlingNeeded")?;
+        let terminate = element_mut(terminateSimulation, "terminateSimulation")?;
+        let early = element_mut(earlyReturn, "earlyReturn")?;
+        let last = element_mut(lastSuccessfulTime, "lastSuccessfulTime")?;
         let status = inst.do_step(currentCommunicationPoint, communicationStepSize)?;
         // No events, no early return, no reason to stop: a step is done in
         // full or refused.
-        (event[0], terminate[0], early[0]) = (false, false, false);
-        last[0] = inst.last_successful_time();
+        (*event, *terminate, *early) = (false, false, false);
+        *last = inst.last_successful_time();
         Ok(status)
     })
 }
@@ -668,14 +677,14 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
         ];
         let mut outs = Vec::with_capacity(flags.len());
         for (p, name) in flags.into_iter().zip(names) {
-            outs.push(slice_mut(p, 1, name)?);
+            outs.push(element_mut(p, name)?);
         }
-        let time = slice_mut(nextEventTime, 1, "nextEventTime")?;
+        let time = element_mut(nextEventTime, "nextEventTime")?;
         let status = inst.update_discrete_states(Func::NewDiscreteStates)?;
         // The discrete states settle in one call; no continuous state is
         // re-initialised and no time event is scheduled.
-        outs.iter_mut().for_each(|o| o[0] = false);
-        time[0] = 0.0;
+        outs.iter_mut().for_each(|o| **o = false);
+        *time = 0.0;
         Ok(status)
     })
 }
@@ -694,10 +703,9 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
 ) -> fmi3Status {
     // SAFETY: each output NULL (refused) or one element the host owns for the call.
     guarded(instance, Func::CompletedIntegratorStep, |inst| unsafe {
-        let (event, terminate) =
-            (slice_mut(enterEventMode, 1, "enterEventMode")?, slice_mut(terminateSimulation, 1, "terminateSimulation")?);
+        let (event, terminate) = (element_mut(enterEventMode, "enterEventMode")?, element_mut(terminateSimulation, "terminateSimulation")?);
         let status = inst.completed_integrator_step()?;
-        (event[0], terminate[0]) = (false, false);
+        (*event, *terminate) = (false, false);
         Ok(status)
     })
 }
@@ -741,7 +749,7 @@ vector_getters! {
 pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: fmi3Instance, nEventIndicators: *mut usize) -> fmi3Status {
     // SAFETY: NULL (refused) or one element.
     guarded(instance, Func::GetNumberOfEventIndicators, |inst| unsafe {
-        slice_mut(nEventIndicators, 1, "nEventIndicators")?[0] = inst.number_of_indicators();
+        *element_mut(nEventIndicators, "nEventIndicators")? = inst.number_of_indicators();
         Ok(Status::Ok)
     })
 }
@@ -750,7 +758,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(instance: fmi3Instance, 
 pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(instance: fmi3Instance, nContinuousStates: *mut usize) -> fmi3Status {
     // SAFETY: NULL (refused) or one element.
     guarded(instance, Func::GetNumberOfContinuousStates, |inst| unsafe {
-        slice_mut(nContinuousStates, 1, "nContinuousStates")?[0] = inst.number_of_states();
+        *element_mut(nContinuousStates, "nContinuousStates")? = inst.number_of_states();
         Ok(Status::Ok)
     })
 }

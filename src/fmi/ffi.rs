@@ -43,6 +43,18 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, arg: &'static str) -> Result
     }
 }
 
+/// The one element at `p` (an output argument), or a failure naming the
+/// argument if `p` is NULL.
+///
+/// # Safety
+/// A non-null `p` points to an initialised element, valid for `'a` and
+/// not referenced elsewhere meanwhile.
+#[inline(always)]
+pub unsafe fn element_mut<'a, T>(p: *mut T, arg: &'static str) -> Result<&'a mut T, Failure> {
+    // SAFETY: NULL or one element by this function's contract.
+    unsafe { p.as_mut() }.ok_or_else(|| null_argument(arg))
+}
+
 #[cold]
 #[inline(never)]
 fn null_argument(arg: &str) -> Failure {
@@ -82,7 +94,7 @@ unsafe fn snapshot<'a>(inst: &Instance, func: Func, p: *mut c_void) -> Result<&'
 /// library's live states.
 unsafe fn put(inst: &Instance, func: Func, slot: *mut *mut c_void, new: Snapshot) -> FmiResult {
     // SAFETY: one element at `slot` by this function's contract.
-    let slot = &mut unsafe { slice_mut(slot, 1, "FMUstate") }?[0];
+    let slot = unsafe { element_mut(slot, "FMUstate") }?;
     if slot.is_null() {
         *slot = Box::into_raw(Box::new(new)) as *mut c_void;
     } else {
@@ -98,7 +110,7 @@ unsafe fn put(inst: &Instance, func: Func, slot: *mut *mut c_void, new: Snapshot
 /// As [`put`].
 unsafe fn free_state(inst: &Instance, func: Func, slot: *mut *mut c_void) -> FmiResult {
     // SAFETY: one element at `slot` by this function's contract.
-    let slot = &mut unsafe { slice_mut(slot, 1, "FMUstate") }?[0];
+    let slot = unsafe { element_mut(slot, "FMUstate") }?;
     if !slot.is_null() {
         // SAFETY: a live state of this library by this function's contract;
         // checked to be one before it is freed.
@@ -162,8 +174,7 @@ pub unsafe fn free_fmu_state(c: *mut c_void, slot: *mut *mut c_void) -> u32 {
 pub unsafe fn serialized_size(c: *mut c_void, state: *mut c_void, size: *mut usize) -> u32 {
     // SAFETY: by this function's contract.
     guarded(c, Func::SerializedFMUstateSize, |inst| unsafe {
-        let out = slice_mut(size, 1, "size")?;
-        out[0] = snapshot(inst, Func::SerializedFMUstateSize, state)?.serialize().len();
+        *element_mut(size, "size")? = snapshot(inst, Func::SerializedFMUstateSize, state)?.serialize().len();
         Ok(Status::Ok)
     })
 }

@@ -5,8 +5,8 @@
 //! it reaches the host's stderr.
 
 use std::any::Any;
-use std::cell::Cell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::OnceLock;
 
 use super::instance::{Failure, FmiResult, Instance};
@@ -38,17 +38,30 @@ pub fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
 pub fn run(instance: &mut Instance, func: Func, body: impl FnOnce(&mut Instance) -> FmiResult) -> Status {
     // The refusal is handled inside, so that only a status crosses
     // `catch_unwind` (and a panic while logging is caught too).
-    let outcome = quietly(|| match instance.check_state(func).and_then(|()| body(instance)) {
-        Ok(status) => status,
-        Err(failure) => refused(instance, failure),
+    let outcome = quietly(|| {
+        if !instance.admits(func) {
+            return refused(instance, instance.refusal(func));
+        }
+        match body(instance) {
+            Ok(status) => status,
+            Err(failure) => refused(instance, failure),
+        }
     });
     outcome.unwrap_or_else(|panic| panicked(instance, func, panic))
 }
 
-thread_local! {
-    /// This thread is inside a guarded call.
-    static GUARDED: Cell<bool> = const { Cell::new(false) };
-}
+/// Guarded calls in progress, on any thread. A counter rather than a
+/// thread-local flag: a thread-local in a shared library is a call to
+/// `__tls_get_addr` on every FMI call, and the count answers the hook's
+/// question exactly where it matters. A packaged FMU carries its own copy
+/// of std, so its hook sees only the panics of this library's code, and
+/// that runs inside guarded calls (all but the exports that cannot panic:
+/// the version strings and the instance's drop after fmi2FreeInstance).
+/// Where the library is linked into a Rust program (its tests, the
+/// benchmark's floor) the hook is that program's too: there a panic on
+/// another thread while a guarded call runs is not reported by the
+/// replaced hook (it still unwinds; only its message is not written).
+static GUARDED: AtomicUsize = AtomicUsize::new(0);
 
 /// The panic hook this library replaced, called for the panics outside a
 /// guarded call.
@@ -58,11 +71,11 @@ static PREVIOUS: OnceLock<Hook> = OnceLock::new();
 /// `catch_unwind` without the panic hook's report: the default hook writes
 /// a panic's message (and a backtrace) to stderr before the unwinding
 /// reaches `catch_unwind`, and the host's stderr is not ours to write to.
-/// The hook installed here keeps quiet inside a guarded call and hands any
-/// other panic of the process to the hook it replaced. The replaced hook is
-/// kept in a static and the new one captures nothing, so that installing
-/// it allocates nothing a host's leak checker would see lost when the
-/// library is unloaded (std's own default hook is zero-sized too).
+/// The hook installed here keeps quiet while a guarded call runs and hands
+/// any other panic of the process to the hook it replaced. The replaced
+/// hook is kept in a static and the new one captures nothing, so that
+/// installing it allocates nothing a host's leak checker would see lost
+/// when the library is unloaded (std's own default hook is zero-sized too).
 #[inline(always)]
 fn quietly<T>(body: impl FnOnce() -> T) -> std::thread::Result<T> {
     PREVIOUS.get_or_init(|| {
@@ -70,16 +83,18 @@ fn quietly<T>(body: impl FnOnce() -> T) -> std::thread::Result<T> {
         std::panic::set_hook(Box::new(quiet_hook));
         previous
     });
-    let outer = GUARDED.with(|g| g.replace(true));
+    // Relaxed: the hook reads the count on the thread that panics, after
+    // its own increment; another thread's count only widens the silence.
+    GUARDED.fetch_add(1, Ordering::Relaxed);
     let outcome = catch_unwind(AssertUnwindSafe(body));
-    GUARDED.with(|g| g.set(outer));
+    GUARDED.fetch_sub(1, Ordering::Relaxed);
     outcome
 }
 
-/// The installed hook: silent inside a guarded call, the replaced hook's
-/// report outside one.
+/// The installed hook: silent while a guarded call runs, the replaced
+/// hook's report otherwise.
 fn quiet_hook(info: &std::panic::PanicHookInfo<'_>) {
-    if !GUARDED.with(Cell::get) {
+    if GUARDED.load(Ordering::Relaxed) == 0 {
         if let Some(previous) = PREVIOUS.get() {
             previous(info);
         }

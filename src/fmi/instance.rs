@@ -51,6 +51,8 @@ pub struct Instance {
     /// Value reference of the independent variable (time), which the
     /// clock answers rather than the model.
     time_vr: Option<u32>,
+    /// The last step length and its length on the nanosecond grid.
+    grid: Grid,
 }
 
 /// The length a step is integrated over: `h` on the grid of whole
@@ -69,6 +71,29 @@ fn on_nanosecond_grid(h: f64) -> f64 {
         ns / 1e9
     } else {
         h
+    }
+}
+
+/// A step length and [`on_nanosecond_grid`] of it, kept for the next
+/// step: a host nearly always steps with the same length, and the rounding
+/// is a libm call. Exact: the same length gives the same bits.
+#[derive(Clone, Copy)]
+struct Grid {
+    h: f64,
+    on_grid: f64,
+}
+
+impl Grid {
+    fn new() -> Self {
+        Grid { h: 0.0, on_grid: on_nanosecond_grid(0.0) }
+    }
+
+    #[inline(always)]
+    fn of(&mut self, h: f64) -> f64 {
+        if h.to_bits() != self.h.to_bits() {
+            *self = Grid { h, on_grid: on_nanosecond_grid(h) };
+        }
+        self.on_grid
     }
 }
 
@@ -112,6 +137,7 @@ impl Instance {
             clock: Clock::default(),
             strings: Vec::new(),
             stale: true,
+            grid: Grid::new(),
         }
     }
 
@@ -119,18 +145,23 @@ impl Instance {
         self.variables.get(index_of(vr)?)
     }
 
-    /// Check the state table and tell the user which call, in which state
-    /// (or which interface the call belongs to).
-    #[inline]
-    pub fn check_state(&self, func: Func) -> Result<(), Failure> {
-        if self.admits(func) {
-            Ok(())
-        } else {
-            Err(self.not_allowed(func, func.name_in(self.version())))
-        }
+    /// Whether the state table allows `func` now (and `func` belongs to
+    /// this instance's interface). Inlined into each export, where `func`
+    /// is a constant and its rows fold to two masks.
+    #[inline(always)]
+    pub fn admits(&self, func: Func) -> bool {
+        func.serves(self.interface) && func.allowed_in(self.state, self.version())
     }
 
-    /// [`Self::check_state`] with `func`'s row for a call named `name`
+    /// The refusal of a call [`Self::admits`] does not allow: which call,
+    /// in which state (or which interface the call belongs to).
+    #[cold]
+    #[inline(never)]
+    pub fn refusal(&self, func: Func) -> Failure {
+        self.not_allowed(func, func.name_in(self.version()))
+    }
+
+    /// The state table's check of `func`'s row for a call named `name`
     /// (an FMI 3.0 Get or Set of a type no variable has, which FMI 3.0
     /// allows where the Get or Set of every other type is).
     pub fn check_state_as(&self, func: Func, name: &str) -> Result<(), Failure> {
@@ -139,11 +170,6 @@ impl Instance {
         } else {
             Err(self.not_allowed(func, name))
         }
-    }
-
-    #[inline]
-    fn admits(&self, func: Func) -> bool {
-        func.serves(self.interface) && func.allowed_in(self.state, self.version())
     }
 
     #[cold]
@@ -169,6 +195,7 @@ impl Instance {
     }
 
     /// The standard the host called through.
+    #[inline(always)]
     pub fn version(&self) -> Version {
         self.logger.version()
     }
@@ -282,10 +309,25 @@ impl Instance {
         Ok(Status::Ok)
     }
 
+    /// Inlined into the exports, as [`Self::set_real`] and
+    /// [`Self::do_step`]: the three calls of a host's every step.
+    #[inline(always)]
     pub fn get_real(&mut self, vrs: &[u32], values: &mut [f64]) -> FmiResult {
         self.refresh_initial()?;
         self.fresh();
-        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+        match self.model.get_reals(vrs, values) {
+            Ok(()) => Ok(Status::Ok),
+            Err(k) => self.get_real_from(k, vrs, values),
+        }
+    }
+
+    /// [`Self::get_real`] on from the `k`-th value, the first the model did
+    /// not give as a finite Real: the time is the clock's, Model Exchange
+    /// may be out of its range, anything else is refused.
+    #[cold]
+    #[inline(never)]
+    fn get_real_from(&self, k: usize, vrs: &[u32], values: &mut [f64]) -> FmiResult {
+        for (&vr, out) in vrs.iter().zip(values.iter_mut()).skip(k) {
             match self.model.get_real(vr) {
                 Some(x) if x.is_finite() => *out = x,
                 _ if Some(vr) == self.time_vr => *out = self.clock.time,
@@ -360,15 +402,12 @@ impl Instance {
         self.fail(func, format!("variable '{name}' ({causality:?}, {variability:?}) cannot be set in state '{state}'"))
     }
 
+    #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
-        let when = self.when();
-        for (&vr, &x) in vrs.iter().zip(values) {
-            match index_of(vr).and_then(|i| self.sets.get(i)) {
-                Some(rule) if rule.admits(x, when) => {
-                    self.model.set_real(vr, x);
-                }
-                _ => return Err(self.set_refused(vr, x)),
-            }
+        let (when, sets) = (self.when(), &self.sets);
+        let admit = |vr: u32, x: f64| index_of(vr).and_then(|i| sets.get(i)).is_some_and(|rule| rule.admits(x, when));
+        if let Err(k) = self.model.set_reals(vrs, values, admit) {
+            return Err(self.set_refused(vrs[k], values[k]));
         }
         self.changed();
         Ok(Status::Ok)
@@ -602,9 +641,10 @@ impl Instance {
         }
     }
 
+    #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> FmiResult {
         self.check_step(t, h)?;
-        match self.model.do_step(t, on_nanosecond_grid(h), &mut Events { logger: &self.logger }) {
+        match self.model.do_step(t, self.grid.of(h), &mut Events { logger: &self.logger }) {
             Ok(()) => {
                 self.clock.time = t + h;
                 self.clock.last_successful_time = self.clock.time;
@@ -638,7 +678,7 @@ impl Instance {
         Ok(Status::Discard)
     }
 
-    #[inline]
+    #[inline(always)]
     fn check_step(&self, t: f64, h: f64) -> Result<(), Failure> {
         let time = self.clock.time;
         let h_valid = h > 0.0 && h <= f64::MAX;

@@ -66,6 +66,7 @@ impl Logger {
     }
 
     /// The standard the host called through.
+    #[inline(always)]
     pub fn version(&self) -> Version {
         match self.sink {
             Sink::Fmi2(_) => Version::Fmi2,

@@ -140,7 +140,8 @@ macro_rules! funcs {
 
         impl Func {
             /// States in which the standard `version` allows the call.
-            pub fn mask(self, version: Version) -> u16 {
+            #[inline(always)]
+            pub const fn mask(self, version: Version) -> u16 {
                 match (self, version) {
                     $((Func::$f, Version::Fmi3) => mask3!($($s)|+ $(; $($s3)|+)?),
                       (Func::$f, Version::Fmi2) => 0 $(| State::$s as u16)+,)+
@@ -148,7 +149,8 @@ macro_rules! funcs {
             }
 
             /// The interface the call belongs to (None: both).
-            pub fn interface(self) -> Option<Interface> {
+            #[inline(always)]
+            pub const fn interface(self) -> Option<Interface> {
                 match self { $(Func::$f => interface!($interface)),+ }
             }
 
@@ -262,11 +264,13 @@ funcs! {
 
 impl Func {
     /// Whether standard `version` allows the call in `state`.
+    #[inline(always)]
     pub fn allowed_in(self, state: State, version: Version) -> bool {
         self.mask(version) & state as u16 != 0
     }
 
     /// Whether the call belongs to `interface`.
+    #[inline(always)]
     pub fn serves(self, interface: Interface) -> bool {
         self.interface().is_none_or(|i| i == interface)
     }

@@ -74,6 +74,37 @@ pub(super) fn first_non_finite(
     Some((rows()[index_of(vr)?].name, x))
 }
 
+/// `get` of each of `vrs` into `out`, up to the first that is not a
+/// finite Real: `Err` with its index (the caller decides what it is).
+#[inline(always)]
+pub(super) fn get_each(vrs: &[u32], out: &mut [f64], get: impl Fn(u32) -> Option<f64>) -> Result<(), usize> {
+    for (k, (&vr, out)) in vrs.iter().zip(out.iter_mut()).enumerate() {
+        match get(vr) {
+            Some(x) if x.is_finite() => *out = x,
+            _ => return Err(k),
+        }
+    }
+    Ok(())
+}
+
+/// `set` of each of `values` through `vrs`, in order, each after `admit`
+/// allows it: `Err` with the index of the first it refuses.
+#[inline(always)]
+pub(super) fn set_each(
+    vrs: &[u32],
+    values: &[f64],
+    mut admit: impl FnMut(u32, f64) -> bool,
+    mut set: impl FnMut(u32, f64),
+) -> Result<(), usize> {
+    for (k, (&vr, &x)) in vrs.iter().zip(values).enumerate() {
+        if !admit(vr, x) {
+            return Err(k);
+        }
+        set(vr, x);
+    }
+    Ok(())
+}
+
 /// Append a model's complete state in a pointer-free byte form.
 pub(super) fn append_state<T: serde::Serialize>(state: &T, out: &mut Vec<u8>) {
     *out = postcard::to_extend(state, std::mem::take(out)).expect("serializing to a Vec cannot fail");
@@ -207,6 +238,20 @@ impl<A: Absorber> Adapter<A> {
             Place::Model(k) => self.model.set_real(k, x),
             Place::Past(_) | Place::None => false,
         }
+    }
+
+    /// See [`crate::registry::Model::get_reals`].
+    #[inline(always)]
+    pub fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), usize> {
+        get_each(vrs, out, |vr| self.get_real(vr))
+    }
+
+    /// See [`crate::registry::Model::set_reals`].
+    #[inline(always)]
+    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64], admit: impl FnMut(u32, f64) -> bool) -> Result<(), usize> {
+        set_each(vrs, values, admit, |vr, x| {
+            self.set_real(vr, x);
+        })
     }
 
     pub fn get_boolean(&self, vr: u32) -> Option<bool> {

@@ -7,7 +7,7 @@
 
 use model_description::{index_of, value_reference, Value, Variable};
 
-use super::adapter::{append_state, common_tail, first_non_finite, read_state, start_values, IDENTIFIER, STEPS};
+use super::adapter::{append_state, common_tail, first_non_finite, get_each, read_state, set_each, start_values, IDENTIFIER, STEPS};
 use super::continuous::{append_derivatives_and_indicators, Layout, Row};
 use super::{Notify, StepFailure, Variables};
 
@@ -135,6 +135,18 @@ impl<S: System> SystemAdapter<S> {
     /// is not a Real.
     pub fn set_real(&mut self, vr: u32, x: f64) -> bool {
         Self::row(vr).is_some_and(|k| k < S::COUNT && self.model.set_real(k, x))
+    }
+
+    /// See [`crate::registry::Model::get_reals`].
+    pub fn get_reals(&self, vrs: &[u32], out: &mut [f64]) -> Result<(), usize> {
+        get_each(vrs, out, |vr| self.get_real(vr))
+    }
+
+    /// See [`crate::registry::Model::set_reals`].
+    pub fn set_reals(&mut self, vrs: &[u32], values: &[f64], admit: impl FnMut(u32, f64) -> bool) -> Result<(), usize> {
+        set_each(vrs, values, admit, |vr, x| {
+            self.set_real(vr, x);
+        })
     }
 
     pub fn get_boolean(&self, vr: u32) -> Option<bool> {

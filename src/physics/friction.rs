@@ -24,7 +24,19 @@ pub struct Stribeck {
 impl Stribeck {
     /// Friction force opposing velocity `v` (same sign as v).
     pub fn force(&self, v: f64) -> f64 {
-        self.stribeck(v) + self.f_c * smooth_sign(v, self.v_t) + self.sigma * v
+        self.stribeck(v) + self.coulomb(v) + self.sigma * v
+    }
+
+    /// The Coulomb term F_c·smooth_sign(v). Without a Coulomb level it is
+    /// a signed zero, the sign of F_c times that of v (the smooth sign
+    /// keeps the sign of v, ±0 included): F_c·sign(v) gives the same bits
+    /// without the tanh (a rack-pinion's default).
+    fn coulomb(&self, v: f64) -> f64 {
+        if self.f_c == 0.0 {
+            self.f_c * v.signum()
+        } else {
+            self.f_c * smooth_sign(v, self.v_t)
+        }
     }
 
     /// The hump √(2e)(F_brk − F_c)·exp(−(v/v_st)²)·v/v_st: it peaks at
@@ -96,6 +108,18 @@ mod tests {
         assert!((f.force(1.0) - 12.0).abs() < 1e-9);
         // Continuous through zero: tiny velocity, tiny force.
         assert!(f.force(1e-9).abs() < 1e-4);
+    }
+
+    #[test]
+    fn without_a_coulomb_level_the_term_is_the_signed_zero_of_the_smooth_sign() {
+        for f_c in [0.0, -0.0] {
+            for v_t in [1e-3, 0.0] {
+                let law = Stribeck { f_c, v_t, ..Default::default() };
+                for v in [0.3, -0.3, 0.0, -0.0, 1e-300, -50.0, f64::INFINITY, f64::NEG_INFINITY] {
+                    assert_eq!(law.coulomb(v).to_bits(), (f_c * smooth_sign(v, v_t)).to_bits(), "F_c {f_c}, v_t {v_t}, v {v}");
+                }
+            }
+        }
     }
 
     #[test]
