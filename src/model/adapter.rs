@@ -222,9 +222,20 @@ impl<A: Absorber> Adapter<A> {
         match self.place(vr) {
             Place::Io(k) => self.io.get_real(k),
             Place::Model(k) => self.model.get_real(k),
-            Place::Past(Row::Derivative(d)) => Some(self.derivatives()[d]),
-            Place::Past(Row::Indicator(z)) => Some(self.indicators()[z]),
-            Place::Past(Row::Tail(_)) | Place::None => None,
+            Place::Past(row) => self.computed_real(row),
+            Place::None => None,
+        }
+    }
+
+    /// A row past the model's own: a state derivative or an event
+    /// indicator, worked out when asked (out of line: the get of a
+    /// stored value stays small enough to inline).
+    #[inline(never)]
+    fn computed_real(&self, row: Row) -> Option<f64> {
+        match row {
+            Row::Derivative(d) => Some(self.derivatives()[d]),
+            Row::Indicator(z) => Some(self.indicators()[z]),
+            Row::Tail(_) => None,
         }
     }
 
