@@ -716,7 +716,15 @@ impl Instance {
 
 #[cfg(test)]
 mod tests {
-    use super::on_nanosecond_grid;
+    use super::{on_nanosecond_grid, Grid};
+
+    #[test]
+    fn the_kept_grid_length_is_always_that_of_the_length_asked_for() {
+        let mut grid = Grid::new();
+        for h in [1e-3, 1e-3, 0.0009999999999999992, 0.0009999999999999992, 1e-3 / 3.0, 1e-3, 0.0, -0.0, 2e-2, 1e-3] {
+            assert_eq!(grid.of(h).to_bits(), on_nanosecond_grid(h).to_bits(), "{h}");
+        }
+    }
 
     #[test]
     fn step_lengths_snap_to_whole_nanoseconds_only_when_that_close() {
