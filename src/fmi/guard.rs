@@ -55,16 +55,16 @@ pub fn run(instance: &mut Instance, func: Func, body: impl FnOnce(&mut Instance)
 /// `__tls_get_addr` on every FMI call, and the count answers the hook's
 /// question exactly where it matters. A packaged FMU carries its own copy
 /// of std, so its hook sees only the panics of this library's code, and
-/// that runs inside guarded calls (all but the exports that cannot panic:
-/// the version strings and the instance's drop after fmi2FreeInstance).
+/// that runs inside guarded calls (outside them it only returns its
+/// version strings and frees an instance).
 /// Where the library is linked into a Rust program (its tests, the
 /// benchmark's floor) the hook is that program's too: there a panic on
 /// another thread while a guarded call runs is not reported by the
 /// replaced hook (it still unwinds; only its message is not written).
 static GUARDED: AtomicUsize = AtomicUsize::new(0);
 
-/// The panic hook this library replaced, called for the panics outside a
-/// guarded call.
+/// The panic hook this library replaced, called for a panic while no
+/// guarded call runs.
 type Hook = Box<dyn Fn(&std::panic::PanicHookInfo<'_>) + Sync + Send + 'static>;
 static PREVIOUS: OnceLock<Hook> = OnceLock::new();
 
