@@ -5,8 +5,8 @@
 //! it reaches the host's stderr.
 
 use std::any::Any;
+use std::cell::Cell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::OnceLock;
 
 use super::instance::{Failure, FmiResult, Instance};
@@ -50,32 +50,28 @@ pub fn run(instance: &mut Instance, func: Func, body: impl FnOnce(&mut Instance)
     outcome.unwrap_or_else(|panic| panicked(instance, func, panic))
 }
 
-/// Guarded calls in progress, on any thread. A counter rather than a
-/// thread-local flag: a thread-local in a shared library is a call to
-/// `__tls_get_addr` on every FMI call, and the count answers the hook's
-/// question exactly where it matters. A packaged FMU carries its own copy
-/// of std, so its hook sees only the panics of this library's code, and
-/// that runs inside guarded calls (outside them it only returns its
-/// version strings and frees an instance).
-/// Where the library is linked into a Rust program (its tests, the
-/// benchmark's floor) the hook is that program's too: there a panic on
-/// another thread while a guarded call runs is not reported by the
-/// replaced hook (it still unwinds; only its message is not written).
-static GUARDED: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// This thread is inside a guarded call. Per thread, so that the hook
+    /// silences only the panics of guarded calls, whatever other threads
+    /// do (a host's, or a Rust program's linking the library); it costs a
+    /// `__tls_get_addr` call per FMI call in the shared library, about 35
+    /// instructions of a step's three calls.
+    static GUARDED: Cell<bool> = const { Cell::new(false) };
+}
 
-/// The panic hook this library replaced, called for a panic while no
-/// guarded call runs.
+/// The panic hook this library replaced, called for the panics outside a
+/// guarded call.
 type Hook = Box<dyn Fn(&std::panic::PanicHookInfo<'_>) + Sync + Send + 'static>;
 static PREVIOUS: OnceLock<Hook> = OnceLock::new();
 
 /// `catch_unwind` without the panic hook's report: the default hook writes
 /// a panic's message (and a backtrace) to stderr before the unwinding
 /// reaches `catch_unwind`, and the host's stderr is not ours to write to.
-/// The hook installed here keeps quiet while a guarded call runs and hands
-/// any other panic of the process to the hook it replaced. The replaced
-/// hook is kept in a static and the new one captures nothing, so that
-/// installing it allocates nothing a host's leak checker would see lost
-/// when the library is unloaded (std's own default hook is zero-sized too).
+/// The hook installed here keeps quiet inside a guarded call and hands any
+/// other panic of the process to the hook it replaced. The replaced hook is
+/// kept in a static and the new one captures nothing, so that installing
+/// it allocates nothing a host's leak checker would see lost when the
+/// library is unloaded (std's own default hook is zero-sized too).
 #[inline(always)]
 fn quietly<T>(body: impl FnOnce() -> T) -> std::thread::Result<T> {
     PREVIOUS.get_or_init(|| {
@@ -83,18 +79,16 @@ fn quietly<T>(body: impl FnOnce() -> T) -> std::thread::Result<T> {
         std::panic::set_hook(Box::new(quiet_hook));
         previous
     });
-    // Relaxed: the hook reads the count on the thread that panics, after
-    // its own increment; another thread's count only widens the silence.
-    GUARDED.fetch_add(1, Ordering::Relaxed);
+    let outer = GUARDED.with(|g| g.replace(true));
     let outcome = catch_unwind(AssertUnwindSafe(body));
-    GUARDED.fetch_sub(1, Ordering::Relaxed);
+    GUARDED.with(|g| g.set(outer));
     outcome
 }
 
-/// The installed hook: silent while a guarded call runs, the replaced
-/// hook's report otherwise.
+/// The installed hook: silent inside a guarded call, the replaced hook's
+/// report outside one.
 fn quiet_hook(info: &std::panic::PanicHookInfo<'_>) {
-    if GUARDED.load(Ordering::Relaxed) == 0 {
+    if !GUARDED.with(Cell::get) {
         if let Some(previous) = PREVIOUS.get() {
             previous(info);
         }
