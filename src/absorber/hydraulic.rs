@@ -16,13 +16,14 @@
 use model_description::{Variable as V, P_ATM};
 use nalgebra::SVector;
 
+use super::load_step::{held_load, load_kick};
 use crate::model::{Absorber, Alarm, Io, Notify, StepFailure, Variables};
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
 use crate::physics::diode::{self, load_for, load_on, Side};
 use crate::physics::friction::smooth_sign;
 use crate::physics::gas::polytropic_pressure;
 use crate::physics::hydraulics::{laminar_line, smooth_max, CheckValve, Motor};
-use crate::solver::{integrate, kept_tolerance, Control, OdeSystem};
+use crate::solver::{integrate_kicked, kept_tolerance, Control, OdeSystem};
 use crate::validate::{non_negative, positive};
 
 /// Width [Pa] of the cavitation floor at 0 Pa absolute (vapour/air release).
@@ -137,6 +138,9 @@ pub struct Hydraulic {
     pub omega: f64,
     /// The side of the diode circuit that conducts (Model Exchange).
     side: Side,
+    /// The load the generator current saw at the end of the last step [Ω]
+    /// (0: no step yet).
+    r_held: f64,
     ctrl: Control<6, 4>,
 }
 
@@ -359,7 +363,7 @@ impl Absorber for Hydraulic {
         self.k_pi = laminar_line(self.rho, self.nu, self.l_pi, self.d_pi);
         // At rest every chamber is at the accumulator pressure.
         (self.p_lin, self.omega, io.i_gen) = (self.p0, 0.0, 0.0);
-        (self.gas_limit, self.cavitation_rod, self.cavitation_cap, self.side) = Default::default();
+        (self.gas_limit, self.cavitation_rod, self.cavitation_cap, self.side, self.r_held) = Default::default();
         self.ctrl = Control::with_rtol(RTOL);
         self.set_outputs(io, &self.rectifier(io.v), None);
         Ok(())
@@ -369,7 +373,9 @@ impl Absorber for Hydraulic {
         let mut y = SVector::<f64, 6>::from([io.x, self.p_lin, self.omega, io.i_gen, io.e_elec, io.e_mech]);
         let mut ctrl = self.ctrl;
         let rectifier = self.rectifier(io.v);
-        let result = integrate(&self.ode(io, &rectifier, None), &mut y, h, &ATOL, &mut ctrl);
+        // y[3] is the generator current.
+        let kick = load_kick(io, self.r_held, 3);
+        let result = integrate_kicked(&self.ode(io, &rectifier, None), &mut y, h, &ATOL, &mut ctrl, kick);
         self.ctrl = ctrl;
         (self.p_lin, self.omega, io.i_gen, io.e_elec, io.e_mech) = (y[1], y[2], y[3], y[4], y[5]);
         // Outputs at the end of the step: the adapter advances io.x afterwards.
@@ -378,6 +384,7 @@ impl Absorber for Hydraulic {
         let c = self.set_outputs(io, &rectifier, None);
         self.report_limits(&c, notify);
         self.side = Side::of(io.i_gen, self.gen.emf(self.omega));
+        self.r_held = held_load(io);
         io.x = x_start;
         result.map_err(|e| StepFailure { done: e.done, reason: e.cause.to_string() })
     }

@@ -8,6 +8,7 @@ pub mod electromagnetic;
 #[cfg(feature = "test-models")]
 pub mod faults;
 pub mod hydraulic;
+mod load_step;
 pub mod pneumatic;
 pub mod rack_pinion;
 #[cfg(feature = "sixth-model")]

@@ -14,17 +14,20 @@ use model_description::Variable as V;
 use nalgebra::SVector;
 use std::f64::consts::PI;
 
+use super::load_step::{held_load, load_kick};
 use crate::model::{Absorber, Alarm, Io, Notify, StepFailure, Variables};
 use crate::physics::air_motor::VaneMotor;
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
 use crate::physics::diode::{self, load_for, load_on, Side};
 use crate::physics::friction::Stribeck;
 use crate::physics::pneumatic::{opening, Air, Iso6358, Polytrope, Regulator};
-use crate::solver::{integrate, kept_tolerance, Control, OdeSystem};
+use crate::solver::{integrate_kicked, kept_tolerance, Control, OdeSystem};
 use crate::validate::{non_negative, positive};
 
 /// Number of states: [p₁, p₂, p_r, ω, i, x, E_mech, E_elec, E_loss, m_del].
 const N: usize = 10;
+/// The generator current's place among them.
+const CURRENT: usize = 4;
 /// States the right-hand side depends on (the rest are integrals).
 const DYNAMIC: usize = 6;
 /// Floor [Pa] under which pressures are not evaluated (never reached
@@ -177,6 +180,9 @@ pub struct Pneumatic {
     pub a2: f64,
     /// The side of the diode circuit that conducts (Model Exchange).
     side: Side,
+    /// The load the generator current saw at the end of the last step [Ω]
+    /// (0: no step yet).
+    r_held: f64,
     ctrl: Control<N, DYNAMIC>,
 }
 
@@ -479,7 +485,7 @@ impl Absorber for Pneumatic {
         let p_r = if self.start_charged { self.regulator.p_set } else { self.p_a };
         self.out = Report { p1: self.p_a, p2: self.p_a, p_r, ..Report::default() };
         io.i_gen = 0.0;
-        (self.end_stop, self.side) = Default::default();
+        (self.end_stop, self.side, self.r_held) = Default::default();
         self.ctrl = Control::default();
         self.set_outputs(io, io.x, None);
         Ok(())
@@ -488,7 +494,8 @@ impl Absorber for Pneumatic {
     fn step(&mut self, h: f64, io: &mut Io, notify: &mut dyn Notify) -> Result<(), StepFailure> {
         let mut y = self.state_vector(io, io.x);
         let mut ctrl = self.ctrl;
-        let result = integrate(&self.step_system(io, None), &mut y, h, &ATOL, &mut ctrl);
+        let kick = load_kick(io, self.r_held, CURRENT);
+        let result = integrate_kicked(&self.step_system(io, None), &mut y, h, &ATOL, &mut ctrl, kick);
         self.ctrl = ctrl;
         let o = &mut self.out;
         (o.p1, o.p2, o.p_r, o.omega, io.i_gen, io.e_mech, io.e_elec, o.e_loss, o.m_delivered) =
@@ -496,6 +503,7 @@ impl Absorber for Pneumatic {
         self.watch_end_stop(y[5], notify);
         self.set_outputs(io, y[5], None);
         self.side = Side::of(io.i_gen, self.gen.emf(self.out.omega));
+        self.r_held = held_load(io);
         result.map_err(|e| StepFailure { done: e.done, reason: e.cause.to_string() })
     }
 

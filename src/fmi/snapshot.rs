@@ -30,7 +30,7 @@ use super::state::{Func, Interface, State, Version};
 use crate::registry::{Model, ModelEntry};
 
 pub const MAGIC: [u8; 8] = *b"EHSAstat";
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 /// Marks memory as a live [`Snapshot`] of this library.
 const TAG: u64 = 0x4548_5341_5354_4154;
 

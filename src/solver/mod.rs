@@ -8,6 +8,8 @@
 
 mod linear;
 mod rosenbrock;
+mod transient;
 
 pub use linear::{Propagator, Span};
-pub use rosenbrock::{integrate, kept_tolerance, Control, OdeSystem, SolveError};
+pub use rosenbrock::{integrate, integrate_kicked, kept_tolerance, Control, OdeSystem, SolveError};
+pub use transient::Kick;

@@ -11,6 +11,8 @@
 
 use nalgebra::{Const, DimMin, SMatrix, SVector};
 
+use super::transient::{Kick, Transient};
+
 /// An autonomous ODE `y' = f(y)` with `N` states (inputs are held constant
 /// over a communication step; a model that needs time adds it as a state).
 /// The first `D` states are the dynamic ones; the other `N − D` are
@@ -26,16 +28,69 @@ pub trait OdeSystem<const N: usize, const D: usize> {
     }
 }
 
+/// The system as one call integrates it: its right-hand side at `t` into
+/// the call. Two kinds, so that the plain one compiles to the system's own
+/// `rhs` (the step of the integrated models is mostly this call).
+trait Path<const N: usize, const D: usize> {
+    fn rhs(&self, y: &SVector<f64, N>, t: f64) -> SVector<f64, N>;
+    fn fd_scale(&self, j: usize) -> f64;
+}
+
+/// The system itself.
+struct Plain<'a, S>(&'a S);
+
+impl<S: OdeSystem<N, D>, const N: usize, const D: usize> Path<N, D> for Plain<'_, S> {
+    fn rhs(&self, y: &SVector<f64, N>, _t: f64) -> SVector<f64, N> {
+        self.0.rhs(y)
+    }
+
+    fn fd_scale(&self, j: usize) -> f64 {
+        self.0.fd_scale(j)
+    }
+}
+
+/// The system for ỹ = y − w(t), a transient w taken out: ỹ' = f(ỹ + w) − w'.
+struct Shifted<'a, S, const N: usize> {
+    sys: &'a S,
+    transient: Transient<N>,
+}
+
+impl<S: OdeSystem<N, D>, const N: usize, const D: usize> Path<N, D> for Shifted<'_, S, N> {
+    fn rhs(&self, y: &SVector<f64, N>, t: f64) -> SVector<f64, N> {
+        let (w, rate) = self.transient.at(t);
+        self.sys.rhs(&(y + w)) - rate
+    }
+
+    fn fd_scale(&self, j: usize) -> f64 {
+        self.sys.fd_scale(j)
+    }
+}
+
+/// Forward-difference column j of ∂f/∂u at `y`, where f(y) = `f0`.
+fn column<P: Path<N, D>, const N: usize, const D: usize>(
+    path: &P,
+    y: &SVector<f64, N>,
+    t: f64,
+    f0: &SVector<f64, N>,
+    j: usize,
+) -> SVector<f64, N> {
+    let delta = 1e-7 * y[j].abs().max(path.fd_scale(j));
+    let mut yp = *y;
+    yp[j] = y[j] + delta;
+    (path.rhs(&yp, t) - f0) / delta
+}
+
 /// Forward-difference Jacobian ∂f/∂u over the dynamic states u: N rows, D
 /// columns (the integrals' rows are needed, their columns are zero).
-fn jacobian<S: OdeSystem<N, D>, const N: usize, const D: usize>(sys: &S, y: &SVector<f64, N>, f0: &SVector<f64, N>) -> SMatrix<f64, N, D> {
+fn jacobian<P: Path<N, D>, const N: usize, const D: usize>(
+    path: &P,
+    y: &SVector<f64, N>,
+    t: f64,
+    f0: &SVector<f64, N>,
+) -> SMatrix<f64, N, D> {
     let mut jac = SMatrix::<f64, N, D>::zeros();
-    let mut yp = *y;
     for j in 0..D {
-        let delta = 1e-7 * y[j].abs().max(sys.fd_scale(j));
-        yp[j] = y[j] + delta;
-        jac.set_column(j, &((sys.rhs(&yp) - f0) / delta));
-        yp[j] = y[j];
+        jac.set_column(j, &column(path, y, t, f0, j));
     }
     jac
 }
@@ -59,30 +114,51 @@ pub struct Control<const N: usize, const D: usize> {
 }
 
 /// ∂f/∂u at an earlier point and (I − γ·h·J_uu)⁻¹ for the sub-step `w_h`
-/// (0: not yet worked out).
+/// (0: not yet worked out); the sub-steps accepted with it, and whether the
+/// next sub-step is to evaluate it anew (see [`integrate`]).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Linearised<const N: usize, const D: usize> {
     jac: SMatrix<f64, N, D>,
     w_inv: SMatrix<f64, D, D>,
     w_h: f64,
+    age: u32,
+    renew: bool,
 }
 
 impl<const N: usize, const D: usize> Linearised<N, D> {
     fn new(jac: SMatrix<f64, N, D>) -> Self {
-        Linearised { jac, w_inv: SMatrix::zeros(), w_h: 0.0 }
+        Linearised { jac, w_inv: SMatrix::zeros(), w_h: 0.0, age: 0, renew: false }
     }
 
-    /// (I − γhJ_uu)⁻¹, kept while h and J stay (a whole communication step
-    /// in one sub-step, call after call), or `None` if singular.
-    fn stage_inverse(&mut self, h: f64) -> Option<SMatrix<f64, D, D>>
+    /// Column k of J anew, and the stage inverse with it by Sherman–Morrison
+    /// (the matrix changes by a rank-one term: O(D²) instead of an inverse).
+    fn renew_column(&mut self, k: usize, column: SVector<f64, N>) {
+        let change = (column - self.jac.column(k)).fixed_rows::<D>(0) * (-GAMMA * self.w_h);
+        self.jac.set_column(k, &column);
+        // W' = W + change·e_kᵀ: W'⁻¹ = W⁻¹ − (W⁻¹·change)(e_kᵀ·W⁻¹)/(1 + e_kᵀ·W⁻¹·change).
+        let w_change = self.w_inv * change;
+        let denominator = 1.0 + w_change[k];
+        if self.w_h > 0.0 && denominator.abs() > 1e-3 {
+            self.w_inv -= w_change * (self.w_inv.row(k) / denominator);
+        } else {
+            self.w_h = 0.0;
+        }
+    }
+
+    /// (I − γ·h_w·J_uu)⁻¹ and its h_w, for a sub-step h: kept while J stays
+    /// and h is within `REUSE` of h_w (a whole communication step in one
+    /// sub-step, call after call, or sub-steps that change by little), or
+    /// `None` if singular. As a W-method the scheme may use the matrix
+    /// A = J·h_w/h: I − γ·h·A is the kept matrix.
+    fn stage_inverse(&mut self, h: f64) -> Option<(SMatrix<f64, D, D>, f64)>
     where
         Const<D>: DimMin<Const<D>, Output = Const<D>>,
     {
-        if self.w_h != h {
+        if !(self.w_h > 0.0 && (h / self.w_h - 1.0).abs() <= REUSE) {
             self.w_inv = (SMatrix::<f64, D, D>::identity() - self.jac.fixed_rows::<D>(0) * (GAMMA * h)).try_inverse()?;
             self.w_h = h;
         }
-        Some(self.w_inv)
+        Some((self.w_inv, self.w_h))
     }
 }
 
@@ -134,9 +210,14 @@ pub struct SolveError {
 ///
 /// The Jacobian is kept from sub-step to sub-step and from call to call
 /// (inputs change between calls: the W-method needs no exact one). A
-/// rejected sub-step evaluates it anew at the same point if it is not yet
-/// this call's, if it is older than `REFRESH_AFTER` accepted sub-steps, or
-/// if the sub-step before was rejected too.
+/// rejected sub-step evaluates it anew at the same point if it is older
+/// than `REFRESH_AFTER` accepted sub-steps or if the sub-step before was
+/// rejected too: a single rejection is the step size's. An accepted sub-step that may
+/// not grow while the Jacobian is older than `STALE_AFTER` accepted
+/// sub-steps has it evaluated anew before the next one, in this call or
+/// the next: a Jacobian that misses a stiff mode which has appeared since
+/// (a valve that opened) holds the sub-step at that mode's explicit
+/// stability limit, at an error just under the tolerance and no rejection.
 pub fn integrate<S: OdeSystem<N, D>, const N: usize, const D: usize>(
     sys: &S,
     y: &mut SVector<f64, N>,
@@ -147,42 +228,98 @@ pub fn integrate<S: OdeSystem<N, D>, const N: usize, const D: usize>(
 where
     Const<D>: DimMin<Const<D>, Output = Const<D>>,
 {
+    integrate_kicked(sys, y, span, atol, ctrl, None)
+}
+
+/// [`integrate`] after an input change that has moved a state off its slow
+/// motion (`kick`): the Jacobian's column of that state is evaluated anew
+/// (the input it depends on changed), and the fast mode the kick starts is
+/// followed in closed form (`transient`), so the sub-steps need not resolve
+/// its decay. Without a kick, exactly [`integrate`].
+pub fn integrate_kicked<S: OdeSystem<N, D>, const N: usize, const D: usize>(
+    sys: &S,
+    y: &mut SVector<f64, N>,
+    span: f64,
+    atol: &SVector<f64, N>,
+    ctrl: &mut Control<N, D>,
+    kick: Option<Kick>,
+) -> Result<(), SolveError>
+where
+    Const<D>: DimMin<Const<D>, Output = Const<D>>,
+{
     const { assert!(D <= N) };
-    let atol = atol * ctrl.atol_factor;
+    let plain = Plain(sys);
     let mut f0 = sys.rhs(y);
-    // The Jacobian was evaluated at the current y; one was evaluated in this
-    // call; sub-steps accepted since; the last attempt failed.
-    let mut fresh = ctrl.lin.is_none();
-    let (mut evaluated, mut since, mut again) = (fresh, 0u32, false);
-    let lin = ctrl.lin.get_or_insert_with(|| Linearised::new(jacobian(sys, y, &f0)));
+    let fresh = ctrl.lin.is_none();
+    let lin = ctrl.lin.get_or_insert_with(|| Linearised::new(jacobian(&plain, y, 0.0, &f0)));
+    let Some(kick) = kick.filter(|k| k.state < D) else {
+        return substeps(&plain, y, f0, span, atol, ctrl, fresh);
+    };
+    if !fresh {
+        lin.renew_column(kick.state, column(&plain, y, 0.0, &f0, kick.state));
+    }
+    let Some(transient) = Transient::new(&lin.jac, kick, &f0) else {
+        return substeps(&plain, y, f0, span, atol, ctrl, fresh);
+    };
+    let (w, rate) = transient.at(0.0);
+    (*y, f0) = (*y - w, f0 - rate);
+    let shifted = Shifted { sys, transient };
+    let result = substeps(&shifted, y, f0, span, atol, ctrl, fresh);
+    let done = result.map_or_else(|e| e.done, |()| span);
+    *y += transient.at(done).0;
+    result
+}
+
+/// The sub-steps of one call along `path`, from `y` where its rate is `f0`
+/// (`fresh`: the Jacobian was evaluated there).
+fn substeps<P: Path<N, D>, const N: usize, const D: usize>(
+    path: &P,
+    y: &mut SVector<f64, N>,
+    mut f0: SVector<f64, N>,
+    span: f64,
+    atol: &SVector<f64, N>,
+    ctrl: &mut Control<N, D>,
+    mut fresh: bool,
+) -> Result<(), SolveError>
+where
+    Const<D>: DimMin<Const<D>, Output = Const<D>>,
+{
+    let atol = atol * ctrl.atol_factor;
+    let lin = ctrl.lin.get_or_insert_with(|| Linearised::new(jacobian(path, y, 0.0, &f0)));
+    // The last attempt failed.
+    let mut again = false;
     let mut t = 0.0;
     let mut h = if ctrl.h_sub > 0.0 { ctrl.h_sub.min(span) } else { span };
     for _ in 0..ctrl.max_substeps {
+        if lin.renew {
+            *lin = Linearised::new(jacobian(path, y, t, &f0));
+            fresh = true;
+        }
         let remaining = span - t;
         // Stretch the last sub-step instead of leaving a sliver.
         let h_try = if h >= remaining * 0.999 { remaining } else { h };
-        match ros_step(sys, y, &f0, lin, h_try, &atol, ctrl.rtol) {
+        match ros_step(path, y, t, &f0, lin, h_try, &atol, ctrl.rtol) {
             Some((y_new, err)) if err <= 1.0 => {
                 *y = y_new;
                 t += h_try;
+                lin.age += 1;
+                lin.renew = lin.age >= STALE_AFTER && growth(err) < STALE_GROWTH;
                 h = h_try * growth(err);
                 // The next call starts with the size this step proposes.
                 ctrl.h_sub = h;
                 if span - t <= span * 1e-12 {
                     return Ok(());
                 }
-                (f0, fresh, again, since) = (sys.rhs(y), false, false, since + 1);
+                (f0, fresh, again) = (path.rhs(y, t), false, false);
                 continue;
             }
             // Rejected (err > 1): growth shrinks the step, by 0.2 to 0.9.
             Some((_, err)) => h = h_try * growth(err),
             None => h = h_try * 0.25,
         }
-        // Inputs are held within a call: once the Jacobian is this call's
-        // and recent, a rejection is the step size's, unless it repeats.
-        if !fresh && (!evaluated || again || since >= REFRESH_AFTER) {
-            *lin = Linearised::new(jacobian(sys, y, &f0));
-            (fresh, evaluated, since) = (true, true, 0);
+        if !fresh && (again || lin.age >= REFRESH_AFTER) {
+            *lin = Linearised::new(jacobian(path, y, t, &f0));
+            fresh = true;
         }
         again = true;
         if h < span * 1e-12 || h < 1e-15 {
@@ -192,17 +329,28 @@ where
     Err(SolveError { done: t, cause: "too many sub-steps" })
 }
 
-/// Accepted sub-steps after which a rejection evaluates the Jacobian anew
-/// even if this call evaluated it (a long call drifts away from it).
+/// Accepted sub-steps after which a single rejection evaluates the
+/// Jacobian anew (the state has drifted away from it).
 const REFRESH_AFTER: u32 = 8;
 
+/// Accepted sub-steps after which a sub-step that may grow by less than
+/// `STALE_GROWTH` evaluates the Jacobian anew (an accuracy-limited sub-step
+/// pays one evaluation per `STALE_AFTER`).
+const STALE_AFTER: u32 = 16;
+const STALE_GROWTH: f64 = 1.2;
+
+/// How far a sub-step may differ from the one the stage inverse was worked
+/// out for and still use it (relative).
+const REUSE: f64 = 0.2;
+
 /// Step-size factor from the scaled error (embedded order 2: local error
-/// O(h³), exponent 1/3).
+/// O(h³), exponent 1/3; in single precision, a third of the cost, far finer
+/// than the factor needs).
 fn growth(err: f64) -> f64 {
     if err <= 1e-10 {
         5.0
     } else {
-        (0.9 / libm::cbrt(err)).clamp(0.2, 5.0)
+        (0.9 / f64::from(libm::cbrtf(err as f32))).clamp(0.2, 5.0)
     }
 }
 
@@ -221,6 +369,9 @@ const GAMMA_OFF: [[f64; 3]; 4] = [
     [-0.9033805701304408, 0.054180672388095326, 0.0],
     [0.24212380706095346, -1.2232505839045147, 0.5452602553351021],
 ];
+/// Stage times c_i = Σ_j α_ij (the stages' time, for a system that reads
+/// it; as a W-method the scheme needs no ∂f/∂t).
+const C: [f64; 4] = [0.0, 0.871733043016918, 0.8445706001536942 - 0.11299064236484185, 1.0];
 const B: [f64; 4] = [0.24212380706095346, -1.2232505839045147, 1.545260255335102, GAMMA];
 const B_HAT: [f64; 4] = [0.3781090314581937, -0.09604229221242318, 0.5, 0.2179332607542295];
 
@@ -228,9 +379,11 @@ const B_HAT: [f64; 4] = [0.3781090314581937, -0.09604229221242318, 0.5, 0.217933
 /// (max norm), or `None` if the step produced a non-finite value or a
 /// singular matrix. With J = [[J_uu, 0], [J_qu, 0]] the solve of
 /// (I − γhJ)·k = r is k_u = (I − γhJ_uu)⁻¹·r_u, k_q = r_q + γh·J_qu·k_u.
-fn ros_step<S: OdeSystem<N, D>, const N: usize, const D: usize>(
-    sys: &S,
+#[allow(clippy::too_many_arguments)]
+fn ros_step<P: Path<N, D>, const N: usize, const D: usize>(
+    path: &P,
     y: &SVector<f64, N>,
+    t: f64,
     f0: &SVector<f64, N>,
     lin: &mut Linearised<N, D>,
     h: f64,
@@ -240,8 +393,9 @@ fn ros_step<S: OdeSystem<N, D>, const N: usize, const D: usize>(
 where
     Const<D>: DimMin<Const<D>, Output = Const<D>>,
 {
-    let gh = GAMMA * h;
-    let w_inv = lin.stage_inverse(h)?;
+    // With A = J·h_w/h in place of J: h·A = h_w·J.
+    let (w_inv, h_w) = lin.stage_inverse(h)?;
+    let gh = GAMMA * h_w;
     let dynamic = |v: &SVector<f64, N>| v.fixed_rows::<D>(0).into_owned();
     let mut k = [SVector::<f64, N>::zeros(); 4];
     for i in 0..4 {
@@ -250,8 +404,8 @@ where
             stage += k[j] * ALPHA[i][j];
             coupled += k[j] * GAMMA_OFF[i][j];
         }
-        let f = if i == 0 { *f0 } else { sys.rhs(&stage) };
-        let r = (f + lin.jac * dynamic(&coupled)) * h;
+        let f = if i == 0 { *f0 } else { path.rhs(&stage, t + C[i] * h) };
+        let r = f * h + lin.jac * dynamic(&coupled) * h_w;
         let k_u = w_inv * dynamic(&r);
         k[i] = r + lin.jac * (k_u * gh);
         k[i].fixed_rows_mut::<D>(0).copy_from(&k_u);
@@ -412,7 +566,7 @@ mod tests {
     fn the_jacobian_is_the_derivative_to_its_difference_step() {
         for y0 in [1e-4, 1.0, 1e3] {
             let y = SVector::<f64, 1>::new(y0);
-            let jac = jacobian(&Cubic, &y, &Cubic.rhs(&y));
+            let jac = jacobian(&Plain(&Cubic), &y, 0.0, &Cubic.rhs(&y));
             let exact = -3.0 * y0 * y0;
             assert!((jac[0] / exact - 1.0).abs() < 2e-7, "y = {y0}: {} against {exact}", jac[0]);
         }
@@ -431,7 +585,7 @@ mod tests {
     fn local_error(h: f64, jac: SMatrix<f64, 2, 2>) -> f64 {
         let y = SVector::<f64, 2>::new(1.0, 0.5);
         let atol = SVector::<f64, 2>::repeat(1.0);
-        let (one, _) = ros_step(&Coupled, &y, &Coupled.rhs(&y), &mut Linearised::new(jac), h, &atol, 0.0).unwrap();
+        let (one, _) = ros_step(&Plain(&Coupled), &y, 0.0, &Coupled.rhs(&y), &mut Linearised::new(jac), h, &atol, 0.0).unwrap();
         let mut exact = y;
         let mut c = Control::<2, 2> { rtol: 1e-13, atol_factor: 1e-13, max_substeps: 10_000_000, ..Control::default() };
         integrate(&Coupled, &mut exact, h, &atol, &mut c).unwrap();
@@ -458,5 +612,50 @@ mod tests {
         let mut c = Control::<1, 1>::default();
         integrate(&Decay(1e9), &mut y, 1e-3, &SVector::<f64, 1>::new(1e-9), &mut c).unwrap();
         assert!(y[0].abs() < 1e-9);
+    }
+
+    /// A rotor driven by a torque through a generator into a load R
+    /// (J = 5e-5 kg·m², k = 0.25, L = 2 mH): [ω, i, ∫R·i² dt], the current's
+    /// L/R about 60 µs. It counts its evaluations.
+    struct Generator {
+        r: f64,
+        calls: std::cell::Cell<u32>,
+    }
+    impl OdeSystem<3, 2> for Generator {
+        fn rhs(&self, y: &SVector<f64, 3>) -> SVector<f64, 3> {
+            self.calls.set(self.calls.get() + 1);
+            let (omega, i) = (y[0], y[1]);
+            SVector::<f64, 3>::new((0.5 - 0.25 * i) / 5e-5, (0.25 * omega - self.r * i) / 2e-3, self.r * i * i)
+        }
+        fn fd_scale(&self, j: usize) -> f64 {
+            [1.0, 1e-2][j]
+        }
+    }
+
+    /// Spun up at R = 30 Ω, then 1 ms at R = 30.4 Ω (a commanded load moves
+    /// by as much in a step): with the kick the step takes a tenth of the
+    /// evaluations that resolving the current's transient takes, and both
+    /// arrive within their tolerance of a 1e-12 integration.
+    #[test]
+    fn a_kicked_load_step_is_cheap_and_as_accurate() {
+        let atol = SVector::<f64, 3>::new(1e-4, 1e-5, 1e-5);
+        let mut start = SVector::<f64, 3>::zeros();
+        let mut warm = Control::<3, 2>::default();
+        let before = Generator { r: 30.0, calls: Default::default() };
+        integrate(&before, &mut start, 0.2, &atol, &mut warm).unwrap();
+        let after = Generator { r: 30.4, calls: Default::default() };
+        let mut exact = start;
+        integrate(&after, &mut exact, 1e-3, &atol, &mut Control::default().reference(1e-12)).unwrap();
+        let run = |kick: Option<Kick>| {
+            let (mut y, mut c) = (start, warm);
+            after.calls.set(0);
+            integrate_kicked(&after, &mut y, 1e-3, &atol, &mut c, kick).unwrap();
+            (after.calls.get(), (y - exact).component_div(&atol).amax())
+        };
+        let (kicked, plain) = (run(Some(Kick { state: 1 })), run(None));
+        // 5 evaluations (f, the current's column, one sub-step) against 82;
+        // errors of 0.31 and 0.003 of the absolute tolerance.
+        assert!(kicked.0 * 10 <= plain.0, "evaluations: {} kicked, {} plain", kicked.0, plain.0);
+        assert!(kicked.1 < 1.0 && plain.1 < 1.0, "errors in atol: {} kicked, {} plain", kicked.1, plain.1);
     }
 }

@@ -1,0 +1,141 @@
+//! The fast transient an input change starts, taken out of the integration
+//! in closed form.
+//!
+//! A new load resistance moves the generator current's quasi-steady value at
+//! once, and the current follows within L/R (tens of microseconds): at a
+//! 1 ms step the integrator would have to resolve that exponential with
+//! sub-steps of a few microseconds, call after call, although it is the
+//! free decay of one fast mode of the linearisation. With that mode's
+//! eigenvalue λ, right and left eigenvectors v and u (u·v = 1), the mode's
+//! coordinate φ = u·y obeys φ' = u·f: for a linear system exactly
+//! φ' = λ·(φ − φ*), so the state is c = u·f(y)/λ off the mode's rest. The
+//! integration follows ỹ = y − w(t) instead, where w(t) = c·e^{λt}·v on the
+//! dynamic states (and its integral on the others): ỹ' = f(ỹ + w) − w'
+//! holds exactly for any c, λ and v, and for the true ones it leaves ỹ
+//! without the transient, so the sub-steps are those of the slow motion.
+
+use nalgebra::{Const, DimMin, SMatrix, SVector};
+
+/// An input change that has moved state `state` off its slow motion: the
+/// fast mode to take out is the one nearest that state's own rate
+/// (∂f_k/∂y_k), and its column of the Jacobian depends on the input.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Kick {
+    pub state: usize,
+}
+
+/// w(t) = c·e^{λt}·v: `shape` holds v on the dynamic rows; `rate` holds
+/// λ·v there and J_qu·v on the integrals' rows (w' = c·e^{λt}·rate, so
+/// the integrals' part of w is c·(e^{λt} − 1)/λ·rate).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Transient<const N: usize> {
+    lambda: f64,
+    c: f64,
+    shape: SVector<f64, N>,
+    rate: SVector<f64, N>,
+    dynamic: usize,
+}
+
+/// Inverse-iteration steps: the shift is the kicked state's own diagonal
+/// entry, within the coupling (a few per mille) of the eigenvalue and far
+/// from the others, so each step gains many digits.
+const ITERATIONS: usize = 2;
+
+impl<const N: usize> Transient<N> {
+    /// The mode of `jac` (∂f/∂u, N rows, D columns) nearest the kicked
+    /// state's diagonal entry, with the amount c = u·f/λ of it that a state
+    /// where f = `f0` holds; None if the shifted matrix is singular or the
+    /// mode is not a decaying one.
+    pub(super) fn new<const D: usize>(jac: &SMatrix<f64, N, D>, kick: Kick, f0: &SVector<f64, N>) -> Option<Self>
+    where
+        Const<D>: DimMin<Const<D>, Output = Const<D>>,
+    {
+        let j_uu = jac.fixed_rows::<D>(0).into_owned();
+        let k = kick.state;
+        let lu = (j_uu - SMatrix::<f64, D, D>::identity() * j_uu[(k, k)]).lu();
+        // P·A = L·U: A·x = b is x = U⁻¹·L⁻¹·P·b, and Aᵀ·x = b is
+        // x = Pᵀ·L⁻ᵀ·U⁻ᵀ·b (one factorisation for both eigenvectors).
+        let (l_t, u_t) = (lu.l().transpose(), lu.u().transpose());
+        let left_solve = |b: &SVector<f64, D>| {
+            let mut x = l_t.solve_upper_triangular(&u_t.solve_lower_triangular(b)?)?;
+            lu.p().inv_permute_rows(&mut x);
+            Some(x)
+        };
+        let (mut v, mut u) = (SVector::<f64, D>::zeros(), SVector::<f64, D>::zeros());
+        (v[k], u[k]) = (1.0, 1.0);
+        for _ in 0..ITERATIONS {
+            v = lu.solve(&v)?;
+            u = left_solve(&u)?;
+            v /= v[k];
+            u /= u[k];
+        }
+        let lambda = (j_uu.row(k) * v)[0];
+        let c = u.dot(&f0.fixed_rows::<D>(0)) / (lambda * u.dot(&v));
+        if !(lambda < 0.0 && c.is_finite()) {
+            return None;
+        }
+        let mut shape = SVector::<f64, N>::zeros();
+        shape.fixed_rows_mut::<D>(0).copy_from(&v);
+        let mut rate = jac * v;
+        rate.fixed_rows_mut::<D>(0).copy_from(&(v * lambda));
+        Some(Transient { lambda, c, shape, rate, dynamic: D })
+    }
+
+    /// w(t) and w'(t): what the state holds of the transient at `t` into
+    /// the call, and its rate.
+    pub(super) fn at(&self, t: f64) -> (SVector<f64, N>, SVector<f64, N>) {
+        let decayed = libm::expm1(self.lambda * t);
+        let rate = self.rate * (self.c * (1.0 + decayed));
+        let mut w = self.shape * (self.c * (1.0 + decayed));
+        for r in self.dynamic..N {
+            w[r] = self.c * decayed / self.lambda * self.rate[r];
+        }
+        (w, rate)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fast mode coupled to a slow one: [[−1000, 5], [2, −1]] (and an
+    /// integral row [3, 0.5]); the transient of state 0 found to the
+    /// eigenpair of the matrix.
+    #[test]
+    fn the_mode_nearest_the_kicked_diagonal_is_the_eigenpair() {
+        let jac = SMatrix::<f64, 3, 2>::new(-1000.0, 5.0, 2.0, -1.0, 3.0, 0.5);
+        let f0 = SVector::<f64, 3>::new(1.0, 0.0, 0.0);
+        let tr = Transient::<3>::new(&jac, Kick { state: 0 }, &f0).unwrap();
+        let j_uu = jac.fixed_rows::<2>(0).into_owned();
+        let lambda = tr.lambda;
+        // The eigenvalues of the 2×2 block.
+        let (tr2, det): (f64, f64) = (-1001.0, 1000.0 - 10.0);
+        let exact = 0.5 * (tr2 - (tr2 * tr2 - 4.0 * det).sqrt());
+        assert!((lambda / exact - 1.0).abs() < 1e-13, "{lambda} against {exact}");
+        let v = tr.shape.fixed_rows::<2>(0).into_owned();
+        assert!((j_uu * v - v * lambda).norm() < 1e-10 * lambda.abs());
+        // The integral's row of the rate is J_qu·v.
+        assert!((tr.rate[2] - (3.0 * v[0] + 0.5 * v[1])).abs() < 1e-12);
+        // w' is the derivative of w, on every row.
+        let dt = 1e-7;
+        let numeric = (tr.at(1e-3 + dt).0 - tr.at(1e-3 - dt).0) / (2.0 * dt);
+        let rate = tr.at(1e-3).1;
+        assert!((numeric - rate).norm() < 1e-6 * rate.norm(), "{numeric} against {rate}");
+        assert_eq!(tr.at(0.0).0, tr.shape * tr.c);
+    }
+
+    /// y' = J·y + b for y₀ off its rest: the transient taken out leaves a
+    /// remainder with no fast mode, f(ỹ) has nothing of the fast mode.
+    #[test]
+    fn what_is_taken_out_leaves_no_fast_mode() {
+        let jac = SMatrix::<f64, 2, 2>::new(-1000.0, 5.0, 2.0, -1.0);
+        let b = SVector::<f64, 2>::new(3.0, 1.0);
+        let y0 = SVector::<f64, 2>::new(0.2, 1.0);
+        let f = |y: &SVector<f64, 2>| jac * y + b;
+        let tr = Transient::<2>::new(&jac, Kick { state: 0 }, &f(&y0)).unwrap();
+        let rest = y0 - tr.at(0.0).0;
+        // The left eigenvector of the fast mode, from the transposed matrix.
+        let u = SVector::<f64, 2>::new(1.0, 5.0 / (tr.lambda + 1.0));
+        assert!(u.dot(&f(&rest)).abs() < 1e-12 * u.dot(&f(&y0)).abs(), "{} of {}", u.dot(&f(&rest)), u.dot(&f(&y0)));
+    }
+}
