@@ -38,15 +38,24 @@ pub fn instance<'a>(c: fmi2Component) -> Option<&'a mut Instance> {
 pub fn run(instance: &mut Instance, func: Func, body: impl FnOnce(&mut Instance) -> FmiResult) -> Status {
     // The refusal is handled inside, so that only a status crosses
     // `catch_unwind` (and a panic while logging is caught too).
-    let outcome = quietly(|| match instance.check_state(func).and_then(|()| body(instance)) {
-        Ok(status) => status,
-        Err(failure) => refused(instance, failure),
+    let outcome = quietly(|| {
+        if !instance.admits(func) {
+            return refused(instance, instance.refusal(func));
+        }
+        match body(instance) {
+            Ok(status) => status,
+            Err(failure) => refused(instance, failure),
+        }
     });
     outcome.unwrap_or_else(|panic| panicked(instance, func, panic))
 }
 
 thread_local! {
-    /// This thread is inside a guarded call.
+    /// This thread is inside a guarded call. Per thread, so that the hook
+    /// silences only the panics of guarded calls, whatever other threads
+    /// do (a host's, or a Rust program's linking the library); it costs a
+    /// `__tls_get_addr` call per FMI call in the shared library, about 35
+    /// instructions of a step's three calls.
     static GUARDED: Cell<bool> = const { Cell::new(false) };
 }
 

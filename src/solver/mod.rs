@@ -11,7 +11,9 @@
 mod linear;
 mod modal;
 mod rosenbrock;
+mod transient;
 
 pub use linear::{Propagator, Span};
 pub use modal::{Modes, Path};
-pub use rosenbrock::{integrate, kept_tolerance, Control, OdeSystem, SolveError};
+pub use rosenbrock::{integrate, integrate_kicked, kept_tolerance, Control, OdeSystem, SolveError};
+pub use transient::Kick;
