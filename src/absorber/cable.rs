@@ -299,7 +299,9 @@ impl LoadHistory {
             self.last = [Loads { h, r, changed: [false; 2] }, self.last[0]];
             return [false; 2];
         };
-        let changed = [r[0] != l.r[0], r[1] != l.r[1]];
+        // By the bits: the same test, without the floating-point compare's
+        // NaN branches.
+        let changed = [r[0].to_bits() != l.r[0].to_bits(), r[1].to_bits() != l.r[1].to_bits()];
         if changed == [false; 2] && l.changed == [false; 2] {
             // Held, as at the step before: nothing to record.
             return [false; 2];
