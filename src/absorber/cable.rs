@@ -466,7 +466,8 @@ impl Cable {
         None
     }
 
-    /// The ROS34PW2 step over `h` (friction on, a diode switch, a reference run).
+    /// The ROS34PW2 step over `h` (friction on, a reference run, a step
+    /// beyond both exact forms).
     fn integrated_step(&mut self, h: f64, io: &mut Io) -> Result<(), SolveError> {
         let mut y = self.ode_state(io);
         let mut ctrl = self.ctrl;
