@@ -36,9 +36,17 @@ pub(super) struct Transient<const N: usize> {
     dynamic: usize,
 }
 
-/// Inverse-iteration steps: the shift is the kicked state's own diagonal
-/// entry, within the coupling (a few per mille) of the eigenvalue and far
-/// from the others, so each step gains many digits.
+/// Power-iteration steps at most, and the relative change of the
+/// eigenvalue's estimate at which it has converged: the kicked state is
+/// usually the fastest by far (the current: 10⁴/s against at most 10³/s
+/// for the hydraulics or the motor), so each step gains one to two digits.
+const POWER_STEPS: usize = 12;
+const CONVERGED: f64 = 1e-10;
+
+/// Inverse-iteration steps, when the power iteration does not converge to
+/// the kicked state's mode: the shift is that state's own diagonal entry,
+/// within the coupling (a few per mille) of the eigenvalue and far from the
+/// others, so each step gains many digits.
 const ITERATIONS: usize = 2;
 
 impl<const N: usize> Transient<N> {
@@ -52,23 +60,7 @@ impl<const N: usize> Transient<N> {
     {
         let j_uu = jac.fixed_rows::<D>(0).into_owned();
         let k = kick.state;
-        let lu = (j_uu - SMatrix::<f64, D, D>::identity() * j_uu[(k, k)]).lu();
-        // P·A = L·U: A·x = b is x = U⁻¹·L⁻¹·P·b, and Aᵀ·x = b is
-        // x = Pᵀ·L⁻ᵀ·U⁻ᵀ·b (one factorisation for both eigenvectors).
-        let (l_t, u_t) = (lu.l().transpose(), lu.u().transpose());
-        let left_solve = |b: &SVector<f64, D>| {
-            let mut x = l_t.solve_upper_triangular(&u_t.solve_lower_triangular(b)?)?;
-            lu.p().inv_permute_rows(&mut x);
-            Some(x)
-        };
-        let (mut v, mut u) = (SVector::<f64, D>::zeros(), SVector::<f64, D>::zeros());
-        (v[k], u[k]) = (1.0, 1.0);
-        for _ in 0..ITERATIONS {
-            v = lu.solve(&v)?;
-            u = left_solve(&u)?;
-            v /= v[k];
-            u /= u[k];
-        }
+        let (v, u) = dominant(&j_uu, k).or_else(|| nearest(&j_uu, k))?;
         let lambda = (j_uu.row(k) * v)[0];
         let c = u.dot(&f0.fixed_rows::<D>(0)) / (lambda * u.dot(&v));
         if !(lambda < 0.0 && c.is_finite()) {
@@ -92,6 +84,52 @@ impl<const N: usize> Transient<N> {
         }
         (w, rate)
     }
+}
+
+/// Right and left eigenvectors (1 in state `k`) of the dominant mode of
+/// `j` by power iteration from state k's column and row, if it converges
+/// to the mode of state k (its eigenvalue within half of the diagonal
+/// entry): a matrix-vector product a step instead of a factorisation.
+fn dominant<const D: usize>(j: &SMatrix<f64, D, D>, k: usize) -> Option<(SVector<f64, D>, SVector<f64, D>)> {
+    let diagonal = j[(k, k)];
+    let (mut v, mut u) = (j.column(k).into_owned(), j.row(k).transpose());
+    let mut lambda = (diagonal, diagonal);
+    for _ in 0..POWER_STEPS {
+        (v, u) = (v / v[k], u / u[k]);
+        let next = (j.row(k).dot(&v.transpose()), j.column(k).dot(&u));
+        let converged = |old: f64, new: f64| (new - old).abs() <= CONVERGED * new.abs();
+        if converged(lambda.0, next.0) && converged(lambda.1, next.1) {
+            return ((next.0 - diagonal).abs() <= 0.5 * diagonal.abs()).then_some((v, u));
+        }
+        (v, u, lambda) = (j * v, j.tr_mul(&u), next);
+    }
+    None
+}
+
+/// Right and left eigenvectors (1 in state `k`) of the mode of `j` nearest
+/// its diagonal entry k, by inverse iteration with that shift.
+fn nearest<const D: usize>(j: &SMatrix<f64, D, D>, k: usize) -> Option<(SVector<f64, D>, SVector<f64, D>)>
+where
+    Const<D>: DimMin<Const<D>, Output = Const<D>>,
+{
+    let lu = (j - SMatrix::<f64, D, D>::identity() * j[(k, k)]).lu();
+    // P·A = L·U: A·x = b is x = U⁻¹·L⁻¹·P·b, and Aᵀ·x = b is
+    // x = Pᵀ·L⁻ᵀ·U⁻ᵀ·b (one factorisation for both eigenvectors).
+    let (l_t, u_t) = (lu.l().transpose(), lu.u().transpose());
+    let left_solve = |b: &SVector<f64, D>| {
+        let mut x = l_t.solve_upper_triangular(&u_t.solve_lower_triangular(b)?)?;
+        lu.p().inv_permute_rows(&mut x);
+        Some(x)
+    };
+    let (mut v, mut u) = (SVector::<f64, D>::zeros(), SVector::<f64, D>::zeros());
+    (v[k], u[k]) = (1.0, 1.0);
+    for _ in 0..ITERATIONS {
+        v = lu.solve(&v)?;
+        u = left_solve(&u)?;
+        v /= v[k];
+        u /= u[k];
+    }
+    Some((v, u))
 }
 
 #[cfg(test)]
@@ -137,5 +175,32 @@ mod tests {
         // The left eigenvector of the fast mode, from the transposed matrix.
         let u = SVector::<f64, 2>::new(1.0, 5.0 / (tr.lambda + 1.0));
         assert!(u.dot(&f(&rest)).abs() < 1e-12 * u.dot(&f(&y0)).abs(), "{} of {}", u.dot(&f(&rest)), u.dot(&f(&y0)));
+    }
+
+    /// The eigenpair of a 2×2 block [[a, b], [c, d]] (negative trace)
+    /// nearest a, without cancellation: the eigenvalues 0.5·(tr − root)
+    /// and det/that, v = (1, c/(λ − d)), u = (1, b/(λ − d)).
+    fn eigenpair(a: f64, b: f64, c: f64, d: f64) -> (f64, f64, f64) {
+        let (tr, det) = (a + d, a * d - b * c);
+        let fast = 0.5 * (tr - (tr * tr - 4.0 * det).sqrt());
+        let lambda = [fast, det / fast].into_iter().min_by(|x, y| (x - a).abs().total_cmp(&(y - a).abs())).unwrap();
+        (lambda, c / (lambda - d), b / (lambda - d))
+    }
+
+    /// The kicked state the fastest (power iteration) or not (the faster
+    /// mode is another state's: inverse iteration): either way its own
+    /// mode, to the eigenpair.
+    #[test]
+    fn the_kicked_mode_whether_or_not_it_is_the_fastest() {
+        for (a, b, c, d) in [(-1000.0, 5.0, 2.0, -1.0), (-1000.0, 5.0, 2.0, -1e5)] {
+            let (lambda, v1, u1) = eigenpair(a, b, c, d);
+            let jac = SMatrix::<f64, 2, 2>::new(a, b, c, d);
+            let tr = Transient::<2>::new(&jac, Kick { state: 0 }, &SVector::<f64, 2>::new(1.0, 0.0)).unwrap();
+            assert!((tr.lambda / lambda - 1.0).abs() < 1e-12, "{} against {lambda}", tr.lambda);
+            assert!((tr.shape[1] / v1 - 1.0).abs() < 1e-9, "v: {} against {v1}", tr.shape[1]);
+            // c = u·f/(λ·u·v) with f = (1, 0).
+            let c_exact = 1.0 / (lambda * (1.0 + u1 * v1));
+            assert!((tr.c / c_exact - 1.0).abs() < 1e-9, "c: {} against {c_exact}", tr.c);
+        }
     }
 }
