@@ -38,8 +38,8 @@ pub(super) struct Transient<const N: usize> {
 
 /// Power-iteration steps at most, and the relative change of the
 /// eigenvalue's estimate at which it has converged: the kicked state is
-/// usually the fastest by far (the current: 10⁴/s against at most 10³/s
-/// for the hydraulics or the motor), so each step gains one to two digits.
+/// usually the fastest by far (the current: 6·10³ to 3·10⁴/s against at
+/// most 10³/s for the hydraulics or the motor), so each step gains one to two digits.
 const POWER_STEPS: usize = 12;
 const CONVERGED: f64 = 1e-10;
 
