@@ -204,7 +204,10 @@ def test_regression_pneumatic_figures_at_mean_speed_0_40(paper_reading):
     assert m["q_free"] == pytest.approx(1.0831e-3, rel=2e-5)
     sel = last_cycles(t, f, 5)
     v = sinusoid(AMP, f)[0](t[sel] - 1e-3 / 2)  # the velocity held over each step
-    assert np.mean(out["F"][sel] * v) / np.mean(v * v) == pytest.approx(1090.74, rel=6.2e-7)
+    # 1090.74 until the integrator renewed its Jacobian by the sub-step's
+    # growth (+5.4e-5: the integration error at 1 ms, 3.0e-5 rel. RMS of F
+    # before against reference mode, 7.8e-6 now; docs/speed.md).
+    assert np.mean(out["F"][sel] * v) / np.mean(v * v) == pytest.approx(1090.798, rel=6.2e-7)
 
 
 def test_force_when_a_chamber_delivers_at_4_2_barg(operating_point):
