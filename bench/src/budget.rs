@@ -202,10 +202,12 @@ fn measure(dist: &Path) -> Result<Vec<Row>, String> {
     result
 }
 
-/// The budget file: tolerance, goals per FMU at 1 ms, recorded rows.
+/// The budget file: tolerance, goals per FMU at 1 ms, the cases known to
+/// be above their goal (FMU and scenario, with the reason), recorded rows.
 pub struct Budgets {
     pub tolerance: f64,
     pub goals: BTreeMap<String, f64>,
+    pub above_goal: BTreeMap<(String, String), String>,
     pub rows: Vec<Row>,
 }
 
@@ -225,7 +227,19 @@ impl Budgets {
             .collect::<Option<_>>()
             .ok_or("a goal that is no number")?;
         let rows = v["rows"].as_array().ok_or("no rows")?.iter().map(Row::from_json).collect::<Option<_>>().ok_or("a malformed row")?;
-        Ok(Budgets { tolerance: v["tolerance"].as_f64().ok_or("no tolerance")?, goals, rows })
+        let open =
+            |o: &Value| Some(((o["fmu"].as_str()?.to_string(), o["scenario"].as_str()?.to_string()), o["why"].as_str()?.to_string()));
+        let above_goal = match v.get("above_goal") {
+            Some(list) => list
+                .as_array()
+                .ok_or("above_goal: no list")?
+                .iter()
+                .map(open)
+                .collect::<Option<_>>()
+                .ok_or("above_goal: a malformed entry")?,
+            None => BTreeMap::new(),
+        };
+        Ok(Budgets { tolerance: v["tolerance"].as_f64().ok_or("no tolerance")?, goals, above_goal, rows })
     }
 
     fn write(&self, path: &Path, tool: &str) -> Result<(), String> {
@@ -234,6 +248,7 @@ impl Budgets {
             "tool": tool,
             "tolerance": self.tolerance,
             "goals": self.goals,
+            "above_goal": self.above_goal.iter().map(|((fmu, scenario), why)| json!({"fmu": fmu, "scenario": scenario, "why": why})).collect::<Vec<_>>(),
             "rows": self.rows.iter().map(Row::to_json).collect::<Vec<_>>(),
         });
         std::fs::write(path, serde_json::to_string_pretty(&v).expect("json") + "\n").map_err(|e| format!("{}: {e}", path.display()))
@@ -241,7 +256,8 @@ impl Budgets {
 
     /// What is wrong with `measured` against these budgets, one line each:
     /// a figure more than `tolerance` above its recorded one, a case that
-    /// is not recorded or not measured, a figure above its goal.
+    /// is not recorded or not measured, a figure above its goal that the
+    /// file does not list as such, a listed one that is within it.
     pub fn check(&self, measured: &[Row]) -> Vec<String> {
         let recorded: BTreeMap<_, _> = self.rows.iter().map(|r| (r.key(), r)).collect();
         let mut problems = Vec::new();
@@ -259,8 +275,13 @@ impl Budgets {
                 Some(_) => {}
             }
             if let Some(goal) = self.goal(&m.fmu, m.h) {
-                if m.per_step() > goal {
+                let listed = self.above_goal.contains_key(&(m.fmu.clone(), m.scenario.clone()));
+                if m.per_step() > goal && !listed {
                     problems.push(format!("{what}: {:.0} instructions/step, above the goal {goal:.0}", m.per_step()));
+                }
+                if listed && m.h == H[0] && m.per_step() <= goal {
+                    problems
+                        .push(format!("{what}: {:.0} instructions/step, within the goal {goal:.0}: take it off above_goal", m.per_step()));
                 }
             }
         }
@@ -321,7 +342,12 @@ mod tests {
 
     fn budgets() -> Budgets {
         let goals = [("CableEHSA".to_string(), 3000.0)].into();
-        Budgets { tolerance: 0.05, goals, rows: vec![row("CableEHSA", "road", 1e-3, 1000), row("CableEHSA", "road", 1e-2, 1000)] }
+        Budgets {
+            tolerance: 0.05,
+            goals,
+            above_goal: BTreeMap::new(),
+            rows: vec![row("CableEHSA", "road", 1e-3, 1000), row("CableEHSA", "road", 1e-2, 1000)],
+        }
     }
 
     #[test]
@@ -344,6 +370,20 @@ mod tests {
         let problems = b.check(&[row("CableEHSA", "road", 1e-3, 3100), row("CableEHSA", "road", 1e-2, 1000)]);
         assert!(problems.len() == 1 && problems[0].contains("above the goal 3000"), "{problems:?}");
         assert_eq!(b.goal("CableEHSA", 1e-2), Some(30000.0));
+    }
+
+    /// A case the file lists as above its goal passes above it (the 5 %
+    /// still holds), and fails once within it, so that the list stays true.
+    #[test]
+    fn a_case_listed_above_its_goal_passes_above_it_and_fails_within_it() {
+        let mut b = budgets();
+        b.above_goal.insert(("CableEHSA".into(), "road".into()), "a reason".into());
+        (b.rows[0].instructions, b.rows[1].instructions) = (4000 * 2000, 4000 * 200);
+        assert!(b.check(&[row("CableEHSA", "road", 1e-3, 4100), row("CableEHSA", "road", 1e-2, 4000)]).is_empty());
+        let regression = b.check(&[row("CableEHSA", "road", 1e-3, 4300), row("CableEHSA", "road", 1e-2, 4000)]);
+        assert!(regression.len() == 1 && regression[0].contains("over the recorded"), "{regression:?}");
+        let within = b.check(&[row("CableEHSA", "road", 1e-3, 2900), row("CableEHSA", "road", 1e-2, 4000)]);
+        assert!(within.len() == 1 && within[0].contains("take it off above_goal"), "{within:?}");
     }
 
     #[test]

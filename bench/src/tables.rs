@@ -53,7 +53,8 @@ pub fn readme(b: &Budgets) -> String {
         t += &format!("\n| `{fmu}` | {} |", count(*goal));
         for s in SCENARIOS {
             let cell = |fmi| find(b, fmu, fmi, s.name, H[0]).map_or("–".into(), |r| count(r.per_step()));
-            t += &format!(" {} / {} |", cell(2), cell(3));
+            let above = if b.above_goal.contains_key(&(fmu.clone(), s.name.to_string())) { " (above the goal)" } else { "" };
+            t += &format!(" {} / {}{above} |", cell(2), cell(3));
         }
         t += &format!(" {:.2} |", worst_ratio(b, fmu));
     }
