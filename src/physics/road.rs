@@ -61,6 +61,17 @@ impl Profile {
         })
     }
 
+    /// [`Profile::at`] at `s` (the same bits) and at `s − l`, the phase
+    /// behind rotated as in [`Profile::at_with_rise_and_behind`].
+    pub fn at_and_behind(&self, s: f64, behind: &[(f64, f64)]) -> [(f64, f64); 2] {
+        self.terms.iter().zip(behind).fold([(0.0, 0.0); 2], |[ahead, back], (&(n, a, phi), &(sin_l, cos_l))| {
+            let k = 2.0 * PI * n;
+            let (sin, cos) = libm::sincos(k * s + phi);
+            let (sin_r, cos_r) = (sin * cos_l - cos * sin_l, cos * cos_l + sin * sin_l);
+            [(ahead.0 + a * cos, ahead.1 - a * k * sin), (back.0 + a * cos_r, back.1 - a * k * sin_r)]
+        })
+    }
+
     /// The sine and cosine of half the phase each cosine turns through
     /// over a distance `ds` [m] (β_k = π·n_k·ds), written into `out` (no
     /// allocation once it holds [`TERMS`]): what [`Profile::at_with_rise`]
@@ -78,10 +89,26 @@ impl Profile {
     /// ratio to ds tends to the slope), and it costs no cosine more than
     /// the height.
     pub fn at_with_rise(&self, s: f64, half: &[(f64, f64)]) -> (f64, f64, f64) {
-        self.terms.iter().zip(half).fold((0.0, 0.0, 0.0), |(z, dz, rise), (&(n, a, phi), &(sin_b, cos_b))| {
+        self.terms.iter().zip(half).fold((0.0, 0.0, 0.0), |sum, (&(n, a, phi), &b)| {
+            let k = 2.0 * PI * n;
+            with_term(sum, a, k, libm::sincos(k * s + phi), b)
+        })
+    }
+
+    /// [`Profile::at_with_rise`] at `s` (the same bits) and at `s − l`, a
+    /// wheel on the same track `l` behind, from one sine and cosine per
+    /// cosine: `behind` = [`Profile::half_turns`] of 2·l, the sine and
+    /// cosine of each cosine's phase over l, and the phase behind is
+    /// θ − k·l, rotated: cos(θ − kl) = cos θ·cos kl + sin θ·sin kl. The
+    /// wheel behind costs four products a cosine instead of a sine and a
+    /// cosine, and differs from `at_with_rise(s − l)` by rounding alone.
+    pub fn at_with_rise_and_behind(&self, s: f64, half: &[(f64, f64)], behind: &[(f64, f64)]) -> [(f64, f64, f64); 2] {
+        let terms = self.terms.iter().zip(half).zip(behind);
+        terms.fold([(0.0, 0.0, 0.0); 2], |[ahead, back], ((&(n, a, phi), &b), &(sin_l, cos_l))| {
             let k = 2.0 * PI * n;
             let (sin, cos) = libm::sincos(k * s + phi);
-            (z + a * cos, dz - a * k * sin, rise - 2.0 * a * (sin * cos_b - cos * sin_b) * sin_b)
+            let rotated = (sin * cos_l - cos * sin_l, cos * cos_l + sin * sin_l);
+            [with_term(ahead, a, k, (sin, cos), b), with_term(back, a, k, rotated, b)]
         })
     }
 
@@ -90,6 +117,13 @@ impl Profile {
     pub fn psd(n: f64, g_q: f64, w: f64) -> f64 {
         g_q * libm::pow(n / N0, -w)
     }
+}
+
+/// `sum` of (height, slope, rise) with one cosine of amplitude `a` [m] and
+/// wavenumber `k` [rad/m] added, its phase's sine and cosine `phase` and
+/// its half turn's `half` ([`Profile::at_with_rise`]).
+fn with_term(sum: (f64, f64, f64), a: f64, k: f64, (sin, cos): (f64, f64), (sin_b, cos_b): (f64, f64)) -> (f64, f64, f64) {
+    (sum.0 + a * cos, sum.1 - a * k * sin, sum.2 - 2.0 * a * (sin * cos_b - cos * sin_b) * sin_b)
 }
 
 /// The seed of track `track` (0 left, 1 right, …) of the road `seed`: its
@@ -164,6 +198,33 @@ mod tests {
                 let slope = p.at(s - 0.5 * ds).1;
                 assert!((rise / ds - slope).abs() <= 1e-9 * slope.abs(), "s = {s}, ds = {ds}: {} vs {slope}", rise / ds);
             }
+        }
+    }
+
+    /// The wheel behind, from the rotated phase, is the profile at s − l
+    /// but for the rounding of the phases (each cosine's phase, near k·s,
+    /// is known to a few ulps of its size: 4ε·(k·(s + l) + 2π) rad), and the
+    /// wheel ahead is `at_with_rise` to the bit.
+    #[test]
+    fn the_wheel_behind_is_the_profile_a_wheelbase_back() {
+        let p = Profile::new(1024e-6, 2.0, 5);
+        let (mut half, mut behind) = (Vec::new(), Vec::new());
+        for (s, l, ds) in [(3.0, 2.6, 0.1), (1234.5, 2.47, 1e-3), (0.0, 1.0, 0.5)] {
+            p.half_turns(ds, &mut half);
+            p.half_turns(2.0 * l, &mut behind);
+            let [ahead, back] = p.at_with_rise_and_behind(s, &half, &behind);
+            let direct = p.at_with_rise(s, &half);
+            assert_eq!([ahead.0, ahead.1, ahead.2].map(f64::to_bits), [direct.0, direct.1, direct.2].map(f64::to_bits));
+            let [at_ahead, at_back] = p.at_and_behind(s, &behind);
+            assert_eq!((at_ahead.0.to_bits(), at_ahead.1.to_bits()), (p.at(s).0.to_bits(), p.at(s).1.to_bits()));
+            assert_eq!((at_back.0.to_bits(), at_back.1.to_bits()), (back.0.to_bits(), back.1.to_bits()));
+            let there = p.at_with_rise(s - l, &half);
+            let phase = |&(n, _, _): &(f64, f64, f64)| 4.0 * f64::EPSILON * (2.0 * PI * n * (s + l) + 2.0 * PI);
+            let height: f64 = p.terms.iter().map(|t| t.1 * (phase(t) + 4.0 * f64::EPSILON)).sum();
+            let slope: f64 = p.terms.iter().map(|t| t.1 * 2.0 * PI * t.0 * (phase(t) + 4.0 * f64::EPSILON)).sum();
+            assert!((back.0 - there.0).abs() <= height, "height at s = {s}, l = {l}: {} vs {}", back.0, there.0);
+            assert!((back.2 - there.2).abs() <= 2.0 * height, "rise at s = {s}, l = {l}: {} vs {}", back.2, there.2);
+            assert!((back.1 - there.1).abs() <= slope, "slope at s = {s}, l = {l}: {} vs {}", back.1, there.1);
         }
     }
 

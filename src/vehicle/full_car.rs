@@ -18,7 +18,8 @@
 //! distance read as `super::road` says. The rear wheels run on the front
 //! wheels' track a wheelbase behind, at s − (a + b) exactly (paper 003
 //! eq. (31) approximates that delay by a Padé filter: a profile of
-//! distance needs none). For a measured road, the inputs z_road_FL …
+//! distance needs none), each of their cosines' phases the front's rotated
+//! by the wheelbase (`Track::over_and_behind`). For a measured road, the inputs z_road_FL …
 //! z_road_RR.
 use model_description::Variable as V;
 use nalgebra::SVector;
@@ -363,10 +364,10 @@ impl FullCar {
         self.tracks.get_or_insert_with(|| [0, 1].map(|side| Track::new(g_q, w, track_seed(seed, side))))
     }
 
-    /// Wheel `i`'s track (0 left, 1 right) and how far it is behind the
-    /// front axle [m].
-    fn wheel_on_track(&self, i: usize) -> (usize, f64) {
-        (i % 2, if i < 2 { 0.0 } else { self.body.a + self.body.b })
+    /// How far the rear wheels run behind the front ones on each track,
+    /// the left (FL, RL) and the right (FR, RR) [m].
+    fn wheelbase(&self) -> f64 {
+        self.body.a + self.body.b
     }
 
     /// Each wheel's road height [m] and rate [m/s] at time `t` [s]: the
@@ -375,9 +376,10 @@ impl FullCar {
         if self.road_input {
             return self.z_road().map(|z| (z, 0.0));
         }
-        let (speed, behind) = (self.speed, std::array::from_fn::<_, CORNERS, _>(|i| self.wheel_on_track(i)));
-        let tracks = self.tracks();
-        behind.map(|(side, back)| tracks[side].at(speed * t - back, speed))
+        let (speed, l) = (self.speed, self.wheelbase());
+        let [left, right] = self.tracks();
+        let ([fl, rl], [fr, rr]) = (left.at_and_behind(speed * t, l, speed), right.at_and_behind(speed * t, l, speed));
+        [fl, fr, rl, rr]
     }
 
     /// The road now (Model Exchange): the inputs as set, or the generated
@@ -399,10 +401,10 @@ impl FullCar {
             self.road_jump(mass_inverse);
             return self.z_road().map(|z| OverStep { end: z, rate: 0.0, mean: z, mean_rate: 0.0 });
         }
-        let (speed, front) = (self.speed, road::end_distance(self.speed, t, h));
-        let behind: [(usize, f64); CORNERS] = std::array::from_fn(|i| self.wheel_on_track(i));
-        let tracks = self.tracks();
-        behind.map(|(side, back)| tracks[side].over(front - back, speed, h))
+        let (speed, front, l) = (self.speed, road::end_distance(self.speed, t, h), self.wheelbase());
+        let [left, right] = self.tracks();
+        let ([fl, rl], [fr, rr]) = (left.over_and_behind(front, l, speed, h), right.over_and_behind(front, l, speed, h));
+        [fl, fr, rl, rr]
     }
 
     /// A held road input moves in steps; each tyre damper turns a step of
@@ -728,8 +730,13 @@ mod tests {
         let (speed, l) = (60.0 / 3.6, 2.6);
         for (j, z) in seen[0].iter().enumerate() {
             let s = speed * (0.01 * (j + 1) as f64);
-            let expected = [tracks[0].at(s).0, tracks[1].at(s).0, tracks[0].at(s - l).0, tracks[1].at(s - l).0];
-            assert_eq!(*z, expected.map(f64::to_bits), "at {} s", 0.01 * (j + 1) as f64);
+            // The front wheels to the bit; the rear ones, from the front's
+            // phases rotated by the wheelbase, to the rounding of the
+            // phases (bounded in physics::road's tests: < 4e-15 m here).
+            assert_eq!(z[..2], [tracks[0].at(s).0, tracks[1].at(s).0].map(f64::to_bits), "at {} s", 0.01 * (j + 1) as f64);
+            for (rear, track) in [(z[2], &tracks[0]), (z[3], &tracks[1])] {
+                assert!((f64::from_bits(rear) - track.at(s - l).0).abs() < 4e-15, "at {} s", 0.01 * (j + 1) as f64);
+            }
         }
     }
 

@@ -49,19 +49,60 @@ pub struct OverStep {
 }
 
 /// One track of generated road, with the table of half-turns of the last
-/// step's distance (rebuilt only when that distance changes).
+/// step's distance (rebuilt only when that distance changes) and the
+/// turns over the distance to the wheel behind on the same track.
 #[derive(Clone, Debug)]
 pub struct Track {
     profile: Profile,
     half: Vec<(f64, f64)>,
     /// The distance `half` is for [m] (NaN: none yet).
     ds: f64,
+    behind: Vec<(f64, f64)>,
+    /// The distance `behind` is for [m] (NaN: none yet).
+    l: f64,
 }
 
 impl Track {
     /// The track `seed` of roughness `g_q` [m³] and waviness `w`.
     pub fn new(g_q: f64, w: f64, seed: u64) -> Self {
-        Track { profile: Profile::new(g_q, w, seed), half: Vec::with_capacity(TERMS), ds: f64::NAN }
+        Track {
+            profile: Profile::new(g_q, w, seed),
+            half: Vec::with_capacity(TERMS),
+            ds: f64::NAN,
+            behind: Vec::with_capacity(TERMS),
+            l: f64::NAN,
+        }
+    }
+
+    /// The turns over `l` [m], made once per l (the half turns of 2·l).
+    fn behind(&mut self, l: f64) {
+        if l != self.l {
+            self.profile.half_turns(2.0 * l, &mut self.behind);
+            self.l = l;
+        }
+    }
+
+    /// [`Track::at`] at `s` and at `s − l` [m]: two wheels on this track,
+    /// the second `l` behind (`Profile::at_and_behind`).
+    pub fn at_and_behind(&mut self, s: f64, l: f64, speed: f64) -> [(f64, f64); 2] {
+        self.behind(l);
+        self.profile.at_and_behind(s, &self.behind).map(|(z, slope)| (z, speed * slope))
+    }
+
+    /// [`Track::over`] for two wheels on this track, the second `l` [m]
+    /// behind (`Profile::at_with_rise_and_behind`).
+    pub fn over_and_behind(&mut self, s: f64, l: f64, speed: f64, h: f64) -> [OverStep; 2] {
+        self.half_turns(speed * h);
+        self.behind(l);
+        self.profile.at_with_rise_and_behind(s, &self.half, &self.behind).map(|r| over_step(r, speed, h))
+    }
+
+    /// The half turns over the distance `ds` [m] of a step, made once per ds.
+    fn half_turns(&mut self, ds: f64) {
+        if ds != self.ds {
+            self.profile.half_turns(ds, &mut self.half);
+            self.ds = ds;
+        }
     }
 
     /// Height [m] and rate [m/s] at distance `s` [m] at `speed` [m/s].
@@ -73,14 +114,15 @@ impl Track {
     /// The road of a step of `h` [s] at `speed` [m/s] that ends at
     /// distance `s` [m] (see [`end_distance`]).
     pub fn over(&mut self, s: f64, speed: f64, h: f64) -> OverStep {
-        let ds = speed * h;
-        if ds != self.ds {
-            self.profile.half_turns(ds, &mut self.half);
-            self.ds = ds;
-        }
-        let (z, slope, rise) = self.profile.at_with_rise(s, &self.half);
-        OverStep { end: z, rate: speed * slope, mean: z - 0.5 * rise, mean_rate: rise / h }
+        self.half_turns(speed * h);
+        over_step(self.profile.at_with_rise(s, &self.half), speed, h)
     }
+}
+
+/// A wheel's road over a step of `h` [s] at `speed` [m/s] from its height,
+/// slope and rise at the step's end.
+fn over_step((z, slope, rise): (f64, f64, f64), speed: f64, h: f64) -> OverStep {
+    OverStep { end: z, rate: speed * slope, mean: z - 0.5 * rise, mean_rate: rise / h }
 }
 
 /// Whether Model Exchange can run a car with these road settings: a held

@@ -110,6 +110,16 @@ fn the_archives_written_are_those_asked_for_and_only_stale_archives_go() {
     std::fs::remove_dir_all(&out).unwrap();
 }
 
+/// An ssp path that cannot be listed (a file) is an error, not an empty folder.
+#[test]
+fn an_ssp_path_that_is_no_folder_is_an_error() {
+    let out = std::env::temp_dir().join(format!("ehsa-ssp-file-{}", std::process::id()));
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join(SSP_DIR), "a file where the folder goes").unwrap();
+    assert!(write_all(&out, &[]).is_err());
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
 /// Nothing to write and no ssp folder: no error, no folder.
 #[test]
 fn an_empty_run_without_a_folder_is_no_error() {
@@ -265,6 +275,15 @@ fn check_ssv(archive: &Archive, set: &str, layout: &super::Layout, car: &ModelEn
         }
     }
     assert_eq!(system.len(), total, "{set}: the system's file holds every component's values");
+    // The Default set is the absorber's declared start values, but for the
+    // pneumatic's receiver, which starts from ambient there.
+    if set == "Default" {
+        let avars = (absorber.variables)();
+        for (param, (value, _)) in values(&format!("resources/{set}_{}.ssv", layout.corners[0].absorber)) {
+            let start = if param == "start_charged" { "false".to_string() } else { var(&avars, &param).typed_start().unwrap().text() };
+            assert_eq!(value, start, "Default: {param}");
+        }
+    }
     let real = |key: &str| -> f64 { system[key].0.parse().unwrap() };
     let kmh = match set {
         "Speed30" => 30.0,
