@@ -254,10 +254,25 @@ impl OdeSystem<6, 4> for HydraulicOde<'_> {
         // accumulator node A: P_down = P_t + ΔP_pi + ΔP_pu (eqs. 36, 38).
         let dp_motor = c.p_rod - c.p_acc - m.k_pi * c.q_motor;
         let domega = (m.motor.torque(dp_motor, omega) - m.gen.torque(i)) / m.j_g;
-        let r = self.side.map_or_else(|| load_for(i, self.r_pos, self.r_neg), |side| load_on(side, self.r_pos, self.r_neg));
+        let r = self.load(i);
         let di = m.gen.di_dt(omega, i, r);
         let dp_lin = m.beta / m.v_h * (self.rectifier.displaced - c.q_motor);
         SVector::<f64, 6>::from([self.rectifier.v, dp_lin, domega, di, r * i * i, c.force * self.rectifier.v])
+    }
+
+    /// The current's column: it enters only the generator's torque, its
+    /// own loop equation and the electrical energy R·i² (the load kicks it).
+    fn exact_column(&self, y: &SVector<f64, 6>, j: usize) -> Option<SVector<f64, 6>> {
+        let (gen, i) = (&self.m.gen, y[3]);
+        let r = self.load(i);
+        (j == 3).then(|| SVector::<f64, 6>::new(0.0, 0.0, -gen.kt / self.m.j_g, -(gen.r_i + r) / gen.l, 2.0 * r * i, 0.0))
+    }
+}
+
+impl HydraulicOde<'_> {
+    /// The load generator current `i` sees [Ω].
+    fn load(&self, i: f64) -> f64 {
+        self.side.map_or_else(|| load_for(i, self.r_pos, self.r_neg), |side| load_on(side, self.r_pos, self.r_neg))
     }
 }
 
@@ -445,6 +460,31 @@ mod tests {
                 fmu.io.f
             })
             .collect()
+    }
+
+    /// The current's closed-form column is the model's own: a central
+    /// difference of the right-hand side (linear in i but for R·i², which a
+    /// central difference takes exactly) in steady extension and compression.
+    #[test]
+    fn the_current_column_is_the_central_difference() {
+        for v in [0.19, -0.19] {
+            let mut fmu = started(10.0);
+            run(&mut fmu, |_| v, 0.1, 1e-3, 1e-3);
+            let rectifier = fmu.model.rectifier(v);
+            let ode = fmu.model.ode(&fmu.io, &rectifier, None);
+            let io = &fmu.io;
+            let y = SVector::<f64, 6>::from([io.x, fmu.model.p_lin, fmu.model.omega, io.i_gen, io.e_elec, io.e_mech]);
+            assert!(y[3].abs() > 1e-2, "a running generator: {y}");
+            let d = 1e-6 * y[3].abs();
+            let (mut up, mut down) = (y, y);
+            (up[3], down[3]) = (y[3] + d, y[3] - d);
+            let numeric = (ode.rhs(&up) - ode.rhs(&down)) / (2.0 * d);
+            let exact = ode.exact_column(&y, 3).unwrap();
+            for r in 0..6 {
+                assert!((exact[r] - numeric[r]).abs() <= 1e-7 * numeric[r].abs().max(1.0), "v = {v}, row {r}: {exact} against {numeric}");
+            }
+            assert_eq!(ode.exact_column(&y, 2), None);
+        }
     }
 
     #[test]

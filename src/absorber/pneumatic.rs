@@ -268,6 +268,11 @@ struct AirPoint {
 }
 
 impl PneumaticOde<'_> {
+    /// The load generator current `i` sees [Ω].
+    fn load(&self, i: f64) -> f64 {
+        self.side.map_or_else(|| load_for(i, self.r_pos, self.r_neg), |side| load_on(side, self.r_pos, self.r_neg))
+    }
+
     fn circuit(&self, y: &SVector<f64, N>) -> AirPoint {
         let m = self.m;
         let (gas, rgas, p_a) = (m.chamber_gas(), m.receiver_gas(), m.p_a);
@@ -301,7 +306,7 @@ impl PneumaticOde<'_> {
             t_fric: m.motor_friction.force(omega),
             omega,
             i,
-            r: self.side.map_or_else(|| load_for(i, self.r_pos, self.r_neg), |side| load_on(side, self.r_pos, self.r_neg)),
+            r: self.load(i),
             f_gas,
             f_seal,
             force: f_gas + f_seal + m.c_p * self.v,
@@ -367,6 +372,22 @@ impl OdeSystem<N, DYNAMIC> for PneumaticOde<'_> {
 
     fn fd_scale(&self, j: usize) -> f64 {
         FD_SCALE[j]
+    }
+
+    /// The current's column: it enters only the generator's torque, its own
+    /// loop equation, the electrical energy R·i² and the generator's losses
+    /// R_i·i² + (k_t − k_e)·i·ω (the load kicks it).
+    fn exact_column(&self, y: &SVector<f64, N>, j: usize) -> Option<SVector<f64, N>> {
+        let (gen, omega, i) = (&self.m.gen, y[3], y[CURRENT]);
+        let r = self.load(i);
+        (j == CURRENT).then(|| {
+            let mut column = SVector::<f64, N>::zeros();
+            column[3] = -gen.kt / self.m.j;
+            column[CURRENT] = -(gen.r_i + r) / gen.l;
+            column[7] = 2.0 * r * i;
+            column[8] = 2.0 * gen.r_i * i + (gen.kt - gen.ke) * omega;
+            column
+        })
     }
 }
 
@@ -555,6 +576,29 @@ mod tests {
             fmu.io.v = amp * w * libm::cos(w * k as f64 * h);
             fmu.do_step(h, sink).unwrap();
         }
+    }
+
+    /// The current's closed-form column is the model's own: a central
+    /// difference of the right-hand side (linear in i but for R·i², which a
+    /// central difference takes exactly) on the road's operating point.
+    #[test]
+    fn the_current_column_is_the_central_difference() {
+        let mut fmu = model();
+        fmu.model.gen.ke = 0.9 * fmu.model.gen.kt;
+        fmu.initialize().unwrap();
+        run(&mut fmu, 0.02, 2.0, 0.3, 1e-3, &mut Heard::default());
+        let ode = fmu.model.step_system(&fmu.io, None);
+        let y = fmu.model.state_vector(&fmu.io, 0.0);
+        assert!(y[CURRENT].abs() > 1e-3 && y[3].abs() > 1.0, "a running generator: {y}");
+        let d = 1e-6 * y[CURRENT].abs();
+        let (mut up, mut down) = (y, y);
+        (up[CURRENT], down[CURRENT]) = (y[CURRENT] + d, y[CURRENT] - d);
+        let numeric = (ode.rhs(&up) - ode.rhs(&down)) / (2.0 * d);
+        let exact = ode.exact_column(&y, CURRENT).unwrap();
+        for r in 0..N {
+            assert!((exact[r] - numeric[r]).abs() <= 1e-7 * numeric[r].abs().max(1.0), "row {r}: {exact} against {numeric}");
+        }
+        assert_eq!(ode.exact_column(&y, 3), None);
     }
 
     #[test]

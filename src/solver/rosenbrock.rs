@@ -26,6 +26,14 @@ pub trait OdeSystem<const N: usize, const D: usize> {
     fn fd_scale(&self, _j: usize) -> f64 {
         1e-5
     }
+
+    /// Column `j` of ∂f/∂y at `y` in closed form, for the state an input
+    /// change kicks (see [`integrate_kicked`]): a model whose input enters
+    /// a few known entries saves the evaluation a finite difference costs.
+    /// None: by finite difference.
+    fn exact_column(&self, _y: &SVector<f64, N>, _j: usize) -> Option<SVector<f64, N>> {
+        None
+    }
 }
 
 /// The system as one call integrates it: its right-hand side at `t` into
@@ -233,7 +241,8 @@ where
 
 /// [`integrate`] after an input change that has moved a state off its slow
 /// motion (`kick`): the Jacobian's column of that state is evaluated anew
-/// (the input it depends on changed), and the fast mode the kick starts is
+/// (the input it depends on changed; in closed form where the system has
+/// it, [`OdeSystem::exact_column`]), and the fast mode the kick starts is
 /// followed in closed form (`transient`), so the sub-steps need not resolve
 /// its decay. Without a kick, exactly [`integrate`].
 pub fn integrate_kicked<S: OdeSystem<N, D>, const N: usize, const D: usize>(
@@ -256,7 +265,8 @@ where
         return substeps(&plain, y, f0, span, atol, ctrl, fresh);
     };
     if !fresh {
-        lin.renew_column(kick.state, column(&plain, y, 0.0, &f0, kick.state));
+        let k = kick.state;
+        lin.renew_column(k, sys.exact_column(y, k).unwrap_or_else(|| column(&plain, y, 0.0, &f0, k)));
     }
     let Some(transient) = Transient::new(&lin.jac, kick, &f0) else {
         return substeps(&plain, y, f0, span, atol, ctrl, fresh);
@@ -616,10 +626,12 @@ mod tests {
 
     /// A rotor driven by a torque through a generator into a load R
     /// (J = 5e-5 kg·m², k = 0.25, L = 2 mH): [ω, i, ∫R·i² dt], the current's
-    /// L/R about 60 µs. It counts its evaluations.
+    /// L/R about 60 µs. It counts its evaluations; `exact`: it gives the
+    /// current's column in closed form.
     struct Generator {
         r: f64,
         calls: std::cell::Cell<u32>,
+        exact: bool,
     }
     impl OdeSystem<3, 2> for Generator {
         fn rhs(&self, y: &SVector<f64, 3>) -> SVector<f64, 3> {
@@ -630,32 +642,39 @@ mod tests {
         fn fd_scale(&self, j: usize) -> f64 {
             [1.0, 1e-2][j]
         }
+        fn exact_column(&self, y: &SVector<f64, 3>, j: usize) -> Option<SVector<f64, 3>> {
+            (self.exact && j == 1).then(|| SVector::<f64, 3>::new(-0.25 / 5e-5, -self.r / 2e-3, 2.0 * self.r * y[1]))
+        }
     }
 
     /// Spun up at R = 30 Ω, then 1 ms at R = 30.4 Ω (a commanded load moves
     /// by as much in a step): with the kick the step takes a tenth of the
-    /// evaluations that resolving the current's transient takes, and both
-    /// arrive within their tolerance of a 1e-12 integration.
+    /// evaluations that resolving the current's transient takes, one fewer
+    /// with the current's column in closed form, and all arrive within
+    /// their tolerance of a 1e-12 integration.
     #[test]
     fn a_kicked_load_step_is_cheap_and_as_accurate() {
         let atol = SVector::<f64, 3>::new(1e-4, 1e-5, 1e-5);
         let mut start = SVector::<f64, 3>::zeros();
         let mut warm = Control::<3, 2>::default();
-        let before = Generator { r: 30.0, calls: Default::default() };
+        let before = Generator { r: 30.0, calls: Default::default(), exact: false };
         integrate(&before, &mut start, 0.2, &atol, &mut warm).unwrap();
-        let after = Generator { r: 30.4, calls: Default::default() };
+        let after = |exact: bool| Generator { r: 30.4, calls: Default::default(), exact };
         let mut exact = start;
-        integrate(&after, &mut exact, 1e-3, &atol, &mut Control::default().reference(1e-12)).unwrap();
-        let run = |kick: Option<Kick>| {
+        integrate(&after(false), &mut exact, 1e-3, &atol, &mut Control::default().reference(1e-12)).unwrap();
+        let run = |sys: Generator, kick: Option<Kick>| {
             let (mut y, mut c) = (start, warm);
-            after.calls.set(0);
-            integrate_kicked(&after, &mut y, 1e-3, &atol, &mut c, kick).unwrap();
-            (after.calls.get(), (y - exact).component_div(&atol).amax())
+            integrate_kicked(&sys, &mut y, 1e-3, &atol, &mut c, kick).unwrap();
+            (sys.calls.get(), (y - exact).component_div(&atol).amax())
         };
-        let (kicked, plain) = (run(Some(Kick { state: 1 })), run(None));
-        // 5 evaluations (f, the current's column, one sub-step) against 82;
-        // errors of 0.31 and 0.003 of the absolute tolerance.
+        let kick = Some(Kick { state: 1 });
+        let (kicked, closed, plain) = (run(after(false), kick), run(after(true), kick), run(after(false), None));
+        // 5 evaluations (f, the current's column, one sub-step), 4 and 82;
+        // errors of 0.31, 0.31 and 0.003 of the absolute tolerance.
         assert!(kicked.0 * 10 <= plain.0, "evaluations: {} kicked, {} plain", kicked.0, plain.0);
-        assert!(kicked.1 < 1.0 && plain.1 < 1.0, "errors in atol: {} kicked, {} plain", kicked.1, plain.1);
+        assert_eq!(closed.0 + 1, kicked.0, "the closed-form column saves the evaluation of the difference");
+        for (name, run) in [("kicked", kicked), ("closed form", closed), ("plain", plain)] {
+            assert!(run.1 < 1.0, "{name}: error {} of atol", run.1);
+        }
     }
 }
