@@ -24,9 +24,10 @@ test -f "$OUT/ViscousTestEHSA.fmu" || { echo "no ViscousTestEHSA.fmu in $OUT" >&
 
 echo "-- Rust: the registry serves it; the state table holds for it; the bench has its floor"
 # One build of the library with the feature serves both packages (the bench's floor test is in its binary).
-# The sixth model is never packaged in dist/, so it has no instruction budgets: their file's check is skipped.
+# The sixth model is never packaged in dist/ nor documented in docs/speed.md, so it has no instruction
+# budgets and no row in the integration-error table: the checks of those two files are skipped.
 cargo test --release -q -p ehsa -p ehsa-bench --features ehsa/sixth-model --test sixth_model --test state_table --test state_table3 --bins \
-  -- --skip the_budget_file_covers_every_case
+  -- --skip the_budget_file_covers_every_case --skip the_integration_error_of_every_scenario_is_below_1e_3_and_documented
 
 echo "-- Python: the tests over every FMU in dist, and the examples"
 export EHSA_DIST="$OUT"

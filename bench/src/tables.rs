@@ -167,7 +167,8 @@ mod tests {
             assert!(e <= 1e-3, "{table}");
         }
         let text = std::fs::read_to_string(workspace_root().join("docs/speed.md")).unwrap();
-        let documented = splice(&text, BEGIN_ERRORS, &table);
-        assert_eq!(documented.as_deref(), Some(text.as_str()), "run `cargo run --release -p ehsa-bench -- integration --write`");
+        let start = text.find(BEGIN_ERRORS).expect("docs/speed.md has the table's markers") + BEGIN_ERRORS.len() + 1;
+        let documented = &text[start..start + text[start..].find(END).expect("its end marker")];
+        assert_eq!(documented, table, "run `cargo run --release -p ehsa-bench -- integration --write`");
     }
 }
