@@ -30,7 +30,6 @@ use serde_json::{json, Map, Value};
 
 use crate::budget::{Scenario, SCENARIOS};
 use crate::host::Fmu;
-use crate::signal::R_LOAD;
 use crate::signal::{Input, INPUTS};
 use crate::{floor, Stepper, PEERS, STEPS};
 
@@ -53,12 +52,16 @@ pub struct Error {
 /// F after each step of `h` over `seconds`.
 fn forces(s: &mut dyn Stepper, input: Input, h: f64, seconds: f64) -> Result<Vec<f64>, String> {
     let n = (seconds / h).round() as usize;
+    forces_on(s, &crate::signal::drive(input, crate::signal::Load::Fixed, h, n), h)
+}
+
+/// F after each step of `h`, one per [v, R_load] of `inputs`.
+fn forces_on(s: &mut dyn Stepper, inputs: &[[f64; 2]], h: f64) -> Result<Vec<f64>, String> {
     let mut out = [0.0; 2];
-    input
-        .samples(h, n)
+    inputs
         .iter()
-        .map(|&v| {
-            s.steps(&[[v, R_LOAD]], h, &mut out)?;
+        .map(|step| {
+            s.steps(std::slice::from_ref(step), h, &mut out)?;
             Ok(out[0])
         })
         .collect()
@@ -83,8 +86,7 @@ pub fn scenario_integration_error(id: &str, scenario: &Scenario, h: f64, seconds
     let inputs = scenario.inputs(h, n);
     let run = |rtol| -> Result<Vec<f64>, String> {
         let mut s = floor::make(id, rtol, &scenario.parameters()).ok_or_else(|| format!("{id} is not in ehsa::registry::MODELS"))??;
-        let mut out = [0.0; 2];
-        inputs.iter().map(|step| s.steps(std::slice::from_ref(step), h, &mut out).map(|()| out[0])).collect()
+        forces_on(s.as_mut(), &inputs, h)
     };
     Ok(errors(&run(None)?, &run(Some(RTOL_REF))?, h, 1))
 }

@@ -14,7 +14,7 @@ use serde_json::{json, Value};
 use crate::host::Fmu;
 use crate::host3::Fmu3;
 use crate::signal::{self, Input, Load};
-use crate::{find_fmus, measured_steps, option, workspace_root, Stepper};
+use crate::{find_fmus, measured_steps, workspace_root, Stepper};
 
 /// How a master drives the absorber in one case.
 pub struct Scenario {
@@ -106,7 +106,7 @@ fn absorbers(dist: &Path, fmi: u8) -> Vec<PathBuf> {
 /// version, one `measured_steps` call each, in the order printed.
 pub fn run_cases(args: &[String]) -> Result<(), String> {
     let fmi: u8 = crate::number(args, "--fmi", 2)?;
-    let dist = option(args, "--dist").map_or_else(|| workspace_root().join("dist"), PathBuf::from);
+    let dist = crate::dist(args);
     for path in absorbers(&dist, fmi) {
         let id = path.file_stem().and_then(|s| s.to_str()).unwrap_or("?");
         match fmi {
@@ -302,7 +302,7 @@ impl Budgets {
 /// check it against bench/budgets.json or (`--record`) write the figures
 /// there, keeping its tolerance and goals.
 pub fn run(args: &[String]) -> Result<(), String> {
-    let dist = option(args, "--dist").map_or_else(|| workspace_root().join("dist"), PathBuf::from);
+    let dist = crate::dist(args);
     let measured = measure(&dist)?;
     if measured.is_empty() {
         return Err(format!("no absorber FMU in {}: run `cargo run --release -p build-fmu` first", dist.display()));

@@ -127,7 +127,8 @@ pub fn find_fmus(dist: &Path) -> Vec<PathBuf> {
     found
 }
 
-fn dist(args: &[String]) -> PathBuf {
+/// The folder of `--dist`, or the workspace's dist/.
+pub fn dist(args: &[String]) -> PathBuf {
     option(args, "--dist").map_or_else(|| workspace_root().join("dist"), PathBuf::from)
 }
 

@@ -62,7 +62,7 @@ fn cases<'f>(plan: &Plan, what: &str, make: &mut dyn FnMut() -> Result<Box<dyn S
 
 pub fn run(args: &[String]) -> Result<(), String> {
     let plan = Plan { seconds: number(args, "--seconds", 2.0)?, runs: number(args, "--runs", 5)? };
-    let dist = option(args, "--dist").map_or_else(|| workspace_root().join("dist"), PathBuf::from);
+    let dist = crate::dist(args);
     let out = option(args, "--out").map_or_else(|| workspace_root().join("bench/results.json"), PathBuf::from);
     let paths = find_fmus(&dist);
     if paths.is_empty() {
