@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # Its FMUs go to their own folder; dist/ stays as the main build left it.
-# (The library in target/fmu/ and target/release/build-fmu are rebuilt with
+# (The library in target/fmu/linux64/ and target/release/build-fmu are rebuilt with
 # the feature: the next build-fmu run relinks them, and scripts/test.sh runs
 # a copy of the main build-fmu.)
 OUT="$PWD/target/sixth/dist"

@@ -128,13 +128,14 @@ fn target_dir() -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| workspace_root().join("target"), PathBuf::from)
 }
 
-/// Where the packaged libraries are built: a target folder of their own.
+/// Where the packaged library of `p` is built: a target folder of its own.
 /// build-fmu's own copy of the ehsa crate is built with the features its
 /// other dependencies unify onto the shared ones (num-traits, bytemuck), so
 /// in one folder each build of the one would make the next of the other
-/// start again.
-fn library_target_dir() -> PathBuf {
-    target_dir().join("fmu")
+/// start again; and one folder per platform lets the platforms build beside
+/// one another (cargo locks a target folder while it builds in it).
+fn library_target_dir(p: &Platform) -> PathBuf {
+    target_dir().join("fmu").join(p.name)
 }
 
 /// Why `p` is not built this run, if it is not.
@@ -167,27 +168,51 @@ fn cargo_for_platform(args: &[String]) -> i32 {
     })
 }
 
-/// Build the library for `p` and return where it is.
-fn build(p: &Platform, tc: &Toolchain) -> Result<PathBuf, String> {
+/// Build the library for `p` and return where it is, with what cargo
+/// printed.
+fn build(p: &Platform, tc: &Toolchain) -> (Result<PathBuf, String>, String) {
+    let target_dir = library_target_dir(p);
     if let Toolchain::Zig(rust, tools) = tc {
-        return macos::build(&workspace_root(), &library_target_dir(), rust, tools);
+        return (macos::build(&workspace_root(), &target_dir, rust, tools), String::new());
     }
-    let status = toolchain::build_command(p, tc)
-        .current_dir(workspace_root())
-        .env("CARGO_TARGET_DIR", library_target_dir())
-        .status()
-        .map_err(|e| format!("cannot run the {} build: {e}", p.name))?;
-    if !status.success() {
-        return Err(format!("the {} build of the ehsa library failed", p.name));
+    let output = match toolchain::build_command(p, tc).current_dir(workspace_root()).env("CARGO_TARGET_DIR", &target_dir).output() {
+        Ok(output) => output,
+        Err(e) => return (Err(format!("cannot run the {} build: {e}", p.name)), String::new()),
+    };
+    let printed = String::from_utf8_lossy(&output.stderr).into_owned() + &String::from_utf8_lossy(&output.stdout);
+    if !output.status.success() {
+        return (Err(format!("the {} build of the ehsa library failed", p.name)), printed);
     }
-    let lib = toolchain::artifact_path(&library_target_dir(), p, tc);
-    lib.exists().then_some(lib.clone()).ok_or_else(|| format!("built library not found at {}", lib.display()))
+    let lib = toolchain::artifact_path(&target_dir, p, tc);
+    (lib.exists().then_some(lib.clone()).ok_or_else(|| format!("built library not found at {}", lib.display())), printed)
 }
 
-/// Build every platform that can be built; one line each on what happened.
+/// Build every platform that can be built, beside one another (each
+/// platform's build leaves a core idle for most of its whole-program link);
+/// one line each on what happened, and what cargo printed for a build that
+/// failed.
 fn build_all(args: &Args) -> Result<Vec<(&'static Platform, Binary)>, String> {
-    let host = toolchain::host_triple()?;
     let mut built = Vec::new();
+    let chosen = buildable(args)?;
+    let names: Vec<_> = chosen.iter().map(|(p, _)| p.name).collect();
+    println!("build-fmu: building {} beside one another", names.join(", "));
+    let results: Vec<_> = std::thread::scope(|s| {
+        let builds: Vec<_> = chosen.iter().map(|(p, tc)| s.spawn(move || build(p, tc))).collect();
+        builds.into_iter().map(|b| b.join().unwrap_or_else(|_| (Err("a build thread panicked".into()), String::new()))).collect()
+    });
+    for ((p, tc), (library, printed)) in chosen.iter().zip(results) {
+        let library = library.inspect_err(|_| eprint!("{printed}"))?;
+        println!("build-fmu: built {} ({}, {})", p.name, p.triple, tc.describe());
+        built.push((*p, Binary { platform: p.name, folder: p.fmi2_folder(), tuples: p.fmi3_tuples(), suffix: p.suffix(), library }));
+    }
+    Ok(built)
+}
+
+/// The platforms this run builds, with their toolchains; one line on each
+/// one it leaves out.
+fn buildable(args: &Args) -> Result<Vec<(&'static Platform, Toolchain)>, String> {
+    let host = toolchain::host_triple()?;
+    let mut chosen = Vec::new();
     for p in PLATFORMS {
         let tc = match left_out(p, &host, args).map_or_else(|| toolchain::toolchain(p, &host, &workspace_root()), Err) {
             Ok(tc) => tc,
@@ -199,11 +224,9 @@ fn build_all(args: &Args) -> Result<Vec<(&'static Platform, Binary)>, String> {
                 continue;
             }
         };
-        let library = build(p, &tc)?;
-        println!("build-fmu: built {} ({}, {})", p.name, p.triple, tc.describe());
-        built.push((p, Binary { platform: p.name, folder: p.fmi2_folder(), tuples: p.fmi3_tuples(), suffix: p.suffix(), library }));
+        chosen.push((p, tc));
     }
-    Ok(built)
+    Ok(chosen)
 }
 
 /// A platform as an archive holds it: its name, and its folders where they differ.
