@@ -21,7 +21,7 @@ use crate::model::{Absorber, Alarm, Io, Notify, StepFailure, Variables};
 use crate::physics::dc_generator::{DcGenerator, GeneratorSpec};
 use crate::physics::diode::{self, load_for, load_on, Side};
 use crate::physics::friction::smooth_sign;
-use crate::physics::gas::polytropic_pressure;
+use crate::physics::gas::NearPolytrope;
 use crate::physics::hydraulics::{laminar_line, smooth_max, CheckValve, Motor};
 use crate::solver::{integrate_kicked, kept_tolerance, Control, OdeSystem};
 use crate::validate::{non_negative, positive};
@@ -186,6 +186,8 @@ struct Rectifier {
 struct HydraulicOde<'a> {
     m: &'a Hydraulic,
     rectifier: &'a Rectifier,
+    /// The accumulator's polytrope near the step's start.
+    gas: NearPolytrope,
     r_pos: f64,
     r_neg: f64,
     /// The diode's side (Model Exchange, between events); None: by the current's sign.
@@ -226,14 +228,25 @@ impl Hydraulic {
         }
     }
 
-    fn circuit(&self, x: f64, p_lin: f64, omega: f64, rect: &Rectifier) -> HydraulicPoint {
-        let a = self.areas();
-        // Accumulator, eqs. (25)–(27): it gives oil in extension (eq. 26),
-        // less what the compliant volume has stored beyond its start (mass
-        // conservation; 0.1 % of V0 at most).
+    /// Accumulator gas volume before and after its limit stop [m³], eqs.
+    /// (25)–(27): it gives oil in extension (eq. 26), less what the
+    /// compliant volume has stored beyond its start (mass conservation; 0.1 %
+    /// of V0 at most).
+    fn gas_volume(&self, a: &Areas, x: f64, p_lin: f64) -> (f64, f64) {
         let v_raw = self.v0 + a.r * x + self.v_h / self.beta * (p_lin - self.p0);
-        let v_gas = smooth_max(v_raw, GAS_MIN * self.v0, GAS_WIDTH * self.v0);
-        let p_acc = polytropic_pressure(self.p0, self.v0, v_gas, self.n_poly);
+        (v_raw, smooth_max(v_raw, GAS_MIN * self.v0, GAS_WIDTH * self.v0))
+    }
+
+    /// The accumulator's polytrope near its state at travel `x` and
+    /// rod-volume pressure `p_lin`.
+    fn gas_near(&self, x: f64, p_lin: f64) -> NearPolytrope {
+        NearPolytrope::through(self.p0, self.v0, self.gas_volume(&self.areas(), x, p_lin).1, self.n_poly)
+    }
+
+    fn circuit(&self, x: f64, p_lin: f64, omega: f64, rect: &Rectifier, gas: &NearPolytrope) -> HydraulicPoint {
+        let a = self.areas();
+        let (v_raw, v_gas) = self.gas_volume(&a, x, p_lin);
+        let p_acc = gas.pressure(v_gas);
         let p_rod = smooth_max(p_lin, 0.0, CAVITATION_WIDTH);
         let (p_ext, p_comp) = (p_acc - rect.dp_valve2, p_rod - rect.dp_valve1);
         let p_cap_raw = rect.extension * p_ext + (1.0 - rect.extension) * p_comp;
@@ -249,7 +262,7 @@ impl OdeSystem<6, 4> for HydraulicOde<'_> {
     fn rhs(&self, y: &SVector<f64, 6>) -> SVector<f64, 6> {
         let m = self.m;
         let (x, p_lin, omega, i) = (y[0], y[1], y[2], y[3]);
-        let c = m.circuit(x, p_lin, omega, self.rectifier);
+        let c = m.circuit(x, p_lin, omega, self.rectifier, &self.gas);
         // Line and motor in series from the rod-end volume to the
         // accumulator node A: P_down = P_t + ΔP_pi + ΔP_pu (eqs. 36, 38).
         let dp_motor = c.p_rod - c.p_acc - m.k_pi * c.q_motor;
@@ -280,7 +293,7 @@ impl HydraulicOde<'_> {
 /// piston face, ~0.03 % of the peak force); 0.1 rad/s; 0.1 mA (the 30 µs
 /// loop after each input step: 1 mA steps over it and lets F deviate by
 /// 0.035 % of its peak between h and h/20); 10 mJ; 10 mJ. The integration
-/// error of F is 3.2e-5 relative RMS on the bench's road at 1 ms against a
+/// error of F is 2.1e-5 relative RMS on the bench's road at 1 ms against a
 /// 1e-10 reference run (docs/models/hydraulic.md, "Integration").
 const RTOL: f64 = 1e-5;
 const ATOL: SVector<f64, 6> = SVector::<f64, 6>::new(1e-7, 1e3, 1e-1, 1e-4, 1e-2, 1e-2);
@@ -290,7 +303,7 @@ impl Hydraulic {
     /// diode circuit on `side` (None: by the current's sign); the circuit
     /// there, for the limit checks.
     fn set_outputs(&mut self, io: &mut Io, rect: &Rectifier, side: Option<Side>) -> HydraulicPoint {
-        let c = self.circuit(io.x, self.p_lin, self.omega, rect);
+        let c = self.circuit(io.x, self.p_lin, self.omega, rect, &self.gas_near(io.x, self.p_lin));
         (self.p_acc, self.p_rod, self.p_cap, self.q_motor, self.v_gas) = (c.p_acc, c.p_rod, c.p_cap, c.q_motor, c.v_gas);
         let i = io.i_gen;
         let r = side.map_or_else(|| load_for(i, io.r_load, io.r_load_compression), |side| load_on(side, io.r_load, io.r_load_compression));
@@ -301,9 +314,11 @@ impl Hydraulic {
         c
     }
 
-    /// The ODE at the present inputs, the diode on `side` (None: by sign).
+    /// The ODE at the present inputs and state, the diode on `side` (None:
+    /// by sign).
     fn ode<'a>(&'a self, io: &Io, rectifier: &'a Rectifier, side: Option<Side>) -> HydraulicOde<'a> {
-        HydraulicOde { m: self, rectifier, r_pos: io.r_load, r_neg: io.r_load_compression, side }
+        let gas = self.gas_near(io.x, self.p_lin);
+        HydraulicOde { m: self, rectifier, gas, r_pos: io.r_load, r_neg: io.r_load_compression, side }
     }
 
     /// Follow each physical limit at the end-of-step circuit `c` (before
@@ -416,12 +431,12 @@ impl Absorber for Hydraulic {
     }
 
     fn indicators(&self, io: &Io, z: &mut [f64]) {
-        let c = self.circuit(io.x, self.p_lin, self.omega, &self.rectifier(io.v));
+        let c = self.circuit(io.x, self.p_lin, self.omega, &self.rectifier(io.v), &self.gas_near(io.x, self.p_lin));
         z.copy_from_slice(&[diode::indicator(io.i_gen, io.r_load_compression), c.v_raw - GAS_MIN * self.v0, c.p_lin, c.p_cap_raw]);
     }
 
     fn event(&mut self, io: &Io, notify: &mut dyn Notify) {
-        let c = self.circuit(io.x, self.p_lin, self.omega, &self.rectifier(io.v));
+        let c = self.circuit(io.x, self.p_lin, self.omega, &self.rectifier(io.v), &self.gas_near(io.x, self.p_lin));
         self.report_limits(&c, notify);
         self.side = Side::of(io.i_gen, self.gen.emf(self.omega));
     }

@@ -9,6 +9,8 @@
 //! anew only after rejected sub-steps (see [`integrate`]). All matrices are
 //! stack-allocated (`nalgebra` static sizes): no heap use in the step path.
 
+use std::cell::Cell;
+
 use nalgebra::{Const, DimMin, SMatrix, SVector};
 
 use super::transient::{Kick, Transient};
@@ -36,11 +38,28 @@ pub trait OdeSystem<const N: usize, const D: usize> {
     }
 }
 
-/// The system as one call integrates it: its right-hand side at `t` into
-/// the call. Two kinds, so that the plain one compiles to the system's own
-/// `rhs` (the step of the integrated models is mostly this call).
+/// When a right-hand side is evaluated: stage `i` of the sub-step of size
+/// `h` from `t` into the call, at t + C_i·h (a Jacobian's columns: stage 0
+/// at t).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Stage {
+    t: f64,
+    h: f64,
+    i: usize,
+}
+
+impl Stage {
+    /// The start of a sub-step from `t`.
+    fn start(t: f64) -> Self {
+        Stage { t, h: 0.0, i: 0 }
+    }
+}
+
+/// The system as one call integrates it: its right-hand side at a stage
+/// of a sub-step. Two kinds, so that the plain one compiles to the
+/// system's own `rhs` (the step of the integrated models is mostly this call).
 trait Path<const N: usize, const D: usize> {
-    fn rhs(&self, y: &SVector<f64, N>, t: f64) -> SVector<f64, N>;
+    fn rhs(&self, y: &SVector<f64, N>, at: Stage) -> SVector<f64, N>;
     fn fd_scale(&self, j: usize) -> f64;
 }
 
@@ -48,7 +67,7 @@ trait Path<const N: usize, const D: usize> {
 struct Plain<'a, S>(&'a S);
 
 impl<S: OdeSystem<N, D>, const N: usize, const D: usize> Path<N, D> for Plain<'_, S> {
-    fn rhs(&self, y: &SVector<f64, N>, _t: f64) -> SVector<f64, N> {
+    fn rhs(&self, y: &SVector<f64, N>, _at: Stage) -> SVector<f64, N> {
         self.0.rhs(y)
     }
 
@@ -61,11 +80,52 @@ impl<S: OdeSystem<N, D>, const N: usize, const D: usize> Path<N, D> for Plain<'_
 struct Shifted<'a, S, const N: usize> {
     sys: &'a S,
     transient: Transient<N>,
+    clock: Cell<Clock>,
+}
+
+/// The transient's decay e^{λt} at the start `t` of the last sub-step, and
+/// e^{λ·C_i·h} for its size `h`: the stages of a sub-step, and the start
+/// of the next (t + h), take their decay from these by a product, so that
+/// a sub-step of the last one's size costs no exponential (the call's
+/// sub-steps are of one size, see [`substeps`]).
+#[derive(Clone, Copy, Debug)]
+struct Clock {
+    t: f64,
+    start: f64,
+    h: f64,
+    stages: [f64; 4],
+}
+
+impl<'a, S, const N: usize> Shifted<'a, S, N> {
+    fn new(sys: &'a S, transient: Transient<N>) -> Self {
+        Shifted { sys, transient, clock: Cell::new(Clock { t: 0.0, start: 1.0, h: 0.0, stages: [1.0; 4] }) }
+    }
+
+    /// e^{λ·(t + C_i·h)} at stage `at`.
+    fn decay(&self, at: Stage) -> f64 {
+        let lambda = self.transient.lambda();
+        let mut clock = self.clock.get();
+        if at.t != clock.t {
+            let next = at.t == clock.t + clock.h;
+            clock.start = if next { clock.start * clock.stages[3] } else { libm::exp(lambda * at.t) };
+            clock.t = at.t;
+        }
+        if at.i == 0 {
+            self.clock.set(clock);
+            return clock.start;
+        }
+        if at.h != clock.h {
+            clock.h = at.h;
+            clock.stages = C.map(|c| if c == 0.0 { 1.0 } else { libm::exp(lambda * c * at.h) });
+        }
+        self.clock.set(clock);
+        clock.start * clock.stages[at.i]
+    }
 }
 
 impl<S: OdeSystem<N, D>, const N: usize, const D: usize> Path<N, D> for Shifted<'_, S, N> {
-    fn rhs(&self, y: &SVector<f64, N>, t: f64) -> SVector<f64, N> {
-        let (w, rate) = self.transient.at(t);
+    fn rhs(&self, y: &SVector<f64, N>, at: Stage) -> SVector<f64, N> {
+        let (w, rate) = self.transient.at(self.decay(at));
         self.sys.rhs(&(y + w)) - rate
     }
 
@@ -85,7 +145,7 @@ fn column<P: Path<N, D>, const N: usize, const D: usize>(
     let delta = 1e-7 * y[j].abs().max(path.fd_scale(j));
     let mut yp = *y;
     yp[j] = y[j] + delta;
-    (path.rhs(&yp, t) - f0) / delta
+    (path.rhs(&yp, Stage::start(t)) - f0) / delta
 }
 
 /// Forward-difference Jacobian ∂f/∂u over the dynamic states u: N rows, D
@@ -271,12 +331,12 @@ where
     let Some(transient) = Transient::new(&lin.jac, kick, &f0) else {
         return substeps(&plain, y, f0, span, atol, ctrl, fresh);
     };
-    let (w, rate) = transient.at(0.0);
+    let (w, rate) = transient.at(1.0);
     (*y, f0) = (*y - w, f0 - rate);
-    let shifted = Shifted { sys, transient };
+    let shifted = Shifted::new(sys, transient);
     let result = substeps(&shifted, y, f0, span, atol, ctrl, fresh);
     let done = result.map_or_else(|e| e.done, |()| span);
-    *y += transient.at(done).0;
+    *y += transient.at(shifted.decay(Stage::start(done))).0;
     result
 }
 
@@ -305,12 +365,11 @@ where
             *lin = Linearised::new(jacobian(path, y, t, &f0));
             fresh = true;
         }
-        let remaining = span - t;
-        // Stretch the last sub-step instead of leaving a sliver.
-        let h_try = if h >= remaining * 0.999 { remaining } else { h };
+        let h_try = equal_part(span - t, h);
         match ros_step(path, y, t, &f0, lin, h_try, &atol, ctrl.rtol) {
             Some((y_new, err)) if err <= 1.0 => {
                 *y = y_new;
+                let at_end = Stage { t, h: h_try, i: 3 };
                 t += h_try;
                 lin.age += 1;
                 lin.renew = lin.age >= STALE_AFTER && growth(err) < STALE_GROWTH;
@@ -320,7 +379,8 @@ where
                 if span - t <= span * 1e-12 {
                     return Ok(());
                 }
-                (f0, fresh, again) = (path.rhs(y, t), false, false);
+                // Stage 3 is at the sub-step's end (C₃ = 1).
+                (f0, fresh, again) = (path.rhs(y, at_end), false, false);
                 continue;
             }
             // Rejected (err > 1): growth shrinks the step, by 0.2 to 0.9.
@@ -337,6 +397,15 @@ where
         }
     }
     Err(SolveError { done: t, cause: "too many sub-steps" })
+}
+
+/// The sub-step that divides `remaining` [s] into equal parts of at most
+/// `h` (within 0.1 %: a sliver is stretched into the last part): the
+/// sub-steps to a call's end, and the next call's, keep one size and with
+/// it their stage inverse, where sub-steps of the proposed size and a
+/// shorter last one would change the size twice a call.
+fn equal_part(remaining: f64, h: f64) -> f64 {
+    remaining / (remaining / h * 0.999).ceil().max(1.0)
 }
 
 /// Accepted sub-steps after which a single rejection evaluates the
@@ -414,7 +483,7 @@ where
             stage += k[j] * ALPHA[i][j];
             coupled += k[j] * GAMMA_OFF[i][j];
         }
-        let f = if i == 0 { *f0 } else { path.rhs(&stage, t + C[i] * h) };
+        let f = if i == 0 { *f0 } else { path.rhs(&stage, Stage { t, h, i }) };
         let r = f * h + lin.jac * dynamic(&coupled) * h_w;
         let k_u = w_inv * dynamic(&r);
         k[i] = r + lin.jac * (k_u * gh);

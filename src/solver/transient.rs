@@ -39,9 +39,14 @@ pub(super) struct Transient<const N: usize> {
 /// Power-iteration steps at most, and the relative change of the
 /// eigenvalue's estimate at which it has converged: the kicked state is
 /// usually the fastest by far (the current: 6·10³ to 3·10⁴/s against at
-/// most 10³/s for the hydraulics or the motor), so each step gains one to two digits.
+/// most 10³/s for the hydraulics or the motor), so each step gains one to
+/// two digits. The split is exact for any eigenpair (see the module's
+/// comment); an eigenvector off by ε leaves c·ε of the fast mode to the
+/// integrator, at 10⁻⁷ and a load step's c of 10⁻² A a nA, five orders
+/// below the current's absolute tolerance (at 10⁻¹⁰: 3 % more instructions
+/// a commanded step, for no change of the integration error's first digits).
 const POWER_STEPS: usize = 12;
-const CONVERGED: f64 = 1e-10;
+const CONVERGED: f64 = 1e-7;
 
 /// Inverse-iteration steps, when the power iteration does not converge to
 /// the kicked state's mode: the shift is that state's own diagonal entry,
@@ -73,14 +78,18 @@ impl<const N: usize> Transient<N> {
         Some(Transient { lambda, c, shape, rate, dynamic: D })
     }
 
-    /// w(t) and w'(t): what the state holds of the transient at `t` into
-    /// the call, and its rate.
-    pub(super) fn at(&self, t: f64) -> (SVector<f64, N>, SVector<f64, N>) {
-        let decayed = libm::expm1(self.lambda * t);
-        let rate = self.rate * (self.c * (1.0 + decayed));
-        let mut w = self.shape * (self.c * (1.0 + decayed));
+    /// The mode's eigenvalue λ [1/s].
+    pub(super) fn lambda(&self) -> f64 {
+        self.lambda
+    }
+
+    /// w(t) and w'(t) at a time t into the call where e^{λt} = `decay`:
+    /// what the state holds of the transient then, and its rate.
+    pub(super) fn at(&self, decay: f64) -> (SVector<f64, N>, SVector<f64, N>) {
+        let rate = self.rate * (self.c * decay);
+        let mut w = self.shape * (self.c * decay);
         for r in self.dynamic..N {
-            w[r] = self.c * decayed / self.lambda * self.rate[r];
+            w[r] = self.c * (decay - 1.0) / self.lambda * self.rate[r];
         }
         (w, rate)
     }
@@ -149,17 +158,19 @@ mod tests {
         // The eigenvalues of the 2×2 block.
         let (tr2, det): (f64, f64) = (-1001.0, 1000.0 - 10.0);
         let exact = 0.5 * (tr2 - (tr2 * tr2 - 4.0 * det).sqrt());
-        assert!((lambda / exact - 1.0).abs() < 1e-13, "{lambda} against {exact}");
+        // Power iteration to its convergence test (10⁻⁷ a step): 9.8e-12
+        // relative for λ, a residual of 2.0e-9·|λ|.
+        assert!((lambda / exact - 1.0).abs() < 2e-11, "{lambda} against {exact}");
         let v = tr.shape.fixed_rows::<2>(0).into_owned();
-        assert!((j_uu * v - v * lambda).norm() < 1e-10 * lambda.abs());
+        assert!((j_uu * v - v * lambda).norm() < 4e-9 * lambda.abs());
         // The integral's row of the rate is J_qu·v.
         assert!((tr.rate[2] - (3.0 * v[0] + 0.5 * v[1])).abs() < 1e-12);
         // w' is the derivative of w, on every row.
-        let dt = 1e-7;
-        let numeric = (tr.at(1e-3 + dt).0 - tr.at(1e-3 - dt).0) / (2.0 * dt);
-        let rate = tr.at(1e-3).1;
+        let (dt, at) = (1e-7, |t: f64| tr.at(libm::exp(lambda * t)));
+        let numeric = (at(1e-3 + dt).0 - at(1e-3 - dt).0) / (2.0 * dt);
+        let rate = at(1e-3).1;
         assert!((numeric - rate).norm() < 1e-6 * rate.norm(), "{numeric} against {rate}");
-        assert_eq!(tr.at(0.0).0, tr.shape * tr.c);
+        assert_eq!(tr.at(1.0).0, tr.shape * tr.c);
     }
 
     /// y' = J·y + b for y₀ off its rest: the transient taken out leaves a
@@ -171,10 +182,11 @@ mod tests {
         let y0 = SVector::<f64, 2>::new(0.2, 1.0);
         let f = |y: &SVector<f64, 2>| jac * y + b;
         let tr = Transient::<2>::new(&jac, Kick { state: 0 }, &f(&y0)).unwrap();
-        let rest = y0 - tr.at(0.0).0;
+        let rest = y0 - tr.at(1.0).0;
         // The left eigenvector of the fast mode, from the transposed matrix.
         let u = SVector::<f64, 2>::new(1.0, 5.0 / (tr.lambda + 1.0));
-        assert!(u.dot(&f(&rest)).abs() < 1e-12 * u.dot(&f(&y0)).abs(), "{} of {}", u.dot(&f(&rest)), u.dot(&f(&y0)));
+        // 9.4e-12 of it is left, the eigenvector's error.
+        assert!(u.dot(&f(&rest)).abs() < 2e-11 * u.dot(&f(&y0)).abs(), "{} of {}", u.dot(&f(&rest)), u.dot(&f(&y0)));
     }
 
     /// The eigenpair of a 2×2 block [[a, b], [c, d]] (negative trace)
@@ -189,18 +201,21 @@ mod tests {
 
     /// The kicked state the fastest (power iteration) or not (the faster
     /// mode is another state's: inverse iteration): either way its own
-    /// mode, to the eigenpair.
+    /// mode, to the eigenpair: power iteration to its convergence test
+    /// (relative errors of λ, v and c: 9.8e-12, 9.8e-7 and 2.9e-11),
+    /// inverse iteration to the rounding (2.2e-16, 0 and 2.2e-16).
     #[test]
     fn the_kicked_mode_whether_or_not_it_is_the_fastest() {
-        for (a, b, c, d) in [(-1000.0, 5.0, 2.0, -1.0), (-1000.0, 5.0, 2.0, -1e5)] {
+        let (power, inverse) = ([2e-11, 2e-6, 6e-11], [4.4e-16, 2.2e-16, 4.4e-16]);
+        for ((a, b, c, d), bound) in [((-1000.0, 5.0, 2.0, -1.0), power), ((-1000.0, 5.0, 2.0, -1e5), inverse)] {
             let (lambda, v1, u1) = eigenpair(a, b, c, d);
             let jac = SMatrix::<f64, 2, 2>::new(a, b, c, d);
             let tr = Transient::<2>::new(&jac, Kick { state: 0 }, &SVector::<f64, 2>::new(1.0, 0.0)).unwrap();
-            assert!((tr.lambda / lambda - 1.0).abs() < 1e-12, "{} against {lambda}", tr.lambda);
-            assert!((tr.shape[1] / v1 - 1.0).abs() < 1e-9, "v: {} against {v1}", tr.shape[1]);
+            assert!((tr.lambda / lambda - 1.0).abs() <= bound[0], "{} against {lambda}", tr.lambda);
+            assert!((tr.shape[1] / v1 - 1.0).abs() <= bound[1], "v: {} against {v1}", tr.shape[1]);
             // c = u·f/(λ·u·v) with f = (1, 0).
             let c_exact = 1.0 / (lambda * (1.0 + u1 * v1));
-            assert!((tr.c / c_exact - 1.0).abs() < 1e-9, "c: {} against {c_exact}", tr.c);
+            assert!((tr.c / c_exact - 1.0).abs() <= bound[2], "c: {} against {c_exact}", tr.c);
         }
     }
 }

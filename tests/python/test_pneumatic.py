@@ -195,19 +195,22 @@ def test_regression_pneumatic_figures_at_mean_speed_0_40(paper_reading):
     """Regression pin, not a validation: the model's own steady figures at
     mean |v| 0.4 m/s (validation report, PneumaticEHSA table) and its
     equivalent damping there, F·v mean over v² mean (measured within 6e-5
-    of the values written)."""
+    of the values written; the shaft power and the damping within 1.4e-6
+    and 9.4e-8)."""
     f, _, t, out, _ = paper_reading
     m = steady_means(f, t, out)
     assert m["p_r"] == pytest.approx(3.887, rel=1.2e-4)
     assert m["rpm"] == pytest.approx(923.4, rel=4e-5)
-    assert m["p_shaft"] == pytest.approx(34.11, rel=6e-5)
+    # 34.11 until a call's sub-steps were of one size (+1.7e-7 then).
+    assert m["p_shaft"] == pytest.approx(34.112, rel=2.8e-6)
     assert m["q_free"] == pytest.approx(1.0831e-3, rel=2e-5)
     sel = last_cycles(t, f, 5)
     v = sinusoid(AMP, f)[0](t[sel] - 1e-3 / 2)  # the velocity held over each step
     # 1090.74 until the integrator renewed its Jacobian by the sub-step's
     # growth (+5.4e-5: the integration error at 1 ms, 3.0e-5 rel. RMS of F
-    # before against reference mode, 7.8e-6 now; docs/speed.md).
-    assert np.mean(out["F"][sel] * v) / np.mean(v * v) == pytest.approx(1090.798, rel=6.2e-7)
+    # before against reference mode, 7.8e-6 after), 1090.798 until a call's
+    # sub-steps were of one size (-2.1e-6; 5.8e-6 now; docs/speed.md).
+    assert np.mean(out["F"][sel] * v) / np.mean(v * v) == pytest.approx(1090.796, rel=1.9e-7)
 
 
 def test_force_when_a_chamber_delivers_at_4_2_barg(operating_point):
