@@ -746,4 +746,45 @@ mod tests {
             assert!(run.1 < 1.0, "{name}: error {} of atol", run.1);
         }
     }
+
+    /// What is left of a call is divided into equal parts of at most the
+    /// proposed sub-step; within 0.1 % of one part, one.
+    #[test]
+    fn a_call_is_divided_into_equal_sub_steps() {
+        let span = 1e-3;
+        assert_eq!(equal_part(span, 3e-4), span / 4.0);
+        assert_eq!(equal_part(span, 0.998e-3), span / 2.0);
+        assert_eq!(equal_part(span, 0.9995e-3), span);
+        assert_eq!(equal_part(span, 2e-3), span);
+        assert_eq!(equal_part(0.7 * span, 3.5e-4), 0.7 * span / 2.0);
+    }
+
+    /// Along a call's sub-steps, with a rejection and a Jacobian's start
+    /// between them, the transient's decay by products is e^{λ·(t + c_i·h)}
+    /// at every stage, to the rounding of the products (measured: at most
+    /// 2 ulps).
+    #[test]
+    fn the_decay_by_products_is_the_exponential_at_each_stage() {
+        let jac = SMatrix::<f64, 2, 2>::new(-2e4, 5.0, 2.0, -1.0);
+        let transient = Transient::new(&jac, Kick { state: 0 }, &SVector::<f64, 2>::new(1.0, 0.0)).unwrap();
+        let shifted = Shifted::new(&Decay(1.0), transient);
+        let lambda = transient.lambda();
+        let mut worst: f64 = 0.0;
+        let mut check = |at: Stage| {
+            let exact = libm::exp(lambda * (at.t + C[at.i] * at.h));
+            worst = worst.max((shifted.decay(at) / exact - 1.0).abs() / f64::EPSILON);
+        };
+        let (mut t, h) = (0.0, 1.25e-4);
+        for (k, size) in [h, h, 0.5 * h, 0.5 * h, h].into_iter().enumerate() {
+            if k == 2 {
+                // A rejected try at the full size, then the Jacobian anew there.
+                (1..4).for_each(|i| check(Stage { t, h, i }));
+                check(Stage::start(t));
+            }
+            (1..4).for_each(|i| check(Stage { t, h: size, i }));
+            t += size;
+        }
+        check(Stage::start(t));
+        assert!(worst <= 4.0, "{worst} ulps");
+    }
 }
