@@ -246,7 +246,11 @@ impl System for FullCar {
             ("G_q", self.g_q),
         ])?;
         road::check(self.road_seed, self.road_input, self.speed)?;
-        *self = FullCar { at_rest: true, time: 0.0, tracks: None, exact: ExactSteps::default(), ..self.clone() };
+        // Initialised again in initialization mode after a set (the initial
+        // unknowns follow the values set so far): the tracks of the
+        // parameters before go (no step has filled the exact steps yet, and
+        // `place` sets the time).
+        (self.at_rest, self.tracks) = (true, None);
         self.place(0.0);
         self.unplaced = true;
         Ok(())
@@ -479,6 +483,90 @@ mod tests {
     fn steps(c: &mut FullCar, t0: f64, h: f64, n: usize) {
         for k in 0..n {
             c.step(t0 + k as f64 * h, h, &mut Silent).unwrap();
+        }
+    }
+
+    /// Initialised again after a parameter set (as in initialization mode,
+    /// where the initial unknowns follow the values set so far), the car
+    /// drives on the road of the parameters set: the same bits as a car
+    /// initialised with them once.
+    #[test]
+    fn initialised_again_the_car_drives_on_the_road_set_since() {
+        let mut again = car(|c| c.road_seed = 1.0);
+        again.road_seed = 2.0;
+        again.initialize().unwrap();
+        let (mut once, mut first) = (car(|c| c.road_seed = 2.0), car(|c| c.road_seed = 1.0));
+        for c in [&mut again, &mut once, &mut first] {
+            steps(c, 0.0, 1e-3, 50);
+        }
+        assert_eq!(again.z_r().map(f64::to_bits), once.z_r().map(f64::to_bits));
+        assert_ne!(once.z_r(), first.z_r(), "the two seeds' roads differ");
+    }
+
+    /// Model Exchange's rates are the derivatives of the exact steps' path:
+    /// from a moving car on a held road (road_input, c_t = 0: as Model
+    /// Exchange runs it), the one-sided second-order difference of steps of δ
+    /// and 2δ = 20 µs, to 1.4e-7 of the largest rate (measured; the
+    /// difference's own O(δ²) error).
+    #[test]
+    fn the_model_exchange_rates_are_the_steps_derivatives() {
+        let mut c = car(|c| (c.road_input, c.body.c_t) = (true, 0.0));
+        // Placed at rest by the first step, then a road that has moved.
+        steps(&mut c, 0.0, 1e-3, 1);
+        (c.z_road_fl, c.z_road_rr) = (0.02, -0.01);
+        steps(&mut c, 1e-3, 1e-3, 29);
+        assert_eq!(c.model_exchange(), Ok(()));
+        let mut rates = [0.0; NX];
+        c.outputs();
+        c.rates(&mut rates);
+        let state = |c: &FullCar| [c.q().as_slice(), c.qd().as_slice()].concat();
+        let delta = 1e-5;
+        let (mut one, mut two) = (c.clone(), c.clone());
+        steps(&mut one, 0.03, delta, 1);
+        steps(&mut two, 0.03, delta, 2);
+        let (x0, x1, x2) = (state(&c), state(&one), state(&two));
+        let largest = rates.iter().fold(0.0_f64, |m, r| m.max(r.abs()));
+        let mut worst: f64 = 0.0;
+        for k in 0..NX {
+            let difference = (-3.0 * x0[k] + 4.0 * x1[k] - x2[k]) / (2.0 * delta);
+            worst = worst.max((difference - rates[k]).abs() / largest);
+        }
+        assert!(worst <= 2.8e-7, "{worst} of the largest rate {largest}");
+    }
+
+    /// Model Exchange is offered unless a road input must give its rate
+    /// (road_input with a tyre damper).
+    #[test]
+    fn model_exchange_is_refused_where_the_road_rate_is_needed() {
+        assert_eq!(car(|_| {}).model_exchange(), Ok(()));
+        assert_eq!(car(|c| (c.road_input, c.body.c_t) = (true, 0.0)).model_exchange(), Ok(()));
+        let refused = car(|c| (c.road_input, c.body.c_t) = (true, 500.0)).model_exchange().unwrap_err();
+        assert!(refused.contains("c_t = 500"), "{refused}");
+    }
+
+    /// A held road input that jumps kicks the wheels through the tyre
+    /// dampers (c_t·Δz), and the body through the absorbers' inertias in
+    /// the mass matrix: the step's mean accelerations include the kick, so
+    /// each is its rate's whole change over the step over h (to 32 ulps of
+    /// the rates, measured: the step's end and its integral of q̈ are two
+    /// products of the propagator).
+    #[test]
+    fn the_mean_accelerations_include_the_road_jumps_kick() {
+        let mut c = car(|c| {
+            c.road_input = true;
+            (c.body.c_t, c.body.m_absorber_fl, c.body.m_absorber_rr) = (500.0, 20.0, 20.0);
+        });
+        let h = 1e-3;
+        // The first step places the car on the road as it is then.
+        steps(&mut c, 0.0, h, 1);
+        for k in 1..6 {
+            c.z_road_fl = 0.01 * k as f64;
+            let (v0, w0, r0) = (c.v_body, c.w_pitch, c.w_roll);
+            c.step(k as f64 * h, h, &mut Silent).unwrap();
+            for (a, before, after) in [(c.a_heave, v0, c.v_body), (c.a_pitch, w0, c.w_pitch), (c.a_roll, r0, c.w_roll)] {
+                let (dv, scale) = (after - before, before.abs().max(after.abs()));
+                assert!((a * h - dv).abs() <= 64.0 * f64::EPSILON * scale, "step {k}: {a} m/s2 over {h} s against a change of {dv}");
+            }
         }
     }
 

@@ -142,7 +142,11 @@ impl System for QuarterCar {
         positive(&[("m_s", self.m_s), ("m_u", self.m_u), ("k_t", self.k_t)])?;
         non_negative(&[("k_s", self.k_s), ("c_t", self.c_t), ("c_p", self.c_p), ("m_absorber", self.m_absorber), ("G_q", self.g_q)])?;
         road::check(self.road_seed, self.road_input, self.speed)?;
-        *self = QuarterCar { at_rest: true, time: 0.0, road: None, exact: ExactSteps::default(), ..self.clone() };
+        // Initialised again in initialization mode after a set (the initial
+        // unknowns follow the values set so far): the road of the
+        // parameters before goes (no step has filled the exact steps yet, and
+        // `place` sets the time).
+        (self.at_rest, self.road) = (true, None);
         self.place(0.0);
         self.unplaced = true;
         Ok(())
@@ -358,6 +362,63 @@ mod tests {
         for k in 0..n {
             c.step(t0 + k as f64 * h, h, &mut Silent).unwrap();
         }
+    }
+
+    /// Model Exchange's rates are the derivatives of the exact steps' path:
+    /// from a moving car on a held road (road_input, c_t = 0: as Model
+    /// Exchange runs it), the one-sided second-order difference of steps of δ
+    /// and 2δ = 20 µs, to 1.4e-7 of the largest rate (measured; the
+    /// difference's own O(δ²) error).
+    #[test]
+    fn the_model_exchange_rates_are_the_steps_derivatives() {
+        let mut c = car(|c| (c.road_input, c.c_t) = (true, 0.0));
+        // Placed at rest by the first step, then a road that has moved.
+        steps(&mut c, 0.0, 1e-3, 1);
+        c.z_road = 0.02;
+        steps(&mut c, 1e-3, 1e-3, 29);
+        assert_eq!(c.model_exchange(), Ok(()));
+        let mut rates = [0.0; 4];
+        c.outputs();
+        c.rates(&mut rates);
+        let delta = 1e-5;
+        let (mut one, mut two) = (c.clone(), c.clone());
+        steps(&mut one, 0.03, delta, 1);
+        steps(&mut two, 0.03, delta, 2);
+        let (x0, x1, x2) = (state(&c), state(&one), state(&two));
+        let largest = rates.iter().fold(0.0_f64, |m, r| m.max(r.abs()));
+        let mut worst: f64 = 0.0;
+        for k in 0..4 {
+            let difference = (-3.0 * x0[k] + 4.0 * x1[k] - x2[k]) / (2.0 * delta);
+            worst = worst.max((difference - rates[k]).abs() / largest);
+        }
+        assert!(worst <= 2.8e-7, "{worst} of the largest rate {largest}");
+    }
+
+    /// Model Exchange is offered unless a road input must give its rate
+    /// (road_input with a tyre damper).
+    #[test]
+    fn model_exchange_is_refused_where_the_road_rate_is_needed() {
+        assert_eq!(car(|_| {}).model_exchange(), Ok(()));
+        assert_eq!(car(|c| (c.road_input, c.c_t) = (true, 0.0)).model_exchange(), Ok(()));
+        let refused = car(|c| (c.road_input, c.c_t) = (true, 500.0)).model_exchange().unwrap_err();
+        assert!(refused.contains("c_t = 500"), "{refused}");
+    }
+
+    /// Initialised again after a parameter set (as in initialization mode,
+    /// where the initial unknowns follow the values set so far), the car
+    /// drives on the road of the parameters set: the same bits as a car
+    /// initialised with them once.
+    #[test]
+    fn initialised_again_the_car_drives_on_the_road_set_since() {
+        let mut again = car(|c| c.road_seed = 1.0);
+        again.road_seed = 2.0;
+        again.initialize().unwrap();
+        let (mut once, mut first) = (car(|c| c.road_seed = 2.0), car(|c| c.road_seed = 1.0));
+        for c in [&mut again, &mut once, &mut first] {
+            steps(c, 0.0, 1e-3, 50);
+        }
+        assert_eq!(again.z_r.to_bits(), once.z_r.to_bits());
+        assert_ne!(once.z_r, first.z_r, "the two seeds' roads differ");
     }
 
     /// Exact: one 20 ms step lands where twenty 1 ms steps do (a stiff
