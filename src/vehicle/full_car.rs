@@ -492,15 +492,13 @@ mod tests {
     /// initialised with them once.
     #[test]
     fn initialised_again_the_car_drives_on_the_road_set_since() {
-        let mut again = car(|c| c.road_seed = 1.0);
-        again.road_seed = 2.0;
-        again.initialize().unwrap();
-        let (mut once, mut first) = (car(|c| c.road_seed = 2.0), car(|c| c.road_seed = 1.0));
-        for c in [&mut again, &mut once, &mut first] {
-            steps(c, 0.0, 1e-3, 50);
-        }
-        assert_eq!(again.z_r().map(f64::to_bits), once.z_r().map(f64::to_bits));
-        assert_ne!(once.z_r(), first.z_r(), "the two seeds' roads differ");
+        let [again, once, first] = crate::vehicle::roads_after_initialising_again(
+            |seed| car(|c| c.road_seed = seed),
+            |c, seed| c.road_seed = seed,
+            |c: &FullCar| c.z_r().to_vec(),
+        );
+        assert_eq!(again, once);
+        assert_ne!(once, first, "the two seeds' roads differ");
     }
 
     /// Model Exchange's rates are the derivatives of the exact steps' path:
@@ -516,22 +514,8 @@ mod tests {
         (c.z_road_fl, c.z_road_rr) = (0.02, -0.01);
         steps(&mut c, 1e-3, 1e-3, 29);
         assert_eq!(c.model_exchange(), Ok(()));
-        let mut rates = [0.0; NX];
-        c.outputs();
-        c.rates(&mut rates);
-        let state = |c: &FullCar| [c.q().as_slice(), c.qd().as_slice()].concat();
-        let delta = 1e-5;
-        let (mut one, mut two) = (c.clone(), c.clone());
-        steps(&mut one, 0.03, delta, 1);
-        steps(&mut two, 0.03, delta, 2);
-        let (x0, x1, x2) = (state(&c), state(&one), state(&two));
-        let largest = rates.iter().fold(0.0_f64, |m, r| m.max(r.abs()));
-        let mut worst: f64 = 0.0;
-        for k in 0..NX {
-            let difference = (-3.0 * x0[k] + 4.0 * x1[k] - x2[k]) / (2.0 * delta);
-            worst = worst.max((difference - rates[k]).abs() / largest);
-        }
-        assert!(worst <= 2.8e-7, "{worst} of the largest rate {largest}");
+        let worst = crate::vehicle::rates_against_steps(&mut c, 0.03, |c: &FullCar| [c.q().as_slice(), c.qd().as_slice()].concat());
+        assert!(worst <= 2.8e-7, "{worst} of the largest rate");
     }
 
     /// Model Exchange is offered unless a road input must give its rate

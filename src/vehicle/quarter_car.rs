@@ -377,21 +377,8 @@ mod tests {
         c.z_road = 0.02;
         steps(&mut c, 1e-3, 1e-3, 29);
         assert_eq!(c.model_exchange(), Ok(()));
-        let mut rates = [0.0; 4];
-        c.outputs();
-        c.rates(&mut rates);
-        let delta = 1e-5;
-        let (mut one, mut two) = (c.clone(), c.clone());
-        steps(&mut one, 0.03, delta, 1);
-        steps(&mut two, 0.03, delta, 2);
-        let (x0, x1, x2) = (state(&c), state(&one), state(&two));
-        let largest = rates.iter().fold(0.0_f64, |m, r| m.max(r.abs()));
-        let mut worst: f64 = 0.0;
-        for k in 0..4 {
-            let difference = (-3.0 * x0[k] + 4.0 * x1[k] - x2[k]) / (2.0 * delta);
-            worst = worst.max((difference - rates[k]).abs() / largest);
-        }
-        assert!(worst <= 2.8e-7, "{worst} of the largest rate {largest}");
+        let worst = crate::vehicle::rates_against_steps(&mut c, 0.03, |c: &QuarterCar| state(c).to_vec());
+        assert!(worst <= 2.8e-7, "{worst} of the largest rate");
     }
 
     /// Model Exchange is offered unless a road input must give its rate
@@ -410,15 +397,13 @@ mod tests {
     /// initialised with them once.
     #[test]
     fn initialised_again_the_car_drives_on_the_road_set_since() {
-        let mut again = car(|c| c.road_seed = 1.0);
-        again.road_seed = 2.0;
-        again.initialize().unwrap();
-        let (mut once, mut first) = (car(|c| c.road_seed = 2.0), car(|c| c.road_seed = 1.0));
-        for c in [&mut again, &mut once, &mut first] {
-            steps(c, 0.0, 1e-3, 50);
-        }
-        assert_eq!(again.z_r.to_bits(), once.z_r.to_bits());
-        assert_ne!(once.z_r, first.z_r, "the two seeds' roads differ");
+        let [again, once, first] = crate::vehicle::roads_after_initialising_again(
+            |seed| car(|c| c.road_seed = seed),
+            |c, seed| c.road_seed = seed,
+            |c: &QuarterCar| vec![c.z_r],
+        );
+        assert_eq!(again, once);
+        assert_ne!(once, first, "the two seeds' roads differ");
     }
 
     /// Exact: one 20 ms step lands where twenty 1 ms steps do (a stiff
