@@ -110,11 +110,9 @@ impl<'a, S, const N: usize> Shifted<'a, S, N> {
             clock.start = if next { clock.start * clock.stages[3] } else { libm::exp(lambda * at.t) };
             clock.t = at.t;
         }
-        if at.i == 0 {
-            self.clock.set(clock);
-            return clock.start;
-        }
-        if at.h != clock.h {
+        // A sub-step's start (stage 0, a Jacobian's columns) leaves the
+        // factors of the size in use; stages[0] is 1 for every size.
+        if at.i != 0 && at.h != clock.h {
             clock.h = at.h;
             clock.stages = C.map(|c| if c == 0.0 { 1.0 } else { libm::exp(lambda * c * at.h) });
         }

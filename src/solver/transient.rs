@@ -43,8 +43,9 @@ pub(super) struct Transient<const N: usize> {
 /// two digits. The split is exact for any eigenpair (see the module's
 /// comment); an eigenvector off by ε leaves c·ε of the fast mode to the
 /// integrator, at 10⁻⁷ and a load step's c of 10⁻² A a nA, five orders
-/// below the current's absolute tolerance (at 10⁻¹⁰: 3 % more instructions
-/// a commanded step, for no change of the integration error's first digits).
+/// below the current's absolute tolerance (at 10⁻¹⁰: 1.6 % more
+/// instructions a commanded step, for the same integration error to two
+/// digits).
 const POWER_STEPS: usize = 12;
 const CONVERGED: f64 = 1e-7;
 
