@@ -3,9 +3,10 @@
 # Linux under qemu-aarch64. Each part says when it starts. Per platform:
 #  1. the Rust integration tests that load the library (FMU state, guard and
 #     panics, concurrency, both fuzzers, partial steps, the vehicles' road),
-#     built for the target (in target/cross/, a target folder of its own, so
-#     that it can build beside the native builds) and run under its
-#     emulator; the road's bits land in target/tmp/road-bits-<platform>/,
+#     built for the target (by `build-fmu --cargo`, in the folder where
+#     build-fmu built that platform's library, whose std and dependencies
+#     they reuse; apart from the native builds, so they build beside them)
+#     and run under its emulator; the road's bits land in target/tmp/road-bits-<platform>/,
 #     which scripts/road-bits.sh compares with linux64's;
 #  2. the C hosts tests/c/cycle.c and cycle3.c, built with the platform's C
 #     compiler, over every FMU's binary of that platform out of its FMI 2.0
@@ -22,12 +23,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/cross-env.sh
 source scripts/fmu-roles.sh
-# The test binaries are built without the FMUs' whole-program LTO (the
-# CARGO_PROFILE_RELEASE_* below): it only makes the packaged libraries'
-# small FMI functions inline, and costs each test binary a single-threaded
-# link (minutes per target). Floating-point results do not depend on it (no
-# fused operations), so the in-process runs stay bit-identical to the
-# packaged binaries'.
 
 TARGET_DIR=$(cargo metadata --format-version 1 --no-deps | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
 TESTS=(--test fmu_state --test guard --test concurrency --test fuzz --test fuzz3 --test partial_step --test road_bits)
@@ -51,8 +46,7 @@ run_platform() {
   # too (wine starts a Windows program's children itself).
   local child=""
   [ "$name" = win64 ] || child="${run[*]}"
-  CARGO_TARGET_DIR="$TARGET_DIR/cross" EHSA_CHILD_RUNNER="$child" EHSA_ROAD_BITS="$roads" \
-    CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 \
+  EHSA_CHILD_RUNNER="$child" EHSA_ROAD_BITS="$roads" \
     cargo_for "$name" test --release -q -p ehsa "${TESTS[@]}"
 
   section "$name: C hosts tests/c/cycle.c and cycle3.c ($P_CC) over every FMU's $P_FMI2 and $P_FMI3 binaries"

@@ -13,11 +13,6 @@ cd "$(dirname "$0")/.."
 # a copy of the main build-fmu.)
 OUT="$PWD/target/sixth/dist"
 
-# The profile of the main `cargo test` (no LTO), whose compiled
-# dependencies these reuse: build-fmu's own build too (its packaged
-# library is the release profile's whatever build-fmu's is).
-export CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16
-
 echo "-- build-fmu with the sixth model (host platform)"
 cargo run --release -q -p build-fmu --features sixth-model -- --host-only --out "$OUT"
 test -f "$OUT/ViscousTestEHSA.fmu" || { echo "no ViscousTestEHSA.fmu in $OUT" >&2; exit 1; }

@@ -41,10 +41,11 @@ mkdir -p "$TARGET_DIR/tmp"
 cp "$TARGET_DIR/release/build-fmu" "$TARGET_DIR/tmp/build-fmu"
 export EHSA_BUILD_FMU="$TARGET_DIR/tmp/build-fmu"
 
-# The cross tests (scripts/cross-test.sh: their own compilation, in
-# target/cross/, then wine and qemu) run beside everything below, from
-# here on: the native steps leave a core idle in their single-threaded
-# links, tests and Python, the cross tests while they wait on an emulator.
+# The cross tests (scripts/cross-test.sh: their own compilation, in each
+# platform's library folder, then wine and qemu) run beside everything
+# below, from here on: the native steps leave a core idle in their
+# single-threaded links, tests and Python, the cross tests while they wait
+# on an emulator.
 # Their output is kept and shown when they end.
 CROSS_LOG="$TARGET_DIR/cross-test.log"
 section "the cross tests start, beside the steps below"
@@ -61,11 +62,8 @@ cross=$!
 set +m
 trap 'kill -- -"$cross" 2>/dev/null || true' EXIT
 
-# The Rust tests are built without the FMUs' whole-program LTO (see
-# scripts/cross-test.sh): the packaged libraries are build-fmu's, and the
-# results are the same bits. clippy runs with the same profile, so that
-# the build scripts and proc macros it builds serve the tests too.
-export CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16
+# Everything is built with the one release profile of Cargo.toml, so the
+# dependencies build-fmu compiled for itself serve clippy and the tests.
 
 section "cargo fmt --check; clippy (every target; unsafe blocks documented; no platform libm, clippy.toml)"
 cargo fmt --all --check

@@ -128,12 +128,14 @@ fn target_dir() -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| workspace_root().join("target"), PathBuf::from)
 }
 
-/// Where the packaged library of `p` is built: a target folder of its own.
-/// build-fmu's own copy of the ehsa crate is built with the features its
-/// other dependencies unify onto the shared ones (num-traits, bytemuck), so
-/// in one folder each build of the one would make the next of the other
-/// start again; and one folder per platform lets the platforms build beside
-/// one another (cargo locks a target folder while it builds in it).
+/// Where the packaged library of `p` is built, and `--cargo p` builds (the
+/// cross tests: they reuse the std and dependencies compiled there): a
+/// target folder of its own. build-fmu's own copy of the ehsa crate is built
+/// with the features its other dependencies unify onto the shared ones
+/// (num-traits, bytemuck), so in one folder each build of the one would
+/// make the next of the other start again; and one folder per platform lets
+/// the platforms build beside one another (cargo locks a target folder
+/// while it builds in it).
 fn library_target_dir(p: &Platform) -> PathBuf {
     target_dir().join("fmu").join(p.name)
 }
@@ -158,6 +160,7 @@ fn cargo_for_platform(args: &[String]) -> i32 {
         let tc = toolchain::toolchain(p, &toolchain::host_triple()?, &workspace_root())?;
         let status = toolchain::test_command(p, &tc, subcommand, rest)?
             .current_dir(workspace_root())
+            .env("CARGO_TARGET_DIR", library_target_dir(p))
             .status()
             .map_err(|e| format!("cannot run cargo: {e}"))?;
         Ok(status.code().unwrap_or(1))
@@ -188,7 +191,8 @@ fn build(p: &Platform, tc: &Toolchain) -> (Result<PathBuf, String>, String) {
 }
 
 /// Build every platform that can be built, beside one another (each
-/// platform's build leaves a core idle for most of its whole-program link);
+/// platform's build leaves a core idle in its single-threaded parts: the
+/// library's one codegen unit, the link);
 /// one line each on what happened, and what cargo printed for a build that
 /// failed.
 fn build_all(args: &Args) -> Result<Vec<(&'static Platform, Binary)>, String> {

@@ -172,9 +172,9 @@ pub fn target_args(p: &Platform, tc: &Toolchain) -> Vec<String> {
     args
 }
 
-/// A packaged library is always built with the workspace's release profile
-/// (whole-program LTO), whatever the environment says of profiles (the
-/// test command builds tests and build-fmu itself without LTO).
+/// A packaged library, and the tests of a platform that reuse its folder,
+/// are always built with the workspace's release profile, whatever the
+/// environment says of profiles.
 pub fn release_profile(cmd: &mut Command) {
     for (key, _) in std::env::vars_os() {
         if key.to_string_lossy().starts_with("CARGO_PROFILE_") {
@@ -201,6 +201,7 @@ pub fn build_command(p: &Platform, tc: &Toolchain) -> Command {
 /// here: the platform's runner as cargo's target runner.
 pub fn test_command(p: &Platform, tc: &Toolchain, subcommand: &str, args: &[String]) -> Result<Command, String> {
     let mut cmd = cargo_for(p, tc);
+    release_profile(&mut cmd);
     cmd.arg(subcommand).args(target_args(p, tc)).args(args);
     let runner = run_prefix(p)?;
     if !runner.is_empty() {
@@ -295,12 +296,16 @@ mod tests {
     }
 
     #[test]
-    fn a_packaged_library_ignores_the_environment_s_profile() {
-        // The test command's own setting (it builds tests without LTO).
-        std::env::set_var("CARGO_PROFILE_RELEASE_LTO", "false");
-        let cmd = build_command(by_name("linux64").unwrap(), &Toolchain::Host);
-        let removed: Vec<_> = cmd.get_envs().filter(|(_, v)| v.is_none()).map(|(k, _)| k.to_string_lossy().into_owned()).collect();
-        assert!(removed.iter().any(|k| k == "CARGO_PROFILE_RELEASE_LTO"), "{removed:?}");
+    fn a_packaged_library_and_a_platform_s_tests_ignore_the_environment_s_profile() {
+        // A developer's setting: it would give the tests other compiled
+        // dependencies than the packaged library's, and that library other code.
+        std::env::set_var("CARGO_PROFILE_RELEASE_LTO", "fat");
+        let p = by_name("linux64").unwrap();
+        let tests = test_command(p, &Toolchain::Host, "test", &[]).unwrap();
+        for cmd in [build_command(p, &Toolchain::Host), tests] {
+            let removed: Vec<_> = cmd.get_envs().filter(|(_, v)| v.is_none()).map(|(k, _)| k.to_string_lossy().into_owned()).collect();
+            assert!(removed.iter().any(|k| k == "CARGO_PROFILE_RELEASE_LTO"), "{removed:?}");
+        }
     }
 
     #[test]
