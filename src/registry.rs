@@ -6,6 +6,8 @@
 //! A new model is its file (an absorber in `src/absorber/`, a system in
 //! `src/vehicle/`, declared there as a module) and its line here.
 
+use std::sync::OnceLock;
+
 use model_description::{Capabilities, LogCategory, ModelInfo, Variable};
 
 use crate::model::{Adapter, Notify, StepFailure, SystemAdapter};
@@ -27,7 +29,16 @@ pub struct ModelEntry {
     pub capabilities: model_description::Capabilities,
     /// Published designs: parameter sets of the model for a car.
     pub designs: &'static [crate::model::Design],
+    /// [`ModelEntry::guid`], worked out on first use: it formats every
+    /// variable's declaration, which an instantiation (comparing the GUID it
+    /// is handed with each model's) or a serialized state should not pay
+    /// again. Bytes, not a `String`: nothing on the heap outlives a host's
+    /// unloading of the library.
+    guid: OnceLock<[u8; GUID_LEN]>,
 }
+
+/// The length of a GUID in its text form, `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`.
+const GUID_LEN: usize = 38;
 
 /// Writes the [`Model`] enum, its dispatch by `match`, and the entries,
 /// from one line per model: `folder::module::Type`. The absorbers come
@@ -49,14 +60,23 @@ macro_rules! models {
             $($(#[$tm])* $tty(Adapter<crate::$tdir::$tmodule::$tty>),)*
         }
 
+        // The entries are statics of their own (each caches its GUID, and a
+        // static may not borrow a temporary that can change); the lists
+        // below borrow them.
+        static ABSORBER_ENTRIES: [ModelEntry; <[&str]>::len(&[$($(#[$m])* stringify!($ty),)*])] =
+            [$($(#[$m])* entry!($dir::$module::$ty),)*];
+        static SYSTEM_ENTRIES: [ModelEntry; <[&str]>::len(&[$(stringify!($sty),)*])] = [$(system_entry!($sdir::$smodule::$sty),)*];
+        static TEST_ENTRIES: [ModelEntry; <[&str]>::len(&[$($(#[$tm])* stringify!($tty),)*])] =
+            [$($(#[$tm])* entry!($tdir::$tmodule::$tty),)*];
+
         /// The absorbers `build-fmu` packages, in this order.
-        pub static MODELS: &[ModelEntry] = &[$($(#[$m])* entry!($dir::$module::$ty),)*];
+        pub static MODELS: &[ModelEntry] = &ABSORBER_ENTRIES;
 
         /// The systems `build-fmu` packages after the absorbers, in this order.
-        pub static SYSTEMS: &[ModelEntry] = &[$(system_entry!($sdir::$smodule::$sty),)*];
+        pub static SYSTEMS: &[ModelEntry] = &SYSTEM_ENTRIES;
 
         /// Models for the tests only (they fail on purpose); no GUID reaches them.
-        pub static TEST_MODELS: &[ModelEntry] = &[$($(#[$tm])* entry!($tdir::$tmodule::$tty),)*];
+        pub static TEST_MODELS: &[ModelEntry] = &TEST_ENTRIES;
 
         /// Each call is the same call on the adapter of the model's type
         /// (`absorbers only` gives what a system answers to a call that
@@ -106,6 +126,7 @@ macro_rules! entry {
             create,
             capabilities: CAPABILITIES,
             designs: crate::$dir::$module::$ty::DESIGNS,
+            guid: OnceLock::new(),
         }
     }};
 }
@@ -125,6 +146,7 @@ macro_rules! system_entry {
             create,
             capabilities: SYSTEM_CAPABILITIES,
             designs: &[],
+            guid: OnceLock::new(),
         }
     }};
 }
@@ -331,8 +353,14 @@ pub const LOG_CATEGORIES: &[LogCategory] = &[
 impl ModelEntry {
     /// GUID derived from everything the model description declares, so a
     /// changed interface can never be loaded with a stale description.
-    pub fn guid(&self) -> String {
-        guid(self.identifier, &(self.variables)(), self.capabilities)
+    pub fn guid(&self) -> &str {
+        let text = self.guid.get_or_init(|| {
+            let mut bytes = [0; GUID_LEN];
+            bytes.copy_from_slice(guid(self.identifier, &(self.variables)(), self.capabilities).as_bytes());
+            bytes
+        });
+        // Hexadecimal digits, hyphens and braces: always UTF-8.
+        std::str::from_utf8(text).unwrap_or_default()
     }
 
     pub fn model_info<'a>(&'a self, guid: &'a str) -> ModelInfo<'a> {

@@ -139,9 +139,8 @@ const PINNED_GUIDS: [(&str, &str); 7] = [
 
 #[test]
 fn guids_are_the_pinned_ones_and_distinct() {
-    let guids: Vec<(&str, String)> = registry::all().map(|m| (m.identifier, m.guid())).collect();
-    let pinned: Vec<(&str, String)> = PINNED_GUIDS.iter().map(|(m, g)| (*m, g.to_string())).collect();
-    assert_eq!(guids, pinned, "the GUIDs changed: if the interface change is deliberate, update PINNED_GUIDS");
+    let guids: Vec<(&str, &str)> = registry::all().map(|m| (m.identifier, m.guid())).collect();
+    assert_eq!(guids, PINNED_GUIDS, "the GUIDs changed: if the interface change is deliberate, update PINNED_GUIDS");
     for (i, (_, g)) in guids.iter().enumerate() {
         assert!(guids[..i].iter().all(|(_, h)| h != g), "duplicate GUID {g}");
     }
