@@ -146,7 +146,7 @@ pub fn write_fmu(
 ) -> Result<(PathBuf, Vec<Packaged>), String> {
     let guid = entry.guid();
     let variables = (entry.variables)();
-    let xml = model_description::write_xml(&entry.model_info(&guid), &variables, version);
+    let xml = model_description::write_xml(&entry.model_info(guid), &variables, version);
     let mut files: Vec<(String, Vec<u8>)> = vec![("modelDescription.xml".into(), xml.into_bytes())];
     files.extend(documentation.files(version));
     let path = out.join(format!("{}.fmu", entry.identifier));

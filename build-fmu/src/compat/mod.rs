@@ -70,7 +70,7 @@ struct Tool {
 
 impl Tool {
     fn of(entry: &ModelEntry) -> Tool {
-        let generation_tool = entry.model_info(&entry.guid()).generation_tool.to_string();
+        let generation_tool = entry.model_info(entry.guid()).generation_tool.to_string();
         let name = generation_tool.split(' ').next().unwrap_or_default().to_string();
         let version = generation_tool.rsplit(' ').next().unwrap_or_default().to_string();
         Tool { generation_tool, name, version }
