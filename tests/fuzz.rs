@@ -1440,7 +1440,7 @@ impl Fuzz {
     fn churn(&mut self, i: usize) {
         let entry = self.slots[i].entry;
         let good_guid = !self.wild || self.rng.chance(0.5);
-        let guid = CString::new(if good_guid { entry.guid() } else { "{nope}".into() }).unwrap();
+        let guid = CString::new(if good_guid { entry.guid() } else { "{nope}" }).unwrap();
         let good_kind = !self.wild || self.rng.chance(0.5);
         let kind = if good_kind { [fmi2CoSimulation, fmi2ModelExchange][self.rng.below(2)] } else { [2, 7, u32::MAX][self.rng.below(3)] };
         let names = [c"x", c""];

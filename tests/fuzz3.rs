@@ -1554,7 +1554,7 @@ impl Fuzz {
     fn churn(&mut self, i: usize) {
         let entry = self.slots[i].entry;
         let good_token = !self.wild || self.rng.chance(0.5);
-        let token = CString::new(if good_token { entry.guid() } else { "{nope}".into() }).unwrap();
+        let token = CString::new(if good_token { entry.guid() } else { "{nope}" }).unwrap();
         let good_name = !self.wild || self.rng.chance(0.8);
         let names = [c"x", c""];
         let name = if good_name {

@@ -98,7 +98,7 @@ fn fmi3_model_description_keeps_the_value_references() {
     for entry in registry::all() {
         let guid = entry.guid();
         let vars = (entry.variables)();
-        let xml = model_description::write_xml(&entry.model_info(&guid), &vars, FmiVersion::V3);
+        let xml = model_description::write_xml(&entry.model_info(guid), &vars, FmiVersion::V3);
         assert!(xml.contains(&format!(r#"fmiVersion="3.0" modelName="{}" instantiationToken="{guid}""#, entry.identifier)));
         let adjoint = format!(r#"providesAdjointDerivatives="{}""#, entry.capabilities.provides_adjoint_derivatives);
         assert!(xml.contains(&adjoint), "{}", entry.identifier);

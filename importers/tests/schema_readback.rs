@@ -12,7 +12,7 @@ fn model_description_reads_back_in_value_reference_order() {
     for entry in registry::all() {
         let guid = entry.guid();
         let vars = (entry.variables)();
-        let xml = model_description::write_xml(&entry.model_info(&guid), &vars, FmiVersion::V2);
+        let xml = model_description::write_xml(&entry.model_info(guid), &vars, FmiVersion::V2);
         let md: Fmi2ModelDescription = fmi_schema::deserialize(&xml).unwrap_or_else(|e| panic!("{}: {e:?}", entry.identifier));
         assert_eq!(md.guid, guid);
         let parsed = &md.model_variables.variables;
