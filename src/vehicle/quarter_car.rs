@@ -185,7 +185,6 @@ impl System for QuarterCar {
         }
         self.time = t;
         if !self.road_input {
-            self.track();
             self.road_now = self.road_at(t);
         }
     }
@@ -216,9 +215,6 @@ impl QuarterCar {
     /// At rest on the road at time `t` [s], with the outputs of that state
     /// (the tyre damper takes the road's rate).
     fn place(&mut self, t: f64) {
-        if !self.road_input {
-            self.track();
-        }
         let (z_r, rate) = self.road_at(t);
         (self.z_body, self.z_wheel, self.v_body, self.v_wheel, self.z_r) = (z_r, z_r, 0.0, 0.0, z_r);
         (self.v_piston, self.travel, self.a_body, self.f_tyre) = (0.0, 0.0, 0.0, self.c_t * rate);
@@ -237,14 +233,12 @@ impl QuarterCar {
 
     /// The road height [m] and its rate [m/s] at time `t` [s]: the input
     /// held, or the generated profile at distance speed·t.
-    fn road_at(&self, t: f64) -> (f64, f64) {
+    fn road_at(&mut self, t: f64) -> (f64, f64) {
         if self.road_input {
             return (self.z_road, 0.0);
         }
-        match &self.road {
-            Some(track) => track.at(self.speed * t, self.speed),
-            None => Track::new(self.g_q, self.waviness, self.road_seed as u64).at(self.speed * t, self.speed),
-        }
+        let speed = self.speed;
+        self.track().at(speed * t, speed)
     }
 
     /// The road of a step of `h` from `t` [s]: the input held (its jump
@@ -361,6 +355,30 @@ mod tests {
     fn steps(c: &mut QuarterCar, t0: f64, h: f64, n: usize) {
         for k in 0..n {
             c.step(t0 + k as f64 * h, h, &mut Silent).unwrap();
+        }
+    }
+
+    /// A held road input that jumps kicks the wheel through the tyre damper
+    /// (c_t·Δz), and the body through the absorber's inertia in the mass
+    /// matrix: the step's mean body acceleration includes that kick, so it
+    /// is the body velocity's whole change over the step over h (to 2.1 ulps
+    /// of the velocity, measured; bound 4).
+    #[test]
+    fn the_mean_body_acceleration_includes_the_road_jumps_kick() {
+        let mut c = car(|c| (c.road_input, c.c_t, c.m_absorber) = (true, 500.0, 20.0));
+        let h = 1e-3;
+        // The first step places the car on the road as it is then.
+        steps(&mut c, 0.0, h, 1);
+        for k in 1..6 {
+            c.z_road = 0.01 * k as f64;
+            let before = c.v_body;
+            c.step(k as f64 * h, h, &mut Silent).unwrap();
+            let (dv, scale) = (c.v_body - before, before.abs().max(c.v_body.abs()));
+            assert!(
+                (c.a_body * h - dv).abs() <= 4.0 * f64::EPSILON * scale,
+                "step {k}: {} m/s2 over {h} s against a change of {dv}",
+                c.a_body
+            );
         }
     }
 
