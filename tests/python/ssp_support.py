@@ -12,6 +12,7 @@ libcosim the value the step was taken with, one step earlier.
 from __future__ import annotations
 
 import subprocess
+from ctypes import c_double, c_uint32
 import sys
 import tempfile
 import xml.etree.ElementTree as ET
@@ -171,33 +172,40 @@ def run_jacobi(ssp, set_name: str | None = "Default", seconds: float = 10.0, h: 
         links = [((con.get("startElement"), con.get("startConnector")), (con.get("endElement"), con.get("endConnector")))
                  for con in root.iterfind(".//ssd:Connections/ssd:Connection", SSD_NS)]
         columns = outputs(ET.tostring(root))
-        # One getReal per component for every value a step reads (the
-        # recorded outputs and the connections' sources) and one setReal per
-        # component for its connected inputs: the same values, in fewer calls.
+        # One fmi2GetReal per component for every value a step reads (the
+        # recorded outputs and the connections' sources) and one fmi2SetReal
+        # per component for its connected inputs, called on the FMUs' own
+        # functions with arrays made once: the loop's Python costs more than
+        # the FMUs' steps.
         wanted = list(dict.fromkeys(columns + [a for a, _ in links]))
         components = list(dict.fromkeys(c for c, _ in wanted))
         read = [w for c in components for w in wanted if w[0] == c]  # in the order `sample` returns them
-        gets = {c: [names[c][k].valueReference for cc, k in read if cc == c] for c in components}
+        gets = {c: _c_vrs([names[c][k].valueReference for cc, k in read if cc == c]) for c in components}
+        got = {c: (c_double * len(vrs))() for c, vrs in gets.items()}
         column_at = [read.index(col) for col in columns]
         sets = {}
         for a, (c, k) in links:
             vrs, sources = sets.setdefault(c, ([], []))
             vrs.append(names[c][k].valueReference)
             sources.append(read.index(a))
+        sets = {c: (_c_vrs(vrs), (c_double * len(vrs))(), sources) for c, (vrs, sources) in sets.items()}
 
-        def sample() -> list[float]:
-            return [x for c, vrs in gets.items() for x in slaves[c].getReal(vrs)]
+        def sample() -> np.ndarray:
+            for c, vrs in gets.items():
+                _ok(slaves[c].dll.fmi2GetReal(slaves[c].component, vrs, len(vrs), got[c]), c, "fmi2GetReal")
+            return np.concatenate([np.frombuffer(got[c]) for c in components])
 
         data = np.empty((n, len(columns)))
         values = sample()
         for k in range(n):
-            for c, (vrs, sources) in sets.items():
-                slaves[c].setReal(vrs, [values[i] for i in sources])
+            for c, (vrs, inputs, sources) in sets.items():
+                inputs[:] = values[sources].tolist()
+                _ok(slaves[c].dll.fmi2SetReal(slaves[c].component, vrs, len(vrs), inputs), c, "fmi2SetReal")
             t, step = (k * h, h) if steps == "fmpy" else (k * h_ns / 1e9, (k + 1) * h_ns / 1e9 - k * h_ns / 1e9)
-            for s in slaves.values():
-                s.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+            for c, s in slaves.items():
+                _ok(s.dll.fmi2DoStep(s.component, t, step, 1), c, f"fmi2DoStep at t = {t}")
             values = sample()
-            data[k] = [values[i] for i in column_at]
+            data[k] = values[column_at]
         for s in slaves.values():
             s.terminate()
             s.freeInstance()
@@ -206,9 +214,19 @@ def run_jacobi(ssp, set_name: str | None = "Default", seconds: float = 10.0, h: 
     return result
 
 
+def _c_vrs(vrs: list[int]):
+    return (c_uint32 * len(vrs))(*vrs)
+
+
+def _ok(status: int, component: str, call: str) -> None:
+    if status > 1:  # fmi2Warning
+        raise RuntimeError(f"{component}: {call} returned status {status}")
+
+
 def _libcosim_main(ssp: str, set_name: str, n: str, h_ns: str, out: str) -> int:
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimObserver import CosimObserver
     from libcosimpy._internal import get_last_error_message
 
@@ -226,25 +244,31 @@ def _libcosim_main(ssp: str, set_name: str, n: str, h_ns: str, out: str) -> int:
         index = {i.name.decode(): i.index for i in ex.slave_infos()}
         refs = {c: {v.name.decode(): v.reference for v in ex.slave_variables(i)} for c, i in index.items()}
         columns = outputs(ssd.read_bytes())
-        by_slave = {}
-        for c, k in columns:
-            by_slave.setdefault(c, []).append(k)
-        obs = CosimObserver.create_last_value()
+        # A time-series observer records every output at every step inside
+        # libcosim, so that the n steps are one call (a Python loop around
+        # single steps costs more than the FMUs' own work).
+        obs = CosimObserver.create_time_series(buffer_size=n)
         ex.add_observer(obs)
-        data = np.empty((n, 1 + len(columns)))
-        order = [f"{c}.{k}" for c, ks in by_slave.items() for k in ks]
-        for step in range(n):
-            if not ex.step():
-                print(f"libcosim step {step} failed: {get_last_error_message()}", file=sys.stderr)
+        for c, k in columns:
+            if not obs.start_time_series(index[c], refs[c][k], CosimVariableType.REAL):
+                print(f"libcosim cannot observe {c}.{k}: {get_last_error_message()}", file=sys.stderr)
                 return 4
-            row = [obs.last_real_values(index[c], [refs[c][k] for k in ks]) for c, ks in by_slave.items()]
-            data[step, 0] = ex.status().current_time * 1e-9
-            data[step, 1:] = [x for values in row for x in values]
+        if not ex.step(n):
+            print(f"libcosim failed within its {n} steps: {get_last_error_message()}", file=sys.stderr)
+            return 4
         if ex.status().current_time != n * h_ns:
             print(f"libcosim stopped at {ex.status().current_time} ns, not {n * h_ns}", file=sys.stderr)
             return 5
+        data = np.empty((n, 1 + len(columns)))
+        for i, (c, k) in enumerate(columns):
+            times, steps, samples = obs.time_series_real_samples(index[c], refs[c][k], 1, n)
+            if list(steps) != list(range(1, n + 1)):
+                print(f"libcosim recorded {c}.{k} at {len(steps)} steps, not at steps 1 to {n}", file=sys.stderr)
+                return 5
+            data[:, 0] = np.asarray(times) * 1e-9
+            data[:, 1 + i] = samples
     np.save(out, data)
-    print("COLUMNS " + " ".join(["time"] + order))
+    print("COLUMNS " + " ".join(["time"] + [f"{c}.{k}" for c, k in columns]))
     return 0
 
 
