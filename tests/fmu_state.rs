@@ -426,6 +426,40 @@ fn states_with_valid_checksums_and_altered_contents_are_refused_or_safe() {
     }
 }
 
+/// A state taken in the error state that a failed initialisation left
+/// (a parameter the set takes and the model's checks refuse) is a genuine
+/// state: it deserializes into a fresh instance, which a reset then serves.
+#[test]
+fn a_state_of_a_failed_initialisation_deserializes() {
+    let with_l: Vec<_> = registry::all().filter(|e| (e.variables)().iter().any(|v| v.name == "L")).collect();
+    assert!(!with_l.is_empty(), "no model with a generator inductance L");
+    for entry in with_l {
+        let host = Host::new(entry, "failed");
+        assert_eq!(host.set(common::vr(entry, "L"), -1e-3), 0, "{}", entry.identifier);
+        // SAFETY: host.c is the Host's live instance; these calls take no other pointer.
+        let exit = unsafe {
+            assert_eq!(fmi2SetupExperiment(host.c, fmi2False, 0.0, 0.0, fmi2False, 0.0), 0);
+            assert_eq!(fmi2EnterInitializationMode(host.c), 0);
+            fmi2ExitInitializationMode(host.c)
+        };
+        assert_eq!(exit, 3, "{}: L < 0 initialised", entry.identifier);
+        let s = host.get_state();
+        let bytes = host.serialize(s);
+        host.free_state(s);
+        let fresh = Host::started(entry, "fresh");
+        let mut t: fmi2FMUstate = std::ptr::null_mut();
+        // SAFETY: fresh.c is live; bytes holds bytes.len() bytes; &mut t is a local slot holding NULL.
+        let status = unsafe { fmi2DeSerializeFMUstate(fresh.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut t) };
+        assert_eq!(status, 0, "{}: {:?}", entry.identifier, fresh.messages());
+        // SAFETY: fresh.c is live; t is the state just deserialized, freed below.
+        let set = unsafe { fmi2SetFMUstate(fresh.c, t) };
+        fresh.free_state(t);
+        assert_eq!(set, 0, "{}: {:?}", entry.identifier, fresh.messages());
+        // SAFETY: fresh.c is live and, restored, in the error state, from which Reset is allowed.
+        assert_eq!(unsafe { fmi2Reset(fresh.c) }, 0, "{}", entry.identifier);
+    }
+}
+
 /// A parameter value for [`configured`].
 #[derive(Clone, Copy)]
 enum Set {

@@ -153,9 +153,11 @@ impl Snapshot {
         let model = model.load(rest)?;
         check_finite(&model)?;
         check_ranges(entry, &model)?;
-        if !matches!(state, State::Instantiated | State::InitializationMode) {
+        if !matches!(state, State::Instantiated | State::InitializationMode | State::Error) {
             // Past initialisation the parameters passed the model's own
-            // checks, those between parameters too: so must a state's.
+            // checks, those between parameters too: so must a state's. The
+            // error state is reached by failing them too, and is left by a
+            // reset alone.
             model.clone().initialize().map_err(|e| format!("its parameters do not initialise the model: {e}"))?;
         }
         Ok(Snapshot::new(entry, version, interface, state, clock, model))

@@ -162,6 +162,39 @@ mod tests {
         }
     }
 
+    /// Two wheels on one track, the second `l` behind: each reads what a
+    /// wheel of its own at its distance reads (Model Exchange's heights and
+    /// rates, a step's road), the front to the bit, the rear through the
+    /// front's phases turned by l to within rounding.
+    #[test]
+    fn the_wheel_behind_reads_the_road_at_its_own_distance() {
+        let (speed, s, l, h) = (100.0 / 3.6, 37.25, 2.5, 1e-3);
+        let mut track = Track::new(256e-6, 2.0, 7);
+        let mut alone = Track::new(256e-6, 2.0, 7);
+        let ([front, rear], over) = (track.at_and_behind(s, l, speed), track.over_and_behind(s, l, speed, h));
+        let (alone_front, alone_rear) = (alone.at(s, speed), alone.at(s - l, speed));
+        assert_eq!((front.0.to_bits(), front.1.to_bits()), (alone_front.0.to_bits(), alone_front.1.to_bits()));
+        let (over_front, over_rear) = (alone.over(s, speed, h), alone.over(s - l, speed, h));
+        assert_eq!(over[0], over_front);
+        // Heights within 9e-17 m (measured 4.2e-17), rates within
+        // 1.4e-14 m/s (measured 6.9e-15).
+        let heights = [(rear.0, alone_rear.0), (over[1].end, over_rear.end), (over[1].mean, over_rear.mean)];
+        let rates = [(rear.1, alone_rear.1), (over[1].rate, over_rear.rate), (over[1].mean_rate, over_rear.mean_rate)];
+        assert!(heights.iter().all(|(a, b)| (a - b).abs() < 9e-17), "{heights:?}");
+        assert!(rates.iter().all(|(a, b)| (a - b).abs() < 1.4e-14), "{rates:?}");
+    }
+
+    /// What a car refuses at initialisation, and in Model Exchange.
+    #[test]
+    fn road_settings_are_checked() {
+        assert!(check(3.0, false, 10.0).is_ok() && check(3.0, true, 0.0).is_ok());
+        for (seed, road_input, speed) in [(3.5, false, 10.0), (3.5, true, 10.0), (3.0, false, 0.0), (3.0, false, -1.0)] {
+            assert!(check(seed, road_input, speed).is_err(), "{seed} {road_input} {speed}");
+        }
+        assert!(model_exchange(true, 1.0).is_err());
+        assert!(model_exchange(true, 0.0).is_ok() && model_exchange(false, 1.0).is_ok());
+    }
+
     #[test]
     fn the_grid_is_whole_nanoseconds() {
         assert_eq!(on_grid(0.1 + 0.2), 0.3);
