@@ -67,11 +67,7 @@ fn a_serialized_state_replays_bit_identically_in_a_fresh_instance() {
         let expected = run(&mut a, entry, 200);
 
         let mut b = Host::new(entry, "b"); // not even initialised: the state carries everything
-        let mut s: fmi2FMUstate = std::ptr::null_mut();
-        // SAFETY: b.c is the Host's live instance; bytes is a live Vec of
-        // bytes.len() bytes; &mut s is a local slot holding NULL, so the FMU
-        // allocates the new state into it.
-        assert_eq!(unsafe { fmi2DeSerializeFMUstate(b.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut s) }, 0);
+        let s = deserialized(&b, &bytes).expect("a state this library serialized");
         // SAFETY: b.c is live; s is the live state just deserialized.
         assert_eq!(unsafe { fmi2SetFMUstate(b.c, s) }, 0);
         b.time = t0;
@@ -447,10 +443,7 @@ fn a_state_of_a_failed_initialisation_deserializes() {
         let bytes = host.serialize(s);
         host.free_state(s);
         let fresh = Host::started(entry, "fresh");
-        let mut t: fmi2FMUstate = std::ptr::null_mut();
-        // SAFETY: fresh.c is live; bytes holds bytes.len() bytes; &mut t is a local slot holding NULL.
-        let status = unsafe { fmi2DeSerializeFMUstate(fresh.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut t) };
-        assert_eq!(status, 0, "{}: {:?}", entry.identifier, fresh.messages());
+        let t = deserialized(&fresh, &bytes).unwrap_or_else(|| panic!("{}: {:?}", entry.identifier, fresh.messages()));
         // SAFETY: fresh.c is live; t is the state just deserialized, freed below.
         let set = unsafe { fmi2SetFMUstate(fresh.c, t) };
         fresh.free_state(t);
@@ -536,9 +529,7 @@ fn states_of_non_default_parameters_replay_bit_identically() {
         assert_eq!(run(&mut host, entry, 200), expected, "{}: replay differs", entry.identifier);
         host.free_state(state);
         let mut fresh = Host::new(entry, "fresh");
-        let mut s: fmi2FMUstate = std::ptr::null_mut();
-        // SAFETY: fresh.c is live; bytes holds bytes.len() bytes; &mut s is a local slot holding NULL.
-        assert_eq!(unsafe { fmi2DeSerializeFMUstate(fresh.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut s) }, 0);
+        let s = deserialized(&fresh, &bytes).expect("a state this library serialized");
         // SAFETY: fresh.c is live; s is the live state just deserialized.
         assert_eq!(unsafe { fmi2SetFMUstate(fresh.c, s) }, 0);
         fresh.time = t0;

@@ -11,8 +11,8 @@ libcosim the value the step was taken with, one step earlier.
 """
 from __future__ import annotations
 
-import subprocess
 from ctypes import c_double, c_uint32
+import subprocess
 import sys
 import tempfile
 import xml.etree.ElementTree as ET
@@ -219,7 +219,7 @@ def _c_vrs(vrs: list[int]):
 
 
 def _ok(status: int, component: str, call: str) -> None:
-    if status > 1:  # fmi2Warning
+    if status > 1:  # worse than fmi2Warning
         raise RuntimeError(f"{component}: {call} returned status {status}")
 
 
