@@ -234,6 +234,116 @@ fn corrupted_buffers_are_refused() {
     }
 }
 
+/// A state as `fmi2GetFMUstate` would hold it, serialized: the model at its
+/// defaults, the instance fields as given.
+fn written(entry: &'static ModelEntry, version: Version, state: State, clock: Clock) -> Vec<u8> {
+    Snapshot::new(entry, version, Interface::CoSimulation, state, clock, (entry.create)()).serialize()
+}
+
+/// States written field by field under a valid checksum: each clock field
+/// non-finite in turn, a mode the interface has not (Model Exchange's event
+/// mode in a Co-Simulation state), a mode no state is taken in (fatal), a
+/// state of the FMI 3.0 interface. Each is refused; the same state with its
+/// fields in range is taken.
+#[test]
+fn a_state_whose_clock_mode_or_version_is_not_the_instance_s_is_refused() {
+    let ok = Clock::default();
+    let clocks = [
+        Clock { start_time: f64::NAN, ..ok },
+        Clock { time: f64::INFINITY, ..ok },
+        Clock { last_successful_time: f64::NEG_INFINITY, ..ok },
+        Clock { stop_time: Some(f64::NAN), ..ok },
+        Clock { rtol: Some(f64::INFINITY), ..ok },
+    ];
+    for entry in registry::all() {
+        let host = Host::started(entry, "written");
+        let good = written(entry, Version::Fmi2, State::StepComplete, ok);
+        assert_eq!(good[12..16], 2u32.to_le_bytes(), "{}: the header's FMI version", entry.identifier);
+        let s =
+            deserialized(&host, &good).unwrap_or_else(|| panic!("{}: an in-range state refused: {:?}", entry.identifier, host.messages()));
+        host.free_state(s);
+        for clock in clocks {
+            assert_refused(entry, &written(entry, Version::Fmi2, State::StepComplete, clock), "instance state out of range");
+        }
+        for state in [State::EventMode, State::Fatal] {
+            assert_refused(entry, &written(entry, Version::Fmi2, state, ok), "instance state out of range");
+        }
+        let fmi3 = written(entry, Version::Fmi3, State::StepComplete, ok);
+        assert_refused(entry, &fmi3, "taken through FMI 3; this instance is FMI 2.0");
+    }
+}
+
+/// A state whose model holds a non-finite output under a valid checksum
+/// (every copy of one output's bits in the payload set to NaN) is refused
+/// and names the variable: no set could have put it there.
+#[test]
+fn a_state_holding_a_non_finite_output_is_refused() {
+    for entry in registry::all() {
+        let mut host = Host::started(entry, "src");
+        run(&mut host, entry, 50);
+        let outs = outputs(entry);
+        let values = host.get(&outs);
+        let s = host.get_state();
+        let good = host.serialize(s);
+        host.free_state(s);
+        let l = layout(&good);
+        let in_payload = |x: f64| good[l.payload..].windows(8).any(|w| w == x.to_le_bytes());
+        let (vr, x) = outs
+            .iter()
+            .zip(values)
+            .find(|&(_, x)| x != 0.0 && in_payload(x))
+            .unwrap_or_else(|| panic!("{}: no output's bits in the payload", entry.identifier));
+        let mut b = good.clone();
+        let mut i = l.payload;
+        while i + 8 <= b.len() {
+            if b[i..i + 8] == x.to_le_bytes() {
+                b[i..i + 8].copy_from_slice(&f64::NAN.to_le_bytes());
+                i += 8;
+            } else {
+                i += 1;
+            }
+        }
+        let name = (entry.variables)()[model_description::index_of(*vr).unwrap()].name;
+        assert_refused(entry, &reseal(b), &format!("variable '{name}' would be NaN"));
+    }
+}
+
+/// A state whose parameter or input lies just outside its declared range
+/// under a valid checksum, in the instantiated state (where no
+/// initialisation would catch it): refused, naming the variable; at the bound
+/// itself it is taken, as a set would take it.
+#[test]
+fn a_state_with_a_value_outside_its_declared_range_is_refused() {
+    use model_description::{value_reference, Causality, Kind};
+    for entry in registry::all() {
+        let host = Host::new(entry, "range");
+        let with = |vr, x| {
+            let mut model = (entry.create)();
+            assert!(model.set_real(vr, x), "{}: vr {vr} takes no Real", entry.identifier);
+            Snapshot::new(entry, Version::Fmi2, Interface::CoSimulation, State::Instantiated, Clock::default(), model).serialize()
+        };
+        let writable = |v: &&model_description::Variable| {
+            matches!(v.causality, Causality::Parameter | Causality::Input) && matches!(v.kind, Kind::Real { .. })
+        };
+        let mut bounds = 0;
+        for (i, v) in (entry.variables)().iter().enumerate().filter(|(_, v)| writable(v)) {
+            let (min, max) = v.bounds();
+            for (bound, beyond) in [(min, min.next_down()), (max, max.next_up())].into_iter().filter(|(b, _)| b.is_finite()) {
+                let s = deserialized(&host, &with(value_reference(i), bound));
+                let s = s.unwrap_or_else(|| panic!("{}: {} = {bound} refused: {:?}", entry.identifier, v.name, host.messages()));
+                host.free_state(s);
+                assert_refused(
+                    entry,
+                    &with(value_reference(i), beyond),
+                    &format!("variable '{}' would be Some({beyond:?}), outside", v.name),
+                );
+                bounds += 1;
+            }
+        }
+        assert!(bounds > 0, "{}: no declared bound to cross", entry.identifier);
+    }
+}
+
 #[test]
 fn every_truncation_and_every_flipped_payload_byte_is_refused() {
     for entry in registry::all() {

@@ -101,8 +101,13 @@ fn types_platform_and_version_are_the_standard_strings() {
     let platform = unsafe { std::ffi::CStr::from_ptr(fmi2GetTypesPlatform()) };
     // SAFETY: as above.
     let version = unsafe { std::ffi::CStr::from_ptr(fmi2GetVersion()) };
+    let version3 = ehsa::fmi::exports3::fmi3GetVersion();
+    assert!(!version3.is_null(), "fmi3GetVersion gave NULL");
+    // SAFETY: as above, checked non-null.
+    let version3 = unsafe { std::ffi::CStr::from_ptr(version3) };
     assert_eq!(platform.to_str().unwrap(), "default");
     assert_eq!(version.to_str().unwrap(), "2.0");
+    assert_eq!(version3.to_str().unwrap(), "3.0");
 }
 
 #[test]

@@ -5,8 +5,6 @@
 
 use std::ffi::CStr;
 
-use model_description::Kind;
-
 use super::ffi::{self, element_mut, slice, slice_mut, text};
 use super::guard::{guarded, guarded_static};
 use super::instance::{FmiResult, Instance};
@@ -44,8 +42,8 @@ pub unsafe extern "C" fn fmi2Instantiate(
         }
         // SAFETY: the host passes its callbacks, checked non-null above, and
         // NUL-terminated strings or NULL (FMI 2.0 §2.1.5).
-        let (cb, name, guid) = unsafe { (*functions, text(instanceName).unwrap_or("?"), guid(fmuGUID, "fmuGUID")) };
-        let logger = Logger::new(Sink::Fmi2(cb.logger), cb.componentEnvironment, name, loggingOn != fmi2False);
+        let (cb, name, guid) = unsafe { (*functions, text(instanceName), guid(fmuGUID, "fmuGUID")) };
+        let logger = Logger::new(Sink::Fmi2(cb.logger), cb.componentEnvironment, name.unwrap_or("?"), loggingOn != fmi2False);
         let interface = if fmuType == fmi2CoSimulation {
             Ok(Interface::CoSimulation)
         } else if fmuType == fmi2ModelExchange {
@@ -83,9 +81,10 @@ pub(super) unsafe fn guid<'a>(p: fmi2String, arg: &str) -> Result<&'a str, Strin
     }
 }
 
-/// The model an instance named `name` is asked for by its GUID.
-pub(super) fn entry(name: &str, guid: Result<&str, String>) -> Result<&'static ModelEntry, String> {
-    if name.is_empty() || name == "?" {
+/// The model an instance named `name` (None: NULL or not UTF-8) is asked
+/// for by its GUID.
+pub(super) fn entry(name: Option<&str>, guid: Result<&str, String>) -> Result<&'static ModelEntry, String> {
+    if name.is_none_or(str::is_empty) {
         return Err("instanceName is NULL, empty or not UTF-8".into());
     }
     let guid = guid?;
@@ -237,7 +236,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::SetInteger, |inst| unsafe {
         slice(value, nvr, "value[]")?;
-        inst.set_read_only(Func::SetInteger, slice(vr, nvr, "vr[]")?, |k| matches!(k, Kind::Integer { .. }))
+        inst.set_read_only(Func::SetInteger, slice(vr, nvr, "vr[]")?)
     })
 }
 
@@ -264,7 +263,7 @@ pub unsafe extern "C" fn fmi2SetString(
     // elements as the standard gives it, valid for the call (FMI 2.0 §2.1.2).
     guarded(c, Func::SetString, |inst| unsafe {
         slice(value, nvr, "value[]")?;
-        inst.set_read_only(Func::SetString, slice(vr, nvr, "vr[]")?, |k| matches!(k, Kind::String { .. }))
+        inst.set_read_only(Func::SetString, slice(vr, nvr, "vr[]")?)
     })
 }
 

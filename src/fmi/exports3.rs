@@ -9,8 +9,6 @@
 
 use std::ffi::CStr;
 
-use model_description::Kind;
-
 use super::exports::{entry, free_instance, guid, new_instance, set_debug_logging};
 use super::ffi::{self, element_mut, slice, slice_mut, text};
 use super::guard::{guarded, guarded_static, instance as instance_of};
@@ -93,8 +91,8 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     // their arguments change nothing.
     guarded_static(std::ptr::null_mut(), || {
         // SAFETY: NUL-terminated strings or NULL (FMI 3.0 §2.2.1).
-        let (name, token) = unsafe { (text(instanceName).unwrap_or("?"), guid(instantiationToken, "instantiationToken")) };
-        let logger = Logger::new(Sink::Fmi3(logMessage), instanceEnvironment, name, loggingOn);
+        let (name, token) = unsafe { (text(instanceName), guid(instantiationToken, "instantiationToken")) };
+        let logger = Logger::new(Sink::Fmi3(logMessage), instanceEnvironment, name.unwrap_or("?"), loggingOn);
         let entry = entry(name, token).and_then(|e| match eventModeUsed {
             false => Ok((e, Interface::CoSimulation)),
             true => Err("eventModeUsed = true, but this FMU's Co-Simulation has no event mode (hasEventMode = false)".to_string()),
@@ -115,8 +113,8 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
 ) -> fmi3Instance {
     guarded_static(std::ptr::null_mut(), || {
         // SAFETY: NUL-terminated strings or NULL (FMI 3.0 §2.2.1).
-        let (name, token) = unsafe { (text(instanceName).unwrap_or("?"), guid(instantiationToken, "instantiationToken")) };
-        let logger = Logger::new(Sink::Fmi3(logMessage), instanceEnvironment, name, loggingOn);
+        let (name, token) = unsafe { (text(instanceName), guid(instantiationToken, "instantiationToken")) };
+        let logger = Logger::new(Sink::Fmi3(logMessage), instanceEnvironment, name.unwrap_or("?"), loggingOn);
         new_instance("fmi3InstantiateModelExchange", entry(name, token).map(|e| (e, Interface::ModelExchange)), logger)
     })
 }
@@ -220,14 +218,6 @@ unsafe fn set_values<T>(
     })
 }
 
-fn is_integer(kind: &Kind) -> bool {
-    matches!(kind, Kind::Integer { .. })
-}
-
-fn is_string(kind: &Kind) -> bool {
-    matches!(kind, Kind::String { .. })
-}
-
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetFloat64(
     instance: fmi3Instance,
@@ -272,7 +262,7 @@ pub unsafe extern "C" fn fmi3SetInt32(
     values: *const fmi3Int32,
     nValues: usize,
 ) -> fmi3Status {
-    let read_only = |inst: &mut Instance, vrs: &[u32], _: &[i32]| inst.set_read_only(Func::SetInteger, vrs, is_integer);
+    let read_only = |inst: &mut Instance, vrs: &[u32], _: &[i32]| inst.set_read_only(Func::SetInteger, vrs);
     // SAFETY: the host's arrays, as FMI 3.0 §2.2.6 gives them.
     unsafe { set_values(instance, Func::SetInteger, (valueReferences, nValueReferences), (values, nValues), read_only) }
 }
@@ -330,7 +320,7 @@ pub unsafe extern "C" fn fmi3SetString(
     values: *const fmi3String,
     nValues: usize,
 ) -> fmi3Status {
-    let read_only = |inst: &mut Instance, vrs: &[u32], _: &[fmi3String]| inst.set_read_only(Func::SetString, vrs, is_string);
+    let read_only = |inst: &mut Instance, vrs: &[u32], _: &[fmi3String]| inst.set_read_only(Func::SetString, vrs);
     // SAFETY: the host's arrays, as FMI 3.0 §2.2.6 gives them.
     unsafe { set_values(instance, Func::SetString, (valueReferences, nValueReferences), (values, nValues), read_only) }
 }

@@ -468,15 +468,15 @@ impl Instance {
         Ok(Status::Ok)
     }
 
-    /// Integer and String variables are all computed (read-only): a set is
-    /// refused with the reason the state table or the variable gives.
-    /// `of_type` tells whether a variable is of the call's type.
-    pub fn set_read_only(&self, func: Func, vrs: &[u32], of_type: fn(&Kind) -> bool) -> FmiResult {
+    /// Integer and String variables are all computed (an output, a
+    /// calculated parameter), so none is settable: a set is refused with the
+    /// reason the state table or the variable gives, or, for a variable
+    /// that may be set, because it is of another type.
+    pub fn set_read_only(&self, func: Func, vrs: &[u32]) -> FmiResult {
         let Some(&vr) = vrs.first() else { return Ok(Status::Ok) };
         self.check_settable(func, vr)?;
-        let meta = self.variable(vr).expect("checked");
-        let why = if of_type(&meta.kind) { "is read-only" } else { "is not of this type" };
-        Err(self.fail(func, format!("variable '{}' {why}", meta.name)))
+        let name = self.variable(vr).expect("checked").name;
+        Err(self.fail(func, format!("variable '{name}' is not of this type")))
     }
 
     /// A get or set of an FMI 3.0 type no variable here has (Float32,

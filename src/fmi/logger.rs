@@ -119,3 +119,23 @@ impl Logger {
         unknown
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// fmi2SetDebugLogging's categories: the named ones only, `logAll` all,
+    /// none given all of them, and the names it does not know handed back
+    /// in the host's order.
+    #[test]
+    fn configure_enables_the_named_categories_and_hands_back_the_unknown() {
+        let mut logger = Logger::new(Sink::Fmi2(None), std::ptr::null_mut(), "t", false);
+        let unknown = logger.configure(true, &["logEvents", "logNoSuch", "logStatusDiscard", "debug"]);
+        assert_eq!(unknown, ["logNoSuch", "debug"]);
+        assert_eq!(logger.enabled, [true, false, true, false, false]);
+        assert!(logger.configure(true, &["logAll"]).is_empty());
+        assert_eq!(logger.enabled, [true; N_CATEGORIES]);
+        assert!(logger.configure(false, &[]).is_empty());
+        assert_eq!(logger.enabled, [false; N_CATEGORIES]);
+    }
+}

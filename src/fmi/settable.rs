@@ -87,6 +87,30 @@ mod tests {
         assert_eq!(of("der(I_gen)").settable, [false, false, false, false], "a derivative is computed");
     }
 
+    /// The rule's cases the models' own tables do not have: a discrete input
+    /// is set at events but not in continuous-time mode (FMI 2.0 §3.2.3, FMI
+    /// 3.0 §3.2: there only continuous inputs), and a tunable calculated
+    /// parameter, computed by the model, is never set.
+    #[test]
+    fn discrete_inputs_and_calculated_parameters_by_the_standard() {
+        let rule = |v: &Variable| ALL.map(|when| settable(v, when));
+        let discrete = Variable { variability: Variability::Discrete, ..Variable::real("u", "1", "").input(0.0) };
+        assert_eq!(rule(&discrete), [true, true, true, false]);
+        let calculated = Variable::real("c", "1", "").calculated().tunable();
+        assert_eq!(rule(&calculated), [false, false, false, false]);
+    }
+
+    /// The Integer and String sets refuse every variable of their type as
+    /// read-only by the rule alone: every such variable is computed.
+    #[test]
+    fn no_integer_or_string_variable_is_settable() {
+        for entry in crate::registry::all() {
+            for v in (entry.variables)().iter().filter(|v| matches!(v.kind, Kind::Integer { .. } | Kind::String { .. })) {
+                assert_eq!(ALL.map(|when| settable(v, when)), [false; 4], "{} {}", entry.identifier, v.name);
+            }
+        }
+    }
+
     #[test]
     fn sets_refuse_non_finite_and_out_of_range_values_even_without_bounds() {
         let r_load = of("R_load"); // min 0, no max

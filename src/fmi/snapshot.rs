@@ -231,3 +231,31 @@ impl<'a> Reader<'a> {
         Ok(u64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::mem::MaybeUninit;
+
+    use super::*;
+
+    /// A freed state must not pass for a live one: dropping clears the tag
+    /// that [`Snapshot::from_ptr`] checks.
+    #[test]
+    fn a_dropped_snapshot_no_longer_carries_the_live_tag() {
+        let entry = crate::registry::all().next().expect("a registered model");
+        let live = Snapshot::new(entry, Version::Fmi2, Interface::CoSimulation, State::Instantiated, Clock::default(), (entry.create)());
+        let mut slot = MaybeUninit::new(live);
+        let p = slot.as_mut_ptr();
+        // SAFETY: p points to the snapshot `slot` holds, initialised above and
+        // dropped once, here; MaybeUninit never drops it again and keeps its
+        // memory, so the tag (a plain u64) is read through the raw pointer
+        // before and after, without a reference to the dropped whole.
+        let (before, after) = unsafe {
+            let before = (&raw const (*p).tag).read();
+            std::ptr::drop_in_place(p);
+            (before, (&raw const (*p).tag).read())
+        };
+        assert_eq!(before, TAG);
+        assert_ne!(after, TAG);
+    }
+}

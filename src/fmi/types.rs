@@ -80,15 +80,3 @@ pub enum Status {
     Error = 3,
     Fatal = 4,
 }
-
-impl Status {
-    pub fn name(self) -> &'static str {
-        match self {
-            Status::Ok => "fmi2OK",
-            Status::Warning => "fmi2Warning",
-            Status::Discard => "fmi2Discard",
-            Status::Error => "fmi2Error",
-            Status::Fatal => "fmi2Fatal",
-        }
-    }
-}
