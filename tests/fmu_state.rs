@@ -12,7 +12,7 @@ use ehsa::fmi::exports::*;
 use ehsa::fmi::snapshot::{checksum, Clock, Snapshot, FORMAT_VERSION};
 use ehsa::fmi::state::{Interface, State, Version};
 use ehsa::fmi::types::*;
-use ehsa::registry::{self, ModelEntry};
+use ehsa::registry::{self, Model, ModelEntry};
 
 const H: f64 = 1e-3;
 
@@ -234,10 +234,10 @@ fn corrupted_buffers_are_refused() {
     }
 }
 
-/// A state as `fmi2GetFMUstate` would hold it, serialized: the model at its
-/// defaults, the instance fields as given.
-fn written(entry: &'static ModelEntry, version: Version, state: State, clock: Clock) -> Vec<u8> {
-    Snapshot::new(entry, version, Interface::CoSimulation, state, clock, (entry.create)()).serialize()
+/// A Co-Simulation state as `fmi2GetFMUstate` would hold it, serialized:
+/// `model` and the instance fields as given.
+fn written(entry: &'static ModelEntry, version: Version, state: State, clock: Clock, model: Model) -> Vec<u8> {
+    Snapshot::new(entry, version, Interface::CoSimulation, state, clock, model).serialize()
 }
 
 /// States written field by field under a valid checksum: each clock field
@@ -257,18 +257,22 @@ fn a_state_whose_clock_mode_or_version_is_not_the_instance_s_is_refused() {
     ];
     for entry in registry::all() {
         let host = Host::started(entry, "written");
-        let good = written(entry, Version::Fmi2, State::StepComplete, ok);
+        let good = written(entry, Version::Fmi2, State::StepComplete, ok, (entry.create)());
         assert_eq!(good[12..16], 2u32.to_le_bytes(), "{}: the header's FMI version", entry.identifier);
         let s =
             deserialized(&host, &good).unwrap_or_else(|| panic!("{}: an in-range state refused: {:?}", entry.identifier, host.messages()));
         host.free_state(s);
         for clock in clocks {
-            assert_refused(entry, &written(entry, Version::Fmi2, State::StepComplete, clock), "instance state out of range");
+            assert_refused(
+                entry,
+                &written(entry, Version::Fmi2, State::StepComplete, clock, (entry.create)()),
+                "instance state out of range",
+            );
         }
         for state in [State::EventMode, State::Fatal] {
-            assert_refused(entry, &written(entry, Version::Fmi2, state, ok), "instance state out of range");
+            assert_refused(entry, &written(entry, Version::Fmi2, state, ok, (entry.create)()), "instance state out of range");
         }
-        let fmi3 = written(entry, Version::Fmi3, State::StepComplete, ok);
+        let fmi3 = written(entry, Version::Fmi3, State::StepComplete, ok, (entry.create)());
         assert_refused(entry, &fmi3, "taken through FMI 3; this instance is FMI 2.0");
     }
 }
@@ -303,7 +307,7 @@ fn a_state_holding_a_non_finite_output_is_refused() {
                 i += 1;
             }
         }
-        let name = (entry.variables)()[model_description::index_of(*vr).unwrap()].name;
+        let name = common::name_of(entry, *vr);
         assert_refused(entry, &reseal(b), &format!("variable '{name}' would be NaN"));
     }
 }
@@ -320,7 +324,7 @@ fn a_state_with_a_value_outside_its_declared_range_is_refused() {
         let with = |vr, x| {
             let mut model = (entry.create)();
             assert!(model.set_real(vr, x), "{}: vr {vr} takes no Real", entry.identifier);
-            Snapshot::new(entry, Version::Fmi2, Interface::CoSimulation, State::Instantiated, Clock::default(), model).serialize()
+            written(entry, Version::Fmi2, State::Instantiated, Clock::default(), model)
         };
         let writable = |v: &&model_description::Variable| {
             matches!(v.causality, Causality::Parameter | Causality::Input) && matches!(v.kind, Kind::Real { .. })

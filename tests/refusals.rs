@@ -117,8 +117,17 @@ fn continuous(entry: &ModelEntry) -> Host {
 
 /// `status` is fmi2Error and the host's log holds an error containing `why`.
 fn assert_error(host: &Host, status: fmi2Status, why: &str) {
-    assert_eq!(status, 3, "{why}: {:?}", host.messages());
-    assert!(host.messages().iter().any(|(s, m)| *s == 3 && m.contains(why)), "{why}: {:?}", host.messages());
+    assert_logged_error(status, &host.messages(), why);
+}
+
+/// [`assert_error`] for an FMI 3.0 host (its log taken).
+fn assert_error3(host: &Host3, status: fmi3Status, why: &str) {
+    assert_logged_error(status, &host.take_log(), why);
+}
+
+fn assert_logged_error(status: u32, log: &[(u32, String)], why: &str) {
+    assert_eq!(status, 3, "{why}: {log:?}");
+    assert!(log.iter().any(|(s, m)| *s == 3 && m.contains(why)), "{why}: {log:?}");
 }
 
 #[test]
@@ -208,10 +217,7 @@ fn fmi3_counts_that_do_not_match_the_value_references_are_refused() {
         let io = Io::of(entry);
         for (call, n, m, why) in cases {
             let host = Host3::started(entry, Interface::CoSimulation);
-            let status = counted(host.c, &io, call, n, m);
-            let log = host.take_log();
-            assert_eq!(status, 3, "{} fmi3{call}: {log:?}", entry.identifier);
-            assert!(log.iter().any(|(s, m)| *s == 3 && m.contains(why)), "{} fmi3{call}: {why}: {log:?}", entry.identifier);
+            assert_error3(&host, counted(host.c, &io, call, n, m), why);
         }
     }
 }
@@ -246,8 +252,7 @@ fn integer_and_string_sets_are_refused_with_the_reason() {
                         fmi3SetInt32(host.c, &vr, 1, one.as_ptr(), 1)
                     }
                 };
-                let log = host.take_log();
-                assert!(status == 3 && log.iter().any(|(s, m)| *s == 3 && m.contains(why)), "{} {vr}: {why}: {log:?}", entry.identifier);
+                assert_error3(&host, status, why);
             }
         }
     }
@@ -263,23 +268,25 @@ fn an_instance_name_that_is_null_or_empty_is_refused() {
     let why = "instanceName is NULL, empty or not UTF-8";
     let entry = registry::all().next().expect("a model");
     let (guid, callbacks) = (CString::new(entry.guid()).unwrap(), common::callbacks());
+    // An instance made exactly when the name is taken, the reason logged exactly when not.
+    let made = |instance: bool, taken: bool, what: &str| {
+        let log = common::take_log();
+        assert_eq!(instance, taken, "{what}: {log:?}");
+        assert_eq!(log.iter().any(|(s, _, m)| *s == 3 && m.contains(why)), !taken, "{what}: {log:?}");
+    };
     for (name, taken) in [(None, false), (Some(c""), false), (Some(c"?"), true), (Some(c"x"), true)] {
         let p = name.map_or(std::ptr::null(), CStr::as_ptr);
         // SAFETY: p is NULL or a NUL-terminated literal; guid and callbacks
         // are locals that outlive the call; no resource location.
         let c = unsafe { fmi2Instantiate(p, fmi2CoSimulation, guid.as_ptr(), std::ptr::null(), &callbacks, fmi2False, fmi2True) };
-        let log = common::take_log();
-        assert_eq!(!c.is_null(), taken, "{name:?}: {log:?}");
-        assert_eq!(log.iter().any(|(s, _, m)| *s == 3 && m.contains(why)), !taken, "{name:?}: {log:?}");
+        made(!c.is_null(), taken, &format!("{name:?}"));
         // SAFETY: c is NULL or the live instance just made, freed once, here.
         unsafe { fmi2FreeInstance(c) };
         let Some(name) = name else { continue };
         for interface in [Interface::CoSimulation, Interface::ModelExchange] {
             // SAFETY: the thread's logger takes no environment.
             let c = unsafe { instantiate_with(entry, name, interface, std::ptr::null_mut(), thread_logger()) };
-            let log = common::take_log();
-            assert_eq!(!c.is_null(), taken, "{name:?} {interface:?}: {log:?}");
-            assert_eq!(log.iter().any(|(s, _, m)| *s == 3 && m.contains(why)), !taken, "{name:?}: {log:?}");
+            made(!c.is_null(), taken, &format!("{name:?} {interface:?}"));
             // SAFETY: c is NULL or the live instance just made, freed once, here.
             unsafe { fmi3FreeInstance(c) };
         }
@@ -361,7 +368,7 @@ fn real_sets_and_boolean_gets_are_refused_with_the_reason() {
         let first = |is: &dyn Fn(&Variable) -> bool| vars.iter().position(is).map(|i| (value_reference(i), &vars[i]));
         let real = |v: &Variable| matches!(v.kind, Kind::Real { .. });
         let drive = Io::of(entry).drive;
-        let drive_name = vars[model_description::index_of(drive).unwrap()].name;
+        let drive_name = common::name_of(entry, drive);
         let mut cases = vec![(u32::MAX, 1.0, format!("unknown value reference {}", u32::MAX))];
         cases.push((drive, f64::NAN, format!("{drive_name} = NaN is not a finite number")));
         if let Some((vr, v)) = first(&|v| matches!(v.kind, Kind::Boolean { .. })) {
@@ -432,7 +439,7 @@ fn step_sizes_and_the_stop_time_are_checked() {
 fn model_exchange_derivatives_of_variables_of_another_role_are_refused() {
     for entry in registry::all() {
         let io = Io::of(entry);
-        let name = |vr| (entry.variables)()[model_description::index_of(vr).unwrap()].name;
+        let name = |vr| common::name_of(entry, vr);
         let cases = [
             (
                 io.drive,

@@ -104,6 +104,12 @@ pub fn vr(entry: &ModelEntry, name: &str) -> u32 {
     model_description::value_reference_of(&(entry.variables)(), name).unwrap_or_else(|| panic!("no variable {name}"))
 }
 
+/// The name of the variable of `entry` at value reference `vr`.
+pub fn name_of(entry: &ModelEntry, vr: u32) -> &'static str {
+    let index = model_description::index_of(vr).unwrap_or_else(|| panic!("value reference {vr}"));
+    (entry.variables)()[index].name
+}
+
 // ---- Host: an instance whose log goes to its own environment pointer
 // (thread-safe, so one host per thread in the concurrency test).
 
